@@ -131,11 +131,15 @@ pub struct Damping<T> {
 
 /// How controller 3 obtains `Jdot` (the full matrix) and `d/dt(J+)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Derivatives {
     /// From the kinematics (`crate::jdot`) and the closed form of `d/dt(J+)` (default).
     Analytic,
     /// Causal finite differences of `J` and `J+` over one tick, low-passed with
     /// [`Config::cutoff_hz`]: the original experiments' method and noise sensitivity.
+    /// With the `numerical-derivatives` feature only: its differentiator state and code
+    /// (about 10 KB of flash on a Cortex-M4F) stay out of firmware that does not use it.
+    #[cfg(feature = "numerical-derivatives")]
     Numerical,
 }
 

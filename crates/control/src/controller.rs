@@ -17,13 +17,12 @@
 //! tick: its state (`q_r`, differentiators) is re-initialised from the measured state
 //! there, as on [`TaskController::engage`], so it resumes without a jump. The tick never
 //! allocates and never panics.
-use crate::chol::Factor;
 use crate::config::{Config, ConfigError, MassCheck};
 use crate::decoupling::{c7, c8};
 use crate::hhs::{c3, HhsState};
 use crate::kind::ControllerKind;
 use crate::osc::c6;
-use crate::pinv::{gram, DampedCholesky, WeightedInverse};
+use crate::pinv::{gram_into, DampedCholesky, WeightedInverse};
 use crate::safe::{safe_torque, saturate};
 use crate::simplified::{c4, c5};
 use crate::status::Status;
@@ -32,7 +31,7 @@ use crate::task::{
 };
 use crate::velocity::{c1, c2, VelocityState};
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{state::compute_all, Data, Model};
+use tsc_dynamics::{state::compute_all, Cholesky, Data, Model};
 use tsc_scalar::Real;
 
 /// What a tick reads besides the model.
@@ -72,6 +71,35 @@ pub struct TaskController<T: Real, const N: usize, const M: usize> {
     restart: bool,
     vel: VelocityState<T, N>,
     hhs: HhsState<T, N, M>,
+    ws: Workspace<T, N, M>,
+}
+
+/// The factors of one tick, kept in the controller so that they are written in place
+/// rather than returned and moved (each move is a copy of up to 200 bytes on the target).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Workspace<T: Real, const N: usize, const M: usize> {
+    /// The task rows of the end-effector Jacobian.
+    J: SMatrix<T, M, N>,
+    /// `J J^T`.
+    gram: SMatrix<T, M, M>,
+    /// Factor of `M`.
+    mass: Cholesky<T, N>,
+    /// Damped factor of `J J^T`.
+    A: DampedCholesky<T, M>,
+    /// `M^-1 J^T` and the factor of `J M^-1 J^T` (controllers 6-8).
+    W: WeightedInverse<T, N, M>,
+}
+
+impl<T: Real, const N: usize, const M: usize> Default for Workspace<T, N, M> {
+    fn default() -> Self {
+        Self {
+            J: SMatrix::zeros(),
+            gram: SMatrix::zeros(),
+            mass: Cholesky::default(),
+            A: DampedCholesky::default(),
+            W: WeightedInverse::default(),
+        }
+    }
 }
 
 impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
@@ -87,6 +115,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             restart: true,
             vel: VelocityState::new(&z, &z),
             hhs: HhsState::new(),
+            ws: Workspace::default(),
         })
     }
 
@@ -229,46 +258,53 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             return None;
         }
         let kind = self.kind;
-        let Mchol = if kind.inverts_mass() || self.config.mass_check == MassCheck::Always {
-            Some(Factor::new(&data.M)?)
-        } else {
-            None
-        };
+        let ws = &mut self.ws;
+        let needs_mass = kind.inverts_mass();
+        if (needs_mass || self.config.mass_check == MassCheck::Always)
+            && ws.mass.refactor(&data.M).is_err()
+        {
+            return None;
+        }
         let cfg = &self.config;
-        let J: SMatrix<T, M, N> = top_rows(&data.J);
+        ws.J = top_rows(&data.J);
+        gram_into(&ws.J, &mut ws.gram);
+        if !ws.A.refactor(&ws.gram, &cfg.damping) {
+            return None;
+        }
+        let (J, A) = (&ws.J, &ws.A);
         let error =
             TaskError::new(&Measured::from_data(data, qd), &input.desired, cfg.shortest_path);
         let d = &input.desired;
         if kind.is_velocity_based() {
-            let A = DampedCholesky::factor(&gram(&J), &cfg.damping)?;
             let xd_r: SVector<T, M> = velocity_reference(d, &error, &cfg.vel);
             let tau = match kind {
-                ControllerKind::C1 => c1(cfg, model, data, &J, &A, &xd_r, q, qd, &mut self.vel, dt),
-                _ => c2(cfg, data, &J, &A, &xd_r, q, qd, &mut self.vel, dt),
+                ControllerKind::C1 => c1(cfg, model, data, J, A, &xd_r, q, qd, &mut self.vel, dt),
+                _ => c2(cfg, data, J, A, &xd_r, q, qd, &mut self.vel, dt),
             };
             return Some((tau, error, xd_r, A.is_damped()));
         }
         let gains = if kind == ControllerKind::C3 { &cfg.hhs } else { &cfg.acc };
         let xdd_r: SVector<T, M> = acceleration_reference(d, &error, gains);
         let y = xdd_r - top_rows::<T, 6, M, 1>(&data.ee_bias);
-        let A = DampedCholesky::factor(&gram(&J), &cfg.damping)?;
         let (tau, damped) = match kind {
             ControllerKind::C6 | ControllerKind::C7 | ControllerKind::C8 => {
-                let Mchol = Mchol?;
-                let W = WeightedInverse::new(&Mchol, &J, &A, &cfg.damping)?;
+                if !ws.W.update(&ws.mass, J, A, &cfg.damping) {
+                    return None;
+                }
+                let (Mchol, W) = (&ws.mass, &ws.W);
                 let tau = match kind {
-                    ControllerKind::C6 => c6(cfg, data, &Mchol, &J, &W, &y, q, qd),
-                    ControllerKind::C7 => c7(cfg, data, &Mchol, &J, &W, &y, q, qd),
-                    _ => c8(cfg, data, &J, &W, &y, q, qd),
+                    ControllerKind::C6 => c6(cfg, data, Mchol, J, W, &y, q, qd),
+                    ControllerKind::C7 => c7(cfg, data, Mchol, J, W, &y, q, qd),
+                    _ => c8(cfg, data, J, W, &y, q, qd),
                 };
                 (tau, W.B.is_damped())
             }
             ControllerKind::C3 => {
-                (c3(cfg, model, data, &J, &A, &y, q, qd, &mut self.hhs, dt), A.is_damped())
+                (c3(cfg, model, data, J, A, &y, q, qd, &mut self.hhs, dt), A.is_damped())
             }
-            ControllerKind::C4 => (c4(cfg, data, &J, &A, &y, q, qd), A.is_damped()),
+            ControllerKind::C4 => (c4(cfg, data, J, A, &y, q, qd), A.is_damped()),
             // C5 (C1 and C2 returned above).
-            _ => (c5(cfg, data, &J, &A, &y, q, qd), A.is_damped()),
+            _ => (c5(cfg, data, J, A, &y, q, qd), A.is_damped()),
         };
         Some((tau, error, xdd_r, damped))
     }

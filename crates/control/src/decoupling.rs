@@ -8,19 +8,18 @@
 //! 7. `tau = M Jbar y + C + g + (I - J^T Jbar^T) tau_null
 //!        = C + g + tau_null + J^T B^-1 (y - J M^-1 tau_null)`
 //! 8. `tau = M (Jbar y + (I - Jbar J) qdd_0) + C + g = M qdd_0 + C + g + J^T B^-1 (y - J qdd_0)`
-use crate::chol::Factor;
 use crate::config::Config;
 use crate::nullspace::{tau_null, xi2};
 use crate::pinv::WeightedInverse;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::Data;
+use tsc_dynamics::{Cholesky, Data};
 use tsc_scalar::Real;
 
 /// Controller 7.
 pub(crate) fn c7<T: Real, const N: usize, const M: usize>(
     cfg: &Config<T, N>,
     data: &Data<T, N>,
-    Mchol: &Factor<T, N>,
+    Mchol: &Cholesky<T, N>,
     J: &SMatrix<T, M, N>,
     W: &WeightedInverse<T, N, M>,
     y: &SVector<T, M>,

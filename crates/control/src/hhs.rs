@@ -19,32 +19,47 @@
 //! `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and, analytically,
 //! `d/dt(J+) u = Jdot^T a - J^T A^-1 (Jdot J^T + J Jdot^T) a` (SPEC sec. 3, with the damped
 //! `A` where damping is active); `Jdot` from [`crate::jdot`]. With
-//! [`Derivatives::Numerical`], `Jdot` and `d/dt(J+)` are causal differences of `J` and
-//! `J+` over one tick, as in the original experiments.
+//! `Derivatives::Numerical` (feature `numerical-derivatives`), `Jdot` and `d/dt(J+)` are
+//! causal differences of `J` and `J+` over one tick, as in the original experiments.
 use crate::config::{Config, Derivatives};
+#[cfg(feature = "numerical-derivatives")]
 use crate::deriv::Differentiator;
 use crate::jdot::ee_jacobian_dot;
 use crate::nullspace::{h, h_dot, project};
-use crate::pinv::{pinv, pinv_mul, DampedCholesky};
+#[cfg(feature = "numerical-derivatives")]
+use crate::pinv::pinv;
+use crate::pinv::{pinv_mul, DampedCholesky};
 use crate::task::top_rows;
 use nalgebra::{SMatrix, SVector};
 use tsc_dynamics::{Data, Model};
 use tsc_scalar::Real;
 
-/// The state of controller 3 (used with numerical derivatives only).
+/// The state of controller 3 (used with numerical derivatives only; empty without them).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct HhsState<T: Real, const N: usize, const M: usize> {
+    #[cfg(feature = "numerical-derivatives")]
     pub jac: Differentiator<T, M, N>,
+    #[cfg(feature = "numerical-derivatives")]
     pub jpinv: Differentiator<T, N, M>,
+    #[cfg(not(feature = "numerical-derivatives"))]
+    none: core::marker::PhantomData<T>,
 }
 
 impl<T: Real, const N: usize, const M: usize> HhsState<T, N, M> {
     pub fn new() -> Self {
-        Self { jac: Differentiator::new(), jpinv: Differentiator::new() }
+        Self {
+            #[cfg(feature = "numerical-derivatives")]
+            jac: Differentiator::new(),
+            #[cfg(feature = "numerical-derivatives")]
+            jpinv: Differentiator::new(),
+            #[cfg(not(feature = "numerical-derivatives"))]
+            none: core::marker::PhantomData,
+        }
     }
 }
 
 /// Controller 3.
+#[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
 pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
     cfg: &Config<T, N>,
     model: &Model<T, N>,
@@ -69,6 +84,7 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
             let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;
             (Jdot, Jdot_T_a - J.tr_mul(&A.solve(&Adot_a)))
         }
+        #[cfg(feature = "numerical-derivatives")]
         Derivatives::Numerical => {
             let Jdot = s.jac.update(J, dt, cfg.cutoff_hz);
             let dJpinv = s.jpinv.update(&pinv(J, A), dt, cfg.cutoff_hz);

@@ -31,7 +31,6 @@
 #![warn(missing_docs)]
 #![allow(non_snake_case)]
 
-pub mod chol;
 pub mod config;
 pub mod controller;
 mod decoupling;

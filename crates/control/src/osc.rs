@@ -9,19 +9,18 @@
 //! and `Jbar^T = B^-1 X^T` this is
 //! `tau = tau_null + J^T B^-1 (y + J M^-1 (C + g - tau_null))`: one solve with `M`, one with
 //! `B`. `C + g` reaches the joints only through the task space.
-use crate::chol::Factor;
 use crate::config::Config;
 use crate::nullspace::tau_null;
 use crate::pinv::WeightedInverse;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::Data;
+use tsc_dynamics::{Cholesky, Data};
 use tsc_scalar::Real;
 
 /// Controller 6.
 pub(crate) fn c6<T: Real, const N: usize, const M: usize>(
     cfg: &Config<T, N>,
     data: &Data<T, N>,
-    Mchol: &Factor<T, N>,
+    Mchol: &Cholesky<T, N>,
     J: &SMatrix<T, M, N>,
     W: &WeightedInverse<T, N, M>,
     y: &SVector<T, M>,

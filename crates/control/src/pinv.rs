@@ -15,14 +15,23 @@
 //! sigma_min` and is a smooth function of `J`. (The smallest diagonal entry of `L`, the
 //! other cheap candidate, only bounds `sigma_min` from above and can stay large at a
 //! near-singular posture: the test arm has `sigma_min = 0.01` with every `L_ii > 0.05`.)
-use crate::chol::Factor;
 use crate::config::Damping;
 use nalgebra::{SMatrix, SVector};
+use tsc_dynamics::Cholesky;
 use tsc_scalar::Real;
 
 /// `J J^T` (M x M), computed as a symmetric matrix.
 pub fn gram<T: Real, const M: usize, const N: usize>(J: &SMatrix<T, M, N>) -> SMatrix<T, M, M> {
     let mut A = SMatrix::<T, M, M>::zeros();
+    gram_into(J, &mut A);
+    A
+}
+
+/// `A = J J^T` written in place (every entry).
+pub fn gram_into<T: Real, const M: usize, const N: usize>(
+    J: &SMatrix<T, M, N>,
+    A: &mut SMatrix<T, M, M>,
+) {
     for i in 0..M {
         for j in 0..=i {
             let mut s = T::zero();
@@ -33,14 +42,32 @@ pub fn gram<T: Real, const M: usize, const N: usize>(J: &SMatrix<T, M, N>) -> SM
             A[(j, i)] = s;
         }
     }
-    A
+}
+
+/// `1 / |L^-1|_F` of a Cholesky factor (see the module docs): `L^-1` by forward
+/// substitution on the identity, `K^3 / 6` products.
+pub fn inv_frobenius<T: Real, const K: usize>(c: &Cholesky<T, K>) -> T {
+    let L = &c.L;
+    let mut sum = T::zero();
+    for col in 0..K {
+        let mut x = [T::zero(); K];
+        for i in col..K {
+            let mut v = if i == col { T::one() } else { T::zero() };
+            for k in col..i {
+                v -= L[(i, k)] * x[k];
+            }
+            x[i] = v * c.inv_diag[i];
+            sum += x[i] * x[i];
+        }
+    }
+    T::one() / sum.root()
 }
 
 /// The Cholesky factor of `A + lambda^2 I`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DampedCholesky<T: Real, const K: usize> {
     /// Factor of the (damped) Gram matrix.
-    pub chol: Factor<T, K>,
+    pub chol: Cholesky<T, K>,
     /// The damping `lambda^2` added to the diagonal (zero when undamped).
     pub lambda2: T,
     /// The estimate `s` of the smallest singular value of `J` (zero if `A` did not factor).
@@ -51,23 +78,32 @@ impl<T: Real, const K: usize> DampedCholesky<T, K> {
     /// Factors `A = J J^T`, damping it as in the module docs; `None` if even the damped
     /// matrix does not factor (non-finite `A`, or `lambda_max = 0` at a singular posture).
     pub fn factor(A: &SMatrix<T, K, K>, d: &Damping<T>) -> Option<Self> {
-        let s = match Factor::new(A) {
-            Some(chol) => {
-                let s = chol.inv_frobenius();
+        let mut f = Self::default();
+        f.refactor(A, d).then_some(f)
+    }
+
+    /// [`Self::factor`] in place; `false` (and `self` not to be used) where that is `None`.
+    pub fn refactor(&mut self, A: &SMatrix<T, K, K>, d: &Damping<T>) -> bool {
+        let s = match self.chol.refactor(A) {
+            Ok(()) => {
+                let s = inv_frobenius(&self.chol);
                 if s >= d.eps {
-                    return Some(Self { chol, lambda2: T::zero(), sigma_min: s });
+                    self.lambda2 = T::zero();
+                    self.sigma_min = s;
+                    return true;
                 }
                 s
             }
-            None => T::zero(),
+            Err(_) => T::zero(),
         };
         let r = s / d.eps;
-        let lambda2 = (T::one() - r * r) * d.lambda_max * d.lambda_max;
+        self.lambda2 = (T::one() - r * r) * d.lambda_max * d.lambda_max;
+        self.sigma_min = s;
         let mut Ad = *A;
         for i in 0..K {
-            Ad[(i, i)] += lambda2;
+            Ad[(i, i)] += self.lambda2;
         }
-        Factor::new(&Ad).map(|chol| Self { chol, lambda2, sigma_min: s })
+        self.chol.refactor(&Ad).is_ok()
     }
 
     /// Whether damping is active.
@@ -118,38 +154,62 @@ pub struct WeightedInverse<T: Real, const N: usize, const M: usize> {
     pub B: DampedCholesky<T, M>,
 }
 
+impl<T: Real, const N: usize, const M: usize> Default for WeightedInverse<T, N, M> {
+    fn default() -> Self {
+        Self { X: SMatrix::zeros(), B: DampedCholesky::default() }
+    }
+}
+
 impl<T: Real, const N: usize, const M: usize> WeightedInverse<T, N, M> {
     /// From the Cholesky factor of `M`, `J` and the damped factor of `A = J J^T`; `None` if
     /// `B` does not factor even with the full damping `lambda_max`.
     pub fn new(
-        Mchol: &Factor<T, N>,
+        Mchol: &Cholesky<T, N>,
         J: &SMatrix<T, M, N>,
         A: &DampedCholesky<T, M>,
         d: &Damping<T>,
     ) -> Option<Self> {
-        let X = Mchol.solve_mat(&J.transpose());
+        let mut w = Self::default();
+        w.update(Mchol, J, A, d).then_some(w)
+    }
+
+    /// [`Self::new`] in place; `false` (and `self` not to be used) where that is `None`.
+    pub fn update(
+        &mut self,
+        Mchol: &Cholesky<T, N>,
+        J: &SMatrix<T, M, N>,
+        A: &DampedCholesky<T, M>,
+        d: &Damping<T>,
+    ) -> bool {
+        for c in 0..M {
+            let mut x = SVector::<T, N>::from_fn(|k, _| J[(c, k)]);
+            Mchol.solve_in_place(&mut x);
+            self.X.set_column(c, &x);
+        }
         let mut B = SMatrix::<T, M, M>::zeros();
         for i in 0..M {
             for j in 0..=i {
                 let mut s = T::zero();
                 for k in 0..N {
-                    s += J[(i, k)] * X[(k, j)];
+                    s += J[(i, k)] * self.X[(k, j)];
                 }
                 B[(i, j)] = s;
                 B[(j, i)] = s;
             }
         }
-        let damped = |lambda2: T| {
+        let mut damped = |lambda2: T| {
             let mut Bd = B;
             for i in 0..M {
                 let a_ii = J.row(i).norm_squared();
                 let scale = if a_ii > T::zero() { B[(i, i)] / a_ii } else { T::one() };
                 Bd[(i, i)] += lambda2 * scale;
             }
-            Factor::new(&Bd).map(|chol| DampedCholesky { chol, lambda2, sigma_min: A.sigma_min })
+            self.B.lambda2 = lambda2;
+            self.B.sigma_min = A.sigma_min;
+            self.B.chol.refactor(&Bd).is_ok()
         };
         // A (numerically) singular B at an undamped posture: fall back to full damping.
-        damped(A.lambda2).or_else(|| damped(d.lambda_max * d.lambda_max)).map(|B| Self { X, B })
+        damped(A.lambda2) || damped(d.lambda_max * d.lambda_max)
     }
 
     /// `Jbar x = X B^-1 x` (N).

@@ -8,10 +8,10 @@ mod common;
 use common::*;
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
-use tsc_control::chol::Factor;
 use tsc_control::nullspace::{project, project_dyn, project_dyn_transpose};
 use tsc_control::pinv::{gram, pinv, pinv_mul, DampedCholesky, WeightedInverse};
 use tsc_control::Damping;
+use tsc_dynamics::Cholesky;
 
 type M7 = SMatrix<f64, 7, 7>;
 
@@ -45,7 +45,7 @@ fn check<const M: usize>(q: &V7) -> Result<(), TestCaseError> {
 
     // Dynamically consistent projectors: J (I - Jbar J) = 0, idempotent, the transpose
     // form is the transpose, J Jbar = I, and M-orthogonality (I - Jbar J)^T M Jbar = 0.
-    let Mchol = Factor::new(&D.M).unwrap();
+    let Mchol = Cholesky::factor(&D.M).unwrap();
     let W = WeightedInverse::new(&Mchol, &J, &A, &damping).unwrap();
     let Nd = assemble(|x| project_dyn(&J, &W.X, &W.B, x));
     let NdT = assemble(|t| project_dyn_transpose(&J, &W.X, &W.B, t));

@@ -1,10 +1,13 @@
 //! Cholesky factorisation `A = L L^T` of a small symmetric positive-definite matrix and solves
-//! with it (Golub & Van Loan, *Matrix Computations*, 4th ed., alg. 4.2.1).
+//! with it (Golub & Van Loan, *Matrix Computations*, 4th ed., alg. 4.2.1 and sec. 3.1).
 //!
-//! In: `A` (K x K, symmetric; only the lower triangle is read). Out: `L` (lower triangular),
-//! or [`NotPositiveDefinite`] when a pivot is not positive and finite: an estimated `M` that is
-//! indefinite is reported, never square-rooted into NaN. Solves are forward and backward
-//! substitution; no inverse is ever formed.
+//! In: `A` (K x K, symmetric; only the lower triangle is read). Out: `L` (lower triangular)
+//! with the reciprocals `1 / L_ii`, or [`NotPositiveDefinite`] when a pivot is not positive
+//! and finite: an estimated `M` that is indefinite is reported, never square-rooted into NaN.
+//! Solves are forward and backward substitution by multiplications only (a division costs
+//! several multiplications on a Cortex-M4F); no inverse is ever formed.
+//! [`Cholesky::refactor`] overwrites a factor in place, so a control tick that keeps its
+//! factors in a preallocated workspace never moves them.
 use nalgebra::{SMatrix, SVector};
 use tsc_scalar::Real;
 
@@ -15,17 +18,34 @@ pub struct NotPositiveDefinite {
     pub pivot: usize,
 }
 
-/// `L` with `A = L L^T`.
+/// `L` with `A = L L^T`, and `1 / L_ii`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cholesky<T: Real, const K: usize> {
     /// Lower-triangular factor (upper triangle is zero).
     pub L: SMatrix<T, K, K>,
+    /// `1 / L_ii`.
+    pub inv_diag: SVector<T, K>,
+}
+
+impl<T: Real, const K: usize> Default for Cholesky<T, K> {
+    /// The factor of the identity.
+    fn default() -> Self {
+        Self { L: SMatrix::identity(), inv_diag: SVector::repeat(T::one()) }
+    }
 }
 
 impl<T: Real, const K: usize> Cholesky<T, K> {
     /// Factors `a`; fails on the first pivot that is not strictly positive and finite.
     pub fn factor(a: &SMatrix<T, K, K>) -> Result<Self, NotPositiveDefinite> {
-        let mut L = SMatrix::<T, K, K>::zeros();
+        let mut c = Self::default();
+        c.refactor(a)?;
+        Ok(c)
+    }
+
+    /// Factors `a` into `self` (the upper triangle stays zero); on failure `self` holds a
+    /// partial factor, not to be used.
+    pub fn refactor(&mut self, a: &SMatrix<T, K, K>) -> Result<(), NotPositiveDefinite> {
+        let L = &mut self.L;
         for j in 0..K {
             let mut d = a[(j, j)];
             for k in 0..j {
@@ -37,8 +57,9 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
                 return Err(NotPositiveDefinite { pivot: j });
             }
             let l_jj = d.root();
-            L[(j, j)] = l_jj;
             let inv = T::one() / l_jj;
+            L[(j, j)] = l_jj;
+            self.inv_diag[j] = inv;
             for i in (j + 1)..K {
                 let mut s = a[(i, j)];
                 for k in 0..j {
@@ -47,7 +68,7 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
                 L[(i, j)] = s * inv;
             }
         }
-        Ok(Self { L })
+        Ok(())
     }
 
     /// The smallest diagonal entry of `L` (its square is the smallest pivot of `A`).
@@ -69,18 +90,19 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
             for k in 0..i {
                 s -= L[(i, k)] * x[k];
             }
-            x[i] = s / L[(i, i)];
+            x[i] = s * self.inv_diag[i];
         }
         for i in (0..K).rev() {
             let mut s = x[i];
             for k in (i + 1)..K {
                 s -= L[(k, i)] * x[k];
             }
-            x[i] = s / L[(i, i)];
+            x[i] = s * self.inv_diag[i];
         }
     }
 
     /// `A^-1 b`.
+    #[inline]
     pub fn solve(&self, b: &SVector<T, K>) -> SVector<T, K> {
         let mut x = *b;
         self.solve_in_place(&mut x);

@@ -26,6 +26,9 @@ pub trait Real: nalgebra::RealField + Copy + Default + core::fmt::Debug + 'stati
     fn c(x: f64) -> Self;
     /// Widens to `f64` (exact for both implementations).
     fn f64(self) -> f64;
+    /// Converts a count (exact below 2^24 for `f32`): one FPU conversion, where `T::c` of a
+    /// count would go through software `f64` on a single-precision FPU.
+    fn from_count(n: u32) -> Self;
     /// `(sin x, cos x)` computed in this type's own precision.
     fn sincos(self) -> (Self, Self);
     /// Square root; `NaN` for negative input (the FPU instruction where one exists).
@@ -44,6 +47,10 @@ impl Real for f64 {
     #[inline(always)]
     fn f64(self) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn from_count(n: u32) -> Self {
+        f64::from(n)
     }
     #[inline(always)]
     fn sincos(self) -> (Self, Self) {
@@ -68,6 +75,10 @@ impl Real for f32 {
     #[inline(always)]
     fn f64(self) -> f64 {
         self as f64
+    }
+    #[inline(always)]
+    fn from_count(n: u32) -> Self {
+        n as f32
     }
     #[inline(always)]
     fn sincos(self) -> (Self, Self) {
@@ -107,6 +118,13 @@ mod tests {
         assert_eq!(clamp(f64::NAN, -1.0, 1.0), -1.0);
         assert_eq!(clamp(2.0_f32, -1.0, 1.0), 1.0);
         assert_eq!(clamp(0.5_f64, -1.0, 1.0), 0.5);
+    }
+
+    #[test]
+    fn counts_convert_exactly() {
+        assert_eq!(f32::from_count(16_777_216), 16_777_216.0);
+        assert_eq!(f32::from_count(3), 3.0);
+        assert_eq!(f64::from_count(u32::MAX), 4_294_967_295.0);
     }
 
     #[test]

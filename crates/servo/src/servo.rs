@@ -224,7 +224,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
                 }
                 // Time since the last accepted frame: from the timestamps with a clock,
                 // else the gap in ticks (a degraded spell included).
-                let gap = dt * T::c(f64::from(self.since_good) + 1.0);
+                let gap = dt * T::from_count(self.since_good.saturating_add(1));
                 let h = match (start, self.last_timestamp) {
                     (Some(_), Some(t)) if frame.timestamp_us > t => seconds(frame.timestamp_us - t),
                     _ if report.flags.contains(Flags::OVERRUN) => interval.unwrap_or(gap),
@@ -351,7 +351,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
             Fault::Model => false,
             Fault::Controller | Fault::Overrun => true,
         };
-        let elapsed = self.config.dt * T::c(f64::from(self.fault_ticks));
+        let elapsed = self.config.dt * T::from_count(self.fault_ticks);
         let D = self.faults.damping;
         let (Some((q, qd)), true) = (state, elapsed < self.faults.hold_time) else {
             return SVector::zeros();
@@ -420,7 +420,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
 
 /// Microseconds as seconds.
 fn seconds<T: Real>(us: u64) -> T {
-    T::c(us as f64 * 1e-6)
+    // Saturated at u32::MAX us (71 min), far beyond every limit it is compared with, so the
+    // conversion stays a single FPU instruction.
+    T::from_count(u32::try_from(us).unwrap_or(u32::MAX)) * T::c(1e-6)
 }
 
 /// `tau` with every non-finite entry replaced by zero.
