@@ -4,21 +4,36 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`app`] | one image's run: every case, one line each, the verdict |
 //! | [`frames`] | generated: sensor frames, desired states, the host's `f32` torques |
 //! | [`replay`] | the HAL implementations, one case (controller, `M`) through a `ServoLoop` |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |
 //! | [`report`] | integer-only text output over semihosting |
 //!
-//! The binaries: `tsc-firmware` (runs every case, prints, exits non-zero on a torque
-//! mismatch) and `panic-never` (the same ticks linked with a panic handler that does not
-//! exist, so the link fails if any panic path is reachable).
+//! The binaries: `tsc-firmware-m3` and `tsc-firmware-m6`, one image per task dimension with
+//! all eight controllers (a joint controller runs one task dimension; both in one image
+//! would carry every controller twice). With the `panic-never` feature the images link
+//! against a panic handler that does not exist, so the link fails if any panic path is
+//! reachable anywhere in them; `cargo xtask firmware` builds them that way. Without it a
+//! panic prints `result panic` and exits non-zero.
 #![no_std]
 #![warn(missing_docs)]
 
+pub mod app;
 #[rustfmt::skip]
 pub mod frames;
 pub mod probe;
 pub mod replay;
 pub mod report;
 pub mod stack;
+
+#[cfg(feature = "panic-never")]
+use panic_never as _;
+
+#[cfg(not(feature = "panic-never"))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    report::Out::new().str("result panic\n");
+    app::exit(false)
+}

@@ -193,26 +193,31 @@ fn dynamics(
     compute_all(model, data, q, qd);
 }
 
-/// Every case in the order the probe windows appear: controllers 1-8 at `M = 3`, then at
-/// `M = 6`, then the dynamics-only case.
-pub const CASES: usize = 17;
+/// Cases of one image, in the order the probe windows appear: controllers 1-8 at its task
+/// dimension, then the dynamics-only case.
+pub const CASES: usize = 9;
 
-/// Runs every case; the servo loops live in the caller's static slots (the dynamics-only
-/// case borrows the model and workspace of the last one).
-pub fn run_all(
+/// The host's torques for task dimension `M` (none for other `M`).
+fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
+    match M {
+        3 => Some(&frames::TAU_M3),
+        6 => Some(&frames::TAU_M6),
+        _ => None,
+    }
+}
+
+/// Runs every case at task dimension `M`; the servo loop lives in the caller's static
+/// slot (the dynamics-only case borrows the model and workspace of the last one).
+pub fn run_all<const M: usize>(
     model: &Model<f32, N>,
-    s3: &mut MaybeUninit<Servo<3>>,
-    s6: &mut MaybeUninit<Servo<6>>,
+    slot: &mut MaybeUninit<Servo<M>>,
 ) -> [CaseResult; CASES] {
     let mut out = [CaseResult::default(); CASES];
-    let (m3, rest) = out.split_at_mut(8);
-    let (m6, dyn_case) = rest.split_at_mut(8);
-    for ((r, kind), host) in m3.iter_mut().zip(ControllerKind::ALL).zip(&frames::TAU_M3) {
-        *r = run_case::<3>(s3, model, kind, host).0;
-    }
+    let Some(host) = host_torques::<M>() else { return out };
+    let (laws, dyn_case) = out.split_at_mut(8);
     let mut last = None;
-    for ((r, kind), host) in m6.iter_mut().zip(ControllerKind::ALL).zip(&frames::TAU_M6) {
-        (*r, last) = run_case::<6>(s6, model, kind, host);
+    for ((r, kind), host) in laws.iter_mut().zip(ControllerKind::ALL).zip(host) {
+        (*r, last) = run_case::<M>(slot, model, kind, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
         *r = run_dynamics(&servo.model, &mut servo.data);

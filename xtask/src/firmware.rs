@@ -1,23 +1,26 @@
-//! `cargo xtask firmware`: builds the Cortex-M4F image (`firmware/`, its own workspace),
-//! runs it under `qemu-system-arm` (`mps2-an386`) with the instruction-count plugin, and
+//! `cargo xtask firmware`: builds the Cortex-M4F images (`firmware/`, its own workspace),
+//! runs them under `qemu-system-arm` (`mps2-an386`) with the instruction-count plugin, and
 //! reports instructions per tick, stack, flash and RAM in `results/firmware.{md,csv}`.
 //!
-//! Steps: (1) `cargo build --release` of the image and of the `panic-never` binary (whose
-//! link fails if a panic path is reachable from the ticks); (2) `tools/qemu-insn/count.sh`
-//! runs the image: its semihosting output says per case (controller, `M`) whether the
-//! torques matched the host's and how much stack a tick took, the plugin prints one count
-//! per tick between `probe_start` and `probe_stop`; (3) the `panic-never` image runs too;
-//! (4) `arm-none-eabi-size -A` gives the sections. Errors: a build or link failure, a
-//! torque mismatch (the image exits non-zero), a failed run. With `--strict` also the
-//! issue's budgets (controller 5 at `M = 6` <= 15,000 instructions, tick stack <= 4 KiB,
-//! flash <= 64 KiB); without, they are reported as PASS/FAIL.
+//! Steps: (1) `cargo build --release --features panic-never`: the two images, one per task
+//! dimension (`tsc-firmware-m3`, `tsc-firmware-m6`, each with all eight controllers),
+//! linked against a panic handler that does not exist, so the build fails if any panic
+//! path is reachable in either; (2) `tools/qemu-insn/count.sh` runs each image: its
+//! semihosting output says per case (controller) whether the torques matched the host's
+//! and how much stack a tick took, the plugin prints one count per tick between
+//! `probe_start` and `probe_stop`; (3) `arm-none-eabi-size -A` gives each image's sections.
+//! Errors: a build or link failure, a torque mismatch (an image exits non-zero), a failed
+//! run. With `--strict` also the budgets (controller 5 at `M = 6` <= 15,000 instructions,
+//! tick stack <= 4 KiB, flash <= 64 KiB per image); without, they are reported as PASS/FAIL.
 use crate::cargo::root;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// Host tools the command needs (Debian: qemu-system-arm, binutils-arm-none-eabi, gcc).
 pub const TOOLS: [&str; 4] = ["qemu-system-arm", "arm-none-eabi-nm", "arm-none-eabi-size", "gcc"];
-/// Budgets of the issue.
+/// The images, by task dimension.
+const IMAGES: [u64; 2] = [3, 6];
+/// Budgets.
 const MAX_INSNS_C5_M6: u64 = 15_000;
 const GOAL_INSNS_C5_M6: u64 = 8_000;
 const MAX_STACK: u64 = 4096;
@@ -63,6 +66,7 @@ fn field(line: &str, key: &str) -> Option<u64> {
 /// `controller = 0`), the stack summary and the verdict line.
 #[derive(Debug, Default, PartialEq)]
 struct Run {
+    m: u64,
     frames: u64,
     cases: Vec<Case>,
     stack_image: u64,
@@ -75,6 +79,7 @@ fn parse(stdout: &str, stderr: &str) -> Result<Run, String> {
     let mut run = Run::default();
     for line in stdout.lines() {
         if line.starts_with("tsc-firmware ") {
+            run.m = field(line, "m").unwrap_or(0);
             run.frames = field(line, "frames").unwrap_or(0);
         } else if line.starts_with("case ") || line.starts_with("dynamics ") {
             let get = |k| field(line, k).unwrap_or(0);
@@ -197,11 +202,23 @@ fn controller_name(n: u64) -> &'static str {
     }
 }
 
+/// One image's run and sections.
+#[derive(Debug, Default, PartialEq)]
+struct Image {
+    run: Run,
+    sizes: Sizes,
+}
+
+/// The controller cases of every image, in table order (m = 3, then m = 6).
+fn laws(images: &[Image]) -> impl Iterator<Item = &Case> {
+    images.iter().flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
+}
+
 /// The budget checks: (what, measured, limit, pass).
-fn checks(run: &Run, sizes: &Sizes) -> Vec<(String, u64, u64, bool)> {
-    let c5 = run.cases.iter().find(|c| c.controller == 5 && c.m == 6).map_or(0, Case::max_insns);
-    let stack = run.cases.iter().map(|c| c.stack).max().unwrap_or(0);
-    vec![
+fn checks(images: &[Image]) -> Vec<(String, u64, u64, bool)> {
+    let c5 = laws(images).find(|c| c.controller == 5 && c.m == 6).map_or(0, Case::max_insns);
+    let stack = images.iter().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
+    let mut out = vec![
         (
             "instructions per tick, controller 5, m = 6".into(),
             c5,
@@ -210,18 +227,22 @@ fn checks(run: &Run, sizes: &Sizes) -> Vec<(String, u64, u64, bool)> {
         ),
         ("  goal".into(), c5, GOAL_INSNS_C5_M6, c5 < GOAL_INSNS_C5_M6),
         ("tick stack, worst case (bytes)".into(), stack, MAX_STACK, stack <= MAX_STACK),
-        (
-            "flash, all controllers, m = 3 and 6 (bytes)".into(),
-            sizes.flash(),
+    ];
+    for i in images {
+        let flash = i.sizes.flash();
+        out.push((
+            format!("flash, image m = {} with all eight controllers (bytes)", i.run.m),
+            flash,
             MAX_FLASH,
-            sizes.flash() <= MAX_FLASH,
-        ),
-    ]
+            flash <= MAX_FLASH,
+        ));
+    }
+    out
 }
 
-fn csv(run: &Run) -> String {
+fn csv(images: &[Image]) -> String {
     let mut s = String::from("controller,m,instructions_per_tick,stack_bytes\n");
-    for c in run.cases.iter().filter(|c| c.controller > 0) {
+    for c in laws(images) {
         s.push_str(&format!("{},{},{},{}\n", c.controller, c.m, c.max_insns(), c.stack));
     }
     s
@@ -235,25 +256,25 @@ fn rel(e9: u64) -> String {
     }
 }
 
-fn markdown(run: &Run, sizes: &Sizes, panic_never: bool) -> String {
+fn markdown(images: &[Image]) -> String {
     let mut s = String::from(
         "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
-         Written by `cargo xtask firmware`. The image (`firmware/`, `thumbv7em-none-eabihf`, \
-         opt-level 3, fat LTO, `panic = \"abort\"`) replays recorded sensor frames through the \
-         servo loop with every controller at m = 3 and 6 and checks the torques against the \
-         host's `f32` results. Instructions are guest instructions counted exactly by a QEMU \
-         TCG plugin between `probe_start` and `probe_stop` around each servo tick (sensor \
-         read, velocity estimate, controller tick, saturation, actuator write), the maximum \
-         over the frames; QEMU has no timing model, so these are instructions, not cycles. \
-         Stack: painted below the stack pointer before the ticks, the deepest overwritten \
-         word after them (the tick's own call frame included).\n\n",
+         Written by `cargo xtask firmware`. Two images (`firmware/`, `thumbv7em-none-eabihf`, \
+         opt-level 3, fat LTO, `panic = \"abort\"`), one per task dimension m = 3 and 6, each \
+         with all eight controllers, replay recorded sensor frames through the servo loop \
+         and check the torques against the host's `f32` results. Instructions are guest \
+         instructions counted exactly by a QEMU TCG plugin between `probe_start` and \
+         `probe_stop` around each servo tick (sensor read, velocity estimate, controller \
+         tick, saturation, actuator write), the maximum over the frames; QEMU has no timing \
+         model, so these are instructions, not cycles. Stack: painted below the stack \
+         pointer before the ticks, the deepest overwritten word after them (the tick's own \
+         call frame included).\n\n",
     );
-    s.push_str(&format!("Frames per case: {}.\n\n", run.frames));
+    let frames = images.first().map_or(0, |i| i.run.frames);
+    s.push_str(&format!("Frames per case: {frames}.\n\n"));
     s.push_str("| controller | name | m | instructions per tick (max) | mean | stack bytes |\n");
     s.push_str("|---|---|---|---|---|---|\n");
-    for c in &run.cases {
-        let id = if c.controller == 0 { "-".to_string() } else { c.controller.to_string() };
-        let m = if c.controller == 0 { "-".to_string() } else { c.m.to_string() };
+    let row = |s: &mut String, c: &Case, id: String, m: String| {
         s.push_str(&format!(
             "| {id} | {} | {m} | {} | {} | {} |\n",
             controller_name(c.controller),
@@ -261,35 +282,47 @@ fn markdown(run: &Run, sizes: &Sizes, panic_never: bool) -> String {
             c.mean_insns(),
             c.stack
         ));
+    };
+    for c in laws(images) {
+        row(&mut s, c, c.controller.to_string(), c.m.to_string());
     }
-    let worst = run.cases.iter().map(|c| c.max_rel_e9).max().unwrap_or(0);
-    let mism: u64 = run.cases.iter().map(|c| c.mismatches).sum();
+    for i in images {
+        for c in i.run.cases.iter().filter(|c| c.controller == 0) {
+            row(&mut s, c, "-".into(), format!("(image m = {})", i.run.m));
+        }
+    }
+    let worst = laws(images).map(|c| c.max_rel_e9).max().unwrap_or(0);
+    let mism: u64 = laws(images).map(|c| c.mismatches).sum();
     s.push_str(&format!(
         "\nHost vs target torques: largest relative difference {}; tolerance 1e-4 of the \
          tick's largest torque; {mism} mismatching ticks.\n\n",
         rel(worst)
     ));
-    s.push_str(&format!(
-        "Flash {} bytes (.vector_table + .text {}, .rodata {}, .data {}), of which {} bytes are \
-         the embedded test vector (model, frames, host torques); RAM {} bytes (.data + .bss: \
-         the two servo loops are statics), plus the stack. Stack \
-         high-water of the whole run {} bytes (one-time setup {} bytes before the first \
-         case).\n\n",
-        sizes.flash(),
-        sizes.text,
-        sizes.rodata,
-        sizes.data,
-        sizes.test_vector,
-        sizes.ram(),
-        run.stack_image,
-        run.stack_init
-    ));
-    s.push_str(&format!(
-        "`panic-never` build (the ticks linked with a panic handler that does not exist): {}.\n\n",
-        if panic_never { "links and runs" } else { "FAILED" }
-    ));
+    s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water | setup stack |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|\n");
+    for i in images {
+        let z = &i.sizes;
+        s.push_str(&format!(
+            "| m = {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            i.run.m,
+            z.flash(),
+            z.text,
+            z.rodata,
+            z.test_vector,
+            z.ram(),
+            i.run.stack_image,
+            i.run.stack_init
+        ));
+    }
+    s.push_str(
+        "\nBytes. Flash is `.vector_table + .text + .rodata + .data`; the test vector is the \
+         embedded model, frames and host torques; RAM holds the servo loop (a static), the \
+         stack comes on top. Both images are linked against the `panic-never` crate's panic \
+         handler, a function that does not exist: they link, so no panic path is reachable \
+         anywhere in them.\n\n",
+    );
     s.push_str("| budget | measured | limit | |\n|---|---|---|---|\n");
-    for (what, got, lim, pass) in checks(run, sizes) {
+    for (what, got, lim, pass) in checks(images) {
         s.push_str(&format!(
             "| {what} | {got} | {lim} | {} |\n",
             if pass { "PASS" } else { "FAIL" }
@@ -303,19 +336,14 @@ fn markdown(run: &Run, sizes: &Sizes, panic_never: bool) -> String {
 pub fn lint() -> Result<(), String> {
     let dir = root().join("firmware");
     firmware_cargo(&dir, &["fmt", "--check"])?;
-    firmware_cargo(
-        &dir,
-        &[
-            "clippy",
-            "--release",
-            "--all-targets",
-            "--features",
-            "panic-never",
-            "--",
-            "-D",
-            "warnings",
-        ],
-    )
+    // With and without `panic-never`: the panic handler exists only without it.
+    for features in [&["--features", "panic-never"][..], &[]] {
+        let mut args = vec!["clippy", "--release", "--all-targets"];
+        args.extend(features);
+        args.extend(["--", "-D", "warnings"]);
+        firmware_cargo(&dir, &args)?;
+    }
+    Ok(())
 }
 
 /// Runs the whole firmware check; `--strict` makes the budgets errors.
@@ -337,55 +365,36 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ));
     }
     let dir = root().join("firmware");
-    firmware_cargo(&dir, &["build", "--release", "--bin", "tsc-firmware"])?;
-    firmware_cargo(
-        &dir,
-        &["build", "--release", "--features", "panic-never", "--bin", "panic-never"],
-    )?;
+    firmware_cargo(&dir, &["build", "--release", "--features", "panic-never"])?;
     let bin = dir.join("target/thumbv7em-none-eabihf/release");
-    let (elf, never): (PathBuf, PathBuf) = (bin.join("tsc-firmware"), bin.join("panic-never"));
+    let mut images = Vec::new();
+    let mut failed_runs = Vec::new();
+    for m in IMAGES {
+        let elf = bin.join(format!("tsc-firmware-m{m}"));
+        let (image, ok) = measure(&dir, &elf)?;
+        if !ok || image.run.m != m {
+            failed_runs.push(format!("m = {m}"));
+        }
+        images.push(image);
+    }
 
-    let counted = output(
-        Command::new("sh").arg(dir.join("tools/qemu-insn/count.sh")).arg(&elf),
-        "qemu-system-arm through count.sh",
-    )?;
-    let (stdout, stderr) =
-        (String::from_utf8_lossy(&counted.stdout), String::from_utf8_lossy(&counted.stderr));
-    print!("{stdout}");
-    let run = parse(&stdout, &stderr)?;
-    let never_ok = output(
-        Command::new("qemu-system-arm")
-            .args(["-cpu", "cortex-m4", "-machine", "mps2-an386", "-nographic"])
-            .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-            .arg(&never),
-        "qemu-system-arm",
-    )?
-    .status
-    .success();
-    let size_out =
-        output(Command::new("arm-none-eabi-size").arg("-A").arg(&elf), "arm-none-eabi-size")?;
-    let mut sizes = parse_sizes(&String::from_utf8_lossy(&size_out.stdout));
-    let nm =
-        output(Command::new("arm-none-eabi-nm").args(["-S", "-C"]).arg(&elf), "arm-none-eabi-nm")?;
-    sizes.test_vector = test_vector_bytes(&String::from_utf8_lossy(&nm.stdout));
-
-    let md = markdown(&run, &sizes, never_ok);
+    let md = markdown(&images);
     println!("\n{md}");
     let results = root().join("results");
     std::fs::create_dir_all(&results).map_err(|e| format!("{}: {e}", results.display()))?;
-    for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(&run))] {
+    for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(&images))] {
         let p = results.join(name);
         std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
     }
     println!("wrote results/firmware.md, results/firmware.csv");
 
-    if !counted.status.success() || !run.ok {
-        return Err("the firmware reported a torque mismatch or a fault (see above)".into());
+    if !failed_runs.is_empty() {
+        return Err(format!(
+            "the firmware image(s) {} reported a torque mismatch or a fault (see above)",
+            failed_runs.join(", ")
+        ));
     }
-    if !never_ok {
-        return Err("the panic-never image did not run to a successful exit".into());
-    }
-    let failed: Vec<String> = checks(&run, &sizes)
+    let failed: Vec<String> = checks(&images)
         .into_iter()
         .filter(|c| !c.3 && !c.0.starts_with(' '))
         .map(|c| c.0)
@@ -396,12 +405,33 @@ pub fn run(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// Runs one image under the plugin and reads its sections; whether it exited with success
+/// and reported `result ok`.
+fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
+    let counted = output(
+        Command::new("sh").arg(dir.join("tools/qemu-insn/count.sh")).arg(elf),
+        "qemu-system-arm through count.sh",
+    )?;
+    let (stdout, stderr) =
+        (String::from_utf8_lossy(&counted.stdout), String::from_utf8_lossy(&counted.stderr));
+    print!("{stdout}");
+    let run = parse(&stdout, &stderr)?;
+    let size_out =
+        output(Command::new("arm-none-eabi-size").arg("-A").arg(elf), "arm-none-eabi-size")?;
+    let mut sizes = parse_sizes(&String::from_utf8_lossy(&size_out.stdout));
+    let nm =
+        output(Command::new("arm-none-eabi-nm").args(["-S", "-C"]).arg(elf), "arm-none-eabi-nm")?;
+    sizes.test_vector = test_vector_bytes(&String::from_utf8_lossy(&nm.stdout));
+    let ok = counted.status.success() && run.ok;
+    Ok((Image { run, sizes }, ok))
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
 
-    const OUT: &str = "tsc-firmware frames=2 tolerance_e9=100000
+    const OUT: &str = "tsc-firmware m=6 frames=2 tolerance_e9=100000
 case controller=5 m=6 ticks=2 mismatches=0 max_rel_e9=7 stack=3000 status=0 healthy=1
 dynamics ticks=1 stack=300 healthy=1
 stack image=9000 init=2000
@@ -416,11 +446,12 @@ insncount: window 2: insns=50 est_m4_cycles=1
     fn windows_go_to_cases_in_order() {
         let run = parse(OUT, ERR).unwrap();
         assert!(run.ok);
-        assert_eq!((run.frames, run.stack_image, run.stack_init), (2, 9000, 2000));
+        assert_eq!((run.m, run.frames, run.stack_image, run.stack_init), (6, 2, 9000, 2000));
         assert_eq!(run.cases[0].insns, vec![100, 120]);
         assert_eq!((run.cases[0].max_insns(), run.cases[0].mean_insns()), (120, 110));
         assert_eq!((run.cases[1].controller, run.cases[1].insns.clone()), (0, vec![50]));
-        assert_eq!(csv(&run), "controller,m,instructions_per_tick,stack_bytes\n5,6,120,3000\n");
+        let images = [Image { run, sizes: Sizes::default() }];
+        assert_eq!(csv(&images), "controller,m,instructions_per_tick,stack_bytes\n5,6,120,3000\n");
     }
 
     #[test]
@@ -444,10 +475,14 @@ insncount: window 2: insns=50 est_m4_cycles=1
 
     #[test]
     fn budgets_fail_when_exceeded() {
-        let mut run = parse(OUT, ERR).unwrap();
+        let run = parse(OUT, ERR).unwrap();
         let small = Sizes { text: 100, ..Sizes::default() };
-        assert!(checks(&run, &small).iter().filter(|c| !c.0.starts_with(' ')).all(|c| c.3));
-        run.cases[0].stack = 5000;
-        assert!(!checks(&run, &small)[2].3);
+        let mut images = vec![Image { run, sizes: small }];
+        assert!(checks(&images).iter().filter(|c| !c.0.starts_with(' ')).all(|c| c.3));
+        images[0].run.cases[0].stack = 5000;
+        assert!(!checks(&images)[2].3);
+        images[0].sizes.text = 70_000;
+        assert!(!checks(&images)[3].3, "flash is checked per image");
+        assert!(markdown(&images).contains("| m = 6 | 70000 |"));
     }
 }

@@ -246,23 +246,23 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     ) -> Option<(SVector<T, N>, TaskError<T>, SVector<T, M>, bool)> {
         let (q, qd) = (&input.q, &input.qd);
         compute_all(model, data, q, qd);
-        // `x * 0` is zero for finite `x` and NaN otherwise: one check of the sum.
-        let zero = |s: T, x: &T| s + *x * T::zero();
-        let sum = data.M.as_slice().iter().fold(T::zero(), zero)
-            + data.nle.as_slice().iter().fold(T::zero(), zero)
-            + data.J.as_slice().iter().fold(T::zero(), zero)
-            + data.ee_bias.as_slice().iter().fold(T::zero(), zero)
-            + data.oX_ee.rot.as_slice().iter().fold(T::zero(), zero)
-            + data.oX_ee.trans.as_slice().iter().fold(T::zero(), zero);
-        if !sum.finite() {
-            return None;
-        }
         let kind = self.kind;
         let ws = &mut self.ws;
-        let needs_mass = kind.inverts_mass();
-        if (needs_mass || self.config.mass_check == MassCheck::Always)
-            && ws.mass.refactor(&data.M).is_err()
-        {
+        let factor_mass = kind.inverts_mass() || self.config.mass_check == MassCheck::Always;
+        if factor_mass && ws.mass.refactor(&data.M).is_err() {
+            return None;
+        }
+        // `x * 0` is zero for finite `x` and NaN otherwise: one check of the sum. `J` is
+        // checked by the factorisation of `J J^T` below (a non-finite entry makes a pivot
+        // non-finite), `M` by its own when it was factored.
+        let zero = |s: T, x: &T| s + *x * T::zero();
+        let mass = if factor_mass { T::zero() } else { data.M.iter().fold(T::zero(), zero) };
+        let sum = mass
+            + data.nle.iter().fold(T::zero(), zero)
+            + data.ee_bias.iter().fold(T::zero(), zero)
+            + data.oX_ee.rot.iter().fold(T::zero(), zero)
+            + data.oX_ee.trans.iter().fold(T::zero(), zero);
+        if !sum.finite() {
             return None;
         }
         let cfg = &self.config;

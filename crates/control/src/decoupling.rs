@@ -9,8 +9,9 @@
 //!        = C + g + tau_null + J^T B^-1 (y - J M^-1 tau_null)`
 //! 8. `tau = M (Jbar y + (I - Jbar J) qdd_0) + C + g = M qdd_0 + C + g + J^T B^-1 (y - J qdd_0)`
 use crate::config::Config;
+use crate::joint;
 use crate::nullspace::{tau_null, xi2};
-use crate::pinv::WeightedInverse;
+use crate::pinv::{pinv_mul, WeightedInverse};
 use nalgebra::{SMatrix, SVector};
 use tsc_dynamics::{Cholesky, Data};
 use tsc_scalar::Real;
@@ -28,7 +29,7 @@ pub(crate) fn c7<T: Real, const N: usize, const M: usize>(
 ) -> SVector<T, N> {
     let tau_null = tau_null(cfg, q, qd);
     let z = Mchol.solve(&tau_null);
-    data.nle + tau_null + J.tr_mul(&W.B.solve(&(y - J * z)))
+    data.nle + tau_null + pinv_mul(J, &W.B, &(y - J * z))
 }
 
 /// Controller 8.
@@ -42,5 +43,5 @@ pub(crate) fn c8<T: Real, const N: usize, const M: usize>(
     qd: &SVector<T, N>,
 ) -> SVector<T, N> {
     let qdd_0 = xi2(cfg, q, qd);
-    data.M * qdd_0 + data.nle + J.tr_mul(&W.B.solve(&(y - J * qdd_0)))
+    joint::torque(data, &qdd_0) + pinv_mul(J, &W.B, &(y - J * qdd_0))
 }

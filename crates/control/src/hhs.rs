@@ -25,6 +25,7 @@ use crate::config::{Config, Derivatives};
 #[cfg(feature = "numerical-derivatives")]
 use crate::deriv::Differentiator;
 use crate::jdot::ee_jacobian_dot;
+use crate::joint;
 use crate::nullspace::{h, h_dot, project};
 #[cfg(feature = "numerical-derivatives")]
 use crate::pinv::pinv;
@@ -82,7 +83,7 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
             let a = A.solve(&u);
             let Jdot_T_a = Jdot.tr_mul(&a);
             let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;
-            (Jdot, Jdot_T_a - J.tr_mul(&A.solve(&Adot_a)))
+            (Jdot, Jdot_T_a - pinv_mul(J, A, &Adot_a))
         }
         #[cfg(feature = "numerical-derivatives")]
         Derivatives::Numerical => {
@@ -93,5 +94,5 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
     };
     let Jpinv_Jdot_Jpinv_u = pinv_mul(J, A, &(Jdot * pinv_mul(J, A, &u)));
     let phi_N = project(J, A, &(h_dot(ns, qd) + e_N * ns.kn)) - (Jpinv_Jdot_Jpinv_u + dJpinv_u);
-    data.M * (pinv_mul(J, A, y) + phi_N) + data.nle
+    joint::torque(data, &(pinv_mul(J, A, y) + phi_N))
 }

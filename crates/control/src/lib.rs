@@ -37,6 +37,7 @@ mod decoupling;
 pub mod deriv;
 mod hhs;
 pub mod jdot;
+mod joint;
 pub mod kind;
 pub mod nullspace;
 mod osc;

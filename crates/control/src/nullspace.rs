@@ -12,7 +12,7 @@
 //! In: `J` (M x N), the Cholesky factor of `A` or `B` ([`DampedCholesky`]), `X`. Out:
 //! N-vectors. Cost `O(M N)` per projection instead of `O(N^2)`.
 use crate::config::{Config, NullSpace};
-use crate::pinv::DampedCholesky;
+use crate::pinv::{pinv_mul, DampedCholesky};
 use nalgebra::{SMatrix, SVector};
 use tsc_scalar::Real;
 
@@ -61,7 +61,7 @@ pub fn project<T: Real, const M: usize, const N: usize>(
     A: &DampedCholesky<T, M>,
     x: &SVector<T, N>,
 ) -> SVector<T, N> {
-    x - J.tr_mul(&A.solve(&(J * x)))
+    x - pinv_mul(J, A, &(J * x))
 }
 
 /// `(I - Jbar J) x` with `X = M^-1 J^T` and `B = J X`.
@@ -83,7 +83,7 @@ pub fn project_dyn_transpose<T: Real, const M: usize, const N: usize>(
     B: &DampedCholesky<T, M>,
     t: &SVector<T, N>,
 ) -> SVector<T, N> {
-    t - J.tr_mul(&B.solve(&X.tr_mul(t)))
+    t - pinv_mul(J, B, &X.tr_mul(t))
 }
 
 #[cfg(test)]

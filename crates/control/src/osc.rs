@@ -11,7 +11,7 @@
 //! `B`. `C + g` reaches the joints only through the task space.
 use crate::config::Config;
 use crate::nullspace::tau_null;
-use crate::pinv::WeightedInverse;
+use crate::pinv::{pinv_mul, WeightedInverse};
 use nalgebra::{SMatrix, SVector};
 use tsc_dynamics::{Cholesky, Data};
 use tsc_scalar::Real;
@@ -29,5 +29,5 @@ pub(crate) fn c6<T: Real, const N: usize, const M: usize>(
 ) -> SVector<T, N> {
     let tau_null = tau_null(cfg, q, qd);
     let z = Mchol.solve(&(data.nle - tau_null));
-    tau_null + J.tr_mul(&W.B.solve(&(y + J * z)))
+    tau_null + pinv_mul(J, &W.B, &(y + J * z))
 }

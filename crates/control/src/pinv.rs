@@ -119,8 +119,10 @@ impl<T: Real, const K: usize> DampedCholesky<T, K> {
     }
 }
 
-/// `J+ x = J^T A^-1 x` (N) for the factor `A` of `J J^T`.
-#[inline]
+/// `J+ x = J^T A^-1 x` (N) for the factor `A` of `J J^T` (or `J^T B^-1 x` for that of
+/// `B = J M^-1 J^T`). Every control law uses it, some several times: out of line, it is
+/// one copy in flash instead of a fully unrolled one per use.
+#[inline(never)]
 pub fn pinv_mul<T: Real, const M: usize, const N: usize>(
     J: &SMatrix<T, M, N>,
     A: &DampedCholesky<T, M>,

@@ -11,8 +11,9 @@
 //! Controller 5 never needs `M^-1`, which makes it the most robust to an inaccurate `M`;
 //! its price is the task-space leak `J M^-1 (I - J+ J) t` of the null-space torque.
 use crate::config::Config;
+use crate::joint;
 use crate::nullspace::{tau_null, xi2};
-use crate::pinv::DampedCholesky;
+use crate::pinv::{pinv_mul, DampedCholesky};
 use nalgebra::{SMatrix, SVector};
 use tsc_dynamics::Data;
 use tsc_scalar::Real;
@@ -28,8 +29,8 @@ pub(crate) fn c4<T: Real, const N: usize, const M: usize>(
     qd: &SVector<T, N>,
 ) -> SVector<T, N> {
     let xi = xi2(cfg, q, qd);
-    let qdd = J.tr_mul(&A.solve(&(y - J * xi))) + xi;
-    data.M * qdd + data.nle
+    let qdd = pinv_mul(J, A, &(y - J * xi)) + xi;
+    joint::torque(data, &qdd)
 }
 
 /// Controller 5.
@@ -43,6 +44,6 @@ pub(crate) fn c5<T: Real, const N: usize, const M: usize>(
     qd: &SVector<T, N>,
 ) -> SVector<T, N> {
     let xi = tau_null(cfg, q, qd);
-    let qdd = J.tr_mul(&A.solve(y));
-    data.M * qdd + data.nle + xi - J.tr_mul(&A.solve(&(J * xi)))
+    let qdd = pinv_mul(J, A, y);
+    joint::torque(data, &qdd) + xi - pinv_mul(J, A, &(J * xi))
 }

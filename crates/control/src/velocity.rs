@@ -16,8 +16,9 @@
 //! measured task error; `q_r` only carries the integrated reference).
 use crate::config::Config;
 use crate::deriv::Differentiator;
+use crate::joint;
 use crate::nullspace::grad_G;
-use crate::pinv::DampedCholesky;
+use crate::pinv::{pinv_mul, DampedCholesky};
 use nalgebra::{SMatrix, SVector};
 use tsc_dynamics::{rnea::rnea, Data, Model};
 use tsc_scalar::Real;
@@ -45,7 +46,7 @@ pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
     q: &SVector<T, N>,
 ) -> SVector<T, N> {
     let g = grad_G(&cfg.null, q) * cfg.null.alpha;
-    J.tr_mul(&A.solve(&(xd_r + J * g))) - g
+    pinv_mul(J, A, &(xd_r + J * g)) - g
 }
 
 /// Controller 1; advances `s` (`q_r`, `qd_r`, the differentiator).
@@ -84,5 +85,5 @@ pub(crate) fn c2<T: Real, const N: usize, const M: usize>(
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     s.q_r = *q;
-    data.M * qdd_r + data.nle + cfg.joint.kqd.component_mul(&(s.qd_r - qd))
+    joint::torque(data, &qdd_r) + cfg.joint.kqd.component_mul(&(s.qd_r - qd))
 }

@@ -37,6 +37,7 @@ pub fn crba<'a, T: Real, const N: usize>(
 }
 
 /// `M(q)` from the transforms already in `data.X_p_i`.
+#[inline(never)]
 pub fn crba_from_kinematics<'a, T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &'a mut Data<T, N>,

@@ -15,7 +15,9 @@ use nalgebra::SVector;
 use tsc_scalar::Real;
 use tsc_spatial::Motion;
 
-/// Fills poses, `J`, `ee_bias`, `M` and `nle` for the state `(q, qd)`.
+/// Fills poses, `J`, `ee_bias`, `M` and `nle` for the state `(q, qd)`. Never inlined: it is
+/// large and called once per tick, and each inlined copy would cost its size in flash.
+#[inline(never)]
 pub fn compute_all<T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &mut Data<T, N>,

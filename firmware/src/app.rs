@@ -1,46 +1,30 @@
-//! `tsc-firmware`: replays the recorded frames through every controller at `M = 3` and 6,
-//! checks the torques against the host's, prints one line per case and exits non-zero on
-//! any mismatch (QEMU `mps2-an386`, semihosting).
+//! One image's whole run: every case at its task dimension `M`, one line each over
+//! semihosting, and the verdict.
 //!
 //! Output (integers only; the plugin's instruction counts come separately, one window per
 //! tick in the order of the `case` lines):
 //!
 //! ```text
-//! tsc-firmware frames=16 tolerance_e9=100000
-//! case controller=1 m=3 ticks=16 mismatches=0 max_rel_e9=0 stack=1234 status=8 healthy=1
+//! tsc-firmware m=6 frames=16 tolerance_e9=100000
+//! case controller=1 m=6 ticks=16 mismatches=0 max_rel_e9=0 stack=1234 status=8 healthy=1
 //! ...
 //! dynamics ticks=16 stack=456 healthy=1
 //! stack image=5678 init=1234
 //! result ok
 //! ```
-#![no_std]
-#![no_main]
-
+use crate::replay::{self, Servo};
+use crate::{frames, report::Out, stack};
 use core::mem::MaybeUninit;
-use cortex_m_rt::entry;
 use cortex_m_semihosting::debug;
-use tsc_firmware::replay::{self, Servo};
-use tsc_firmware::{frames, report::Out, stack};
 
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    Out::new().str("result panic\n");
-    loop {
-        debug::exit(debug::EXIT_FAILURE);
-    }
-}
-
-#[entry]
-fn main() -> ! {
-    // cortex-m-rt turns these into `&'static mut`: the servo loops stay off the stack.
-    static mut S3: MaybeUninit<Servo<3>> = MaybeUninit::uninit();
-    static mut S6: MaybeUninit<Servo<6>> = MaybeUninit::uninit();
-
+/// Runs and reports every case at task dimension `M`; whether all torques matched the
+/// host's and every tick ran the control law.
+pub fn run<const M: usize>(slot: &mut MaybeUninit<Servo<M>>) -> bool {
     let mut out = Out::new();
-    out.str("tsc-firmware").kv("frames", frames::FRAMES as u32);
+    out.str("tsc-firmware").kv("m", M as u32).kv("frames", frames::FRAMES as u32);
     out.kv("tolerance_e9", (replay::TOLERANCE * 1e9) as u32).str("\n");
     let init = stack::top() - stack::deepest(stack::top());
-    let cases = replay::run_all(&frames::MODEL, S3, S6);
+    let cases = replay::run_all::<M>(&frames::MODEL, slot);
     let mut ok = true;
     let mut deepest = stack::top();
     for c in &cases {
@@ -62,6 +46,11 @@ fn main() -> ! {
     let image = stack::top() - deepest.min(stack::deepest(stack::top()));
     out.str("stack").kv("image", image as u32).kv("init", init as u32).str("\n");
     out.str(if ok { "result ok\n" } else { "result MISMATCH\n" });
+    ok
+}
+
+/// Ends the QEMU run with exit status 0 if `ok`, 1 otherwise.
+pub fn exit(ok: bool) -> ! {
     loop {
         debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
     }
