@@ -179,6 +179,13 @@ pub struct Config<T: Real, const N: usize> {
     pub shortest_path: bool,
 }
 
+/// Whether every entry is finite and non-negative; out of line, so that the six vector
+/// checks of [`Config::validate`] share one loop in firmware instead of six unrolled ones.
+#[inline(never)]
+fn all_non_negative<T: Real>(v: &[T]) -> bool {
+    v.iter().all(|&x| x.finite() && x >= T::zero())
+}
+
 /// A configuration value is not finite, or a gain is negative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError;
@@ -271,7 +278,7 @@ impl<T: Real, const N: usize> Config<T, N> {
     /// Checks that every number is finite and every gain non-negative (`eps` positive).
     pub fn validate(&self) -> Result<(), ConfigError> {
         let ok = |x: T| x.finite() && x >= T::zero();
-        let vec_ok = |v: &SVector<T, N>| v.iter().all(|&x| ok(x));
+        let vec_ok = |v: &SVector<T, N>| all_non_negative(v.as_slice());
         let acc_ok = |g: &AccelGains<T>| ok(g.kp) && ok(g.kd) && ok(g.ko) && ok(g.kwo);
         let valid = ok(self.vel.kp)
             && ok(self.vel.ko)

@@ -11,7 +11,7 @@
 //! unknown). Any entry still not finite (overflow) becomes zero, so the output is finite
 //! for every input.
 use nalgebra::SVector;
-use tsc_dynamics::{rnea::gravity, Data, Model};
+use tsc_dynamics::{Data, Model};
 use tsc_scalar::{clamp, Real};
 
 /// `sat(g(q) - K_safe qd)`, always finite; the flag says whether a limit was hit.
@@ -22,14 +22,33 @@ pub fn safe_torque<T: Real, const N: usize>(
     qd: &SVector<T, N>,
     ksafe: &SVector<T, N>,
 ) -> (SVector<T, N>, bool) {
-    let g = if q.iter().all(|x| x.finite()) { *gravity(model, data, q) } else { SVector::zeros() };
-    let mut tau = SVector::<T, N>::from_fn(|i, _| {
-        let g_i = if g[i].finite() { g[i] } else { T::zero() };
-        let d_i = if qd[i].finite() { ksafe[i] * qd[i] } else { T::zero() };
-        g_i - d_i
-    });
+    let mut tau = gravity_and_damping(model, data, q, qd, ksafe, true);
     let sat = saturate(&mut tau, &model.tau_max);
     (tau, sat)
+}
+
+/// `g(q) - K qd` (or `-K qd` without `gravity`), term by term as in the module docs, always
+/// finite, not saturated: the safe torque here and the servo loop's fault hold. Out of line,
+/// so that firmware carries one copy for both.
+#[inline(never)]
+pub fn gravity_and_damping<T: Real, const N: usize>(
+    model: &Model<T, N>,
+    data: &mut Data<T, N>,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    k: &SVector<T, N>,
+    gravity: bool,
+) -> SVector<T, N> {
+    let g = if gravity && q.iter().all(|x| x.finite()) {
+        *tsc_dynamics::rnea::gravity(model, data, q)
+    } else {
+        SVector::zeros()
+    };
+    SVector::<T, N>::from_fn(|i, _| {
+        let g_i = if g[i].finite() { g[i] } else { T::zero() };
+        let d_i = k[i] * qd[i];
+        g_i - if d_i.finite() { d_i } else { T::zero() }
+    })
 }
 
 /// Clamps `tau` to `+-tau_max` in place (see module docs); returns whether anything was

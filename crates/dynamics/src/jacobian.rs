@@ -6,7 +6,7 @@
 //! `data.ee_bias` = `Jdot qd`, the classical (not spatial) acceleration of the end-effector
 //! frame at `qdd = 0`, same layout. Columns of joints that do not support the end effector
 //! are zero.
-use crate::joint::cross_S;
+use crate::joint::{cross_S, mul_axis};
 use crate::{Data, Model};
 use nalgebra::Vector6;
 use tsc_scalar::Real;
@@ -36,7 +36,7 @@ pub fn ee_jacobian<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data
     for i in 0..N {
         let (lin, ang) = if on[i] {
             let oX = &data.oX_i[i];
-            let o_axis = oX.rot * model.joints[i].axis.vector();
+            let o_axis = mul_axis(&oX.rot, &model.joints[i].axis);
             match model.joints[i].kind {
                 JointType::Revolute => (o_axis.cross(&(o_p_ee - oX.trans)), o_axis),
                 JointType::Prismatic => (o_axis, Vec3::zeros()),
@@ -67,10 +67,13 @@ pub(crate) fn bias_accelerations<T: Real, const N: usize>(
 }
 
 /// Converts body-frame spatial velocity and acceleration of the end-effector body into the
-/// classical acceleration of the end-effector origin, world-aligned.
+/// classical acceleration of the end-effector origin, world-aligned. `a_0` is the linear
+/// base acceleration `data.a` was propagated from (RNEA's fictitious `-g`, or zero): a pure
+/// translation reaches the world-aligned frame unchanged, so it is subtracted at the end.
 pub(crate) fn classical_ee_bias<T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &mut Data<T, N>,
+    a_0: &Vec3<T>,
 ) {
     let b = model.ee_parent;
     let (Some(v_b), Some(a_b), Some(oX_b)) = (data.v.get(b), data.a.get(b), data.oX_i.get(b))
@@ -81,7 +84,7 @@ pub(crate) fn classical_ee_bias<T: Real, const N: usize>(
     let X_lwa_b = Transform::new(oX_b.rot, oX_b.trans - data.oX_ee.trans);
     let v: Motion<T> = X_lwa_b.apply_motion(v_b);
     let a: Motion<T> = X_lwa_b.apply_motion(a_b);
-    let lin = a.v + v.w.cross(&v.v);
+    let lin = a.v + v.w.cross(&v.v) - a_0;
     data.ee_bias = Vector6::new(lin.x, lin.y, lin.z, a.w.x, a.w.y, a.w.z);
 }
 
@@ -93,5 +96,5 @@ pub fn ee_acc_bias<T: Real, const N: usize>(
     qd: &nalgebra::SVector<T, N>,
 ) {
     bias_accelerations(model, data, qd);
-    classical_ee_bias(model, data);
+    classical_ee_bias(model, data, &Vec3::zeros());
 }

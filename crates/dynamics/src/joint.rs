@@ -49,7 +49,7 @@ fn cross_axis<T: Real>(u: &Vec3<T>, axis: &Axis<T>) -> Vec3<T> {
 
 /// `A a` for the joint axis `a`: a column of `A` for a coordinate axis.
 #[inline]
-fn mul_axis<T: Real>(A: &Mat3<T>, axis: &Axis<T>) -> Vec3<T> {
+pub(crate) fn mul_axis<T: Real>(A: &Mat3<T>, axis: &Axis<T>) -> Vec3<T> {
     match axis {
         Axis::X => A.column(0).into(),
         Axis::Y => A.column(1).into(),

@@ -50,7 +50,8 @@ pub fn forward_kinematics_vel<T: Real, const N: usize>(
     update_ee(model, data);
 }
 
-fn update_ee<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
+/// `oX_ee` from `oX_i` of the end-effector body.
+pub(crate) fn update_ee<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
     if let Some(oX_b) = data.oX_i.get(model.ee_parent) {
         data.oX_ee = oX_b * &model.ee_placement;
     }

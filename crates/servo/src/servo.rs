@@ -12,7 +12,8 @@ use crate::fault::{Fault, FaultConfig, Flags, FrameFault, Output, ServoState};
 use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
 use nalgebra::SVector;
-use tsc_dynamics::{crba, rnea, Data, Model};
+use tsc_control::safe::gravity_and_damping;
+use tsc_dynamics::{crba, Data, Model};
 use tsc_hal::{Actuators, Clock, SensorFrame, Sensors};
 use tsc_scalar::{clamp, Real};
 
@@ -359,14 +360,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         if D.iter().all(|d| *d == T::zero()) {
             return SVector::zeros();
         }
-        let g =
-            if gravity { *rnea::gravity(&self.model, &mut self.data, q) } else { SVector::zeros() };
-        let tau = SVector::<T, N>::from_fn(|i, _| {
-            let g_i = if g[i].finite() { g[i] } else { T::zero() };
-            g_i - D[i] * qd[i]
-        });
+        let tau = gravity_and_damping(&self.model, &mut self.data, q, qd, &D, gravity);
         report.output = Output::Hold;
-        self.saturate(&finite_or_zero(tau), report)
+        self.saturate(&tau, report)
     }
 
     /// A rejected frame while controlling: hold the last command, or latch a sensor fault.
