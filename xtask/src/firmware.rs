@@ -298,7 +298,7 @@ fn markdown(images: &[Image]) -> String {
          tick's largest torque; {mism} mismatching ticks.\n\n",
         rel(worst)
     ));
-    s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water | setup stack |\n");
+    s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water, whole run | stack at the first case |\n");
     s.push_str("|---|---|---|---|---|---|---|---|\n");
     for i in images {
         let z = &i.sizes;
@@ -317,7 +317,9 @@ fn markdown(images: &[Image]) -> String {
     s.push_str(
         "\nBytes. Flash is `.vector_table + .text + .rodata + .data`; the test vector is the \
          embedded model, frames and host torques; RAM holds the servo loop (a static), the \
-         stack comes on top. Both images are linked against the `panic-never` crate's panic \
+         stack comes on top. The whole run's stack high-water is set by the setup of each \
+         case (the servo loop, some 6 KB, is built on the stack and moved into its static), \
+         not by the ticks. Both images are linked against the `panic-never` crate's panic \
          handler, a function that does not exist: they link, so no panic path is reachable \
          anywhere in them.\n\n",
     );

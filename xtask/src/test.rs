@@ -3,9 +3,11 @@
 //! 1. `cargo fmt --check`; 2. clippy with `-D warnings` on all targets and features;
 //! 3. all tests of the workspace (std features on, so loaders and fixtures are covered);
 //! 4. a release build of every crate under `crates/` for `thumbv7em-none-eabihf` with its
-//!    default features, proving they need neither `std` nor `alloc`;
+//!    default features (and `tsc-control` with `numerical-derivatives`), proving they need
+//!    neither `std` nor `alloc`;
 //! 5. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
-//!    `cargo xtask firmware` (the image in QEMU, torques checked against the host) when
+//!    `cargo xtask firmware --strict` (the images in QEMU, torques checked against the host,
+//!    the instruction, stack and flash budgets enforced) when
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
 //!    error when `CI` is set and a skip otherwise. `--no-thumb` skips steps 4 and 5.
 use crate::cargo::{cargo, cargo_test, root};
@@ -50,11 +52,17 @@ pub fn run(args: &[String]) -> Result<(), String> {
             args.extend(["-p", c.as_str()]);
         }
         cargo(&args)?;
+        // The one no_std feature that adds code to a library crate.
+        let feature = ["--features", "tsc-control/numerical-derivatives"];
+        cargo(
+            &[&["build", "--release", "--target", THUMB, "-p", "tsc-control"][..], &feature]
+                .concat(),
+        )?;
         println!("thumbv7em-none-eabihf release build ok: {}", crates.join(", "));
         crate::firmware::lint()?;
         let missing = crate::firmware::missing_tools();
         if missing.is_empty() {
-            crate::firmware::run(&[])?;
+            crate::firmware::run(&["--strict".to_string()])?;
         } else if std::env::var_os("CI").is_some() {
             return Err(format!("CI needs {} for the firmware check", missing.join(", ")));
         } else {

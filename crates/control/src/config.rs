@@ -138,7 +138,7 @@ pub enum Derivatives {
     /// Causal finite differences of `J` and `J+` over one tick, low-passed with
     /// [`Config::cutoff_hz`]: the original experiments' method and noise sensitivity.
     /// With the `numerical-derivatives` feature only: its differentiator state and code
-    /// (about 10 KB of flash on a Cortex-M4F) stay out of firmware that does not use it.
+    /// (5-9 KB of flash on a Cortex-M4F) stay out of firmware that does not use it.
     #[cfg(feature = "numerical-derivatives")]
     Numerical,
 }

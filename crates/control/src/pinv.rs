@@ -225,7 +225,7 @@ impl<T: Real, const N: usize, const M: usize> WeightedInverse<T, N, M> {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use nalgebra::{Matrix2x3, Vector2};
+    use nalgebra::{Matrix2x3, Vector2, Vector3};
 
     const D: Damping<f64> = Damping { eps: 0.1, lambda_max: 0.2 };
 
@@ -236,7 +236,7 @@ mod tests {
         let A = DampedCholesky::factor(&gram(&J), &D).unwrap();
         assert!(!A.is_damped());
         let x = pinv_mul(&J, &A, &Vector2::new(3.0, 4.0));
-        assert!((x - nalgebra::Vector3::new(3.0, 2.0, 0.0)).norm() < 1e-15);
+        assert!((x - Vector3::new(3.0, 2.0, 0.0)).norm() < 1e-15);
     }
 
     #[test]
@@ -280,7 +280,30 @@ mod tests {
         let A = DampedCholesky::factor(&gram(&J), &D).unwrap();
         // Damped least squares: the singular direction gets zero, the other 1/(1 + l^2).
         let x = pinv_mul(&J, &A, &Vector2::new(1.0, 1.0));
-        assert!((x - nalgebra::Vector3::new(1.0 / 1.04, 0.0, 0.0)).norm() < 1e-15);
+        assert!((x - Vector3::new(1.0 / 1.04, 0.0, 0.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn refactoring_in_place_forgets_the_previous_posture() {
+        // A damped (singular) factor, then a regular one in the same storage: no damping
+        // left over, equal to a fresh factor.
+        let singular = Matrix2x3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let regular = Matrix2x3::new(1.0, 0.0, 0.0, 0.0, 2.0, 0.0);
+        let mut A = DampedCholesky::factor(&gram(&singular), &D).unwrap();
+        assert!(A.is_damped());
+        assert!(A.refactor(&gram(&regular), &D));
+        assert_eq!(A, DampedCholesky::factor(&gram(&regular), &D).unwrap());
+        assert!(!A.is_damped());
+        // The same for the weighted inverse (M = diag(1, 2, 3)).
+        let M = Cholesky::factor(&nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)))
+            .unwrap();
+        let As = DampedCholesky::factor(&gram(&singular), &D).unwrap();
+        let mut W = WeightedInverse::new(&M, &singular, &As, &D).unwrap();
+        assert!(W.B.is_damped());
+        assert!(W.update(&M, &regular, &A, &D));
+        assert_eq!(W, WeightedInverse::new(&M, &regular, &A, &D).unwrap());
+        // X = M^-1 J^T: column 1 of J^T is (0, 2, 0), so X[(1, 1)] = 2 / 2.
+        assert!((W.X[(1, 1)] - 1.0).abs() < 1e-15 && !W.B.is_damped());
     }
 
     #[test]

@@ -82,7 +82,32 @@ pub fn saturate<T: Real, const N: usize>(tau: &mut SVector<T, N>, tau_max: &SVec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector4;
+    use nalgebra::{SVector, Vector4};
+    use tsc_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM};
+
+    #[test]
+    fn gravity_and_damping_drops_what_cannot_be_computed() {
+        let model = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
+        let mut data = Data::new();
+        let q = SVector::<f64, 7>::repeat(0.3);
+        let g = *gravity(&model, &mut data, &q);
+        let k = SVector::<f64, 7>::repeat(2.0);
+        let mut qd = SVector::<f64, 7>::repeat(0.5);
+        qd[2] = f64::NAN;
+        let tau = gravity_and_damping(&model, &mut data, &q, &qd, &k, true);
+        for i in 0..7 {
+            let d = if i == 2 { 0.0 } else { 1.0 };
+            assert_eq!(tau[i], g[i] - d, "joint {i}");
+        }
+        let tau = gravity_and_damping(&model, &mut data, &q, &qd, &k, false);
+        assert_eq!(tau[0], -1.0);
+        assert_eq!(tau[2], 0.0);
+        let mut bad_q = q;
+        bad_q[4] = f64::INFINITY;
+        let tau =
+            gravity_and_damping(&model, &mut data, &bad_q, &SVector::<f64, 7>::zeros(), &k, true);
+        assert_eq!(tau, SVector::<f64, 7>::zeros(), "no gravity without a finite posture");
+    }
 
     #[test]
     fn saturation_cases() {

@@ -120,3 +120,28 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
         x
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use nalgebra::{Matrix3, Vector3};
+
+    #[test]
+    fn refactor_reuses_a_factor_after_a_failure() {
+        // A = [[4, 2, 0], [2, 5, 1], [0, 1, 2]]: L = [[2, 0, 0], [1, 2, 0], [0, 1/2, sqrt(7)/2]].
+        let a = Matrix3::new(4.0, 2.0, 0.0, 2.0, 5.0, 1.0, 0.0, 1.0, 2.0);
+        let mut c = Cholesky::factor(&(Matrix3::identity() * 9.0)).unwrap();
+        assert_eq!(c.refactor(&-a), Err(NotPositiveDefinite { pivot: 0 }));
+        c.refactor(&a).unwrap();
+        let h = 7f64.sqrt() / 2.0;
+        let L = Matrix3::new(2.0, 0.0, 0.0, 1.0, 2.0, 0.0, 0.0, 0.5, h);
+        assert!((c.L - L).abs().max() < 1e-15, "upper triangle stays zero");
+        assert!((c.inv_diag - Vector3::new(0.5, 0.5, 1.0 / h)).abs().max() < 1e-15);
+        assert_eq!(c, Cholesky::factor(&a).unwrap());
+        // A x = (2, -1, 3) for x = (1, -1, 2).
+        assert!(
+            (c.solve(&Vector3::new(2.0, -1.0, 3.0)) - Vector3::new(1.0, -1.0, 2.0)).norm() < 1e-14
+        );
+    }
+}
