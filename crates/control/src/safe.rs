@@ -81,6 +81,7 @@ pub fn saturate<T: Real, const N: usize>(tau: &mut SVector<T, N>, tau_max: &SVec
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
     use super::*;
     use nalgebra::{SVector, Vector4};
     use tsc_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM};
