@@ -7,10 +7,14 @@
 //! reference (`xd_r` for controllers 1-2, `xdd_r` for 3-8; M rows).
 //!
 //! One tick: check the inputs; `compute_all` at the measured state (poses, `J`, `Jdot qd`,
-//! `M`, `C + g` in one pass); check the model output and factor `M` (a fault if it is not
-//! positive definite, see [`MassCheck`]); task error and reference (SPEC secs. 3-4);
-//! the damped factor of `J J^T` and, for 6-8, of `J M^-1 J^T`; the control law; a final
-//! finiteness check and saturation to the model's torque limits.
+//! `M`, `C + g` in one pass); factor `M` (a fault if it is not positive definite, see
+//! [`MassCheck`]); check the rest of the model output (`C + g`, `Jdot qd` and the
+//! end-effector pose by one finiteness sum; `J` through the factor of `J J^T`, whose pivots
+//! a non-finite entry makes non-finite); task error and reference (SPEC secs. 3-4); the
+//! damped factor of `J J^T` and, for 6-8, of `J M^-1 J^T`; the control law; a final
+//! finiteness check and saturation to the model's torque limits. The factors live in the
+//! controller (a workspace of about 1 KB for `N = 7, M = 6` in `f32`) and are overwritten in
+//! place each tick.
 //!
 //! Faults (non-finite input, `M` not positive definite, any non-finite intermediate) give
 //! the safe torque of [`crate::safe`] and make the controller restart at the next healthy
