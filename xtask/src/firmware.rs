@@ -11,7 +11,8 @@
 //! `probe_start` and `probe_stop`; (3) `arm-none-eabi-size -A` gives each image's sections.
 //! Errors: a build or link failure, a torque mismatch (an image exits non-zero), a failed
 //! run. With `--strict` also the budgets (controller 5 at `M = 6` <= 15,000 instructions,
-//! tick stack <= 4 KiB, flash <= 64 KiB per image); without, they are reported as PASS/FAIL.
+//! tick stack <= 4 KiB, flash <= 64 KiB per image, no software double-precision routine
+//! linked, from `arm-none-eabi-nm`); without, they are reported as PASS/FAIL.
 use crate::cargo::root;
 use std::path::Path;
 use std::process::Command;
@@ -168,6 +169,45 @@ fn test_vector_bytes(nm: &str) -> u64 {
         .sum()
 }
 
+/// The software double-precision routines (compiler-rt / libgcc names) among the symbols of
+/// `nm -S -C` output: the Cortex-M4F's FPU is single precision, so any of them means `f64`
+/// arithmetic somewhere in the image.
+fn soft_double(nm: &str) -> Vec<String> {
+    const ROUTINES: [&str; 22] = [
+        "__aeabi_dadd",
+        "__aeabi_dsub",
+        "__aeabi_drsub",
+        "__aeabi_dmul",
+        "__aeabi_ddiv",
+        "__aeabi_d2f",
+        "__aeabi_f2d",
+        "__aeabi_d2iz",
+        "__aeabi_d2uiz",
+        "__aeabi_d2lz",
+        "__aeabi_d2ulz",
+        "__aeabi_i2d",
+        "__aeabi_ui2d",
+        "__aeabi_l2d",
+        "__aeabi_ul2d",
+        "__aeabi_dcmpeq",
+        "__aeabi_dcmplt",
+        "__aeabi_dcmpun",
+        "__adddf3",
+        "__muldf3",
+        "__divdf3",
+        "__extendsfdf2",
+    ];
+    let mut found: Vec<String> = nm
+        .lines()
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|name| ROUTINES.contains(name))
+        .map(String::from)
+        .collect();
+    found.sort();
+    found.dedup();
+    found
+}
+
 fn output(cmd: &mut Command, what: &str) -> Result<std::process::Output, String> {
     cmd.output().map_err(|e| format!("could not start {what}: {e}"))
 }
@@ -207,6 +247,8 @@ fn controller_name(n: u64) -> &'static str {
 struct Image {
     run: Run,
     sizes: Sizes,
+    /// Software double-precision routines linked into the image (see [`soft_double`]).
+    soft_double: Vec<String>,
 }
 
 /// The controller cases of every image, in table order (m = 3, then m = 6).
@@ -228,6 +270,13 @@ fn checks(images: &[Image]) -> Vec<(String, u64, u64, bool)> {
         ("  goal".into(), c5, GOAL_INSNS_C5_M6, c5 < GOAL_INSNS_C5_M6),
         ("tick stack, worst case (bytes)".into(), stack, MAX_STACK, stack <= MAX_STACK),
     ];
+    let doubles: usize = images.iter().map(|i| i.soft_double.len()).sum();
+    out.push((
+        "software double-precision routines linked, both images".into(),
+        doubles as u64,
+        0,
+        doubles == 0,
+    ));
     for i in images {
         let flash = i.sizes.flash();
         out.push((
@@ -323,6 +372,13 @@ fn markdown(images: &[Image]) -> String {
          handler, a function that does not exist: they link, so no panic path is reachable \
          anywhere in them.\n\n",
     );
+    let doubles: Vec<&str> =
+        images.iter().flat_map(|i| i.soft_double.iter().map(String::as_str)).collect();
+    s.push_str(&format!(
+        "Software double-precision routines (`__aeabi_d*`, `__*df3`, ...) linked: {}. The \
+         FPU is single precision, so the `f32` path, tick and setup, runs on it alone.\n\n",
+        if doubles.is_empty() { "none".to_string() } else { doubles.join(", ") }
+    ));
     s.push_str("| budget | measured | limit | |\n|---|---|---|---|\n");
     for (what, got, lim, pass) in checks(images) {
         s.push_str(&format!(
@@ -423,9 +479,10 @@ fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
     let mut sizes = parse_sizes(&String::from_utf8_lossy(&size_out.stdout));
     let nm =
         output(Command::new("arm-none-eabi-nm").args(["-S", "-C"]).arg(elf), "arm-none-eabi-nm")?;
-    sizes.test_vector = test_vector_bytes(&String::from_utf8_lossy(&nm.stdout));
+    let nm = String::from_utf8_lossy(&nm.stdout);
+    sizes.test_vector = test_vector_bytes(&nm);
     let ok = counted.status.success() && run.ok;
-    Ok((Image { run, sizes }, ok))
+    Ok((Image { run, sizes, soft_double: soft_double(&nm) }, ok))
 }
 
 #[cfg(test)]
@@ -452,7 +509,7 @@ insncount: window 2: insns=50 est_m4_cycles=1
         assert_eq!(run.cases[0].insns, vec![100, 120]);
         assert_eq!((run.cases[0].max_insns(), run.cases[0].mean_insns()), (120, 110));
         assert_eq!((run.cases[1].controller, run.cases[1].insns.clone()), (0, vec![50]));
-        let images = [Image { run, sizes: Sizes::default() }];
+        let images = [Image { run, ..Image::default() }];
         assert_eq!(csv(&images), "controller,m,instructions_per_tick,stack_bytes\n5,6,120,3000\n");
     }
 
@@ -479,12 +536,16 @@ insncount: window 2: insns=50 est_m4_cycles=1
     fn budgets_fail_when_exceeded() {
         let run = parse(OUT, ERR).unwrap();
         let small = Sizes { text: 100, ..Sizes::default() };
-        let mut images = vec![Image { run, sizes: small }];
+        let mut images = vec![Image { run, sizes: small, soft_double: Vec::new() }];
         assert!(checks(&images).iter().filter(|c| !c.0.starts_with(' ')).all(|c| c.3));
         images[0].run.cases[0].stack = 5000;
         assert!(!checks(&images)[2].3);
+        images[0].soft_double =
+            soft_double("0000e174 00000010 t __aeabi_dmul\n00001 T __aeabi_l2f\n");
+        assert_eq!(images[0].soft_double, ["__aeabi_dmul"]);
+        assert!(!checks(&images)[3].3, "software f64 is a failure");
         images[0].sizes.text = 70_000;
-        assert!(!checks(&images)[3].3, "flash is checked per image");
+        assert!(!checks(&images)[4].3, "flash is checked per image");
         assert!(markdown(&images).contains("| m = 6 | 70000 |"));
     }
 }
