@@ -12,6 +12,7 @@
 //! with `v_i` the velocity of body i's origin and `v_e` that of the end effector
 //! (Siciliano et al., *Robotics*, 2009, sec. 3.1).
 use nalgebra::SMatrix;
+use tsc_dynamics::jacobian::support;
 use tsc_dynamics::kinematics::ee_velocity;
 use tsc_dynamics::{Data, Model};
 use tsc_scalar::Real;
@@ -22,18 +23,7 @@ pub fn ee_jacobian_dot<T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &Data<T, N>,
 ) -> SMatrix<T, 6, N> {
-    let mut on = [false; N];
-    let mut k = Some(model.ee_parent);
-    // At most N steps, whatever the parent indices of a hand-built model.
-    for _ in 0..N {
-        match k {
-            Some(i) if i < N => {
-                on[i] = true;
-                k = model.joints[i].parent;
-            }
-            _ => break,
-        }
-    }
+    let on = support(model);
     let p_e = data.oX_ee.trans;
     let v_e = ee_velocity(model, data).v;
     let mut Jdot = SMatrix::<T, 6, N>::zeros();

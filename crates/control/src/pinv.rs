@@ -201,10 +201,13 @@ impl<T: Real, const N: usize, const M: usize> WeightedInverse<T, N, M> {
         }
         let mut damped = |lambda2: T| {
             let mut Bd = B;
-            for i in 0..M {
-                let a_ii = J.row(i).norm_squared();
-                let scale = if a_ii > T::zero() { B[(i, i)] / a_ii } else { T::one() };
-                Bd[(i, i)] += lambda2 * scale;
+            // Undamped (the usual case): no row norms to form.
+            if lambda2 > T::zero() {
+                for i in 0..M {
+                    let a_ii = J.row(i).norm_squared();
+                    let scale = if a_ii > T::zero() { B[(i, i)] / a_ii } else { T::one() };
+                    Bd[(i, i)] += lambda2 * scale;
+                }
             }
             self.B.lambda2 = lambda2;
             self.B.sigma_min = A.sigma_min;

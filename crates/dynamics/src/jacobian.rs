@@ -12,8 +12,9 @@ use nalgebra::Vector6;
 use tsc_scalar::Real;
 use tsc_spatial::{JointType, Motion, Transform, Vec3};
 
-/// Marks the joints on the path from the end-effector body to the base.
-pub(crate) fn support<T: Real, const N: usize>(model: &Model<T, N>) -> [bool; N] {
+/// Marks the joints on the path from the end-effector body to the base (the columns of the
+/// end-effector Jacobian that are not zero).
+pub fn support<T: Real, const N: usize>(model: &Model<T, N>) -> [bool; N] {
     let mut on = [false; N];
     let mut k = Some(model.ee_parent);
     // At most N steps even if a hand-built model breaks `parent[i] < i`.
