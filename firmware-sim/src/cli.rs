@@ -1,4 +1,4 @@
-//! Argument parsing of `tsc-sim` (`cargo xtask paper | sim | compliance | identify`).
+//! Argument parsing of `taskspace-sim` (`cargo xtask paper | sim | compliance | identify`).
 //!
 //! Every problem is reported as one line naming the flag and the value at fault; the binary
 //! prints it and exits with status 2 (usage) or 1 (a failed run), never with a panic.
@@ -9,7 +9,7 @@ use crate::paper::PaperOptions;
 use std::path::PathBuf;
 
 /// Usage text.
-pub const USAGE: &str = "usage: tsc-sim <command> [flags]
+pub const USAGE: &str = "usage: taskspace-sim <command> [flags]
 
 commands:
   paper        all tasks x controllers x seeds on the built-in arm: results/runs.csv,
@@ -55,7 +55,7 @@ common flags:
   --out DIR            output directory (default: results/ in the workspace root)
   --no-plots           skip the PNG plots (paper, sim)";
 
-/// Options of `tsc-sim sim`.
+/// Options of `taskspace-sim sim`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimOptions {
     /// Controller 1-8.
@@ -99,7 +99,7 @@ pub enum Command {
     Help,
 }
 
-/// Options of `tsc-sim identify`.
+/// Options of `taskspace-sim identify`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IdentifyOptions {
     /// Excitation and noise seed.

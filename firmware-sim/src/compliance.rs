@@ -19,7 +19,7 @@ use crate::paper::run_all;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-/// Options of `tsc-sim compliance`.
+/// Options of `taskspace-sim compliance`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ComplianceOptions {
     /// Controllers (1-8).

@@ -7,7 +7,7 @@
 //! | servo | compute delay | 1 tick | the torque computed from the frame of tick k is applied at tick k+1 (SPEC sec. 8) |
 //! | servo | velocity low-pass | 40 Hz | first order after the causal difference; above the task loops (< 10 Hz), below the 250 Hz Nyquist limit |
 //! | plant | integration | semi-implicit Euler, 8 steps per tick (4 kHz) | 8x the servo rate; stable for the stiffest terms (regularised friction, actuator loop), see `plant.rs` |
-//! | rigid body | links, masses, inertias, limits, viscous friction | `tsc_dynamics::robots::SARCOS_MASTER_ARM` | de Leva 1996 anthropometrics plus actuator masses (documented there) |
+//! | rigid body | links, masses, inertias, limits, viscous friction | `rbd_dynamics::robots::SARCOS_MASTER_ARM` | de Leva 1996 anthropometrics plus actuator masses (documented there) |
 //! | actuator | torque-loop bandwidth | 60 Hz, damping 1/sqrt 2 | hydraulic joint torque loops reach a few tens of Hz (Boaventura et al., ICRA 2012); at 40 Hz and 500 Hz servo the joint loops of controllers 1-2 lose stability on this arm, so the value matters and is a parameter |
 //! | actuator | torque limit | `tau_max` of the model (150 / 80 / 30 / 25 N m) | the model's actuator assumptions |
 //! | actuator | slew limit | 10 `tau_max` per second | assumption: the valve's flow limit lets the torque traverse its range in 0.1 s |
@@ -32,7 +32,7 @@
 use crate::actuator::ActuatorParams;
 use crate::plant::FrictionParams;
 use crate::sensors::SensorParams;
-use tsc_dynamics::ModelSpec;
+use rbd_dynamics::ModelSpec;
 
 /// Joints of the built-in arm.
 pub const N: usize = 7;

@@ -27,11 +27,11 @@ use crate::plant::{Plant, StopParams};
 use crate::sensors::{SimActuators, SimSensors};
 use crate::tasks::{task, Gains, Task};
 use crate::trajectory::{Plane, Vec3};
+use hamilton_quat::orientation_error;
 use nalgebra::{Matrix3, SVector};
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController};
-use tsc_dynamics::{crba, kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
-use tsc_quat::orientation_error;
-use tsc_servo::{ServoConfig, ServoLoop, ServoState};
+use rbd_dynamics::{crba, kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_servo::{ServoConfig, ServoLoop, ServoState};
 
 /// A scripted push at the end effector.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,7 +103,7 @@ pub struct TickRow {
     pub tau_meas: [f64; N],
     /// Servo state: 0 init, 1 running, 2 degraded, 3 faulted.
     pub state: u8,
-    /// Controller status bits (`tsc_control::Status`).
+    /// Controller status bits (`taskspace_control::Status`).
     pub status: u16,
 }
 

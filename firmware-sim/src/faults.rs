@@ -1,11 +1,11 @@
-//! Fault injection (`tsc-sim faults`, `cargo xtask faults`): each fault of the servo loop's
-//! fault model (`tsc_servo::fault`), plus a 1 kg payload and a strong push, injected during
+//! Fault injection (`taskspace-sim faults`, `cargo xtask faults`): each fault of the servo loop's
+//! fault model (`taskspace_servo::fault`), plus a 1 kg payload and a strong push, injected during
 //! a benchmark task; per scenario: detected or not, time to detect, peak torque, largest
 //! tracking error, recovery time, any non-finite output. Written to `results/faults.md`.
 //!
 //! Setup: task 1 (slow figure 8) under controller 5 by default, the controller's model the
 //! plant's own (`true`: so that a fault is the injected one only), sensor noise on, the
-//! servo ticked with a clock ([`tsc_servo::ServoLoop::tick_timed`]). Every fault starts at
+//! servo ticked with a clock ([`taskspace_servo::ServoLoop::tick_timed`]). Every fault starts at
 //! pattern time [`INJECT_AT`] = 1 s (after the 1 s settling; `FaultOptions::inject_at`). Measures:
 //! - *detected*: the scenario's flag was raised within its deadline after the injection;
 //! - *peak torque*: the largest `|tau_cmd|` written, and its ratio to `tau_max` (<= 1);
@@ -22,13 +22,13 @@ use crate::plant::Plant;
 use crate::sensors::{SimActuators, SimSensors};
 use crate::tasks::{task, Gains, Task};
 use crate::trajectory::Vec3;
+use spatial_algebra::{Inertia, Mat3};
 use std::cell::Cell;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController};
-use tsc_hal::{Clock, SensorError, SensorFrame, Sensors};
-use tsc_servo::{Flags, ServoConfig, ServoLoop, ServoState};
-use tsc_spatial::{Inertia, Mat3};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_hal::{Clock, SensorError, SensorFrame, Sensors};
+use taskspace_servo::{Flags, ServoConfig, ServoLoop, ServoState};
 
 /// Pattern time of every injection (s).
 pub const INJECT_AT: f64 = 1.0;
@@ -187,7 +187,7 @@ impl Outcome {
     }
 }
 
-/// Options of `tsc-sim faults`.
+/// Options of `taskspace-sim faults`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FaultOptions {
     /// Controller 1-8.
@@ -433,14 +433,14 @@ fn run_m<const M: usize>(
 
 /// World position of the shoulder (joint 1's origin).
 fn model_shoulder(arm: &Arm) -> Vec3 {
-    let mut data = tsc_dynamics::Data::new();
-    tsc_dynamics::kinematics::forward_kinematics(&arm.truth, &mut data, &arm.q0);
+    let mut data = rbd_dynamics::Data::new();
+    rbd_dynamics::kinematics::forward_kinematics(&arm.truth, &mut data, &arm.q0);
     data.oX_i[0].trans
 }
 
 /// The model with a negative rotational inertia in the last link: `M(q)` is not positive
 /// definite anywhere (its last diagonal entry is negative).
-pub fn indefinite(model: &tsc_dynamics::Model<f64, N>) -> tsc_dynamics::Model<f64, N> {
+pub fn indefinite(model: &rbd_dynamics::Model<f64, N>) -> rbd_dynamics::Model<f64, N> {
     let mut inertias = model.inertias;
     inertias[N - 1] = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
     model.with_inertias(inertias)
@@ -530,8 +530,8 @@ pub fn markdown(o: &FaultOptions, results: &[Outcome]) -> String {
     s
 }
 
-/// Usage of `tsc-sim faults`.
-pub const USAGE: &str = "usage: tsc-sim faults [--controller N] [--task K] [--seed S] \
+/// Usage of `taskspace-sim faults`.
+pub const USAGE: &str = "usage: taskspace-sim faults [--controller N] [--task K] [--seed S] \
 [--duration S] [--out DIR]
   --controller N   controller 1-8 (default 5)
   --task K         task 1-8 (default 1)
@@ -590,7 +590,7 @@ pub fn parse_args(args: &[String]) -> Result<FaultOptions, String> {
     Ok(o)
 }
 
-/// `tsc-sim faults`: runs the scenarios, prints and writes `faults.md`; an error if any
+/// `taskspace-sim faults`: runs the scenarios, prints and writes `faults.md`; an error if any
 /// scenario failed its requirements (the report is written first).
 pub fn main(o: &FaultOptions, cfg: &SimConfig, arm: &Arm) -> Result<(), String> {
     let results = run_all(o, cfg, arm)?;

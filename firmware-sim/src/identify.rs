@@ -1,4 +1,4 @@
-//! `tsc-sim identify`: physically consistent identification of the arm's rigid-body
+//! `taskspace-sim identify`: physically consistent identification of the arm's rigid-body
 //! parameters on the emulated arm (SPEC sections 5 and 8), and the identified models that
 //! the experiments' controllers use.
 //!
@@ -38,13 +38,13 @@ pub use resolve::{cached, resolve_model};
 pub use run::{identify, identify_recorded, record, Recordings};
 
 use crate::config::N;
+use inertial_ident::{ChainParams, LinkConsistency, MassMatrixCheck};
+use rbd_dynamics::io::RobotDescription;
+use rbd_dynamics::Model;
 use std::path::{Path, PathBuf};
-use tsc_dynamics::io::RobotDescription;
-use tsc_dynamics::Model;
-use tsc_ident::{ChainParams, LinkConsistency, MassMatrixCheck};
 
 /// Marks files written by this version of the identification (part of the robot name).
-pub const TAG: &str = "tsc-sim identify v2";
+pub const TAG: &str = "taskspace-sim identify v2";
 
 /// Seed of the in-process identification of the experiments.
 pub const DEFAULT_SEED: u64 = 1;

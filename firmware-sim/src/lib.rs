@@ -1,8 +1,8 @@
 //! Host emulation of a hydraulic, back-drivable 7-DOF arm and its servo loop, and the
-//! benchmark of SPEC section 7 run on it (`tsc-sim paper | sim | compliance | identify`).
+//! benchmark of SPEC section 7 run on it (`taskspace-sim paper | sim | compliance | identify`).
 //!
-//! The emulator implements the `tsc-hal` traits; the firmware's `tsc-servo` loop runs on
-//! top of them unchanged, with the task-space controllers of `tsc-control`. Everything is
+//! The emulator implements the `taskspace-hal` traits; the firmware's `taskspace-servo` loop runs on
+//! top of them unchanged, with the task-space controllers of `taskspace-control`. Everything is
 //! deterministic: one seed drives all noise, so the same seed gives bit-identical logs.
 //!
 //! | module | what |
@@ -21,7 +21,7 @@
 //! | [`paper`] | the 8 x 8 x 3 grid, `runs.csv`, tables, plots |
 //! | [`compliance`] | the push experiment |
 //! | [`plot`] | PNG plots |
-//! | [`cli`] | argument parsing of `tsc-sim` |
+//! | [`cli`] | argument parsing of `taskspace-sim` |
 #![allow(non_snake_case)]
 
 pub mod actuator;

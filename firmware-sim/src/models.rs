@@ -35,9 +35,9 @@
 use crate::config::N;
 use crate::identify::Estimator;
 use crate::noise::{Rng, Stream};
+use rbd_dynamics::Model;
+use spatial_algebra::{Inertia, Mat3, Vec3};
 use std::path::{Path, PathBuf};
-use tsc_dynamics::Model;
-use tsc_spatial::{Inertia, Mat3, Vec3};
 
 /// Model seed used when `perturbed:F` names none.
 pub const DEFAULT_MODEL_SEED: u64 = 1;

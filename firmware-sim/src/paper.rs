@@ -27,7 +27,7 @@ pub const RUNS_HEADER: &str = "controller,task,seed,rms_position_m,rms_orientati
 /// Tasks whose tracking is plotted.
 pub const PLOT_TASKS: [u8; 3] = [1, 4, 6];
 
-/// Options of `tsc-sim paper`.
+/// Options of `taskspace-sim paper`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaperOptions {
     /// Controllers (1-8).

@@ -1,4 +1,4 @@
-//! The true plant: rigid-body dynamics by the articulated-body algorithm of `tsc-dynamics`,
+//! The true plant: rigid-body dynamics by the articulated-body algorithm of `rbd-dynamics`,
 //! joint friction, hydraulic actuators, an optional external force at the end effector,
 //! integrated with a fixed step.
 //!
@@ -31,7 +31,7 @@
 //! sec. VI.3); its cost is one ABA per step.
 use crate::actuator::{ActuatorParams, Actuators};
 use nalgebra::{Matrix3, SVector, Vector3};
-use tsc_dynamics::{aba, jacobian, kinematics, rnea, Data, Model};
+use rbd_dynamics::{aba, jacobian, kinematics, rnea, Data, Model};
 
 /// Friction parameters of one joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -187,7 +187,7 @@ impl<const N: usize> Plant<N> {
 
     /// Mechanical energy `1/2 qd^T M qd - sum m_i g . c_i` (J) of the rigid body.
     pub fn energy(&mut self) -> f64 {
-        let M = *tsc_dynamics::crba::crba(&self.model, &mut self.data, &self.q);
+        let M = *rbd_dynamics::crba::crba(&self.model, &mut self.data, &self.q);
         kinematics::forward_kinematics(&self.model, &mut self.data, &self.q);
         let kinetic = 0.5 * (self.qd.transpose() * M * self.qd)[(0, 0)];
         let mut potential = 0.0;

@@ -1,4 +1,4 @@
-//! Emulated joint sensors and the host implementations of the `tsc-hal` traits.
+//! Emulated joint sensors and the host implementations of the `taskspace-hal` traits.
 //!
 //! Position: `q_meas = round((q + n) / res) * res`, `n ~ N(0, sigma_q^2)`: an absolute
 //! encoder (or potentiometer behind an ADC) of resolution `res` with analogue noise before
@@ -7,7 +7,7 @@
 //! deviation of zero switches that effect off. Noise comes from the seeded streams of
 //! [`crate::noise`], so one seed fixes every sample.
 use crate::noise::{Rng, Stream};
-use tsc_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
 
 /// Sensor parameters (the same for every joint).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,10 +1,10 @@
-//! The `tsc-sim` binary: bad flags give one clear error line and a non-zero exit, never a
+//! The `taskspace-sim` binary: bad flags give one clear error line and a non-zero exit, never a
 //! panic; `--help` succeeds; a short `sim` writes its CSV log and plot.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use std::process::Command;
 
-fn tsc_sim(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tsc-sim")).args(args).output().unwrap();
+fn taskspace_sim(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_taskspace-sim")).args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -40,7 +40,7 @@ fn bad_flags_are_clear_errors() {
         (&["compliance", "--tasks", "1"], "unknown flag `--tasks` for `compliance`"),
     ];
     for (args, msg) in cases {
-        let (code, out, err) = tsc_sim(args);
+        let (code, out, err) = taskspace_sim(args);
         assert_eq!(code, 2, "{args:?}: exit code {code}, stderr {err}");
         assert!(out.is_empty(), "{args:?}: nothing on stdout");
         assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
@@ -51,19 +51,19 @@ fn bad_flags_are_clear_errors() {
 
 #[test]
 fn help_succeeds() {
-    let (code, out, _) = tsc_sim(&["--help"]);
+    let (code, out, _) = taskspace_sim(&["--help"]);
     assert_eq!(code, 0);
-    assert!(out.contains("usage: tsc-sim") && out.contains("--controllers LIST"));
-    let (code, out, _) = tsc_sim(&["paper", "--help"]);
+    assert!(out.contains("usage: taskspace-sim") && out.contains("--controllers LIST"));
+    let (code, out, _) = taskspace_sim(&["paper", "--help"]);
     assert_eq!(code, 0);
     assert!(out.contains("paper"));
 }
 
 #[test]
 fn short_sim_writes_log_and_plot() {
-    let dir = std::env::temp_dir().join(format!("tsc-sim-test-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("taskspace-sim-test-{}", std::process::id()));
     let d = dir.to_str().unwrap();
-    let (code, out, err) = tsc_sim(&[
+    let (code, out, err) = taskspace_sim(&[
         "sim",
         "--controller",
         "6",

@@ -1,9 +1,9 @@
 //! The compliance measures on synthetic traces with known answers.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use tsc_firmware_sim::compliance::{measure, ComplianceOptions};
-use tsc_firmware_sim::experiment::{Record, RunResult, RunSpec};
-use tsc_firmware_sim::models::ModelChoice;
-use tsc_firmware_sim::trajectory::{Plane, Vec3};
+use taskspace_sim::compliance::{measure, ComplianceOptions};
+use taskspace_sim::experiment::{Record, RunResult, RunSpec};
+use taskspace_sim::models::ModelChoice;
+use taskspace_sim::trajectory::{Plane, Vec3};
 
 fn result(trace: Vec<(f64, Vec3, Vec3)>) -> RunResult {
     RunResult {

@@ -2,11 +2,11 @@
 //! a different one; `runs.csv` has the exact header and one row per run; the ideal case
 //! (true model, no noise, no friction) tracks with small error.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::{arm, log_csv, run, Record, RunResult, RunSpec};
-use tsc_firmware_sim::models::ModelChoice;
-use tsc_firmware_sim::paper::{runs_csv, RUNS_HEADER};
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::{arm, log_csv, run, Record, RunResult, RunSpec};
+use taskspace_sim::models::ModelChoice;
+use taskspace_sim::paper::{runs_csv, RUNS_HEADER};
 
 fn short(controller: u8, task: u8, seed: u64, max_time: f64, log: bool) -> RunSpec {
     RunSpec {
@@ -72,7 +72,7 @@ fn ideal_case_tracks_with_small_error() {
     // 3, 4, 6 and 7 follow the first stroke of the slow star within 1 mm (the stroke is
     // 112 mm long); what remains is the one-tick delay, the actuator lag and the plant
     // integration. Controllers 6 and 7 get 2 and 1.5 mm: they hold their null space with
-    // the soft posture torque `d xi_2` (`d alpha = 1.5 N m/rad`, see `tsc_control::config`),
+    // the soft posture torque `d xi_2` (`d alpha = 1.5 N m/rad`, see `taskspace_control::config`),
     // which has not settled within this test's 0.1 s hold (6 also sags there, as it
     // compensates gravity only through the task space), and the delayed torque lets part
     // of that motion into the task.

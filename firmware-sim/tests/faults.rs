@@ -1,13 +1,13 @@
-//! Fault injection on the emulated arm (short scenarios of `tsc-sim faults`): every injected
+//! Fault injection on the emulated arm (short scenarios of `taskspace-sim faults`): every injected
 //! fault is flagged within its documented time, no scenario writes a non-finite torque or
-//! one above the limits, and the latched faults latch; and `tsc-sim` refuses bad command
+//! one above the limits, and the latched faults latch; and `taskspace-sim` refuses bad command
 //! lines and missing or malformed files with one error line and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::process::Command;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::arm;
-use tsc_firmware_sim::faults::{markdown, parse_args, run_all, scenarios, FaultOptions};
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::arm;
+use taskspace_sim::faults::{markdown, parse_args, run_all, scenarios, FaultOptions};
 
 #[test]
 fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
@@ -15,7 +15,7 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
     cfg.settle_time = 0.1;
     let arm = arm(&cfg).unwrap();
-    let out = std::env::temp_dir().join("tsc-faults-test");
+    let out = std::env::temp_dir().join("taskspace-faults-test");
     let o = FaultOptions { controller: 5, task: 1, seed: 1, duration: 0.8, inject_at: 0.3, out };
     let results = run_all(&o, &cfg, &arm).unwrap();
     assert_eq!(results.len(), scenarios().len());
@@ -51,10 +51,10 @@ fn fault_flags_parse_and_refuse() {
     assert!(parse_args(&args(&["--seed"])).unwrap_err().contains("missing value"));
 }
 
-/// Runs `tsc-sim`; asserts a non-zero exit with exactly one `error:` line on stderr and no
+/// Runs `taskspace-sim`; asserts a non-zero exit with exactly one `error:` line on stderr and no
 /// panic; returns the line.
 fn sim_fails(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_tsc-sim"))
+    let out = Command::new(env!("CARGO_BIN_EXE_taskspace-sim"))
         .args(args)
         .env("RUST_BACKTRACE", "1")
         .output()
@@ -69,7 +69,7 @@ fn sim_fails(args: &[&str]) -> String {
 }
 
 #[test]
-fn tsc_sim_refuses_bad_input_with_one_line() {
+fn taskspace_sim_refuses_bad_input_with_one_line() {
     assert!(sim_fails(&[]).contains("missing command"));
     assert!(sim_fails(&["frobnicate"]).contains("unknown command `frobnicate`"));
     assert!(sim_fails(&["faults", "--task", "0"]).contains("--task"));
@@ -82,7 +82,7 @@ fn tsc_sim_refuses_bad_input_with_one_line() {
     assert!(sim_fails(&["sim", "--controller", "1", "--task", "1", "--model", "bogus"])
         .contains("--model"));
     // A model file that does not exist, and one that is not a model.
-    let dir = std::env::temp_dir().join(format!("tsc-sim-cli-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("taskspace-sim-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let common = ["sim", "--controller", "5", "--task", "1", "--max-time", "0.01", "--no-plots"];
     let out = format!("--out={}", dir.display());

@@ -1,4 +1,4 @@
-//! Identification on the emulated arm (`tsc-sim identify`): on noise-free data every
+//! Identification on the emulated arm (`taskspace-sim identify`): on noise-free data every
 //! estimator reproduces the held-out torques; with the emulator's noise and unmodelled
 //! effects the consistent estimators stay consistent and positive definite and predict as
 //! well as OLS; the written models read back to the same `Model`; the experiments use them;
@@ -7,17 +7,17 @@
 //! The protocols are short (a few seconds of excitation) so that the debug build stays fast;
 //! the standard protocol's numbers are in `results/identification.md`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+use rbd_dynamics::io::json;
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use rbd_dynamics::Model;
 use std::path::PathBuf;
 use std::process::Command;
-use tsc_dynamics::io::json;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_dynamics::Model;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::arm;
-use tsc_firmware_sim::identify::{
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::arm;
+use taskspace_sim::identify::{
     self, evaluate, files, record, resolve_model, DataSource, Estimator, Identification, Protocol,
 };
-use tsc_firmware_sim::models::ModelChoice;
+use taskspace_sim::models::ModelChoice;
 
 /// A short protocol: 5 s of training, 2 s of test data, 500 postures, short fit budgets.
 fn tiny(seed: u64) -> Protocol {
@@ -35,13 +35,13 @@ fn relative(ident: &Identification, row: &str) -> f64 {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tsc-identify-{name}-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("inertial-identify-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
 
-fn tsc_sim(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tsc-sim")).args(args).output().unwrap();
+fn taskspace_sim(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_taskspace-sim")).args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -117,7 +117,7 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     }
 
     // The files: deterministic text, read back to the same model; the strict loader of
-    // tsc-dynamics reads the fully consistent one.
+    // rbd-dynamics reads the fully consistent one.
     let dir = tmp("files");
     let written = identify::write(&ident, None, &dir).unwrap();
     assert_eq!(written.len(), 4);
@@ -150,7 +150,7 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     // The experiments pick the files up (no identification run), and an OLS model whose
     // M(q) is indefinite at the start posture makes the controller fault on its first tick.
     let d = dir.to_str().unwrap();
-    let (code, out, err) = tsc_sim(&[
+    let (code, out, err) = taskspace_sim(&[
         "sim",
         "--controller",
         "3",
@@ -169,7 +169,7 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     );
     assert!(out.contains("controller 3, task 1, seed 1, model identified:virtual"), "{out}");
     if ols.mass.not_positive_definite == ols.mass.postures {
-        let (code, out, err) = tsc_sim(&[
+        let (code, out, err) = taskspace_sim(&[
             "sim",
             "--controller",
             "6",
@@ -225,7 +225,7 @@ fn model_choices_and_their_resolution() {
     // A file model: written from the true parameters, resolved, built; other choices pass.
     let dir = tmp("resolve");
     let desc =
-        files::with_theta(&files::base_description("test"), &tsc_ident::model_params(&truth))
+        files::with_theta(&files::base_description("test"), &inertial_ident::model_params(&truth))
             .unwrap();
     let path = dir.join("m.json");
     files::save(&path, &desc).unwrap();
@@ -258,7 +258,7 @@ fn bad_flags_and_paths_are_clear_errors() {
         ),
     ];
     for (args, want, msg) in cases {
-        let (code, out, err) = tsc_sim(args);
+        let (code, out, err) = taskspace_sim(args);
         assert_eq!(code, *want, "{args:?}: exit code {code}, stderr {err}");
         assert!(out.is_empty(), "{args:?}: nothing on stdout: {out}");
         assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");

@@ -2,14 +2,14 @@
 #![allow(non_snake_case)]
 //! `--model` syntax; tasks and sensors.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::arm;
-use tsc_firmware_sim::models::{perturb, with_payload, ModelChoice};
-use tsc_firmware_sim::noise::Rng;
-use tsc_firmware_sim::sensors::{quantise, SensorParams, SimSensors};
-use tsc_firmware_sim::tasks::{task, Gains};
-use tsc_hal::Sensors;
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use taskspace_hal::Sensors;
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::arm;
+use taskspace_sim::models::{perturb, with_payload, ModelChoice};
+use taskspace_sim::noise::Rng;
+use taskspace_sim::sensors::{quantise, SensorParams, SimSensors};
+use taskspace_sim::tasks::{task, Gains};
 
 #[test]
 fn perturbation_is_physical_bounded_and_seeded() {

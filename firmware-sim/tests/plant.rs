@@ -3,13 +3,13 @@
 //! actuation, friction and stop laws, and the stability margin of the explicit friction term.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use nalgebra::{SMatrix, SVector, Vector3};
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_dynamics::{crba, rnea, Cholesky, Data};
-use tsc_firmware_sim::actuator::ActuatorParams;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::arm;
-use tsc_firmware_sim::noise::Rng;
-use tsc_firmware_sim::plant::{FrictionParams, Plant, StopParams};
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use rbd_dynamics::{crba, rnea, Cholesky, Data};
+use taskspace_sim::actuator::ActuatorParams;
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::arm;
+use taskspace_sim::noise::Rng;
+use taskspace_sim::plant::{FrictionParams, Plant, StopParams};
 
 fn locked_actuators() -> [ActuatorParams; 7] {
     [ActuatorParams { bandwidth_hz: 60.0, damping: 0.7, tau_max: 0.0, rate_max: 0.0 }; 7]
@@ -33,8 +33,8 @@ fn plant_acceleration_agrees_with_crba_and_rnea() {
         let qdd = p.acceleration(&tau);
         let M = *crba::crba(&a.truth, &mut data, &q);
         let nle = *rnea::nle(&a.truth, &mut data, &q, &qd);
-        tsc_dynamics::kinematics::forward_kinematics(&a.truth, &mut data, &q);
-        tsc_dynamics::jacobian::ee_jacobian(&a.truth, &mut data);
+        rbd_dynamics::kinematics::forward_kinematics(&a.truth, &mut data, &q);
+        rbd_dynamics::jacobian::ee_jacobian(&a.truth, &mut data);
         let Jv: SMatrix<f64, 3, 7> = data.J.fixed_rows::<3>(0).into_owned();
         let fr = SVector::<f64, 7>::from_fn(|i, _| cfg.friction[i].torque(qd[i]));
         let rhs = tau - nle - fr + Jv.transpose() * f;

@@ -5,7 +5,7 @@
 //! tick in the order of the `case` lines):
 //!
 //! ```text
-//! tsc-firmware m=6 frames=16 tolerance_e9=100000
+//! taskspace-firmware m=6 frames=16 tolerance_e9=100000
 //! case controller=1 m=6 ticks=16 mismatches=0 max_rel_e9=0 stack=1234 status=8 healthy=1
 //! ...
 //! dynamics ticks=16 stack=456 healthy=1
@@ -21,7 +21,7 @@ use cortex_m_semihosting::debug;
 /// host's and every tick ran the control law.
 pub fn run<const M: usize>(slot: &mut MaybeUninit<Servo<M>>) -> bool {
     let mut out = Out::new();
-    out.str("tsc-firmware").kv("m", M as u32).kv("frames", frames::FRAMES as u32);
+    out.str("taskspace-firmware").kv("m", M as u32).kv("frames", frames::FRAMES as u32);
     out.kv("tolerance_e9", (replay::TOLERANCE * 1e9) as u32).str("\n");
     let init = stack::top() - stack::deepest(stack::top());
     let cases = replay::run_all::<M>(&frames::MODEL, slot);

@@ -11,7 +11,7 @@
 //! | [`stack`] | stack painting and high-water marks |
 //! | [`report`] | integer-only text output over semihosting |
 //!
-//! The binaries: `tsc-firmware-m3` and `tsc-firmware-m6`, one image per task dimension with
+//! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
 //! would carry every controller twice). With the `panic-never` feature the images link
 //! against a panic handler that does not exist, so the link fails if any panic path is

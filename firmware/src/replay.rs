@@ -11,10 +11,10 @@
 use crate::{frames, probe, stack};
 use core::mem::MaybeUninit;
 use nalgebra::{SVector, Vector3};
-use tsc_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
-use tsc_dynamics::{state::compute_all, Data, Model};
-use tsc_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
-use tsc_servo::{ServoConfig, ServoLoop, TickReport};
+use rbd_dynamics::{state::compute_all, Data, Model};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
+use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_servo::{ServoConfig, ServoLoop, TickReport};
 
 /// Joints of the built-in arm.
 pub const N: usize = 7;

@@ -5,10 +5,10 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use nalgebra::SVector;
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
-use tsc_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
-use tsc_fuzz::Bytes;
-use tsc_scalar::Real;
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
+use taskspace_fuzz::Bytes;
+use fpu_real::Real;
 
 const N: usize = 7;
 

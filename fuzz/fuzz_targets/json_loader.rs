@@ -3,8 +3,8 @@
 //! survive a write and re-read unchanged.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use tsc_dynamics::io::json;
-use tsc_dynamics::Model;
+use rbd_dynamics::io::json;
+use rbd_dynamics::Model;
 
 fn fixed<const N: usize>(text: &str) {
     if let Ok(desc) = json::parse::<N>(text) {

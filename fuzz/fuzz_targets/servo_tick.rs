@@ -5,11 +5,11 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use nalgebra::SVector;
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController};
-use tsc_dynamics::{robots::SARCOS_MASTER_ARM, Model};
-use tsc_fuzz::Bytes;
-use tsc_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
-use tsc_servo::{ServoConfig, ServoLoop};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
+use taskspace_fuzz::Bytes;
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_servo::{ServoConfig, ServoLoop};
 
 const N: usize = 7;
 

@@ -3,8 +3,8 @@
 //! build a [`Model`] (the loader's documented guarantee) and its error text must be one line.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use tsc_dynamics::io::urdf;
-use tsc_dynamics::Model;
+use rbd_dynamics::io::urdf;
+use rbd_dynamics::Model;
 
 fn fixed<const N: usize>(text: &str, ee: &str) {
     if let Ok(desc) = urdf::parse::<N>(text, ee, &[]) {

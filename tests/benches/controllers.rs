@@ -2,7 +2,7 @@
 //! (`m = 3`) and position + orientation (`m = 6`), f64 and f32, on the Panda (fixture arm)
 //! and the built-in arm (`sarcos`). One line `<robot>.c<N>_m<M>[_f32] <median ns per tick>`
 //! each, measured like the Pinocchio anchor (see `harness`). Run:
-//! `cargo bench -p tsc-tests --bench controllers` (or `cargo xtask bench controllers`).
+//! `cargo bench -p taskspace-tests --bench controllers` (or `cargo xtask bench controllers`).
 //!
 //! A tick is everything the controller computes from the measured `q, qd` and the desired
 //! task state to the saturated torques: input checks, `compute_all` (kinematics, `J`,
@@ -22,10 +22,10 @@ mod harness;
 
 use harness::{fixture, Rng, Timer};
 use nalgebra::SVector;
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, state::compute_all, Data, Model, ModelSpec, Real};
+use spatial_algebra::Vec3;
 use std::hint::black_box;
-use tsc_control::{Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput};
-use tsc_dynamics::{robots::SARCOS_MASTER_ARM, state::compute_all, Data, Model, ModelSpec, Real};
-use tsc_spatial::Vec3;
+use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput};
 
 const N: usize = 7;
 
@@ -115,7 +115,7 @@ fn all<T: Real>(timer: &Timer, suffix: &str, robots: &[(&str, ModelSpec<N>)]) {
 fn main() {
     let timer = Timer::from_env();
     println!(
-        "# tsc-control (release, lto), median ns per tick of {} repeats x {} ticks",
+        "# taskspace-control (release, lto), median ns per tick of {} repeats x {} ticks",
         timer.repeats, timer.iters
     );
     let robots = [("panda", fixture::load("panda").0), ("sarcos", SARCOS_MASTER_ARM)];

@@ -1,6 +1,6 @@
 //! Timing of the dynamics algorithms on the two fixture arms, in the format of the Pinocchio
 //! anchor benchmark: one line `<robot>.<algorithm>[_f32] <median ns per call>` each, so the
-//! two outputs compare line by line. Run: `cargo bench -p tsc-tests --bench dynamics`.
+//! two outputs compare line by line. Run: `cargo bench -p taskspace-tests --bench dynamics`.
 //!
 //! Each algorithm does the same work as the Pinocchio call it is named after: `jacobian` is
 //! forward kinematics plus the end-effector Jacobian (Pinocchio: `computeJointJacobians` +
@@ -19,9 +19,9 @@ mod harness;
 
 use harness::{fixture, Rng, Timer};
 use nalgebra::SVector;
+use rbd_dynamics::io::json::FixtureState;
+use rbd_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, ModelSpec, Real};
 use std::hint::black_box;
-use tsc_dynamics::io::json::FixtureState;
-use tsc_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, ModelSpec, Real};
 
 const N: usize = 7;
 
@@ -171,7 +171,7 @@ fn main() {
         checks.push(format!("{robot} {e64:.1e} (f32 {e32:.1e})"));
     }
     println!(
-        "# tsc-dynamics, median ns per call of {} repeats x {} calls; max abs err vs the 10 \
+        "# rbd-dynamics, median ns per call of {} repeats x {} calls; max abs err vs the 10 \
          fixture states: {}",
         timer.repeats,
         timer.iters,

@@ -3,7 +3,7 @@
 //! fixture's JSON model and from the URDF.
 //!
 //! Every fixture field is compared: `tau` (RNEA), `nle` (RNEA at qdd = 0), `g`, `M` (CRBA),
-//! `qdd` (ABA at `tau_rand`), `ee_translation`, `ee_rotation`, `ee_quat_wxyz` (tsc-quat),
+//! `qdd` (ABA at `tau_rand`), `ee_translation`, `ee_rotation`, `ee_quat_wxyz` (hamilton-quat),
 //! `J_ee_lwa`, `ee_vel_lwa` (`J v`), `ee_acc_bias_lwa` (classical `Jdot v`), and
 //! `ee_acc_bias_spatial_lwa` through its relation to the classical bias; the one-pass
 //! `state::compute_all` is compared too.
@@ -14,12 +14,12 @@
 //! with `--nocapture` to print the worst error per field.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use hamilton_quat::Quat;
 use nalgebra::{SMatrix, SVector};
+use rbd_dynamics::io::json::{self, FixtureState};
+use rbd_dynamics::io::{urdf, RobotDescription};
+use rbd_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, Real};
 use std::path::PathBuf;
-use tsc_dynamics::io::json::{self, FixtureState};
-use tsc_dynamics::io::{urdf, RobotDescription};
-use tsc_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, Real};
-use tsc_quat::Quat;
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures").join(name)

@@ -3,7 +3,7 @@
 //! reports instructions per tick, stack, flash and RAM in `results/firmware.{md,csv}`.
 //!
 //! Steps: (1) `cargo build --release --features panic-never`: the two images, one per task
-//! dimension (`tsc-firmware-m3`, `tsc-firmware-m6`, each with all eight controllers),
+//! dimension (`taskspace-firmware-m3`, `taskspace-firmware-m6`, each with all eight controllers),
 //! linked against a panic handler that does not exist, so the build fails if any panic
 //! path is reachable in either; (2) `tools/qemu-insn/count.sh` runs each image: its
 //! semihosting output says per case (controller) whether the torques matched the host's
@@ -79,7 +79,7 @@ struct Run {
 fn parse(stdout: &str, stderr: &str) -> Result<Run, String> {
     let mut run = Run::default();
     for line in stdout.lines() {
-        if line.starts_with("tsc-firmware ") {
+        if line.starts_with("taskspace-firmware ") {
             run.m = field(line, "m").unwrap_or(0);
             run.frames = field(line, "frames").unwrap_or(0);
         } else if line.starts_with("case ") || line.starts_with("dynamics ") {
@@ -164,7 +164,7 @@ fn parse_sizes(out: &str) -> Sizes {
 /// Total size of the symbols of module `frames` in `nm -S -C` output.
 fn test_vector_bytes(nm: &str) -> u64 {
     nm.lines()
-        .filter(|l| l.contains("tsc_firmware::frames::"))
+        .filter(|l| l.contains("taskspace_firmware::frames::"))
         .filter_map(|l| u64::from_str_radix(l.split_whitespace().nth(1)?, 16).ok())
         .sum()
 }
@@ -428,7 +428,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();
     for m in IMAGES {
-        let elf = bin.join(format!("tsc-firmware-m{m}"));
+        let elf = bin.join(format!("taskspace-firmware-m{m}"));
         let (image, ok) = measure(&dir, &elf)?;
         if !ok || image.run.m != m {
             failed_runs.push(format!("m = {m}"));
@@ -490,7 +490,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
 
-    const OUT: &str = "tsc-firmware m=6 frames=2 tolerance_e9=100000
+    const OUT: &str = "taskspace-firmware m=6 frames=2 tolerance_e9=100000
 case controller=5 m=6 ticks=2 mismatches=0 max_rel_e9=7 stack=3000 status=0 healthy=1
 dynamics ticks=1 stack=300 healthy=1
 stack image=9000 init=2000
@@ -522,13 +522,14 @@ insncount: window 2: insns=50 est_m4_cycles=1
     #[test]
     fn sizes_from_size_a() {
         let s = parse_sizes(
-            "tsc-firmware  :\nsection size addr\n.vector_table 1024 0\n.text 50000 1024\n\
+            "taskspace-firmware  :\nsection size addr\n.vector_table 1024 0\n.text 50000 1024\n\
              .rodata 9000 51024\n.data 16 536870912\n.bss 14000 536870928\n.uninit 0 0\n\
              .debug_info 99999 0\nTotal 1\n",
         );
         assert_eq!((s.flash(), s.ram()), (1024 + 50000 + 9000 + 16, 14016));
-        let nm = "00001000 00000e00 r tsc_firmware::frames::TAU_M3\n00002000 00000010 T main\n\
-                  00003000 00000100 R tsc_firmware::frames::MODEL\n";
+        let nm =
+            "00001000 00000e00 r taskspace_firmware::frames::TAU_M3\n00002000 00000010 T main\n\
+                  00003000 00000100 R taskspace_firmware::frames::MODEL\n";
         assert_eq!(test_vector_bytes(nm), 0xe00 + 0x100);
     }
 

@@ -5,9 +5,9 @@
 //! - `test`: fmt check, clippy `-D warnings` on all targets, all tests, and a release build of
 //!   every library crate for `thumbv7em-none-eabihf` (the README's test command).
 //! - `paper`, `sim`, `compliance`, `identify`: the benchmark experiment, single runs, the push
-//!   experiment and the identification of the arm's parameters (`tsc-sim` of `firmware-sim`).
+//!   experiment and the identification of the arm's parameters (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers`: timing harnesses of the `tests` package.
-//! - `codegen-model`: const Rust model from a URDF (`tsc-model` of `tsc-dynamics`).
+//! - `codegen-model`: const Rust model from a URDF (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
 //!   stack, flash (`firmware.rs`).
 use std::process::ExitCode;
@@ -42,9 +42,9 @@ fn main() -> ExitCode {
     let result = match cmd.as_str() {
         "test" => test::run(rest),
         "paper" | "sim" | "compliance" | "identify" | "faults" => {
-            cargo::run_bin("tsc-firmware-sim", "tsc-sim", &[], cmd, rest)
+            cargo::run_bin("taskspace-sim", "taskspace-sim", &[], cmd, rest)
         }
-        "codegen-model" => cargo::run_bin("tsc-dynamics", "tsc-model", &["std"], "codegen", rest),
+        "codegen-model" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "codegen", rest),
         "bench" => bench(rest),
         "firmware" => firmware::run(rest),
         "help" | "-h" | "--help" => {
@@ -65,7 +65,7 @@ fn main() -> ExitCode {
 fn bench(args: &[String]) -> Result<(), String> {
     match args {
         [which] if which == "dynamics" || which == "controllers" => {
-            cargo::cargo(&["bench", "--quiet", "-p", "tsc-tests", "--bench", which])
+            cargo::cargo(&["bench", "--quiet", "-p", "taskspace-tests", "--bench", which])
         }
         _ => Err("usage: cargo xtask bench dynamics|controllers".into()),
     }

@@ -3,7 +3,7 @@
 //! 1. `cargo fmt --check`; 2. clippy with `-D warnings` on all targets and features;
 //! 3. all tests of the workspace (std features on, so loaders and fixtures are covered);
 //! 4. a release build of every crate under `crates/` for `thumbv7em-none-eabihf` with its
-//!    default features (and `tsc-control` with `numerical-derivatives`), proving they need
+//!    default features (and `taskspace-control` with `numerical-derivatives`), proving they need
 //!    neither `std` nor `alloc`;
 //! 5. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
 //!    `cargo xtask firmware --strict` (the images in QEMU, torques checked against the host,
@@ -53,9 +53,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         }
         cargo(&args)?;
         // The one no_std feature that adds code to a library crate.
-        let feature = ["--features", "tsc-control/numerical-derivatives"];
+        let feature = ["--features", "taskspace-control/numerical-derivatives"];
         cargo(
-            &[&["build", "--release", "--target", THUMB, "-p", "tsc-control"][..], &feature]
+            &[&["build", "--release", "--target", THUMB, "-p", "taskspace-control"][..], &feature]
                 .concat(),
         )?;
         println!("thumbv7em-none-eabihf release build ok: {}", crates.join(", "));
@@ -81,7 +81,9 @@ mod tests {
     #[test]
     fn finds_every_library_crate() {
         let crates = library_crates().unwrap_or_default();
-        for c in ["tsc-scalar", "tsc-spatial", "tsc-quat", "tsc-dynamics", "tsc-control"] {
+        for c in
+            ["fpu-real", "spatial-algebra", "hamilton-quat", "rbd-dynamics", "taskspace-control"]
+        {
             assert!(crates.iter().any(|n| n == c), "{c} missing from {crates:?}");
         }
     }

@@ -49,9 +49,9 @@
 //!   m = 6 (wrist singularities).
 //! - **Differentiation** (controllers 1-3): no low-pass by default (`cutoff_hz = None`);
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_dynamics::{crba::crba, Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{crba::crba, Data, Model};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
 pub const JOINT_KP: f64 = 100.0;

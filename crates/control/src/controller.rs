@@ -34,9 +34,9 @@ use crate::task::{
     acceleration_reference, top_rows, velocity_reference, Desired, Measured, TaskError,
 };
 use crate::velocity::{c1, c2, VelocityState};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{state::compute_all, Cholesky, Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{state::compute_all, Cholesky, Data, Model};
 
 /// What a tick reads besides the model.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,9 +12,9 @@ use crate::config::Config;
 use crate::joint;
 use crate::nullspace::{tau_null, xi2};
 use crate::pinv::{pinv_mul, WeightedInverse};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{Cholesky, Data};
-use tsc_scalar::Real;
+use rbd_dynamics::{Cholesky, Data};
 
 /// Controller 7.
 pub(crate) fn c7<T: Real, const N: usize, const M: usize>(

@@ -5,8 +5,8 @@
 //! with `a = w dt / (1 + w dt)`, `w = 2 pi f_c` (the backward-Euler discretisation of
 //! `1 / (1 + s / w)`). The first sample after [`Differentiator::reset`] has no predecessor
 //! and yields zero, so a controller starts without a derivative kick (bumpless).
+use fpu_real::Real;
 use nalgebra::SMatrix;
-use tsc_scalar::Real;
 
 /// The state of one differentiator: the previous sample and the filter output.
 #[derive(Clone, Copy, Debug, PartialEq)]

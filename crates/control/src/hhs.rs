@@ -31,9 +31,9 @@ use crate::nullspace::{h, h_dot, project};
 use crate::pinv::pinv;
 use crate::pinv::{pinv_mul, DampedCholesky};
 use crate::task::top_rows;
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{Data, Model};
 
 /// The state of controller 3 (used with numerical derivatives only; empty without them).
 #[derive(Clone, Copy, Debug, PartialEq)]

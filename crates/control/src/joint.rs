@@ -4,9 +4,9 @@
 //! In: `data` after `compute_all(q, qd)` (`M`, N x N, and `nle = C qd + g`, N), `qdd` (N).
 //! Out: `tau` (N). Five of the eight control laws end with this product; it is kept out of
 //! line so that the firmware carries one unrolled N x N product instead of five.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_dynamics::Data;
-use tsc_scalar::Real;
+use rbd_dynamics::Data;
 
 /// `M qdd + C + g`.
 #[inline(never)]

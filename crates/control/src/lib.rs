@@ -58,7 +58,7 @@ pub use config::{
     NullSpace, VelocityGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, NULL_TORQUE_INERTIA, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
+pub use hamilton_quat::Quat;
 pub use kind::ControllerKind;
 pub use status::Status;
 pub use task::{Desired, Measured, TaskError};
-pub use tsc_quat::Quat;

@@ -13,8 +13,8 @@
 //! N-vectors. Cost `O(M N)` per projection instead of `O(N^2)`.
 use crate::config::{Config, NullSpace};
 use crate::pinv::{pinv_mul, DampedCholesky};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_scalar::Real;
 
 /// `grad G = K_w (q - q_rest)`.
 #[inline]

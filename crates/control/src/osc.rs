@@ -12,9 +12,9 @@
 use crate::config::Config;
 use crate::nullspace::tau_null;
 use crate::pinv::{pinv_mul, WeightedInverse};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{Cholesky, Data};
-use tsc_scalar::Real;
+use rbd_dynamics::{Cholesky, Data};
 
 /// Controller 6.
 pub(crate) fn c6<T: Real, const N: usize, const M: usize>(

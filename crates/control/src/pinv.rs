@@ -16,9 +16,9 @@
 //! other cheap candidate, only bounds `sigma_min` from above and can stay large at a
 //! near-singular posture: the test arm has `sigma_min = 0.01` with every `L_ii > 0.05`.)
 use crate::config::Damping;
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::Cholesky;
-use tsc_scalar::Real;
+use rbd_dynamics::Cholesky;
 
 /// `J J^T` (M x M), computed as a symmetric matrix.
 pub fn gram<T: Real, const M: usize, const N: usize>(J: &SMatrix<T, M, N>) -> SMatrix<T, M, M> {

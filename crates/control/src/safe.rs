@@ -10,9 +10,9 @@
 //! zero, negative or not finite means "no limit" (URDFs often write `effort = 0` for
 //! unknown). Any entry still not finite (overflow) becomes zero, so the output is finite
 //! for every input.
+use fpu_real::{clamp, Real};
 use nalgebra::SVector;
-use tsc_dynamics::{Data, Model};
-use tsc_scalar::{clamp, Real};
+use rbd_dynamics::{Data, Model};
 
 /// `sat(g(q) - K_safe qd)`, always finite; the flag says whether a limit was hit.
 pub fn safe_torque<T: Real, const N: usize>(
@@ -40,7 +40,7 @@ pub fn gravity_and_damping<T: Real, const N: usize>(
     gravity: bool,
 ) -> SVector<T, N> {
     let g = if gravity && q.iter().all(|x| x.finite()) {
-        *tsc_dynamics::rnea::gravity(model, data, q)
+        *rbd_dynamics::rnea::gravity(model, data, q)
     } else {
         SVector::zeros()
     };
@@ -84,7 +84,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use nalgebra::{SVector, Vector4};
-    use tsc_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM};
+    use rbd_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM};
 
     #[test]
     fn gravity_and_damping_drops_what_cannot_be_computed() {

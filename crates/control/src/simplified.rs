@@ -14,9 +14,9 @@ use crate::config::Config;
 use crate::joint;
 use crate::nullspace::{tau_null, xi2};
 use crate::pinv::{pinv_mul, DampedCholesky};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::Data;
-use tsc_scalar::Real;
+use rbd_dynamics::Data;
 
 /// Controller 4.
 pub(crate) fn c4<T: Real, const N: usize, const M: usize>(

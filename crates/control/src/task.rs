@@ -13,11 +13,11 @@
 //! small errors is half the rotation vector from the desired to the current orientation, so
 //! the minus signs turn the end effector back towards `a_d`.
 use crate::config::{AccelGains, VelocityGains};
+use fpu_real::Real;
+use hamilton_quat::{orientation_error, Quat};
 use nalgebra::{SMatrix, SVector, Vector6};
-use tsc_dynamics::Data;
-use tsc_quat::{orientation_error, Quat};
-use tsc_scalar::Real;
-use tsc_spatial::Vec3;
+use rbd_dynamics::Data;
+use spatial_algebra::Vec3;
 
 /// The desired end-effector state at one tick (world frame).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -19,9 +19,9 @@ use crate::deriv::Differentiator;
 use crate::joint;
 use crate::nullspace::grad_G;
 use crate::pinv::{pinv_mul, DampedCholesky};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_dynamics::{rnea::rnea, Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{rnea::rnea, Data, Model};
 
 /// The state of controllers 1 and 2.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -14,11 +14,11 @@ mod common;
 
 use common::*;
 use nalgebra::SVector;
-use tsc_control::{
+use rbd_dynamics::{Data, Model};
+use spatial_algebra::Vec3;
+use taskspace_control::{
     Config, ControllerKind, Derivatives, Desired, Quat, Status, TaskController, TickInput,
 };
-use tsc_dynamics::{Data, Model};
-use tsc_spatial::Vec3;
 
 /// Bounds on (RMS, max) of the position error and (m = 6) RMS orientation error.
 fn bounds(kind: ControllerKind, m: usize) -> (f64, f64, f64) {
@@ -144,7 +144,7 @@ fn controller_3_with_numerical_derivatives_tracks() {
 #[test]
 fn figure8_tracking_f32() {
     let plant = sarcos();
-    let model32 = Model::<f32, 7>::new(&tsc_dynamics::robots::SARCOS_MASTER_ARM).unwrap();
+    let model32 = Model::<f32, 7>::new(&rbd_dynamics::robots::SARCOS_MASTER_ARM).unwrap();
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
     let to32 = |v: &V7| SVector::<f32, 7>::from_fn(|i, _| v[i] as f32);

@@ -14,11 +14,11 @@ mod common;
 use common::*;
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
-use tsc_control::{
+use rbd_dynamics::{Data, Model};
+use spatial_algebra::Vec3;
+use taskspace_control::{
     Config, ControllerKind, Derivatives, Desired, Quat, Status, TaskController, TickInput,
 };
-use tsc_dynamics::{Data, Model};
-use tsc_spatial::Vec3;
 
 const DELTA: f64 = 1e-4;
 

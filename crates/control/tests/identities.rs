@@ -11,11 +11,11 @@ mod common;
 use common::*;
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
-use tsc_control::{
+use rbd_dynamics::{Data, Model};
+use spatial_algebra::Vec3;
+use taskspace_control::{
     Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput, TickOutput,
 };
-use tsc_dynamics::{Data, Model};
-use tsc_spatial::Vec3;
 
 /// A random scenario: state, desired state and gains.
 #[derive(Clone, Debug)]
@@ -56,8 +56,8 @@ fn case() -> impl Strategy<Value = Case> {
             let mut cfg = Config::high(&model, &q0());
             cfg.vel.kp = kp;
             cfg.vel.ko = ko / 20.0;
-            cfg.acc = tsc_control::AccelGains { kp, kd, ko, kwo };
-            cfg.hhs = tsc_control::AccelGains { kp: kp * 0.5, kd, ko: ko * 0.4, kwo };
+            cfg.acc = taskspace_control::AccelGains { kp, kd, ko, kwo };
+            cfg.hhs = taskspace_control::AccelGains { kp: kp * 0.5, kd, ko: ko * 0.4, kwo };
             cfg.null.alpha = alpha;
             cfg.null.kn = kn;
             cfg.null.q_rest = qr;

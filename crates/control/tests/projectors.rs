@@ -1,5 +1,5 @@
-//! Projector identities of the rank-M forms in [`tsc_control::nullspace`] and the solves of
-//! [`tsc_control::pinv`], on the built-in arm's `J` and `M` at random postures: the
+//! Projector identities of the rank-M forms in [`taskspace_control::nullspace`] and the solves of
+//! [`taskspace_control::pinv`], on the built-in arm's `J` and `M` at random postures: the
 //! matrices are assembled by applying the functions to unit vectors and compared with
 //! dense explicit-inverse formulas.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
@@ -8,10 +8,10 @@ mod common;
 use common::*;
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
-use tsc_control::nullspace::{project, project_dyn, project_dyn_transpose};
-use tsc_control::pinv::{gram, pinv, pinv_mul, DampedCholesky, WeightedInverse};
-use tsc_control::Damping;
-use tsc_dynamics::Cholesky;
+use rbd_dynamics::Cholesky;
+use taskspace_control::nullspace::{project, project_dyn, project_dyn_transpose};
+use taskspace_control::pinv::{gram, pinv, pinv_mul, DampedCholesky, WeightedInverse};
+use taskspace_control::Damping;
 
 type M7 = SMatrix<f64, 7, 7>;
 

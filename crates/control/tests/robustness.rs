@@ -5,15 +5,15 @@
 mod common;
 
 use common::*;
+use fpu_real::Real;
 use nalgebra::SVector;
 use proptest::prelude::*;
-use tsc_control::{
+use rbd_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM, Data, Model};
+use spatial_algebra::{Inertia, Vec3};
+use taskspace_control::{
     Config, ConfigError, ControllerKind, Desired, MassCheck, Quat, Status, TaskController,
     TickInput,
 };
-use tsc_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM, Data, Model};
-use tsc_scalar::Real;
-use tsc_spatial::{Inertia, Vec3};
 
 /// Which estimated model the controller gets.
 #[derive(Clone, Copy, Debug)]
@@ -109,8 +109,10 @@ fn all_finite<T: Real, const M: usize>(
     cfg.mass_check = check;
     let mut data = Data::new();
     for kind in ControllerKind::ALL {
-        for derivs in [tsc_control::Derivatives::Analytic, tsc_control::Derivatives::Numerical] {
-            if derivs == tsc_control::Derivatives::Numerical && kind != ControllerKind::C3 {
+        for derivs in
+            [taskspace_control::Derivatives::Analytic, taskspace_control::Derivatives::Numerical]
+        {
+            if derivs == taskspace_control::Derivatives::Numerical && kind != ControllerKind::C3 {
                 continue;
             }
             cfg.hhs_derivatives = derivs;

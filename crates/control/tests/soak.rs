@@ -3,10 +3,10 @@
 //! (`M = 3` and `6`) and `f32`. Every tick must return finite torques within the model's
 //! limits, and never panic. Deterministic: a fixed-seed SplitMix64 stream.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
+use fpu_real::Real;
 use nalgebra::{SVector, Vector3};
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
-use tsc_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): small, seedable, good enough for test inputs.
 struct Rng(u64);

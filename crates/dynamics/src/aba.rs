@@ -12,9 +12,9 @@
 //! (with `a_0 = -g`).
 use crate::joint::{add_S, cross_S, mul_S6, S_dot, S_dot6, S_times, X_p_i};
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::{Matrix6, SVector, Vector6};
-use tsc_scalar::Real;
-use tsc_spatial::{Force, Mat3, Motion, Transform, Vec3};
+use spatial_algebra::{Force, Mat3, Motion, Transform, Vec3};
 
 #[inline]
 fn six<T: Real>(m: &Motion<T>) -> Vector6<T> {

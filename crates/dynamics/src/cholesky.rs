@@ -8,8 +8,8 @@
 //! several multiplications on a Cortex-M4F); no inverse is ever formed.
 //! [`Cholesky::refactor`] overwrites a factor in place, so a control tick that keeps its
 //! factors in a preallocated workspace never moves them.
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_scalar::Real;
 
 /// The factorisation failed at this (0-based) pivot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

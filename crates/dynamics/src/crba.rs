@@ -14,9 +14,9 @@
 //! column on its own.
 use crate::joint::{S_I_S_moved, S_dot, S_dot_moved, X_p_i, I_S};
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use tsc_scalar::Real;
-use tsc_spatial::Force;
+use spatial_algebra::Force;
 
 /// The parent of joint `i`, if it is an earlier joint.
 #[inline]

@@ -3,9 +3,9 @@
 //! One `Data` per model and thread of control; every algorithm writes its intermediate and
 //! final results here, so no call allocates. Fields are public so that tests and callers can
 //! read intermediate quantities; what an algorithm leaves valid is said in its docs.
+use fpu_real::Real;
 use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
-use tsc_scalar::Real;
-use tsc_spatial::{Force, Inertia, Motion, Transform};
+use spatial_algebra::{Force, Inertia, Motion, Transform};
 
 /// Workspace for an `N`-joint model.
 #[derive(Clone, Debug)]

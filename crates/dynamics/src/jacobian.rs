@@ -8,9 +8,9 @@
 //! are zero.
 use crate::joint::{cross_S, mul_axis};
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::Vector6;
-use tsc_scalar::Real;
-use tsc_spatial::{JointType, Motion, Transform, Vec3};
+use spatial_algebra::{JointType, Motion, Transform, Vec3};
 
 /// Marks the joints on the path from the end-effector body to the base (the columns of the
 /// end-effector Jacobian that are not zero).

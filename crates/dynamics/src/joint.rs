@@ -6,9 +6,9 @@
 //! coordinate axes (almost every URDF joint) skip even the 3-vector products. Every helper
 //! falls back to the general formula for [`Axis::General`].
 use crate::model::Joint;
+use fpu_real::Real;
 use nalgebra::{Matrix6, Vector6};
-use tsc_scalar::Real;
-use tsc_spatial::{Axis, Force, Inertia, JointType, Mat3, Motion, Transform, Vec3};
+use spatial_algebra::{Axis, Force, Inertia, JointType, Mat3, Motion, Transform, Vec3};
 
 /// `placement * X_J(q)`: body i's pose in its parent at joint position `q`.
 #[inline]

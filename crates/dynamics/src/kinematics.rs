@@ -5,9 +5,9 @@
 //! velocity in body coordinates): `v[i] = X_i_p v[p] + S_i qd_i`.
 use crate::joint::{add_S, S_times, X_p_i};
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
-use tsc_spatial::Motion;
+use spatial_algebra::Motion;
 
 /// Poses of every body and of the end-effector frame.
 pub fn forward_kinematics<T: Real, const N: usize>(

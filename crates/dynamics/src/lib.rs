@@ -41,5 +41,5 @@ pub mod state;
 
 pub use cholesky::{Cholesky, NotPositiveDefinite};
 pub use data::Data;
+pub use fpu_real::Real;
 pub use model::{Joint, JointSpec, Model, ModelError, ModelSpec};
-pub use tsc_scalar::Real;

@@ -7,9 +7,9 @@
 //!
 //! Frames: joint i's frame is body i's frame. `placement` is `X_parent_i` at `q_i = 0`, and
 //! `X_parent_i(q) = placement * X_J(q_i)` (the same convention as Pinocchio and URDF).
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
-use tsc_spatial::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
+use spatial_algebra::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
 
 /// One joint as plain `f64` data (`const`-constructible).
 #[derive(Clone, Copy, Debug, PartialEq)]

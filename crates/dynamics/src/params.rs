@@ -4,8 +4,8 @@
 //! Order, pinned by tests: `theta = [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz, d]`
 //! with the rotational inertia `I` about the joint (link-frame) origin, `I_xy` etc. the matrix
 //! entries (minus the products of inertia), and `d` the viscous friction coefficient.
-use tsc_scalar::Real;
-use tsc_spatial::{Inertia, Mat3, Vec3};
+use fpu_real::Real;
+use spatial_algebra::{Inertia, Mat3, Vec3};
 
 /// Number of parameters per link.
 pub const PARAMS_PER_LINK: usize = 11;

@@ -11,9 +11,9 @@ use crate::joint::S_dot;
 use crate::params::{LinkParams, PARAMS_PER_LINK};
 use crate::rnea::forward_pass;
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
-use tsc_spatial::{Force, Inertia, Mat3, Vec3};
+use spatial_algebra::{Force, Inertia, Mat3, Vec3};
 
 /// Number of inertial parameters per link (the 11th is friction).
 const INERTIAL: usize = 10;

@@ -10,9 +10,9 @@
 //! translation `(0, -R_i^T g)`, so only its linear half is propagated.
 use crate::joint::{add_S, cross_S, S_dot, X_p_i};
 use crate::{Data, Model};
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
-use tsc_spatial::{Force, Motion, Transform, Vec3};
+use spatial_algebra::{Force, Motion, Transform, Vec3};
 
 /// Forward pass: transforms, velocities, accelerations (with `a_0 = -g`) and body forces.
 /// `qdd = None` stands for zero.

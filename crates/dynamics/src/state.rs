@@ -14,9 +14,9 @@ use crate::joint::{add_S, cross_S, S_times, X_p_i};
 use crate::kinematics::update_ee;
 use crate::rnea::backward_pass;
 use crate::{crba::crba_from_kinematics, Data, Model};
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
-use tsc_spatial::{Motion, Vec3};
+use spatial_algebra::{Motion, Vec3};
 
 /// Fills poses, `J`, `ee_bias`, `M` and `nle` for the state `(q, qd)`. Never inlined: it is
 /// large and called once per tick, and each inlined copy would cost its size in flash.

@@ -1,4 +1,4 @@
-//! `tsc-model` (the codegen binary) on bad input: bad flags, missing files and malformed,
+//! `rbd-model` (the codegen binary) on bad input: bad flags, missing files and malformed,
 //! truncated or inconsistent URDFs each give exit status 2 and exactly one error line on
 //! standard error naming the problem, never a panic or a backtrace.
 #![cfg(feature = "std")]
@@ -14,16 +14,16 @@ fn panda() -> String {
 
 /// Writes `text` to a fresh temporary file named after `tag`.
 fn temp(tag: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tsc-model-cli-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("rbd-model-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(format!("{tag}.urdf"));
     std::fs::write(&p, text).unwrap();
     p
 }
 
-/// Runs `tsc-model` with `args`; asserts the failure shape and returns the error line.
+/// Runs `rbd-model` with `args`; asserts the failure shape and returns the error line.
 fn fails(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_tsc-model"))
+    let out = Command::new(env!("CARGO_BIN_EXE_rbd-model"))
         .args(args)
         .env("RUST_BACKTRACE", "1")
         .output()

@@ -3,13 +3,13 @@
 #![cfg(feature = "std")]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::path::PathBuf;
-use tsc_dynamics::io::codegen::{const_name_for, is_const_name, Request};
-use tsc_dynamics::io::urdf;
-use tsc_dynamics::robots::{
+use rbd_dynamics::io::codegen::{const_name_for, is_const_name, Request};
+use rbd_dynamics::io::urdf;
+use rbd_dynamics::robots::{
     IIWA, IIWA_EE_NAME, IIWA_JOINT_NAMES, PANDA, PANDA_EE_NAME, PANDA_JOINT_NAMES,
 };
-use tsc_dynamics::ModelSpec;
+use rbd_dynamics::ModelSpec;
+use std::path::PathBuf;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -113,5 +113,5 @@ fn default_name_and_external_crate_path() {
     let src = Request::from_args(&args(flags)).unwrap().generate(&root()).unwrap();
     assert!(src.contains("pub const LBR_IIWA: ModelSpec<3> = ModelSpec {"));
     assert!(src.contains("pub const LBR_IIWA_JOINT_NAMES: [&str; 3] = ["));
-    assert!(src.contains("use tsc_dynamics::{JointSpec, ModelSpec};"));
+    assert!(src.contains("use rbd_dynamics::{JointSpec, ModelSpec};"));
 }

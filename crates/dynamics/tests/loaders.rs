@@ -5,11 +5,11 @@
 #![cfg(feature = "std")]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use rbd_dynamics::io::{json, urdf, Format, LoadError, RobotDescription};
+use rbd_dynamics::params::params_from_inertia;
+use rbd_dynamics::{Model, ModelSpec};
+use spatial_algebra::{Inertia, JointType, Mat3, Vec3};
 use std::path::PathBuf;
-use tsc_dynamics::io::{json, urdf, Format, LoadError, RobotDescription};
-use tsc_dynamics::params::params_from_inertia;
-use tsc_dynamics::{Model, ModelSpec};
-use tsc_spatial::{Inertia, JointType, Mat3, Vec3};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures").join(name)
@@ -48,7 +48,7 @@ fn flat(m: &[[f64; 3]; 3]) -> Vec<f64> {
 
 /// Spatial inertia about the joint origin as `[m, h, I]`: independent of how a loader split
 /// it into COM and rotational inertia.
-fn spatial(j: &tsc_dynamics::JointSpec) -> Vec<f64> {
+fn spatial(j: &rbd_dynamics::JointSpec) -> Vec<f64> {
     let i = Inertia::from_com(j.mass, Vec3::from(j.com), Mat3::from_fn(|r, c| j.inertia_com[r][c]));
     [vec![i.m], i.h.iter().copied().collect(), i.I.iter().copied().collect()].concat()
 }
@@ -62,7 +62,7 @@ fn same_model(a: &ModelSpec<7>, b: &ModelSpec<7>, tol: f64) {
         close(&format!("joint {i} xyz"), &x.xyz, &y.xyz, tol);
         close(&format!("joint {i} rot"), &flat(&x.rot), &flat(&y.rot), tol);
         close(&format!("joint {i} inertia"), &spatial(x), &spatial(y), tol);
-        let limits = |j: &tsc_dynamics::JointSpec| [j.q_min, j.q_max, j.qd_max, j.tau_max];
+        let limits = |j: &rbd_dynamics::JointSpec| [j.q_min, j.q_max, j.qd_max, j.tau_max];
         close(&format!("joint {i} limits"), &limits(x), &limits(y), tol);
     }
     close("gravity", &a.gravity, &b.gravity, tol);
@@ -130,7 +130,7 @@ fn json_write_read_round_trip_is_exact() {
         assert_eq!(bits(&back), bits(&d), "bit-exact");
         assert_eq!(json::to_string(&back).unwrap(), text, "writing is deterministic");
     }
-    let path = std::env::temp_dir().join(format!("tsc-loaders-{}.json", std::process::id()));
+    let path = std::env::temp_dir().join(format!("rbd-loaders-{}.json", std::process::id()));
     json::save(&path, &panda_urdf()).unwrap();
     assert_eq!(json::load::<7>(&path).unwrap(), panda_urdf());
     std::fs::remove_file(&path).unwrap();
@@ -310,17 +310,17 @@ fn urdf_inertial_origin_rotation_and_axis_normalisation() {
         &[0.02, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.025],
         1e-15,
     );
-    assert_eq!([j.q_min, j.q_max], [-tsc_dynamics::io::UNLIMITED, tsc_dynamics::io::UNLIMITED]);
+    assert_eq!([j.q_min, j.q_max], [-rbd_dynamics::io::UNLIMITED, rbd_dynamics::io::UNLIMITED]);
     assert_eq!(
         [j.qd_max, j.tau_max, j.viscous],
-        [tsc_dynamics::io::UNLIMITED, tsc_dynamics::io::UNLIMITED, 0.7]
+        [rbd_dynamics::io::UNLIMITED, rbd_dynamics::io::UNLIMITED, 0.7]
     );
     assert_eq!(j.kind, JointType::Revolute);
 }
 
 #[test]
 fn urdf_rpy_is_z_y_x() {
-    let r = tsc_dynamics::io::rpy_to_rot([0.3, -0.2, 1.1]);
+    let r = rbd_dynamics::io::rpy_to_rot([0.3, -0.2, 1.1]);
     let rx =
         Mat3::new(1.0, 0.0, 0.0, 0.0, 0.3f64.cos(), -0.3f64.sin(), 0.0, 0.3f64.sin(), 0.3f64.cos());
     let (s, c) = (-0.2f64).sin_cos();

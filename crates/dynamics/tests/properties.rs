@@ -13,13 +13,13 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector6};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use tsc_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
-use tsc_dynamics::regressor::{regressor, Regressor};
-use tsc_dynamics::{
+use rbd_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
+use rbd_dynamics::regressor::{regressor, Regressor};
+use rbd_dynamics::{
     aba, crba, jacobian, kinematics, rnea, state, Cholesky, Data, JointSpec, Model, ModelSpec,
     NotPositiveDefinite, Real,
 };
-use tsc_spatial::{Inertia, JointType, Mat3, Vec3};
+use spatial_algebra::{Inertia, JointType, Mat3, Vec3};
 
 fn cfg() -> Config {
     Config {

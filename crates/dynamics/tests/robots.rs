@@ -3,8 +3,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use nalgebra::{SVector, Vector3};
-use tsc_dynamics::robots::{by_name, sarcos, BUILTIN, SARCOS_MASTER_ARM};
-use tsc_dynamics::{kinematics, rnea, Data, Model};
+use rbd_dynamics::robots::{by_name, sarcos, BUILTIN, SARCOS_MASTER_ARM};
+use rbd_dynamics::{kinematics, rnea, Data, Model};
 
 #[test]
 fn every_builtin_model_is_valid_in_f32_and_f64() {

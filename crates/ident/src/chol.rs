@@ -7,8 +7,8 @@
 //! [`NotPositiveDefinite`] on the first pivot that is not positive and finite. Plain
 //! `[[f64; K]; K]` rather than nalgebra matrices so that the factor can overwrite its input:
 //! one 47 KB array for P = 77 instead of two, which matters on a microcontroller.
-use tsc_dynamics::NotPositiveDefinite;
-use tsc_scalar::Real;
+use fpu_real::Real;
+use rbd_dynamics::NotPositiveDefinite;
 
 /// A dense square `f64` array, row-major: `a[row][col]`.
 pub type Square<const K: usize> = [[f64; K]; K];

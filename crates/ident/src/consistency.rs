@@ -14,11 +14,11 @@
 //! consistent links has `M(q) > 0` everywhere; an OLS model need not.
 use crate::jacobi::eigenvalues;
 use crate::link::{com_quantities, pseudo_inertia, to_square};
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_dynamics::params::LinkParams;
-use tsc_dynamics::{crba::crba, Cholesky, Data, Model};
-use tsc_scalar::Real;
-use tsc_spatial::Mat3;
+use rbd_dynamics::params::LinkParams;
+use rbd_dynamics::{crba::crba, Cholesky, Data, Model};
+use spatial_algebra::Mat3;
 
 /// Consistency figures of one link (`-inf` for the centre-of-mass quantities when `m <= 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -16,7 +16,7 @@ use crate::chol::{factor_in_place, solve_in_place};
 use crate::fit::LinkJacobian;
 use crate::link::{pseudo_inertia, to_square, Inconsistent};
 use nalgebra::ComplexField;
-use tsc_dynamics::params::{LinkParams, PARAMS_PER_LINK};
+use rbd_dynamics::params::{LinkParams, PARAMS_PER_LINK};
 
 type Mat4 = [[f64; 4]; 4];
 

@@ -16,8 +16,8 @@
 //! `|qdd| <= sum_l omega l |(a, b)_l|` are what [`Fourier::scale_into`] enforces. Choosing the
 //! coefficients (Swevers et al. minimise the condition number of the regressor) is the
 //! caller's business: random coefficients already excite every identifiable combination.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
 
 /// A Fourier-series joint trajectory with `L` harmonics.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,10 +76,10 @@ impl<T: Real, const N: usize, const L: usize> Fourier<T, N, L> {
         qdd_max: &SVector<T, N>,
         margin: T,
     ) -> [T; N] {
-        let keep = T::one() - tsc_scalar::clamp(margin, T::zero(), T::one());
+        let keep = T::one() - fpu_real::clamp(margin, T::zero(), T::one());
         let mut scales = [T::zero(); N];
         for i in 0..N {
-            self.q0[i] = tsc_scalar::clamp(self.q0[i], q_min[i], q_max[i]);
+            self.q0[i] = fpu_real::clamp(self.q0[i], q_min[i], q_max[i]);
             let room = (self.q0[i] - q_min[i]).min(q_max[i] - self.q0[i]);
             let (bq, bqd, bqdd) = self.bounds(i);
             let mut s = T::one();

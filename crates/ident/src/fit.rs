@@ -4,7 +4,7 @@
 use crate::chol::Square;
 use crate::link::Inconsistent;
 use crate::stacked::{flatten, unflatten, ChainParams};
-use tsc_dynamics::params::{LinkParams, PARAMS_PER_LINK};
+use rbd_dynamics::params::{LinkParams, PARAMS_PER_LINK};
 
 /// `J[r][k] = d theta_r / d v_k` of one link.
 pub type LinkJacobian<T> = [[T; PARAMS_PER_LINK]; PARAMS_PER_LINK];

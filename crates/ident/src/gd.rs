@@ -14,7 +14,7 @@ use crate::normal::NormalEquations;
 use crate::objective::Objective;
 use crate::prior::FitPrior;
 use crate::stacked::{unflatten, ChainParams};
-use tsc_dynamics::params::PARAMS_PER_LINK;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 
 /// Halvings of the step before giving up.
 const MAX_HALVINGS: usize = 60;

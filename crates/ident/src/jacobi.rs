@@ -8,7 +8,7 @@
 //! `~eps ||A||` in every eigenvalue; used for 3 x 3 inertias, 4 x 4 pseudo-inertias, `M(q)`
 //! and the 77 x 77 `Y^T Y` (about ten sweeps of `K^3` operations each).
 use crate::chol::Square;
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// Sweep budget: Jacobi converges quadratically, typically in 6 to 10 sweeps.
 const MAX_SWEEPS: usize = 40;

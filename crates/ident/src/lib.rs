@@ -2,7 +2,7 @@
 //! joint torques (SPEC section 5): `no_std`, allocation-free, fixed size, so that the
 //! accumulation (and, memory permitting, the fits) can run on the controller itself.
 //!
-//! Data flow: samples `(q, qd, qdd, tau)` -> [`tsc_dynamics::regressor::regressor`] ->
+//! Data flow: samples `(q, qd, qdd, tau)` -> [`rbd_dynamics::regressor::regressor`] ->
 //! [`NormalEquations`] (`Y^T Y`, `Y^T tau`; streaming, `f64`) -> one of three estimators,
 //! all minimising `|Y theta - tau|^2` plus a small prior toward a nominal model that fixes
 //! the directions the data cannot see (the regressor is rank deficient: 52 of 77 for the

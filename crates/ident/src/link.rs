@@ -7,10 +7,10 @@
 //! Kim & Slotine 2017, "Linear matrix inequalities for physically consistent inertial
 //! parameter identification", IEEE RA-L): `J > 0` iff the link is physically realisable with
 //! the triangle inequalities strict.
+use fpu_real::Real;
 use nalgebra::{Matrix4, SMatrix};
-use tsc_dynamics::params::LinkParams;
-use tsc_scalar::Real;
-use tsc_spatial::{Mat3, Vec3};
+use rbd_dynamics::params::LinkParams;
+use spatial_algebra::{Mat3, Vec3};
 
 /// Why a parameter vector has no free-parameter representation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

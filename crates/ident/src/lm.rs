@@ -22,7 +22,7 @@ use crate::normal::NormalEquations;
 use crate::objective::Objective;
 use crate::prior::FitPrior;
 use crate::stacked::{unflatten, ChainParams};
-use tsc_dynamics::params::PARAMS_PER_LINK;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 
 /// Damping beyond which no decrease is to be expected any more.
 const MU_MAX: f64 = 1e30;

@@ -21,9 +21,9 @@
 //! `Ub` and `t`, `dSigma` by the product rule and `dI = tr(dSigma) 1 - dSigma`.
 use crate::fit::{LinkJacobian, LinkMap};
 use crate::link::{com_quantities, inertia_of_second_moment, sym6, Inconsistent};
-use tsc_dynamics::params::{LinkParams, PARAMS_PER_LINK};
-use tsc_scalar::Real;
-use tsc_spatial::{Mat3, Vec3};
+use fpu_real::Real;
+use rbd_dynamics::params::{LinkParams, PARAMS_PER_LINK};
+use spatial_algebra::{Mat3, Vec3};
 
 /// `(row, col)` of `Ub` for `phi[1..7]`: `d1, d2, d3` (log of the diagonal), `s12, s23, s13`.
 const U_ENTRIES: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
@@ -125,7 +125,7 @@ pub fn log_cholesky_from_theta<T: Real>(
 
 /// Why `Sigma_com` is not positive definite: `I_com` itself, or only the triangle inequality.
 fn classify<T: Real>(Ic: &Mat3<T>) -> Inconsistent {
-    match tsc_dynamics::Cholesky::factor(Ic) {
+    match rbd_dynamics::Cholesky::factor(Ic) {
         Ok(_) => Inconsistent::TriangleInequality,
         Err(_) => Inconsistent::ComInertiaNotPositiveDefinite,
     }

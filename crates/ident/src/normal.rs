@@ -12,10 +12,10 @@
 //! P = 77 (7 links). `P` is a separate const generic (stable Rust cannot write `11 * N` in a
 //! type), checked by [`NormalEquations::new`].
 use crate::chol::Square;
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_dynamics::params::PARAMS_PER_LINK;
-use tsc_dynamics::regressor::Regressor;
-use tsc_scalar::Real;
+use rbd_dynamics::params::PARAMS_PER_LINK;
+use rbd_dynamics::regressor::Regressor;
 
 /// `P` is not `11 N`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -21,7 +21,7 @@ use crate::fit::{sandwich, LinkJacobian};
 use crate::normal::NormalEquations;
 use crate::prior::FitPrior;
 use crate::stacked::unflatten;
-use tsc_dynamics::params::PARAMS_PER_LINK;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 
 const K: usize = PARAMS_PER_LINK;
 

@@ -22,8 +22,8 @@ use crate::chol::{factor_in_place, solve_in_place, Square};
 use crate::jacobi::{eigenvalues_in_place, Eigenvalues};
 use crate::normal::NormalEquations;
 use crate::stacked::{flatten, unflatten, ChainParams};
-use tsc_dynamics::NotPositiveDefinite;
-use tsc_scalar::Real;
+use fpu_real::Real;
+use rbd_dynamics::NotPositiveDefinite;
 
 /// The quadratic prior `sum_p w_p (x_p - nominal_p)^2` added to `|Y theta - tau|^2`, on the
 /// parameters `x = theta` for [`solve`], on the free parameters for the fits

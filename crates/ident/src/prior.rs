@@ -20,7 +20,7 @@ use crate::link::Inconsistent;
 use crate::normal::NormalEquations;
 use crate::ols::Prior;
 use crate::stacked::{flatten, ChainParams};
-use tsc_dynamics::params::PARAMS_PER_LINK;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 
 /// The entropic prior: `sum_j gamma_j D(J_j || J_nom_j)`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,12 +1,12 @@
 //! Stacked parameter vectors of a whole chain and their conversion to and from models.
 //!
 //! The stacked vector of an `N`-link chain has `P = 11 N` entries, link `j`'s parameter `k`
-//! at `11 j + k` (the column order of [`tsc_dynamics::regressor::Regressor`] flattened).
+//! at `11 j + k` (the column order of [`rbd_dynamics::regressor::Regressor`] flattened).
 //! Identified parameters are `f64` (see [`crate::normal`]); models may be `f32` or `f64`.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
-use tsc_dynamics::Model;
-use tsc_scalar::Real;
+use rbd_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
+use rbd_dynamics::Model;
 
 /// Per-link parameters of an `N`-link chain.
 pub type ChainParams<const N: usize> = [LinkParams<f64>; N];

@@ -10,9 +10,9 @@
 //! `dI_com = dL L^T + L dL^T`.
 use crate::fit::{LinkJacobian, LinkMap};
 use crate::link::{com_quantities, parallel_axis, sym6, Inconsistent};
-use tsc_dynamics::params::{LinkParams, PARAMS_PER_LINK};
-use tsc_scalar::Real;
-use tsc_spatial::{Mat3, Vec3};
+use fpu_real::Real;
+use rbd_dynamics::params::{LinkParams, PARAMS_PER_LINK};
+use spatial_algebra::{Mat3, Vec3};
 
 /// `(row, col)` of `L` for `v[4..10]`.
 const L_ENTRIES: [(usize, usize); 6] = [(0, 0), (1, 0), (2, 0), (1, 1), (2, 1), (2, 2)];
@@ -124,7 +124,7 @@ pub fn virtual_from_theta<T: Real>(theta: &LinkParams<T>) -> Result<LinkParams<T
     if theta[10] < T::zero() {
         return Err(Inconsistent::NegativeFriction);
     }
-    let L = tsc_dynamics::Cholesky::factor(&Ic)
+    let L = rbd_dynamics::Cholesky::factor(&Ic)
         .map_err(|_| Inconsistent::ComInertiaNotPositiveDefinite)?
         .L;
     let mut v = [T::zero(); PARAMS_PER_LINK];

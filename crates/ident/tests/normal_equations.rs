@@ -7,8 +7,8 @@
 mod common;
 
 use common::{accumulate, samples, truth, Sample, N, P};
+use inertial_ident::{flatten, ols, unflatten, NormalEquations, Prior};
 use nalgebra::{DMatrix, DVector};
-use tsc_ident::{flatten, ols, unflatten, NormalEquations, Prior};
 
 /// The stacked regressor (7 S x 77) and torques of a sample set.
 fn stack(s: &[Sample]) -> (DMatrix<f64>, DVector<f64>) {

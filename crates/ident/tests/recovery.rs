@@ -10,13 +10,13 @@ mod common;
 use common::{
     accumulate, cfg, fourier_samples, model, perturbed, relative_rms, samples, truth, Rng, N, P,
 };
-use proptest::prelude::*;
-use tsc_dynamics::Data;
-use tsc_ident::{
+use inertial_ident::{
     chain_free, check_link, check_mass_matrix, fit_path, free_ridge, gradient_descent,
     levenberg_marquardt, model_params, ols, with_params, ChainParams, Fit, FitOptions, LinkMap,
     LogCholesky, Method, NormalEquations, Path, Prior, PriorKind, Stop, Virtual, Workspace,
 };
+use proptest::prelude::*;
+use rbd_dynamics::Data;
 
 /// Relative ridge weight of the OLS prior toward the nominal model.
 const RIDGE: f64 = 1e-10;
@@ -128,7 +128,7 @@ fn gradient_descent_descends_but_slowly() {
 }
 
 fn chain_theta_of(v: &ChainParams<N>) -> ChainParams<N> {
-    tsc_ident::chain_theta::<Virtual, N>(v)
+    inertial_ident::chain_theta::<Virtual, N>(v)
 }
 
 #[test]

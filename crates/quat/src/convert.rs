@@ -11,7 +11,7 @@
 //! - Axis-angle: `q = [cos(theta/2), sin(theta/2) u]`; the inverse returns `theta` in
 //!   `[0, pi]` (hemisphere `w >= 0`).
 use crate::{Mat3, Quat, Vec3};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 impl<T: Real> Quat<T> {
     /// The rotation matrix `R(q)` (`R v = q (0, v) q^*`); the identity for a zero,

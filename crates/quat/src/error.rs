@@ -16,7 +16,7 @@
 //! degrees); a caller that wants the shortest rotation passes
 //! `desired.same_hemisphere(current)` instead of `desired`.
 use crate::{Quat, Vec3};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// `e_o = eta_d eps - eta eps_d + eps_d x eps` (SPEC eq. 37): the orientation error of
 /// `current` relative to `desired`, world frame; `+r/2` for `current = exp(r) * desired`,

@@ -14,7 +14,7 @@
 //!   global perturbation), `q(t) * exp(w dt)` for a body-frame `w`; the result is
 //!   renormalised so the norm does not drift over millions of steps.
 use crate::{Quat, Vec3};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 impl<T: Real> Quat<T> {
     /// `exp(r)`: the rotation by `|r|` radians about `r/|r|` (`r` is the full rotation

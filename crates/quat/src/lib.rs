@@ -38,7 +38,7 @@ mod slerp;
 pub use error::orientation_error;
 pub use quat::Quat;
 
-/// 3-vector of the workspace scalar (the same type as `tsc_spatial::Vec3`).
+/// 3-vector of the workspace scalar (the same type as `spatial_algebra::Vec3`).
 pub type Vec3<T> = nalgebra::Vector3<T>;
-/// 3x3 matrix of the workspace scalar (the same type as `tsc_spatial::Mat3`).
+/// 3x3 matrix of the workspace scalar (the same type as `spatial_algebra::Mat3`).
 pub type Mat3<T> = nalgebra::Matrix3<T>;

@@ -6,7 +6,7 @@
 //! (Sola 2017, sec. 2.4), 15 multiplications and no matrix.
 use crate::Vec3;
 use core::ops::{Mul, Neg};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A Hamilton quaternion `w + x i + y j + z k`, stored scalar first (`[w, x, y, z]`).
 ///

@@ -6,7 +6,7 @@
 //! small angles too; when `sin(phi)` is too small to divide by, the normalised linear
 //! interpolation is used (their difference is `O(phi^3)`, far below rounding there).
 use crate::Quat;
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 impl<T: Real> Quat<T> {
     /// The orientation a fraction `t` of the way from `self` (`t = 0`) to `other`

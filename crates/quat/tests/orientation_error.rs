@@ -7,8 +7,8 @@ mod common;
 
 use common::{cfg, dist, q32, rotation_vector, unit_quat};
 use core::f64::consts::PI;
+use hamilton_quat::{orientation_error, Quat, Vec3};
 use proptest::prelude::*;
-use tsc_quat::{orientation_error, Quat, Vec3};
 
 /// Integrates `w = -k e_o(q, target(q))` for `steps` steps of `dt`, returning the final `q`
 /// and whether the rotation angle to `desired` never increased.

@@ -8,9 +8,9 @@ mod common;
 
 use common::{axis, cfg, dist, q32, rotation_vector, unit_quat, vector};
 use core::f64::consts::PI;
+use hamilton_quat::{Mat3, Quat, Vec3};
 use nalgebra::{Unit, UnitQuaternion};
 use proptest::prelude::*;
-use tsc_quat::{Mat3, Quat, Vec3};
 
 /// nalgebra's unit quaternion as an independent reference (also Hamilton, stored xyzw).
 fn reference(q: &Quat<f64>) -> UnitQuaternion<f64> {

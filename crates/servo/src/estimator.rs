@@ -12,8 +12,8 @@
 //! `w_c = 2 pi f_c`: it needs no `exp`, lies in `(0, 1]` for every `h > 0`, and tends to the
 //! exact `1 - exp(-w_c h)` for `w_c h << 1`. A cut-off of zero or below (or not finite) means
 //! no filter (`a = 1`).
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
 
 /// Differentiating low-pass velocity estimator.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -35,8 +35,8 @@
 //! (sagging under gravity, brakes, pressure dump) is the hardware interlock's business. The
 //! hold before it brings a moving arm to rest first, with gravity compensation only when
 //! the model is not what failed.
-use tsc_hal::{ActuatorError, SensorError};
-use tsc_scalar::Real;
+use fpu_real::Real;
+use taskspace_hal::{ActuatorError, SensorError};
 
 /// Why a frame was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,12 +3,12 @@
 //! The servo loop does not care which controller runs: it hands the law the controller's
 //! model and workspace, the measured `q`, the estimated `qd`, the reference and the period,
 //! and gets back joint torques and a status. Keeping this a trait (rather than one concrete
-//! controller type) lets firmware run the task-space controllers of `tsc-control` and tests
+//! controller type) lets firmware run the task-space controllers of `taskspace-control` and tests
 //! run a simple joint-space law through the same loop.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_control::{Desired, Status, TaskController, TickInput};
-use tsc_dynamics::{Data, Model};
-use tsc_scalar::Real;
+use rbd_dynamics::{Data, Model};
+use taskspace_control::{Desired, Status, TaskController, TickInput};
 
 /// A control law run once per servo tick.
 pub trait ControlLaw<T: Real, const N: usize> {
@@ -54,7 +54,7 @@ pub trait ControlLaw<T: Real, const N: usize> {
     }
 }
 
-/// The task-space controllers of `tsc-control` as servo-loop laws: the reference is the
+/// The task-space controllers of `taskspace-control` as servo-loop laws: the reference is the
 /// desired task state, the status the controller's flag set; a tick whose torque is the
 /// controller's own fallback (a model or input fault) is unhealthy, so the loop latches.
 impl<T: Real, const N: usize, const M: usize> ControlLaw<T, N> for TaskController<T, N, M> {

@@ -3,9 +3,9 @@
 //! selected control law, adds soft joint limits, saturates the torques and writes them,
 //! keeping a small, documented fault state machine ([`fault`]).
 //!
-//! It owns no hardware: sensors and actuators come in through the `tsc-hal` traits on every
+//! It owns no hardware: sensors and actuators come in through the `taskspace-hal` traits on every
 //! tick, and the controller through the [`ControlLaw`] trait (implemented for the
-//! task-space controllers of `tsc-control` and by any test law). `no_std`, no allocation, no
+//! task-space controllers of `taskspace-control` and by any test law). `no_std`, no allocation, no
 //! panics; generic over `f32`/`f64` and the number of joints.
 //!
 //! | module | what |

@@ -16,8 +16,8 @@
 //! narrower than `2 w` has both zones overlapping: the two terms are summed, which centres
 //! the joint. A position beyond the limit (within the frame check's margin) meets the
 //! repulsion `k (w + |overshoot|)`, growing, until saturation caps it.
+use fpu_real::Real;
 use nalgebra::SVector;
-use tsc_scalar::Real;
 
 /// `tau_limit` and whether any joint lies in its zone (see the module docs).
 pub fn soft_limit_torque<T: Real, const N: usize>(

@@ -11,11 +11,11 @@ use crate::estimator::VelocityEstimator;
 use crate::fault::{Fault, FaultConfig, Flags, FrameFault, Output, ServoState};
 use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
+use fpu_real::{clamp, Real};
 use nalgebra::SVector;
-use tsc_control::safe::gravity_and_damping;
-use tsc_dynamics::{crba, Data, Model};
-use tsc_hal::{Actuators, Clock, SensorFrame, Sensors};
-use tsc_scalar::{clamp, Real};
+use rbd_dynamics::{crba, Data, Model};
+use taskspace_control::safe::gravity_and_damping;
+use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
 /// Configuration of the loop.
 #[derive(Clone, Copy, Debug, PartialEq)]

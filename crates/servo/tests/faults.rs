@@ -1,15 +1,15 @@
-//! The fault model of the servo loop (the tables of `tsc_servo::fault`) with the task-space
+//! The fault model of the servo loop (the tables of `taskspace_servo::fault`) with the task-space
 //! controller 5 on the built-in arm: each detection raises its flag on the tick it happens,
 //! each safe behaviour writes the documented torque, and recovery follows the rules.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 use nalgebra::SVector;
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use rbd_dynamics::{kinematics, rnea, Data, Model};
+use spatial_algebra::{Inertia, Mat3, Vec3};
 use std::cell::Cell;
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController};
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_dynamics::{kinematics, rnea, Data, Model};
-use tsc_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
-use tsc_servo::{Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState};
-use tsc_spatial::{Inertia, Mat3, Vec3};
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_servo::{Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState};
 
 type Law = TaskController<f64, 7, 3>;
 
@@ -101,7 +101,7 @@ impl Rig {
         self.clock.t.set(self.bus.frame.timestamp_us);
     }
 
-    fn tick(&mut self) -> tsc_servo::TickReport<tsc_control::Status, 7> {
+    fn tick(&mut self) -> taskspace_servo::TickReport<taskspace_control::Status, 7> {
         self.servo.tick_timed(&mut self.bus, &mut self.drive, &self.clock, &self.desired)
     }
 
@@ -257,7 +257,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     let rep = r.tick();
     assert!(rep.flags.contains(Flags::JOINT_LIMIT));
     let q_mid = SVector::from([0.0; 7]);
-    let M77 = tsc_dynamics::crba::crba(&m, &mut Data::new(), &q_mid)[(6, 6)];
+    let M77 = rbd_dynamics::crba::crba(&m, &mut Data::new(), &q_mid)[(6, 6)];
     let k = r.servo.faults.limit_stiffness[6];
     assert!((k - (2.0 * std::f64::consts::PI * 5.0).powi(2) * M77).abs() < 1e-9 * k, "{k}");
     let extra = r.drive.last() - plain.drive.last();

@@ -3,10 +3,10 @@
 //! controller adapter.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 use nalgebra::SVector;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_dynamics::{rnea, Data, Model};
-use tsc_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
-use tsc_servo::{ControlLaw, Fault, FrameFault, ServoConfig, ServoLoop, ServoState};
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+use rbd_dynamics::{rnea, Data, Model};
+use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_servo::{ControlLaw, Fault, FrameFault, ServoConfig, ServoLoop, ServoState};
 
 /// `tau = g(q) + K_p (q_d - q) - K_d qd` with a switch to report an unhealthy status.
 struct Pd {
@@ -196,7 +196,7 @@ fn saturation_controller_and_actuator_faults() {
 
 #[test]
 fn task_controller_runs_in_the_loop() {
-    use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController};
+    use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
     let law =
@@ -210,7 +210,7 @@ fn task_controller_runs_in_the_loop() {
     };
     let mut s = ServoLoop::new(model, law, cfg);
     let mut data = Data::new();
-    tsc_dynamics::kinematics::forward_kinematics(&model, &mut data, &q0);
+    rbd_dynamics::kinematics::forward_kinematics(&model, &mut data, &q0);
     let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
     let frame =
         SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };

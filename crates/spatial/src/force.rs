@@ -1,7 +1,7 @@
 //! Spatial force vectors (RBDA sec. 2.3): `{ n, f }`, moment then force.
 use crate::Vec3;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A spatial force: moment `n` about the frame origin and force `f`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

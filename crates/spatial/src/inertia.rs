@@ -5,7 +5,7 @@
 //! `[[I, h×], [h×^T, m 1]]`.
 use crate::{skew, Force, Mat3, Mat6, Motion, Transform, Vec3};
 use core::ops::{Add, AddAssign};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A rigid body's spatial inertia about its frame origin.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 //! ([`Axis::classify`]) so that the coordinate-axis cases, by far the most common in URDFs,
 //! cost a sine and a cosine and no matrix products.
 use crate::{Mat3, Motion, Transform, Vec3};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A joint axis, with the coordinate axes singled out for speed.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -38,7 +38,7 @@ pub type Mat6<T> = nalgebra::Matrix6<T>;
 
 /// The skew-symmetric matrix `a×` with `a× b = a × b`.
 #[inline]
-pub fn skew<T: tsc_scalar::Real>(a: &Vec3<T>) -> Mat3<T> {
+pub fn skew<T: fpu_real::Real>(a: &Vec3<T>) -> Mat3<T> {
     let z = T::zero();
     Mat3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
 }

@@ -3,7 +3,7 @@
 //! Also the motion cross products `crm(m) x` and `crf(m) f` (RBDA sec. 2.9, eqs. 2.31-2.33).
 use crate::{Force, Mat6, Vec3};
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A spatial motion vector: angular velocity `w` and the linear velocity `v` of the body-fixed
 /// point at the frame origin.

@@ -5,7 +5,7 @@
 //! product; no 6x6 matrix is ever formed outside [`Transform::motion_matrix`].
 use crate::{skew, Force, Mat3, Mat6, Motion, Vec3};
 use core::ops::Mul;
-use tsc_scalar::Real;
+use fpu_real::Real;
 
 /// A rigid transform `X_a_b` between two frames (rotation + translation).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 use nalgebra::{Rotation3, Unit, Vector6};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use tsc_spatial::{
+use spatial_algebra::{
     joint_transform, motion_subspace, Axis, Force, Inertia, JointType, Mat3, Mat6, Motion,
     Transform, Vec3,
 };

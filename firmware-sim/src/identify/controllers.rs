@@ -9,8 +9,8 @@ use crate::config::SimConfig;
 use crate::experiment::{Arm, Record, RunResult, RunSpec};
 use crate::models::{GivenModel, ModelChoice};
 use crate::paper::run_all;
-use tsc_dynamics::{crba::crba, Data};
-use tsc_ident::jacobi::eigenvalues;
+use inertial_ident::jacobi::eigenvalues;
+use rbd_dynamics::{crba::crba, Data};
 
 /// The controllers that use `M`.
 pub const CONTROLLERS: [u8; 5] = [3, 4, 6, 7, 8];

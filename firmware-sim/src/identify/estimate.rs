@@ -1,18 +1,18 @@
 //! The estimators, all on the streaming normal equations of the training samples
-//! (`tsc_ident`, SPEC section 5).
+//! (`inertial_ident`, SPEC section 5).
 //!
 //! In: training [`Sample`]s, the arm's kinematics (known: only the 11 parameters per link
 //! are identified) and the nominal parameters. Out: [`Estimates`].
 //!
 //! | estimator | call | prior toward the nominal model |
 //! |---|---|---|
-//! | OLS | `tsc_ident::ols::solve` | ridge on `theta`, `w = rel tr(A) / P` (rank deficiency only) |
+//! | OLS | `inertial_ident::ols::solve` | ridge on `theta`, `w = rel tr(A) / P` (rank deficiency only) |
 //! | virtual parameters | `levenberg_marquardt::<Virtual>`, Gauss-Newton then full Newton; also full Newton from the log-Cholesky solution (below) | MAP: entropic, `gamma = sigma^2 / rho^2` |
 //! | log-Cholesky | `levenberg_marquardt::<LogCholesky>` | the same MAP prior |
 //! | gradient descent (comparison) | `gradient_descent::<Virtual>` | the same MAP prior |
 //!
 //! How many combinations are identifiable is reported: the numerical rank of the
-//! column-equilibrated `Y^T Y` (`tsc_ident::ols::spectrum`).
+//! column-equilibrated `Y^T Y` (`inertial_ident::ols::spectrum`).
 //!
 //! The prior of the consistent estimators, and why its weight is not tiny. Rank is not
 //! the issue on this arm: 52 of 77 combinations are numerically identifiable, but several of
@@ -25,7 +25,7 @@
 //! inertia, on which the task-space controllers 4-8 drift away on the 6-D tasks 7-8 while
 //! every perturbed CAD-like model works. So the prior is a Bayesian one (a MAP estimate):
 //! the nominal link is believed to relative accuracy `rho`, as the entropic divergence
-//! (`tsc_ident::entropic`: frame-invariant, `D ~ 1/2 sum (relative deviation)^2` of the
+//! (`inertial_ident::entropic`: frame-invariant, `D ~ 1/2 sum (relative deviation)^2` of the
 //! pseudo-inertia, a barrier at the consistency boundary) with per-link weight
 //! `gamma = sigma^2 / rho^2`, i.e. `F = 1/2 |Y theta - tau|^2 + sum_j gamma D_j` is
 //! `sigma^2` times the negative log posterior. `sigma^2` is the OLS residual variance per
@@ -34,18 +34,18 @@
 //! rest stays at the nominal. `rho` is chosen by validation ([`Settings::prior_stds`]): each
 //! candidate's log-Cholesky fit predicts a separate validation trajectory (not the training
 //! data, not the held-out test set of the report), the lowest torque RMS wins. The per-link
-//! floor `rel` (`tsc_ident::entropic_prior`) keeps the prior well defined on noise-free data
+//! floor `rel` (`inertial_ident::entropic_prior`) keeps the prior well defined on noise-free data
 //! (`sigma^2 ~ 0`, the tests), where the fits then reach rounding level; friction has a ridge
 //! at `rel`. The three estimators share the objective, so they differ only in their
 //! parametrisation; the problem is convex in `theta` with one minimiser, strictly
 //! consistent, so the virtual and log-Cholesky fits meet there. Each fit follows the
-//! continuation path of `tsc_ident::path` in the floor (from `path_start` to `rel`), which
+//! continuation path of `inertial_ident::path` in the floor (from `path_start` to `rel`), which
 //! keeps the first steps near the nominal model.
 //!
 //! The virtual-parameter fit, and why it has two starts. SPEC section 5 starts it at the
 //! nominal model; on this arm, with a weak prior (noise-free exact data), that start does
 //! not reach the optimum (held-out error `1e-3` where OLS and log-Cholesky reach `1e-9`):
-//! - with the map's second-order term (`FitOptions::second_order`, `tsc_ident`'s default)
+//! - with the map's second-order term (`FitOptions::second_order`, `inertial_ident`'s default)
 //!   Levenberg-Marquardt stalls from the start (cost down by 0.03 % in 1000 iterations): far
 //!   from the optimum the residual is large, so `sum_k r_k d^2 theta_k / dv^2` is large and
 //!   indefinite, and Marquardt's scaling by the Gauss-Newton diagonal (tiny in weakly excited
@@ -62,14 +62,14 @@
 //! term and needs none of this.
 use super::samples::Sample;
 use crate::config::N;
-use tsc_dynamics::regressor::{regressor, Regressor};
-use tsc_dynamics::{Data, Model};
-use tsc_ident::chol::Square;
-use tsc_ident::{
+use inertial_ident::chol::Square;
+use inertial_ident::{
     chain_free, entropic_prior, flatten, gradient_descent, levenberg_marquardt, ols, ChainParams,
     Fit, FitOptions, FitPrior, FitReport, Inconsistent, LinkMap, LogCholesky, NormalEquations,
     Prior, Virtual, Workspace,
 };
+use rbd_dynamics::regressor::{regressor, Regressor};
+use rbd_dynamics::{Data, Model};
 
 /// Stacked parameters of the arm (`11 N`).
 pub const P: usize = 77;
@@ -163,7 +163,7 @@ fn noise_variance(ne: &NormalEquations<N, P>, theta_ols: &[f64; P], rank: usize)
 
 /// The MAP prior: the entropic divergence with per-link weight
 /// `gamma_j = max(sigma^2 / rho^2, gamma_rel_j)` (module docs; `gamma_rel_j` the
-/// data-relative weight `floor` of `tsc_ident::entropic_prior`), ridge on friction at `floor`.
+/// data-relative weight `floor` of `inertial_ident::entropic_prior`), ridge on friction at `floor`.
 fn map_prior<M: LinkMap>(
     ne: &NormalEquations<N, P>,
     v_nom: &ChainParams<N>,
@@ -182,7 +182,7 @@ fn map_prior<M: LinkMap>(
 }
 
 /// Levenberg-Marquardt (Gauss-Newton model) from `v_nom` on the data plus the MAP prior,
-/// along the continuation path of `tsc_ident::path` in the floor (`path_start` down to
+/// along the continuation path of `inertial_ident::path` in the floor (`path_start` down to
 /// `rel`): where the data is weak the MAP weight takes over and the later stages change
 /// nothing; on noise-free data (`sigma ~ 0`) it is the plain path. Returns the fit and the
 /// final prior.

@@ -4,17 +4,19 @@
 //! - Held-out RMS (N m, per joint): `sqrt(mean_k (Y(q_k, qd_k, qdd_k) theta - tau_k)^2)` over
 //!   the test samples (a trajectory the fits never saw), and the relative figure
 //!   `|Y theta - tau| / |tau|` over all joints and samples.
-//! - Per link: `tsc_ident::check_link` (mass, smallest eigenvalue of the COM inertia,
+//! - Per link: `inertial_ident::check_link` (mass, smallest eigenvalue of the COM inertia,
 //!   triangle-inequality margin, smallest eigenvalue of the 4 x 4 pseudo-inertia).
-//! - `M(q)`: `tsc_ident::check_mass_matrix` over `count` postures drawn uniformly within the
+//! - `M(q)`: `inertial_ident::check_mass_matrix` over `count` postures drawn uniformly within the
 //!   joint limits from a seeded stream (the same postures for every model).
 use super::samples::Sample;
 use crate::config::N;
 use crate::noise::Rng;
+use inertial_ident::{
+    check_link, check_mass_matrix, ChainParams, LinkConsistency, MassMatrixCheck,
+};
 use nalgebra::SVector;
-use tsc_dynamics::regressor::{regressor, Regressor};
-use tsc_dynamics::{Data, Model};
-use tsc_ident::{check_link, check_mass_matrix, ChainParams, LinkConsistency, MassMatrixCheck};
+use rbd_dynamics::regressor::{regressor, Regressor};
+use rbd_dynamics::{Data, Model};
 
 /// Held-out prediction error of one model.
 #[derive(Clone, Copy, Debug, PartialEq)]

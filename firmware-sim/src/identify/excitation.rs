@@ -1,7 +1,7 @@
 //! The excitation experiment: a periodic Fourier-series joint trajectory run on the emulated
 //! arm under a joint-space controller, every servo tick recorded.
 //!
-//! Trajectory (Swevers et al. 1997, [`tsc_ident::Fourier`]): `L` = [`HARMONICS`] harmonics of
+//! Trajectory (Swevers et al. 1997, [`inertial_ident::Fourier`]): `L` = [`HARMONICS`] harmonics of
 //! a fundamental period `T` per joint, centred at the middle of each joint's range, with
 //! seeded coefficients `a_il, b_il ~ U(-1, 1) / l` (a spectrum falling with the harmonic, so
 //! the accelerations are not all in the top harmonic), scaled down by
@@ -21,7 +21,7 @@
 //! from the nominal model evaluated on the reference (not computed torque on the measured
 //! state), `tau = ID_nom(q_r, qd_r, qdd_r) + d_nom qd_r + K_p (q_r - q) + K_d (qd_r - qd)`, with
 //! the documented joint gains of the task controllers (`K_qp = 400 M_ii`, `K_qd = 40 M_ii` at
-//! the trajectory centre, `tsc_control::JointGains`). Tracking need not be good: the
+//! the trajectory centre, `taskspace_control::JointGains`). Tracking need not be good: the
 //! regression uses the measured motion, not the reference.
 //!
 //! Recorded per tick: the sensor frame (quantised noisy `q`, load-cell torque), the command,
@@ -32,10 +32,10 @@ use crate::experiment::Arm;
 use crate::noise::Rng;
 use crate::plant::Plant;
 use crate::sensors::{SimActuators, SimSensors};
+use inertial_ident::Fourier;
 use nalgebra::SVector;
-use tsc_dynamics::{crba, rnea, Data, Model};
-use tsc_ident::Fourier;
-use tsc_servo::{ControlLaw, ServoConfig, ServoLoop, ServoState};
+use rbd_dynamics::{crba, rnea, Data, Model};
+use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, ServoState};
 
 /// Harmonics per joint.
 pub const HARMONICS: usize = 5;

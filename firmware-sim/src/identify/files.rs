@@ -1,5 +1,5 @@
 //! Identified models as files in the JSON model format of the fixtures
-//! (`tsc_dynamics::io::json`), and the models the controllers get from them.
+//! (`rbd_dynamics::io::json`), and the models the controllers get from them.
 //!
 //! A model file holds, per joint, `mass`, `com` and `inertia_about_com` (and `viscous`), so
 //! `theta = [m, h, I, d]` (SPEC eq. 44) is written as `m`, `c = h / m` and
@@ -8,7 +8,7 @@
 //! (`Inertia::from_com`, as `Model::new` does), so the model read back from a file is the
 //! model that was identified, bit for bit (JSON numbers round-trip exactly).
 //!
-//! The loader of `tsc_dynamics` refuses what is not physical (a non-positive mass, an
+//! The loader of `rbd_dynamics` refuses what is not physical (a non-positive mass, an
 //! indefinite COM inertia, broken triangle inequalities, negative friction), and so does its
 //! writer. OLS can return exactly that, and the point of `--model ols` is to show what it does
 //! to the controllers. So: a model the strict writer accepts is written by it; one it refuses
@@ -19,16 +19,16 @@
 //! model is built from the original inertias with the refusal reported ([`Loaded::refused`]).
 //! A zero mass cannot be written in this format (`c = h / m`) and is an error.
 use crate::config::N;
+use inertial_ident::ChainParams;
 use nalgebra::Vector3;
-use serde_json::{json, Value};
-use std::path::Path;
-use tsc_dynamics::io::{json as model_json, RobotDescription};
-use tsc_dynamics::robots::{
+use rbd_dynamics::io::{json as model_json, RobotDescription};
+use rbd_dynamics::robots::{
     SARCOS_MASTER_ARM, SARCOS_MASTER_ARM_EE_NAME, SARCOS_MASTER_ARM_JOINT_NAMES,
 };
-use tsc_dynamics::{Model, ModelSpec};
-use tsc_ident::ChainParams;
-use tsc_spatial::{Inertia, Mat3, Vec3};
+use rbd_dynamics::{Model, ModelSpec};
+use serde_json::{json, Value};
+use spatial_algebra::{Inertia, Mat3, Vec3};
+use std::path::Path;
 
 /// Placeholder inertia used while checking everything but the inertias.
 const PLACEHOLDER: ([f64; 3], [[f64; 3]; 3]) =

@@ -16,8 +16,8 @@ use super::samples::Processing;
 use crate::config::N;
 use crate::models::perturb;
 use crate::noise::{Rng, Stream};
-use tsc_dynamics::Model;
-use tsc_ident::FitOptions;
+use inertial_ident::FitOptions;
+use rbd_dynamics::Model;
 
 /// Candidate relative standard deviations `rho` of the nominal model (the MAP prior's
 /// width, [`super::estimate`]): from "the CAD model is good to 30 %" (`0.3`, the bound of the
@@ -41,7 +41,7 @@ pub enum DataSource {
 pub struct Protocol {
     /// Seed (trajectories, noise).
     pub seed: u64,
-    /// `standard` or `quick` (the `tsc-sim identify` flag that selects it).
+    /// `standard` or `quick` (the `taskspace-sim identify` flag that selects it).
     pub name: &'static str,
     /// Training trajectory.
     pub train: ExcitationSpec,

@@ -4,9 +4,9 @@ use super::controllers::Comparison;
 use super::samples::TorqueSource;
 use super::{DataSource, Estimator, Evaluated, Identification};
 use crate::config::N;
+use inertial_ident::LinkConsistency;
+use rbd_dynamics::robots::SARCOS_MASTER_ARM_JOINT_NAMES;
 use std::fmt::Write as _;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM_JOINT_NAMES;
-use tsc_ident::LinkConsistency;
 
 /// Relative tolerance of the consistency verdicts (of the largest principal moment).
 const TOL: f64 = 1e-12;

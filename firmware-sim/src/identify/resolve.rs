@@ -4,10 +4,10 @@ use super::{evaluate, files, write, Estimator, Protocol, DEFAULT_SEED, TAG};
 use crate::config::SimConfig;
 use crate::experiment::arm;
 use crate::models::{GivenModel, ModelChoice};
+use inertial_ident::model_params;
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::path::Path;
 use std::time::Instant;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_ident::model_params;
 
 /// The model file of `e` in `out` if it exists and comes from this version ([`TAG`]).
 pub fn cached(out: &Path, e: Estimator) -> Option<files::Loaded> {

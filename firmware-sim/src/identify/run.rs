@@ -9,9 +9,9 @@ use super::{
 };
 use crate::config::{SimConfig, N};
 use crate::experiment::Arm;
+use inertial_ident::{model_params, ChainParams};
+use rbd_dynamics::Model;
 use std::time::Instant;
-use tsc_dynamics::Model;
-use tsc_ident::{model_params, ChainParams};
 
 fn summary(rec: &Recording, samples: &[Sample]) -> RecordSummary {
     RecordSummary {
@@ -108,10 +108,10 @@ pub fn identify_recorded(
     }
     let label = format!("virtual, from the nominal ({:?})", est.virt_nominal.report.stop);
     let theta = est.virt_nominal.theta;
-    named.push((label, theta, tsc_ident::with_params(&arm.truth, &theta)));
+    named.push((label, theta, inertial_ident::with_params(&arm.truth, &theta)));
     if let Some(gd) = &est.gd {
         let label = format!("gradient descent ({} it.)", gd.report.iterations);
-        named.push((label, gd.theta, tsc_ident::with_params(&arm.truth, &gd.theta)));
+        named.push((label, gd.theta, inertial_ident::with_params(&arm.truth, &gd.theta)));
     }
     let thetas: Vec<ChainParams<N>> = named.iter().map(|n| n.1).collect();
     let held = evaluate::held_out(&arm.truth, &test, &thetas);

@@ -1,11 +1,11 @@
-//! `tsc-firmware-m3`: the eight controllers at task dimension `M = 3` through the servo
-//! loop, checked against the host's torques (see [`tsc_firmware::app`]).
+//! `taskspace-firmware-m3`: the eight controllers at task dimension `M = 3` through the servo
+//! loop, checked against the host's torques (see [`taskspace_firmware::app`]).
 #![no_std]
 #![no_main]
 
 use core::mem::MaybeUninit;
 use cortex_m_rt::entry;
-use tsc_firmware::{app, replay::Servo};
+use taskspace_firmware::{app, replay::Servo};
 
 #[entry]
 fn main() -> ! {

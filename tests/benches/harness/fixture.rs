@@ -1,7 +1,7 @@
 //! The Pinocchio fixture files of `tests/fixtures` (schema in its README), read with
-//! `tsc_dynamics::io::json`, for benches that need the real arms and reference values.
-use tsc_dynamics::io::json::{load_fixture, FixtureState};
-use tsc_dynamics::ModelSpec;
+//! `rbd_dynamics::io::json`, for benches that need the real arms and reference values.
+use rbd_dynamics::io::json::{load_fixture, FixtureState};
+use rbd_dynamics::ModelSpec;
 
 /// Reads `tests/fixtures/<robot>_public.json`: the model and its reference states.
 pub fn load(robot: &str) -> (ModelSpec<7>, Vec<FixtureState>) {

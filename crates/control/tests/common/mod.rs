@@ -5,12 +5,14 @@
 
 use nalgebra::{SMatrix, SVector, Vector6};
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
-use tsc_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput, TickOutput};
-use tsc_dynamics::{
+use rbd_dynamics::{
     aba::aba, kinematics::forward_kinematics, robots::SARCOS_MASTER_ARM, state::compute_all, Data,
     Model,
 };
-use tsc_spatial::Vec3;
+use spatial_algebra::Vec3;
+use taskspace_control::{
+    Config, ControllerKind, Desired, Quat, TaskController, TickInput, TickOutput,
+};
 
 pub type V7 = SVector<f64, 7>;
 
@@ -128,7 +130,7 @@ pub fn run<const M: usize>(
             ctrl.tick(plant, &mut data, &TickInput { q, qd, desired: d }, dt);
         assert!(out.tau.iter().all(|x| x.is_finite()));
         let (p, a) = ee_pose(plant, &q);
-        let e_o = tsc_quat::orientation_error(&a, &d.quat.same_hemisphere(&a)).norm();
+        let e_o = hamilton_quat::orientation_error(&a, &d.quat.same_hemisphere(&a)).norm();
         log.push((t, (d.p - p).norm(), e_o, out.status.bits()));
         rk4(plant, &mut pdata, &mut q, &mut qd, &out.tau, dt);
     }
@@ -191,7 +193,7 @@ impl<const M: usize> Dense<M> {
     pub fn xdd_r(&self, d: &Desired<f64>, kp: f64, kd: f64, ko: f64, kwo: f64) -> SVector<f64, M> {
         let lin = d.p_ddot + (d.p_dot - self.xd.fixed_rows::<3>(0)) * kd + (d.p - self.p) * kp;
         let a_d = d.quat.normalize().same_hemisphere(&self.quat);
-        let e_o = tsc_quat::orientation_error(&self.quat, &a_d);
+        let e_o = hamilton_quat::orientation_error(&self.quat, &a_d);
         let ang = d.w_dot + (d.w - self.xd.fixed_rows::<3>(3)) * kwo - e_o * ko;
         let v = Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
         v.fixed_rows::<M>(0).into_owned()
@@ -201,7 +203,7 @@ impl<const M: usize> Dense<M> {
     pub fn xd_r(&self, d: &Desired<f64>, kp: f64, ko: f64) -> SVector<f64, M> {
         let lin = d.p_dot + (d.p - self.p) * kp;
         let a_d = d.quat.normalize().same_hemisphere(&self.quat);
-        let ang = d.w - tsc_quat::orientation_error(&self.quat, &a_d) * ko;
+        let ang = d.w - hamilton_quat::orientation_error(&self.quat, &a_d) * ko;
         let v = Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
         v.fixed_rows::<M>(0).into_owned()
     }

@@ -8,16 +8,16 @@
 //! `cargo fmt` never rewrites a generated file and the byte-for-byte staleness test holds.
 //!
 //! [`Request`] is the command line of `cargo xtask codegen-model` (which runs the
-//! `tsc-model codegen` binary of this crate): [`USAGE`] documents it, and
+//! `rbd-model codegen` binary of this crate): [`USAGE`] documents it, and
 //! [`Request::command`] is the canonical command quoted in a generated file's header.
 use super::{urdf, DynDescription, LoadError};
 use crate::model::JointSpec;
 use core::fmt::Write;
+use spatial_algebra::JointType;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
-use tsc_spatial::JointType;
 
 /// Command-line help of `codegen-model`.
 pub const USAGE: &str = "usage: cargo xtask codegen-model --urdf FILE --ee FRAME [--name NAME] \
@@ -28,8 +28,8 @@ pub const USAGE: &str = "usage: cargo xtask codegen-model --urdf FILE --ee FRAME
   --name NAME         constant name (default: the robot name in upper case)
   --out FILE          write there instead of standard output
   --lock JOINT=VALUE  lock a moving joint off the chain at VALUE (default: all at 0)
-  --crate PATH        path of tsc-dynamics in the generated code (default tsc_dynamics;
-                      `crate` for models inside tsc-dynamics)";
+  --crate PATH        path of rbd-dynamics in the generated code (default rbd_dynamics;
+                      `crate` for models inside rbd-dynamics)";
 
 /// One `codegen-model` invocation.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,7 +44,7 @@ pub struct Request {
     pub out: Option<String>,
     /// Joints locked at given values.
     pub locked: Vec<(String, f64)>,
-    /// Path of tsc-dynamics in the generated code.
+    /// Path of rbd-dynamics in the generated code.
     pub crate_path: String,
 }
 
@@ -57,7 +57,7 @@ impl Request {
             name: None,
             out: None,
             locked: vec![],
-            crate_path: "tsc_dynamics".to_string(),
+            crate_path: "rbd_dynamics".to_string(),
         };
         let mut it = args.iter();
         while let Some(flag) = it.next() {
@@ -99,7 +99,7 @@ impl Request {
         for (j, q) in &self.locked {
             let _ = write!(c, " --lock {j}={q}");
         }
-        if self.crate_path != "tsc_dynamics" {
+        if self.crate_path != "rbd_dynamics" {
             let _ = write!(c, " --crate {}", self.crate_path);
         }
         if let Some(o) = &self.out {
@@ -130,7 +130,7 @@ pub struct Options<'a> {
     /// Name of the constant, e.g. `PANDA` (see [`is_const_name`]).
     pub const_name: &'a str,
     /// Path of the dynamics crate as seen from the generated module: `crate` inside
-    /// tsc-dynamics, `tsc_dynamics` elsewhere.
+    /// rbd-dynamics, `rbd_dynamics` elsewhere.
     pub crate_path: &'a str,
     /// Where the description came from, e.g. `tests/fixtures/panda.urdf`.
     pub source: &'a str,
@@ -224,7 +224,7 @@ pub fn rust_source(desc: &DynDescription, opt: &Options<'_>) -> String {
         "//! Do not edit: a test regenerates this file and compares it byte for byte."
     );
     let _ = writeln!(out, "use {}::{{JointSpec, ModelSpec}};", opt.crate_path);
-    let _ = writeln!(out, "use tsc_spatial::JointType;");
+    let _ = writeln!(out, "use spatial_algebra::JointType;");
     let _ = writeln!(out);
     let _ = writeln!(out, "/// Names of the joints of [`{name}`], base first.");
     let _ = writeln!(out, "#[rustfmt::skip]");

@@ -31,11 +31,11 @@ use super::{read_text, write_text, DynDescription, Format, LoadError, RobotDescr
 use super::{rpy_to_rot, UNLIMITED};
 use crate::model::JointSpec;
 use serde::{Deserialize, Serialize};
+use spatial_algebra::JointType;
 use std::format;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
-use tsc_spatial::JointType;
 
 const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 

@@ -28,10 +28,10 @@ pub mod urdf;
 
 use crate::model::{JointSpec, Model, ModelError, ModelSpec};
 use core::fmt;
+use spatial_algebra::Mat3;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
-use tsc_spatial::Mat3;
 
 /// Stand-in for "no limit" (position, velocity or torque), since a [`ModelSpec`] holds only
 /// finite numbers: `1e9` is far beyond any physical arm and still finite, and exact, in `f32`.

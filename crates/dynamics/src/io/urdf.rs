@@ -27,12 +27,12 @@
 use super::{is_physical_inertia, rpy_to_rot};
 use super::{read_text, DynDescription, Format, LoadError, RobotDescription, GRAVITY, UNLIMITED};
 use crate::model::JointSpec;
+use spatial_algebra::{joint_transform, Axis, JointType, Mat3, Transform, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
-use tsc_spatial::{joint_transform, Axis, JointType, Mat3, Transform, Vec3};
 use urdf_rs::JointType as UJ;
 
 fn mat3(r: &[[f64; 3]; 3]) -> Mat3<f64> {

@@ -71,7 +71,7 @@
 //! | torque limits | 150 / 80 / 30 / 25 N m | assumption: supply pressure x vane area of such actuators, about 4.6 times the 32.3 N m that gravity needs at the shoulder with the arm horizontal in front |
 //! | viscous friction | 2.0 / 1.5 / 0.5 N m s/rad | assumption: seal and valve damping of hydraulic actuators |
 use crate::model::{JointSpec, ModelSpec};
-use tsc_spatial::JointType;
+use spatial_algebra::JointType;
 
 /// Body mass of the reference person (kg); segment masses are de Leva's fractions of it.
 pub const BODY_MASS: f64 = 75.0;

@@ -5,12 +5,12 @@
 //! rotation/flexion/abduction, hanging down at `q = 0`); its inertias have off-diagonal
 //! terms so that no parameter is zero by symmetry.
 #![allow(non_snake_case)]
+use inertial_ident::{model_params, ChainParams, Fourier, NormalEquations};
 use nalgebra::SVector;
 use proptest::test_runner::{Config, RngSeed};
-use tsc_dynamics::regressor::{regressor, Regressor};
-use tsc_dynamics::{rnea::rnea, Data, JointSpec, Model, ModelSpec};
-use tsc_ident::{model_params, ChainParams, Fourier, NormalEquations};
-use tsc_spatial::JointType;
+use rbd_dynamics::regressor::{regressor, Regressor};
+use rbd_dynamics::{rnea::rnea, Data, JointSpec, Model, ModelSpec};
+use spatial_algebra::JointType;
 
 /// Joints.
 pub const N: usize = 7;

@@ -1,7 +1,7 @@
-//! Shared proptest configuration and strategies for the tsc-quat integration tests.
+//! Shared proptest configuration and strategies for the hamilton-quat integration tests.
+use hamilton_quat::{Quat, Vec3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use tsc_quat::{Quat, Vec3};
 
 /// Deterministic: fixed seed, no persistence files.
 pub fn cfg(cases: u32) -> Config {

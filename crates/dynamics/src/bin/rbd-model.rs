@@ -1,12 +1,12 @@
-//! `tsc-model codegen [flags]`: writes a `const` Rust model of a URDF chain (run it as
+//! `rbd-model codegen [flags]`: writes a `const` Rust model of a URDF chain (run it as
 //! `cargo xtask codegen-model [flags]`; the flags are in
-//! [`tsc_dynamics::io::codegen::USAGE`]).
+//! [`rbd_dynamics::io::codegen::USAGE`]).
 //!
 //! Every failure (bad flags, a missing or unreadable file, a malformed, truncated or
 //! inconsistent URDF) is one line `error: ...` naming the problem on standard error and exit
 //! status 2; `--help` prints the usage.
+use rbd_dynamics::io::codegen::{Request, USAGE};
 use std::process::ExitCode;
-use tsc_dynamics::io::codegen::{Request, USAGE};
 
 fn run(args: &[String]) -> Result<(), String> {
     let Some(("codegen", flags)) = args.split_first().map(|(c, f)| (c.as_str(), f)) else {

@@ -1,22 +1,22 @@
-//! `tsc-sim`: the benchmark, single runs, the compliance experiment and the identification
-//! on the emulated arm. See `tsc-sim --help`; `cargo xtask paper | sim | compliance |
+//! `taskspace-sim`: the benchmark, single runs, the compliance experiment and the identification
+//! on the emulated arm. See `taskspace-sim --help`; `cargo xtask paper | sim | compliance |
 //! identify` call it in release mode.
 //!
 //! Identified models (`--model identified|ols|log_cholesky|file:PATH`, the default being
 //! `identified`) are resolved before any run, from `OUT/identified/` or by identifying
-//! first (`tsc_firmware_sim::identify::resolve_model`).
+//! first (`taskspace_sim::identify::resolve_model`).
+use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
-use tsc_dynamics::robots::SARCOS_MASTER_ARM;
-use tsc_firmware_sim::cli::{parse, Command, IdentifyOptions, SimOptions, USAGE};
-use tsc_firmware_sim::compliance::compliance;
-use tsc_firmware_sim::config::SimConfig;
-use tsc_firmware_sim::experiment::{arm, log_csv, run, Record, RunSpec};
-use tsc_firmware_sim::identify::{self, controllers, resolve_model, Protocol};
-use tsc_firmware_sim::models::ModelChoice;
-use tsc_firmware_sim::paper::paper;
-use tsc_firmware_sim::plot::{write_panels, Panel};
+use taskspace_sim::cli::{parse, Command, IdentifyOptions, SimOptions, USAGE};
+use taskspace_sim::compliance::compliance;
+use taskspace_sim::config::SimConfig;
+use taskspace_sim::experiment::{arm, log_csv, run, Record, RunSpec};
+use taskspace_sim::identify::{self, controllers, resolve_model, Protocol};
+use taskspace_sim::models::ModelChoice;
+use taskspace_sim::paper::paper;
+use taskspace_sim::plot::{write_panels, Panel};
 
 /// The documented configuration, with the ideal-case switches applied.
 fn config(noiseless: bool, frictionless: bool) -> SimConfig {
@@ -139,7 +139,7 @@ fn main() -> ExitCode {
         Command::Sim(o) => sim(&o),
         Command::Faults(o) => {
             let cfg = config(false, false);
-            arm(&cfg).and_then(|a| tsc_firmware_sim::faults::main(&o, &cfg, &a))
+            arm(&cfg).and_then(|a| taskspace_sim::faults::main(&o, &cfg, &a))
         }
         Command::Identify(o) => identify_cmd(&o),
         Command::Paper(mut o) => {
