@@ -12,9 +12,15 @@ pub fn root() -> PathBuf {
 
 /// Runs `cargo ARGS` in the workspace root; an error names the failed command.
 pub fn cargo(args: &[&str]) -> Result<(), String> {
+    cargo_env(args, &[])
+}
+
+/// [`cargo`] with extra environment variables `(name, value)`.
+pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(root())
         .status()
         .map_err(|e| format!("could not start `{cargo}`: {e}"))?;

@@ -2,8 +2,9 @@
 //! the crate that does the work (in release builds) and only parses its own few flags.
 //!
 //! Commands:
-//! - `test`: fmt check, clippy `-D warnings` on all targets, all tests, and a release build of
-//!   every library crate for `thumbv7em-none-eabihf` (the README's test command).
+//! - `test`: fmt check, clippy `-D warnings` on all targets, all tests, docs with
+//!   `-D warnings`, `cargo package` of every library crate, a release build of each for
+//!   `thumbv7em-none-eabihf` and the firmware in QEMU (the README's test command, `test.rs`).
 //! - `paper`, `sim`, `compliance`, `identify`: the benchmark experiment, single runs, the push
 //!   experiment and the identification of the arm's parameters (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers`: timing harnesses of the `tests` package.
@@ -19,7 +20,8 @@ mod test;
 const USAGE: &str = "usage: cargo xtask <command> [args]
 
 commands:
-  test                         fmt, clippy, tests, thumbv7em builds (what CI runs)
+  test [--no-thumb]            fmt, clippy, tests, docs, packages, thumbv7em builds,
+                               firmware (what CI runs)
   paper [flags]                8 controllers x 8 tasks x 3 seeds on the built-in arm
   sim --controller N --task K  one run, CSV log and plot
   faults [flags]               fault injection scenarios: results/faults.md

@@ -1,16 +1,24 @@
 //! `cargo xtask test`: every check CI runs, in the order that fails fastest.
 //!
 //! 1. `cargo fmt --check`; 2. clippy with `-D warnings` on all targets and features;
-//! 3. all tests of the workspace (std features on, so loaders and fixtures are covered);
-//! 4. a release build of every crate under `crates/` for `thumbv7em-none-eabihf` with its
+//! 3. all tests of the workspace, doctests included (std features on, so loaders and
+//!    fixtures are covered; `taskspace-tests` also checks the README's copies of `results/`);
+//! 4. `cargo doc --no-deps` of the workspace with `RUSTDOCFLAGS=-D warnings` (broken
+//!    intra-doc links, bad code blocks);
+//! 5. `cargo package` of every crate under `crates/`: each is packaged as it would be
+//!    published and the package is built on its own files (the others resolved from the
+//!    packages just made), so a missing file or version fails here and not on upload;
+//! 6. a release build of every crate under `crates/` for `thumbv7em-none-eabihf` with its
 //!    default features (and `taskspace-control` with `numerical-derivatives`), proving they need
 //!    neither `std` nor `alloc`;
-//! 5. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
+//! 7. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
 //!    `cargo xtask firmware --strict` (the images in QEMU, torques checked against the host,
 //!    the instruction, stack and flash budgets enforced) when
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
-//!    error when `CI` is set and a skip otherwise. `--no-thumb` skips steps 4 and 5.
-use crate::cargo::{cargo, cargo_test, root};
+//!    error when `CI` is set and a skip otherwise.
+//!
+//! `--no-thumb` skips steps 6 and 7 (a quicker local loop without the embedded target).
+use crate::cargo::{cargo, cargo_env, cargo_test, root};
 
 /// The embedded target every library crate must build for.
 const THUMB: &str = "thumbv7em-none-eabihf";
@@ -33,7 +41,7 @@ fn library_crates() -> Result<Vec<String>, String> {
     Ok(names)
 }
 
-/// Runs the whole suite; `--no-thumb` skips step 4 (for a quick local loop).
+/// Runs the whole suite; `--no-thumb` skips steps 6 and 7.
 pub fn run(args: &[String]) -> Result<(), String> {
     let mut thumb = true;
     for a in args {
@@ -45,8 +53,20 @@ pub fn run(args: &[String]) -> Result<(), String> {
     cargo(&["fmt", "--all", "--check"])?;
     cargo(&["clippy", "--workspace", "--all-targets", "--all-features", "--", "-D", "warnings"])?;
     let counts = cargo_test(&["test", "--workspace", "--all-features"])?;
+    cargo_env(
+        &["doc", "--no-deps", "--workspace", "--all-features"],
+        &[("RUSTDOCFLAGS", "-D warnings")],
+    )?;
+    let crates = library_crates()?;
+    // `--allow-dirty`: the check is that the crates package and build, not that the work
+    // tree is committed.
+    let mut package = vec!["package", "--allow-dirty"];
+    for c in &crates {
+        package.extend(["-p", c.as_str()]);
+    }
+    cargo(&package)?;
+    println!("cargo package ok: {}", crates.join(", "));
     if thumb {
-        let crates = library_crates()?;
         let mut args = vec!["build", "--release", "--target", THUMB];
         for c in &crates {
             args.extend(["-p", c.as_str()]);

@@ -1,8 +1,8 @@
-//! The eight task-space controllers of SPEC sec. 3 for redundant arms, with null-space
-//! resolution and quaternion orientation feedback (SPEC sec. 4); `no_std`, allocation-free,
-//! generic over `f32`/`f64`, the number of joints `N` and the task dimension `M` (3:
-//! position, 6: position and orientation).
+#![doc = include_str!("../README.md")]
 //!
+//! # Use
+//!
+//! The controllers are those of SPEC sec. 3 (null space and orientation: SPEC sec. 4).
 //! A servo loop owns a [`TaskController`] per arm, [`engage`](TaskController::engage)s it
 //! at the measured state and calls [`tick`](TaskController::tick) once per period with
 //! the measured `q, qd` and the desired task state; it gets torques and a [`Status`].

@@ -1,5 +1,8 @@
-//! Rigid-body dynamics of serial (and tree-structured) chains, after Featherstone's *Rigid
-//! Body Dynamics Algorithms* (RBDA, 2008), in the Model/Data split of Pinocchio.
+#![doc = include_str!("../README.md")]
+//!
+//! # Algorithms
+//!
+//! After R. Featherstone, *Rigid Body Dynamics Algorithms* (RBDA), Springer, 2008.
 //!
 //! `no_std`, allocation-free, generic over `f32`/`f64` and the number of joints `N`. The
 //! algorithms never panic: non-finite input propagates to non-finite output, which callers

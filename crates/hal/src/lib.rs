@@ -1,5 +1,8 @@
-//! Hardware interface of a joint-torque-controlled arm: what the servo loop needs from the
-//! hardware, as three small traits, and nothing else.
+#![doc = include_str!("../README.md")]
+//!
+//! # The traits
+//!
+//! What the servo loop needs from the hardware, and nothing else:
 //!
 //! - [`Sensors`]: one [`SensorFrame`] per servo tick: joint positions `q` (N, rad or m),
 //!   optionally measured joint torques (load cells, N m or N), a sequence number and a

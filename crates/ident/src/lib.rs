@@ -1,8 +1,8 @@
-//! Physically consistent identification of the rigid-body parameters of a serial chain from
-//! joint torques (SPEC section 5): `no_std`, allocation-free, fixed size, so that the
-//! accumulation (and, memory permitting, the fits) can run on the controller itself.
+#![doc = include_str!("../README.md")]
 //!
-//! Data flow: samples `(q, qd, qdd, tau)` -> [`rbd_dynamics::regressor::regressor`] ->
+//! # Method
+//!
+//! The problem is that of SPEC section 5. Data flow: samples `(q, qd, qdd, tau)` -> [`rbd_dynamics::regressor::regressor`] ->
 //! [`NormalEquations`] (`Y^T Y`, `Y^T tau`; streaming, `f64`) -> one of three estimators,
 //! all minimising `|Y theta - tau|^2` plus a small prior toward a nominal model that fixes
 //! the directions the data cannot see (the regressor is rank deficient: 52 of 77 for the

@@ -1,6 +1,8 @@
-//! Hamilton unit quaternions for end-effector orientation, and the quaternion orientation error.
+#![doc = include_str!("../README.md")]
 //!
-//! Conventions (pinned by the tests of this crate):
+//! # Conventions
+//!
+//! Pinned by the tests of this crate:
 //! - [`Quat`] is a **Hamilton** quaternion `q = w + x i + y j + z k` with `i j = k`, stored
 //!   and exchanged in the order **`[w, x, y, z]`** (scalar first; Siciliano's `[eta, eps]`).
 //!   Note that nalgebra's `Quaternion::coords` is `[x, y, z, w]`: convert with

@@ -1,4 +1,6 @@
-//! The scalar type of the whole workspace.
+#![doc = include_str!("../README.md")]
+//!
+//! # Design
 //!
 //! Every numeric crate is generic over [`Real`], implemented for `f32` and `f64`. It extends
 //! nalgebra's `RealField` (so fixed-size nalgebra matrices work with it) with the handful of

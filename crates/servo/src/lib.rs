@@ -1,12 +1,8 @@
-//! The servo loop that firmware links: per tick it reads the joint sensors, rejects bad
-//! frames, estimates joint velocities (causal difference + first-order low-pass), runs the
-//! selected control law, adds soft joint limits, saturates the torques and writes them,
-//! keeping a small, documented fault state machine ([`fault`]).
+#![doc = include_str!("../README.md")]
 //!
-//! It owns no hardware: sensors and actuators come in through the `taskspace-hal` traits on every
-//! tick, and the controller through the [`ControlLaw`] trait (implemented for the
-//! task-space controllers of `taskspace-control` and by any test law). `no_std`, no allocation, no
-//! panics; generic over `f32`/`f64` and the number of joints.
+//! # Modules
+//!
+//! The fault model is documented in [`fault`]; a controller plugs in through [`ControlLaw`].
 //!
 //! | module | what |
 //! |---|---|

@@ -1,6 +1,10 @@
-//! Spatial vector algebra after Featherstone, *Rigid Body Dynamics Algorithms* (RBDA, 2008), ch. 2.
+#![doc = include_str!("../README.md")]
 //!
-//! Conventions (pinned by the tests of this crate):
+//! # Conventions
+//!
+//! Reference: R. Featherstone, *Rigid Body Dynamics Algorithms* (RBDA), Springer, 2008, ch. 2.
+//!
+//! Pinned by the tests of this crate:
 //! - A spatial vector is two named 3-vectors, never a bare 6-array: [`Motion`] `{ w, v }`
 //!   (angular velocity, linear velocity of the body point at the frame origin) and [`Force`]
 //!   `{ n, f }` (moment about the origin, force). Where a 6-array is needed the order is
