@@ -85,6 +85,8 @@ pub fn cargo_test(args: &[&str]) -> Result<TestCounts, String> {
 }
 
 /// Runs binary `bin` of package `pkg` in release with `features`, passing `sub` and `rest`.
+/// The binary reports its own errors (one `error: ...` line), so when it fails the task
+/// runner exits with its status and adds nothing.
 pub fn run_bin(
     pkg: &str,
     bin: &str,
@@ -100,5 +102,15 @@ pub fn run_bin(
     args.push("--");
     args.push(sub);
     args.extend(rest.iter().map(String::as_str));
-    cargo(&args)
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        .args(&args)
+        .current_dir(root())
+        .status()
+        .map_err(|e| format!("could not start `{cargo}`: {e}"))?;
+    match status.code() {
+        Some(0) => Ok(()),
+        Some(code) => std::process::exit(code),
+        None => Err(format!("`cargo {}` failed ({status})", args.join(" "))),
+    }
 }

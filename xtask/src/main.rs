@@ -9,6 +9,8 @@
 //!   experiment and the identification of the arm's parameters (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers`: timing harnesses of the `tests` package.
 //! - `codegen-model`: const Rust model from a URDF (`rbd-model` of `rbd-dynamics`).
+//! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
+//!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
 //!   stack, flash (`firmware.rs`).
 use std::process::ExitCode;
@@ -32,6 +34,8 @@ commands:
   bench dynamics|controllers   timing harnesses (median ns per call)
   codegen-model --urdf FILE --ee FRAME [--name NAME] [--out FILE]
                                const Rust model for firmware
+  dynamics --model FILE [--ee FRAME] --states FILE --out FILE
+                               tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
   firmware [--strict]          Cortex-M4F image in QEMU: instructions/tick, stack, flash
   help                         this text";
 
@@ -47,6 +51,7 @@ fn main() -> ExitCode {
             cargo::run_bin("taskspace-sim", "taskspace-sim", &[], cmd, rest)
         }
         "codegen-model" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "codegen", rest),
+        "dynamics" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "dynamics", rest),
         "bench" => bench(rest),
         "firmware" => firmware::run(rest),
         "help" | "-h" | "--help" => {

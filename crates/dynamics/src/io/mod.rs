@@ -23,6 +23,8 @@
 //! `Rz(yaw) Ry(pitch) Rx(roll)`. Missing limits become [`UNLIMITED`].
 
 pub mod codegen;
+pub mod evaluate;
+pub mod file;
 pub mod json;
 pub mod urdf;
 
@@ -127,6 +129,23 @@ pub enum LoadError {
     MissingFrame {
         /// The requested name.
         name: String,
+    },
+    /// A URDF was given without naming its end-effector frame.
+    NoFrameGiven {
+        /// The path as given.
+        path: String,
+    },
+    /// A file that is neither a URDF nor a JSON model.
+    UnknownFormat {
+        /// The path as given.
+        path: String,
+    },
+    /// A JSON model's end-effector frame is not the one requested.
+    OtherFrame {
+        /// The requested name.
+        requested: String,
+        /// The frame the file describes.
+        found: String,
     },
     /// The end-effector frame's parent is not one of the joints.
     BadEndEffector {
@@ -252,6 +271,17 @@ impl fmt::Display for LoadError {
                 write!(f, "non-finite number (NaN or infinite) in {location}")
             }
             MissingFrame { name } => write!(f, "end-effector frame `{name}` not found"),
+            NoFrameGiven { path } => {
+                write!(f, "{path} is a URDF: name its end-effector link with `--ee FRAME`")
+            }
+            UnknownFormat { path } => write!(
+                f,
+                "{path} is neither a URDF (XML) nor a JSON model (name it .urdf or .json)"
+            ),
+            OtherFrame { requested, found } => write!(
+                f,
+                "end-effector frame `{requested}` requested, but the model's frame is `{found}`"
+            ),
             BadEndEffector { name, parent } => {
                 write!(f, "end-effector frame `{name}`: parent joint {parent} does not exist")
             }
