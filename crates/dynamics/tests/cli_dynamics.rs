@@ -2,7 +2,7 @@
 //! - on the Panda URDF (`panda_hand_tcp`) and the iiwa model JSON (and the other file of each
 //!   arm) it reproduces every field of the Pinocchio fixtures within 1e-10, per entry
 //!   `|x - ref| <= 1e-10 max(1, |ref|)`;
-//! - for chains of 1 to 6 joints (the iiwa's first joints) its output is self-consistent:
+//! - for chains of 1 to 6 joints (the iiwa's first joints, and `testarm6.urdf`) its output is self-consistent:
 //!   `M a + nle = tau`, `M qdd + nle = tau_rand`, `J v = ee_vel_lwa`;
 //! - bad flags, files and states give exit status 2 and one line `error: ...` naming the
 //!   problem.
@@ -132,29 +132,37 @@ fn matvec(m: &[f64], x: &[f64]) -> Vec<f64> {
     (0..m.len() / n).map(|r| (0..n).map(|c| m[r * n + c] * x[c]).sum()).collect()
 }
 
+/// `M a + nle = tau`, `M qdd + nle = tau_rand` and `J v = ee_vel_lwa` for every state.
+fn self_consistent(out: &[Value], n: usize) {
+    assert_eq!(out.len(), 10);
+    for s in out {
+        let get = |f: &str| numbers(&s[f]);
+        let (m, nle) = (get("M"), get("nle"));
+        assert_eq!((m.len(), get("J_ee_lwa").len()), (n * n, 6 * n));
+        for (lhs, rhs) in [("a", "tau"), ("qdd", "tau_rand")] {
+            let ma = matvec(&m, &get(lhs));
+            for i in 0..n {
+                let e = (ma[i] + nle[i] - get(rhs)[i]).abs();
+                assert!(e < 1e-9 * get(rhs)[i].abs().max(1.0), "n={n} {lhs}: {e}");
+            }
+        }
+        let jv = matvec(&get("J_ee_lwa"), &get("v"));
+        for (a, b) in jv.iter().zip(get("ee_vel_lwa")) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}
+
 #[test]
 fn every_dof_from_1_to_6_is_self_consistent() {
     for n in 1..=6 {
         let (model, states) = truncated_iiwa(n);
-        let out = dynamics(&model, None, &states, &format!("out{n}"));
-        assert_eq!(out.len(), 10);
-        for s in &out {
-            let get = |f: &str| numbers(&s[f]);
-            let (m, nle) = (get("M"), get("nle"));
-            assert_eq!((m.len(), get("J_ee_lwa").len()), (n * n, 6 * n));
-            for (lhs, rhs) in [("a", "tau"), ("qdd", "tau_rand")] {
-                let ma = matvec(&m, &get(lhs));
-                for i in 0..n {
-                    let e = (ma[i] + nle[i] - get(rhs)[i]).abs();
-                    assert!(e < 1e-9 * get(rhs)[i].abs().max(1.0), "n={n} {lhs}: {e}");
-                }
-            }
-            let jv = matvec(&get("J_ee_lwa"), &get("v"));
-            for (a, b) in jv.iter().zip(get("ee_vel_lwa")) {
-                assert!((a - b).abs() < 1e-12);
-            }
-        }
+        self_consistent(&dynamics(&model, None, &states, &format!("out{n}")), n);
     }
+    // The project's 6-DOF test arm, from its URDF.
+    let (_, states) = truncated_iiwa(6);
+    let arm = fixture("testarm6.urdf");
+    self_consistent(&dynamics(&arm, Some("tool"), &states, "testarm6"), 6);
 }
 
 /// Asserts the failure shape (status 2, one `error:` line, nothing on stdout, no panic) and
