@@ -23,8 +23,14 @@ fn testarm6_matches_its_header() {
     kinematics::forward_kinematics(&model, &mut d, &SVector::zeros());
     let p = d.oX_ee.trans;
     assert!(p.x.abs() < 1e-12 && p.y.abs() < 1e-12 && (p.z - 1.38).abs() < 1e-12, "{p}");
-    let horizontal =
-        SVector::<f64, 6>::from_column_slice(&[0.0, 1.5707963267948966, 0.0, 0.0, 0.0, 0.0]);
+    let horizontal = SVector::<f64, 6>::from_column_slice(&[
+        0.0,
+        std::f64::consts::FRAC_PI_2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ]);
     let g = rnea::gravity(&model, &mut d, &horizontal);
     assert!((g[1].abs() - 37.1).abs() < 0.05, "joint 2: {}", g[1]);
     assert!((g[2].abs() - 10.4).abs() < 0.05, "joint 3: {}", g[2]);
