@@ -94,7 +94,8 @@ pub struct AccelGains<T> {
 pub struct JointGains<T: Real, const N: usize> {
     /// Position gain `K_qp` of controller 1.
     pub kqp: SVector<T, N>,
-    /// Velocity gain `K_qd` (controllers 1, 2; null-space damping of 4-8).
+    /// Velocity gain `K_qd` of controllers 1, 2 (controllers 4-8 damp their null space with
+    /// [`NullSpace::kqd`] instead).
     pub kqd: SVector<T, N>,
     /// Joint damping `K_safe` of the safe torque `g(q) - K_safe qd`.
     pub ksafe: SVector<T, N>,
