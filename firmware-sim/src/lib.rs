@@ -9,6 +9,7 @@
 //! |---|---|
 //! | [`config`] | every parameter of the emulator, with sources |
 //! | [`noise`] | seeded xoshiro256** + Box-Muller |
+//! | [`arm`] | an arm of one's own: loading, electric drives, start posture, task placement and reach |
 //! | [`actuator`] | hydraulic torque loop (reduced model) |
 //! | [`plant`] | rigid body (ABA) + friction + actuators, fixed-step integration |
 //! | [`sensors`] | encoder quantisation and noise, load cells; the HAL implementations |
@@ -25,6 +26,7 @@
 #![allow(non_snake_case)]
 
 pub mod actuator;
+pub mod arm;
 pub mod cli;
 pub mod compliance;
 pub mod config;

@@ -1,0 +1,15 @@
+//! Bring your own arm: what the experiments need to run on a 6- or 7-DOF arm other than the
+//! built-in one, each choice documented in its module.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`file`] | the arm from a URDF or JSON model (`--robot PATH --ee FRAME`), 6 or 7 DOF |
+//! | [`electric`] | the electric-drive preset derived from the URDF's effort and velocity limits |
+//! | [`reach`] | whether a task's path stays in the reachable workspace and the joint limits |
+//! | [`place`] | where the task plane goes and how large the patterns are |
+//! | [`start`] | the start posture: `--start` in degrees, or the automatic choice |
+pub mod electric;
+pub mod file;
+pub mod place;
+pub mod reach;
+pub mod start;
