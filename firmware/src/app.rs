@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! taskspace-firmware m=6 frames=16 tolerance_e9=100000
-//! case controller=1 m=6 ticks=16 mismatches=0 max_rel_e9=0 stack=1234 status=8 healthy=1
+//! case controller=1 m=6 ticks=16 mismatches=0 inexact=0 max_rel_e9=0 stack=1234 status=8 healthy=1
 //! ...
 //! dynamics ticks=16 stack=456 healthy=1
 //! stack image=5678 init=1234
@@ -38,7 +38,7 @@ pub fn run<const M: usize>(slot: &mut MaybeUninit<Servo<M>>) -> bool {
             continue;
         }
         out.str("case").kv("controller", c.controller.into()).kv("m", c.m.into());
-        out.kv("ticks", c.ticks).kv("mismatches", c.mismatches);
+        out.kv("ticks", c.ticks).kv("mismatches", c.mismatches).kv("inexact", c.inexact);
         out.kv("max_rel_e9", c.max_rel_e9).kv("stack", c.stack_bytes);
         out.kv("status", c.status.into()).kv("healthy", u32::from(c.healthy)).str("\n");
         ok &= c.healthy && c.mismatches == 0 && c.ticks == frames::FRAMES as u32;

@@ -7,7 +7,8 @@
 //! sequence numbers; a [`Capture`] actuator keeping the last command. Each tick runs between
 //! the probe markers, with the stack below it freshly painted. A tick's torques match when
 //! `max_i |tau_i - tau_host_i| <= TOLERANCE * max(max_i |tau_host_i|, TAU_FLOOR)` (relative
-//! to the tick's largest torque).
+//! to the tick's largest torque); a tick is exact when every torque has the host's bits
+//! (`f32::to_bits`), which is what "bit-identical" means in the reports.
 use crate::{frames, probe, stack};
 use core::mem::MaybeUninit;
 use nalgebra::{SVector, Vector3};
@@ -65,6 +66,8 @@ pub struct CaseResult {
     pub ticks: u32,
     /// Ticks whose torques missed the host's beyond the tolerance.
     pub mismatches: u32,
+    /// Ticks with a torque whose bits differ from the host's.
+    pub inexact: u32,
     /// Largest relative torque difference, in units of 1e-9.
     pub max_rel_e9: u32,
     /// Stack of one tick, deepest over the case (bytes).
@@ -97,6 +100,12 @@ pub fn rel_diff(tau: &[f32; N], host: &[f32; N]) -> f32 {
         }
     });
     diff / scale
+}
+
+/// Whether every torque has the host's bits. Out of line: one copy for all the cases.
+#[inline(never)]
+pub fn exact(tau: &[f32; N], host: &[f32; N]) -> bool {
+    tau.iter().zip(host).all(|(t, h)| t.to_bits() == h.to_bits())
 }
 
 /// One servo tick, kept out of line so that its stack frame is measured.
@@ -149,6 +158,9 @@ pub fn run_case<'a, const M: usize>(
         let within = e <= TOLERANCE;
         if !within {
             res.mismatches += 1;
+        }
+        if !exact(&act.0, expected) {
+            res.inexact += 1;
         }
         worst = if e.is_finite() { worst.max(e) } else { f32::INFINITY };
         res.ticks += 1;

@@ -44,6 +44,8 @@ struct Case {
     m: u64,
     ticks: u64,
     mismatches: u64,
+    /// Ticks with a torque whose `f32` bits differ from the host's.
+    inexact: u64,
     max_rel_e9: u64,
     stack: u64,
     insns: Vec<u64>,
@@ -84,11 +86,20 @@ fn parse(stdout: &str, stderr: &str) -> Result<Run, String> {
             run.frames = field(line, "frames").unwrap_or(0);
         } else if line.starts_with("case ") || line.starts_with("dynamics ") {
             let get = |k| field(line, k).unwrap_or(0);
+            // An image that does not report exactness must not pass as bit-identical.
+            let inexact = match field(line, "inexact") {
+                Some(n) => n,
+                None if line.starts_with("case ") => {
+                    return Err(format!("the image's `case` line has no `inexact=`: {line}"))
+                }
+                None => 0,
+            };
             run.cases.push(Case {
                 controller: get("controller"),
                 m: get("m"),
                 ticks: get("ticks"),
                 mismatches: get("mismatches"),
+                inexact,
                 max_rel_e9: get("max_rel_e9"),
                 stack: get("stack"),
                 insns: Vec::new(),
@@ -297,12 +308,23 @@ fn csv(images: &[Image]) -> String {
     s
 }
 
-fn rel(e9: u64) -> String {
-    if e9 == 0 {
-        "0, bit-identical".into()
+/// The host comparison: exact ticks (equal `f32` bits), else the largest relative difference.
+fn host_comparison(images: &[Image]) -> String {
+    let ticks: u64 = laws(images).map(|c| c.ticks).sum();
+    let inexact: u64 = laws(images).map(|c| c.inexact).sum();
+    let worst = laws(images).map(|c| c.max_rel_e9).max().unwrap_or(0);
+    let mism: u64 = laws(images).map(|c| c.mismatches).sum();
+    let exactness = if inexact == 0 {
+        format!("bit-identical (`f32::to_bits`) at all {ticks} ticks")
     } else {
-        format!("{:.1e}", e9 as f64 * 1e-9)
-    }
+        let rel =
+            if worst == 0 { "below 1e-9".into() } else { format!("{:.1e}", worst as f64 * 1e-9) };
+        format!("{inexact} of {ticks} ticks not bit-identical (`f32::to_bits`), largest relative difference {rel}")
+    };
+    format!(
+        "Host vs target torques: {exactness}; tolerance 1e-4 of the tick's largest torque; \
+         {mism} mismatching ticks."
+    )
 }
 
 fn markdown(images: &[Image]) -> String {
@@ -340,13 +362,7 @@ fn markdown(images: &[Image]) -> String {
             row(&mut s, c, "-".into(), format!("(image m = {})", i.run.m));
         }
     }
-    let worst = laws(images).map(|c| c.max_rel_e9).max().unwrap_or(0);
-    let mism: u64 = laws(images).map(|c| c.mismatches).sum();
-    s.push_str(&format!(
-        "\nHost vs target torques: largest relative difference {}; tolerance 1e-4 of the \
-         tick's largest torque; {mism} mismatching ticks.\n\n",
-        rel(worst)
-    ));
+    s.push_str(&format!("\n{}\n\n", host_comparison(images)));
     s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water, whole run | stack at the first case |\n");
     s.push_str("|---|---|---|---|---|---|---|---|\n");
     for i in images {
@@ -491,7 +507,7 @@ mod tests {
     use super::*;
 
     const OUT: &str = "taskspace-firmware m=6 frames=2 tolerance_e9=100000
-case controller=5 m=6 ticks=2 mismatches=0 max_rel_e9=7 stack=3000 status=0 healthy=1
+case controller=5 m=6 ticks=2 mismatches=0 inexact=1 max_rel_e9=7 stack=3000 status=0 healthy=1
 dynamics ticks=1 stack=300 healthy=1
 stack image=9000 init=2000
 result ok
@@ -511,6 +527,19 @@ insncount: window 2: insns=50 est_m4_cycles=1
         assert_eq!((run.cases[1].controller, run.cases[1].insns.clone()), (0, vec![50]));
         let images = [Image { run, ..Image::default() }];
         assert_eq!(csv(&images), "controller,m,instructions_per_tick,stack_bytes\n5,6,120,3000\n");
+    }
+
+    #[test]
+    fn bit_identity_is_the_bits() {
+        let mut images = [Image { run: parse(OUT, ERR).unwrap(), ..Image::default() }];
+        let text = host_comparison(&images);
+        assert!(
+            text.contains("1 of 2 ticks not bit-identical") && text.contains("7.0e-9"),
+            "{text}"
+        );
+        images[0].run.cases[0].inexact = 0;
+        assert!(host_comparison(&images).contains("bit-identical (`f32::to_bits`) at all 2"));
+        assert!(parse(&OUT.replace(" inexact=1", ""), ERR).is_err(), "exactness must be reported");
     }
 
     #[test]
