@@ -8,7 +8,7 @@ use nalgebra::SVector;
 use rbd_dynamics::io::DynDescription;
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use std::path::PathBuf;
-use taskspace_sim::arm::{file, place, reach, start};
+use taskspace_sim::arm::{file, place, reach, setup, start};
 use taskspace_sim::config::SimConfig;
 use taskspace_sim::tasks;
 use taskspace_sim::trajectory::Pattern;
@@ -134,4 +134,36 @@ fn out_of_reach_is_refused_with_where() {
     let e = start::parse_deg::<6>("0,30,200,0,45,0", &model, names).unwrap_err();
     assert!(e.contains("joint 3 (`joint_3`) at 200 deg is outside its limits"), "{e}");
     assert!(start::parse_deg::<6>("0,x,0,0,0,0", &model, names).unwrap_err().contains("`x`"));
+}
+
+#[test]
+fn setup_refuses_a_task_out_of_reach_and_builds_the_electric_arm() {
+    let (desc, _) = arms().remove(2);
+    let robot = desc.to_fixed::<6>().unwrap();
+    let shapes: Vec<(u8, String, Pattern, bool)> = {
+        let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+        tasks::ALL
+            .iter()
+            .map(|&n| {
+                let t = tasks::task(n, &cfg).unwrap();
+                (n, t.name.to_string(), t.pattern, t.orientation)
+            })
+            .collect()
+    };
+    let all: Vec<setup::TaskShape<'_>> =
+        shapes.iter().map(|(n, s, p, o)| (*n, s.as_str(), *p, *o)).collect();
+    // Straight up: the figure 8 rises above the stretched arm.
+    let e =
+        setup::build(robot.clone(), Some("0,0,0,0,0,0"), setup::Drives::Hydraulic, &all[..1], &all)
+            .unwrap_err();
+    assert!(
+        e.starts_with("task 1 (figure 8, slow) leaves what `testarm6` can reach at pattern time"),
+        "{e}"
+    );
+    let arm = setup::build(robot, None, setup::Drives::Electric, &all, &all).unwrap();
+    assert!(!arm.start_given);
+    let act = arm.electric_actuators().unwrap();
+    assert!(act.iter().all(|a| (20.0..=100.0).contains(&a.bandwidth_hz)));
+    assert_eq!(act[2].tau_max, 35.0);
+    assert!(setup::Drives::parse("pneumatic").unwrap_err().contains("hydraulic or electric"));
 }

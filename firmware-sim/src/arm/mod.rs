@@ -8,8 +8,10 @@
 //! | [`reach`] | whether a task's path stays in the reachable workspace and the joint limits |
 //! | [`place`] | where the task plane goes and how large the patterns are |
 //! | [`start`] | the start posture: `--start` in degrees, or the automatic choice |
+//! | [`setup`] | all of it together, and the check of the tasks to run |
 pub mod electric;
 pub mod file;
 pub mod place;
 pub mod reach;
+pub mod setup;
 pub mod start;
