@@ -319,7 +319,7 @@ fn run_m<const M: usize>(
     let (mut peak_torque, mut peak_ratio, mut non_finite) = (0.0f64, 0.0f64, false);
     let mut seen = Flags::NONE;
     let mut frozen_frame = None;
-    let bad_model = indefinite(&servo.model);
+    let bad_model = indefinite(servo.model());
     for k in 0..total {
         let tp = (k - settle) as f64 * dt;
         let active = k >= k0 && k < k1.max(k0 + 1);
@@ -330,11 +330,11 @@ fn run_m<const M: usize>(
             Injection::OutOfReach(d) if active => {
                 desired = Desired::hold(shoulder + shoulder_to_hand * d, quat_d)
             }
-            Injection::IndefiniteModel if k == k0 => servo.model = bad_model,
+            Injection::IndefiniteModel if k == k0 => servo.set_model(bad_model),
             Injection::JointLimit if k == k0 || k == k1 => {
-                let mut c = *servo.law.config();
+                let mut c = *servo.law().config();
                 c.null.q_rest[6] = if k == k0 { arm.truth.q_max[6] + 0.3 } else { arm.q0[6] };
-                servo.law.set_config(c).map_err(|e| format!("{e:?}"))?;
+                servo.law_mut().set_config(c).map_err(|e| format!("{e:?}"))?;
             }
             _ => {}
         }

@@ -232,7 +232,8 @@ pub fn run_all<const M: usize>(
         (*r, last) = run_case::<M>(slot, model, kind, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
-        *r = run_dynamics(&servo.model, &mut servo.data);
+        let (model, data) = servo.model_and_workspace();
+        *r = run_dynamics(model, data);
     }
     out
 }

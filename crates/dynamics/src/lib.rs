@@ -18,6 +18,7 @@
 //! | [`cholesky`] | `M = L L^T`, solves | Golub & Van Loan, alg. 4.2.1 |
 //! | [`regressor`] | `Y(q, qd, qdd)` with `tau = Y theta` | Atkeson, An, Hollerbach 1986 |
 //! | [`state`] | everything a control tick needs, in one pass | |
+//! | [`safe`] | the fallback torque `g - K qd`; torque saturation (one meaning of a limit) | |
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
@@ -40,6 +41,7 @@ pub mod params;
 pub mod regressor;
 pub mod rnea;
 pub mod robots;
+pub mod safe;
 pub mod state;
 
 pub use cholesky::{Cholesky, NotPositiveDefinite};

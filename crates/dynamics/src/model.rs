@@ -36,7 +36,8 @@ pub struct JointSpec {
     pub q_max: f64,
     /// Velocity limit (magnitude).
     pub qd_max: f64,
-    /// Torque (or force) limit (magnitude).
+    /// Torque (or force) limit (magnitude); 0 means the joint is not driven (see
+    /// [`crate::safe`]), so "no limit" is a large number.
     pub tau_max: f64,
     /// Viscous friction coefficient (N m s / rad).
     pub viscous: f64,
@@ -107,7 +108,7 @@ pub struct Model<T: Real, const N: usize> {
     pub q_max: SVector<T, N>,
     /// Velocity limits.
     pub qd_max: SVector<T, N>,
-    /// Torque limits.
+    /// Torque limits (magnitudes; 0: not driven, see [`crate::safe`]).
     pub tau_max: SVector<T, N>,
     /// Gravity in the world frame.
     pub gravity: Vec3<T>,

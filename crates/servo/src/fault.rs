@@ -20,12 +20,43 @@
 //!
 //! # States
 //!
-//! | state | entry condition | output | exit condition |
+//! | state | output |
+//! |---|---|
+//! | `Init` | zero, until the first good frame |
+//! | `Running` | `sat(tau_law + tau_limit)` |
+//! | `Degraded { missed, reason }` | the last command, held over `missed <= max_missed` rejected frames in a row |
+//! | `Faulted(f)` | latched until [`crate::ServoLoop::reset`]. `Sensor`, `Actuator`: zero. `Model`: `sat(-D qd)`; `Controller`, `Overrun`: `sat(g(q) - D qd)`; on good frames only, for `hold_time`, then zero (torque off) |
+//!
+//! # Transitions
+//!
+//! One tick feeds the machine up to four [`Event`]s in this order: the frame
+//! (`Frame`, `Rejected`, or `Lost` when it is the `max_missed + 1`-th rejected frame in a
+//! row), the law's verdict when the frame's [`Action`] ran it (`Healthy`, `ModelFault`,
+//! `LawFault`), `Overruns` when more than `max_overruns` ticks in a row were late or long,
+//! and `WriteFailed` when the torque write failed. [`ServoLoop::reset`](crate::ServoLoop::reset)
+//! is the event `Reset`. [`next`] is the whole machine; this table is [`TRANSITIONS`], and a
+//! test checks [`next`] against every row and this text against the constant.
+//!
+//! | from | event | to | action |
 //! |---|---|---|---|
-//! | `Init` | [`crate::ServoLoop::new`], `reset` | zero | a good frame: engage the law, `Running` |
-//! | `Running` | a good frame and a healthy law | `sat(tau_law + tau_limit)` | a rejected frame: `Degraded`; a law or model fault, `max_overruns` exceeded, a failed write: `Faulted` |
-//! | `Degraded { missed, reason }` | a rejected frame while `Running` (or `Degraded`), at most `max_missed` in a row | the last command, held | a good frame: `Running`; more than `max_missed` in a row: `Faulted(Sensor)` |
-//! | `Faulted(f)` | see above; latched | `Sensor`, `Actuator`: zero. `Model`: `sat(-D qd)`; `Controller`, `Overrun`: `sat(g(q) - D qd)`; on good frames only, for `hold_time`, then zero (torque off) | [`crate::ServoLoop::reset`]: `Init` |
+//! | Init | Frame | unchanged | Engage |
+//! | Init | Rejected, Lost | unchanged | Off |
+//! | Running, Degraded | Frame | unchanged | Control |
+//! | Running, Degraded | Rejected | Degraded + 1 | Held |
+//! | Running, Degraded | Lost | Faulted(Sensor) | Off |
+//! | Init, Running, Degraded | Healthy | Running | Apply |
+//! | Init, Running, Degraded | ModelFault | Faulted(Model) | Hold |
+//! | Init, Running, Degraded | LawFault | Faulted(Controller) | Hold |
+//! | Running, Degraded | Overruns | Faulted(Overrun) | Keep |
+//! | Init, Faulted | Overruns | unchanged | Keep |
+//! | Faulted | Frame, Rejected, Lost | unchanged | Hold |
+//! | Faulted | Healthy, ModelFault, LawFault | unchanged | Keep |
+//! | Init, Running, Degraded, Faulted | WriteFailed | Faulted(Actuator) | Off |
+//! | Init, Running, Degraded, Faulted | Reset | Init | Off |
+//!
+//! `Degraded + 1` is `Degraded { missed: missed + 1, reason }` (`missed: 1` from
+//! `Running`); `Faulted(Sensor)` carries the rejected frame's reason, `Faulted(Actuator)`
+//! the write error. Entering a `Faulted` state (or another fault) restarts the hold clock.
 //!
 //! `D` is the law's joint damping ([`crate::ControlLaw::joint_damping`]); a law that
 //! declares none (zero) gets zero torque in every `Faulted` state and no soft-limit torque
@@ -35,7 +66,7 @@
 //! (sagging under gravity, brakes, pressure dump) is the hardware interlock's business. The
 //! hold before it brings a moving arm to rest first, with gravity compensation only when
 //! the model is not what failed.
-use fpu_real::Real;
+use crate::flags::Flags;
 use taskspace_hal::{ActuatorError, SensorError};
 
 /// Why a frame was rejected.
@@ -107,144 +138,159 @@ impl ServoState {
     }
 }
 
-/// What the loop detected during one tick (a bit set, see the module table).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Flags(pub u16);
-
-impl Flags {
-    /// Nothing detected.
-    pub const NONE: Flags = Flags(0);
-    /// A measured position was NaN or infinite.
-    pub const NON_FINITE: Flags = Flags(1);
-    /// A measured position was outside the limits plus margin.
-    pub const OUT_OF_RANGE: Flags = Flags(1 << 1);
-    /// A joint was flagged invalid by the electronics.
-    pub const INVALID: Flags = Flags(1 << 2);
-    /// The frame was not fresh.
-    pub const STALE: Flags = Flags(1 << 3);
-    /// The read failed or frames were skipped.
-    pub const DROPPED: Flags = Flags(1 << 4);
-    /// The tick started late or ran too long.
-    pub const OVERRUN: Flags = Flags(1 << 5);
-    /// A torque was clamped to its limit.
-    pub const SATURATED: Flags = Flags(1 << 6);
-    /// The law damped its pseudo-inverse at a (near) singular posture.
-    pub const SINGULAR: Flags = Flags(1 << 7);
-    /// The law's model was unusable.
-    pub const MODEL_FAULT: Flags = Flags(1 << 8);
+/// What happened, as the machine sees it (module docs: the order within a tick).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    /// A frame passed every check.
+    Frame,
+    /// A frame was rejected, at most `max_missed` in a row.
+    Rejected(FrameFault),
+    /// A frame was rejected, the `max_missed + 1`-th in a row.
+    Lost(FrameFault),
+    /// The law ran and its torque may be applied.
+    Healthy,
+    /// The law reported its model unusable.
+    ModelFault,
     /// The law was otherwise unhealthy or its torque not finite.
-    pub const LAW_FAULT: Flags = Flags(1 << 9);
-    /// A joint was inside the soft-limit zone.
-    pub const JOINT_LIMIT: Flags = Flags(1 << 10);
+    LawFault,
+    /// More than `max_overruns` ticks in a row were late or too long.
+    Overruns,
     /// The torque write failed.
-    pub const ACTUATOR: Flags = Flags(1 << 11);
-
-    /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 12] = [
-        (Self::NON_FINITE, "non-finite"),
-        (Self::OUT_OF_RANGE, "out-of-range"),
-        (Self::INVALID, "invalid"),
-        (Self::STALE, "stale"),
-        (Self::DROPPED, "dropped"),
-        (Self::OVERRUN, "overrun"),
-        (Self::SATURATED, "saturated"),
-        (Self::SINGULAR, "singular"),
-        (Self::MODEL_FAULT, "model-fault"),
-        (Self::LAW_FAULT, "law-fault"),
-        (Self::JOINT_LIMIT, "joint-limit"),
-        (Self::ACTUATOR, "actuator"),
-    ];
-
-    /// Whether every flag of `other` is set.
-    #[inline]
-    pub fn contains(self, other: Flags) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// Whether any flag of `other` is set.
-    #[inline]
-    pub fn intersects(self, other: Flags) -> bool {
-        self.0 & other.0 != 0
-    }
-
-    /// Sets the flags of `other`.
-    #[inline]
-    pub fn insert(&mut self, other: Flags) {
-        self.0 |= other.0;
-    }
+    WriteFailed(ActuatorError),
+    /// The operator cleared the loop ([`crate::ServoLoop::reset`]).
+    Reset,
 }
 
-impl core::ops::BitOr for Flags {
-    type Output = Flags;
-    #[inline]
-    fn bitor(self, o: Flags) -> Flags {
-        Flags(self.0 | o.0)
-    }
-}
-
-/// Which torque the loop wrote in a tick.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Output {
-    /// Zero (before the first frame, after a sensor or actuator fault, after the hold).
-    #[default]
+/// What the loop does on a transition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    /// Write zero.
     Off,
-    /// The law's torque of this tick (plus the soft-limit torque), saturated.
-    Law,
-    /// The last command, held over a rejected frame.
+    /// Start the velocity estimate at this frame, engage the law, then as `Control`.
+    Engage,
+    /// Run the law on this frame; its verdict is the next event.
+    Control,
+    /// Write the law's torque plus the soft-limit torque, saturated.
+    Apply,
+    /// Write the last command again.
     Held,
-    /// The fault hold: joint damping, with gravity compensation unless the model failed.
+    /// Write the fault hold of the new state (module table), zero without a good frame.
     Hold,
+    /// Nothing more this tick: what was written stays written.
+    Keep,
 }
 
-/// Parameters of the fault model (see the module table); [`FaultConfig::new`] gives the
-/// documented defaults.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaultConfig<T: Real, const N: usize> {
-    /// Allowed lateness of a tick start beyond the period (s).
-    pub overrun_tolerance: T,
-    /// Compute budget of one tick, read to write (s).
-    pub budget: T,
-    /// Overrunning ticks tolerated in a row before [`Fault::Overrun`].
-    pub max_overruns: u32,
-    /// Largest age of a frame at the tick start (s), with a clock.
-    pub max_age: T,
-    /// Width `w` of the soft-limit zone inside each joint limit (rad or m).
-    pub limit_zone: T,
-    /// Soft-limit stiffness `k` per joint (N m / rad): the repulsion at the limit is `k w`.
-    pub limit_stiffness: nalgebra::SVector<T, N>,
-    /// Soft-limit damping per joint (N m s / rad) of the motion towards a limit.
-    pub limit_damping: nalgebra::SVector<T, N>,
-    /// Joint damping `D` per joint (N m s / rad) of the fault hold.
-    pub damping: nalgebra::SVector<T, N>,
-    /// How long the fault hold lasts before the torque goes off (s).
-    pub hold_time: T,
-}
-
-impl<T: Real, const N: usize> FaultConfig<T, N> {
-    /// Defaults for period `dt`, the joint inertias `m` (diagonal of `M`) and the law's
-    /// joint damping `D`: tolerance `dt / 4`, budget `dt`, 5 overruns, age `2 dt`, zone
-    /// 0.05 rad, hold 1 s; where the law declares damping, a soft limit of
-    /// `w_l = 2 pi 5 Hz` per joint, `k = w_l^2 m` and damping `2 w_l m` (critically damped
-    /// on the joint's own inertia, slow enough for a 500 Hz loop behind a torque loop of
-    /// tens of Hz: a stiffer sampled spring rings on the light wrist joints), and no soft
-    /// limit (flag only) elsewhere.
-    pub fn new(dt: T, m: &nalgebra::SVector<T, N>, damping: &nalgebra::SVector<T, N>) -> Self {
-        let zone = T::c(0.05);
-        let wl = T::two_pi() * T::c(5.0);
-        let on = |i: usize| damping[i] > T::zero() && m[i].finite() && m[i] > T::zero();
-        let gain = |scale: T| {
-            nalgebra::SVector::<T, N>::from_fn(|i, _| if on(i) { scale * m[i] } else { T::zero() })
-        };
-        Self {
-            overrun_tolerance: dt * T::c(0.25),
-            budget: dt,
-            max_overruns: 5,
-            max_age: dt + dt,
-            limit_zone: zone,
-            limit_stiffness: gain(wl * wl),
-            limit_damping: gain(wl + wl),
-            damping: damping.map(|d| if d.finite() && d > T::zero() { d } else { T::zero() }),
-            hold_time: T::one(),
+/// The transition on `event` in `state`: the next state and what to do (module table).
+pub fn next(state: ServoState, event: Event) -> (ServoState, Action) {
+    use Action as A;
+    use ServoState as S;
+    match (state, event) {
+        (_, Event::Reset) => (S::Init, A::Off),
+        (_, Event::WriteFailed(e)) => (S::Faulted(Fault::Actuator(e)), A::Off),
+        (S::Faulted(_), Event::Frame | Event::Rejected(_) | Event::Lost(_)) => (state, A::Hold),
+        (S::Faulted(_), Event::Healthy | Event::ModelFault | Event::LawFault) => (state, A::Keep),
+        (S::Init | S::Faulted(_), Event::Overruns) => (state, A::Keep),
+        (S::Running | S::Degraded { .. }, Event::Overruns) => (S::Faulted(Fault::Overrun), A::Keep),
+        (S::Init, Event::Frame) => (state, A::Engage),
+        (S::Init, Event::Rejected(_) | Event::Lost(_)) => (state, A::Off),
+        (S::Running | S::Degraded { .. }, Event::Frame) => (state, A::Control),
+        (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Held),
+        (S::Degraded { missed, .. }, Event::Rejected(reason)) => {
+            (S::Degraded { missed: missed.saturating_add(1), reason }, A::Held)
+        }
+        (S::Running | S::Degraded { .. }, Event::Lost(r)) => (S::Faulted(Fault::Sensor(r)), A::Off),
+        (S::Init | S::Running | S::Degraded { .. }, Event::Healthy) => (S::Running, A::Apply),
+        (S::Init | S::Running | S::Degraded { .. }, Event::ModelFault) => {
+            (S::Faulted(Fault::Model), A::Hold)
+        }
+        (S::Init | S::Running | S::Degraded { .. }, Event::LawFault) => {
+            (S::Faulted(Fault::Controller), A::Hold)
         }
     }
 }
+
+/// One row of the transition table, by name (the module docs render these rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Transition {
+    /// The states the row applies to (`ServoState` variant names, comma-separated).
+    pub from: &'static str,
+    /// The events it applies to (`Event` variant names, comma-separated).
+    pub event: &'static str,
+    /// The next state: `unchanged`, a state name, `Degraded + 1` or `Faulted(<fault>)`.
+    pub to: &'static str,
+    /// What the loop does.
+    pub action: Action,
+}
+
+/// The transition table of the module docs, row by row.
+pub const TRANSITIONS: [Transition; 14] = [
+    Transition { from: "Init", event: "Frame", to: "unchanged", action: Action::Engage },
+    Transition { from: "Init", event: "Rejected, Lost", to: "unchanged", action: Action::Off },
+    Transition {
+        from: "Running, Degraded",
+        event: "Frame",
+        to: "unchanged",
+        action: Action::Control,
+    },
+    Transition {
+        from: "Running, Degraded",
+        event: "Rejected",
+        to: "Degraded + 1",
+        action: Action::Held,
+    },
+    Transition {
+        from: "Running, Degraded",
+        event: "Lost",
+        to: "Faulted(Sensor)",
+        action: Action::Off,
+    },
+    Transition {
+        from: "Init, Running, Degraded",
+        event: "Healthy",
+        to: "Running",
+        action: Action::Apply,
+    },
+    Transition {
+        from: "Init, Running, Degraded",
+        event: "ModelFault",
+        to: "Faulted(Model)",
+        action: Action::Hold,
+    },
+    Transition {
+        from: "Init, Running, Degraded",
+        event: "LawFault",
+        to: "Faulted(Controller)",
+        action: Action::Hold,
+    },
+    Transition {
+        from: "Running, Degraded",
+        event: "Overruns",
+        to: "Faulted(Overrun)",
+        action: Action::Keep,
+    },
+    Transition { from: "Init, Faulted", event: "Overruns", to: "unchanged", action: Action::Keep },
+    Transition {
+        from: "Faulted",
+        event: "Frame, Rejected, Lost",
+        to: "unchanged",
+        action: Action::Hold,
+    },
+    Transition {
+        from: "Faulted",
+        event: "Healthy, ModelFault, LawFault",
+        to: "unchanged",
+        action: Action::Keep,
+    },
+    Transition {
+        from: "Init, Running, Degraded, Faulted",
+        event: "WriteFailed",
+        to: "Faulted(Actuator)",
+        action: Action::Off,
+    },
+    Transition {
+        from: "Init, Running, Degraded, Faulted",
+        event: "Reset",
+        to: "Init",
+        action: Action::Off,
+    },
+];

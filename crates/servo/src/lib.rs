@@ -6,8 +6,10 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`config`] | the loop's and the fault model's parameters |
 //! | [`estimator`] | velocity by differentiation and low-pass (SPEC section 6) |
-//! | [`fault`] | the fault model: detections, flags, safe behaviours, the state machine |
+//! | [`fault`] | the fault model: detections, safe behaviours, the state machine `next` |
+//! | [`flags`] | what a tick detected |
 //! | [`limits`] | soft joint limits |
 //! | [`law`] | the controller interface |
 //! | [`servo`] | the tick |
@@ -16,13 +18,17 @@
 #![warn(missing_docs)]
 #![allow(non_snake_case)]
 
+pub mod config;
 pub mod estimator;
 pub mod fault;
+pub mod flags;
 pub mod law;
 pub mod limits;
 pub mod servo;
 
+pub use config::{FaultConfig, ServoConfig};
 pub use estimator::VelocityEstimator;
-pub use fault::{Fault, FaultConfig, Flags, FrameFault, Output, ServoState};
+pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, TRANSITIONS};
+pub use flags::Flags;
 pub use law::ControlLaw;
-pub use servo::{ServoConfig, ServoLoop, TickReport};
+pub use servo::{Output, ServoLoop, TickReport};

@@ -7,31 +7,30 @@
 //! to [`Actuators`], always finite and within `+-tau_max`, and a [`TickReport`]. The loop
 //! owns the controller's model and workspace, the law and the estimator; it owns no
 //! hardware and allocates nothing.
+use crate::config::{FaultConfig, ServoConfig};
 use crate::estimator::VelocityEstimator;
-use crate::fault::{Fault, FaultConfig, Flags, FrameFault, Output, ServoState};
+use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
+use crate::flags::Flags;
 use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
 use fpu_real::{clamp, Real};
 use nalgebra::SVector;
+use rbd_dynamics::safe::{gravity_and_damping, saturate};
 use rbd_dynamics::{crba, Data, Model};
-use taskspace_control::safe::gravity_and_damping;
 use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
-/// Configuration of the loop.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ServoConfig<T: Real, const N: usize> {
-    /// Servo period (s).
-    pub dt: T,
-    /// Cut-off of the velocity low-pass (Hz); `<= 0` disables it.
-    pub velocity_cutoff_hz: T,
-    /// Torque saturation per joint (N m), applied after the law; a limit that is not a
-    /// positive finite number gives zero torque on that joint.
-    pub tau_max: SVector<T, N>,
-    /// How far past its limits a measured position may be before the frame is rejected
-    /// (rad); a sensor reading far outside the mechanical range is a sensor fault.
-    pub limit_margin: T,
-    /// Bad frames tolerated in a row before the loop faults.
-    pub max_missed: u32,
+/// Which torque the loop wrote in a tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Output {
+    /// Zero (before the first frame, after a sensor or actuator fault, after the hold).
+    #[default]
+    Off,
+    /// The law's torque of this tick (plus the soft-limit torque), saturated.
+    Law,
+    /// The last command, held over a rejected frame.
+    Held,
+    /// The fault hold: joint damping, with gravity compensation unless the model failed.
+    Hold,
 }
 
 /// What one tick did.
@@ -61,15 +60,13 @@ impl Clock for NoClock {
 /// The servo loop around a control law `L`.
 pub struct ServoLoop<T: Real, const N: usize, L: ControlLaw<T, N>> {
     /// The controller's model (identified, perturbed or true).
-    pub model: Model<T, N>,
+    model: Model<T, N>,
     /// The controller's workspace.
-    pub data: Data<T, N>,
-    /// The control law.
-    pub law: L,
-    /// Configuration.
-    pub config: ServoConfig<T, N>,
+    data: Data<T, N>,
+    law: L,
+    config: ServoConfig<T, N>,
     /// Fault-model parameters (defaults from [`FaultConfig::new`] with the law's damping).
-    pub faults: FaultConfig<T, N>,
+    faults: FaultConfig<T, N>,
     estimator: VelocityEstimator<T, N>,
     state: ServoState,
     last_tau: SVector<T, N>,
@@ -121,15 +118,69 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         self.estimator.velocity()
     }
 
-    /// Clears a latched fault: the next valid frame re-engages the law from scratch.
+    /// The controller's model.
+    pub fn model(&self) -> &Model<T, N> {
+        &self.model
+    }
+
+    /// Replaces the controller's model (e.g. a re-identified one, or a fault injection);
+    /// the law keeps its state.
+    pub fn set_model(&mut self, model: Model<T, N>) {
+        self.model = model;
+    }
+
+    /// The model with the loop's dynamics workspace, for computations between ticks that
+    /// should not need a second workspace (firmware RAM); the workspace is overwritten.
+    pub fn model_and_workspace(&mut self) -> (&Model<T, N>, &mut Data<T, N>) {
+        (&self.model, &mut self.data)
+    }
+
+    /// The control law.
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
+    /// The control law, to change its settings between ticks.
+    pub fn law_mut(&mut self) -> &mut L {
+        &mut self.law
+    }
+
+    /// The loop's configuration.
+    pub fn config(&self) -> &ServoConfig<T, N> {
+        &self.config
+    }
+
+    /// The fault-model parameters.
+    pub fn faults(&self) -> &FaultConfig<T, N> {
+        &self.faults
+    }
+
+    /// Replaces the fault-model parameters.
+    pub fn set_faults(&mut self, faults: FaultConfig<T, N>) {
+        self.faults = faults;
+    }
+
+    /// Clears a latched fault (the event `Reset` of [`crate::fault`]): the next valid frame
+    /// re-engages the law from scratch.
     pub fn reset(&mut self) {
-        self.state = ServoState::Init;
+        self.on(Event::Reset);
         self.last_tau = SVector::zeros();
         self.last_sequence = None;
         self.last_timestamp = None;
         self.since_good = 0;
         self.overruns = 0;
         self.fault_ticks = 0;
+    }
+
+    /// Feeds `event` to the state machine; the action to take. Entering a fault (or
+    /// another one) restarts the hold clock.
+    fn on(&mut self, event: Event) -> Action {
+        let (state, action) = next(self.state, event);
+        if matches!(state, ServoState::Faulted(_)) && state != self.state {
+            self.fault_ticks = 0;
+        }
+        self.state = state;
+        action
     }
 
     /// Checks a frame; `Ok(q)` when it may be used. `now`: the tick start, with a clock.
@@ -242,25 +293,32 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
                 Err(reason)
             }
         };
-        let tau = match (self.state, accepted) {
-            (ServoState::Faulted(f), good) => {
-                self.fault_ticks = self.fault_ticks.saturating_add(1);
-                let state = good.ok().map(|(q, h)| (q, self.estimator.update(&q, h)));
-                self.hold(f, state.as_ref(), &mut report)
-            }
-            (ServoState::Init, Err(_)) => SVector::zeros(),
-            (ServoState::Running, Err(reason)) => self.missed(0, reason, &mut report),
-            (ServoState::Degraded { missed, .. }, Err(reason)) => {
-                self.missed(missed, reason, &mut report)
-            }
-            (state, Ok((q, h))) => {
-                if state == ServoState::Init {
+        if let ServoState::Faulted(_) = self.state {
+            self.fault_ticks = self.fault_ticks.saturating_add(1);
+        }
+        let event = match accepted {
+            Ok(_) => Event::Frame,
+            Err(r) if self.since_good > self.config.max_missed => Event::Lost(r),
+            Err(r) => Event::Rejected(r),
+        };
+        let tau = match (self.on(event), accepted) {
+            (action @ (Action::Engage | Action::Control), Ok((q, h))) => {
+                if action == Action::Engage {
                     self.estimator.reset(&q);
                     self.law.engage(&self.model, &mut self.data, &q);
                 }
                 let qd = self.estimator.update(&q, h);
                 self.control(&q, &qd, reference, &mut report)
             }
+            (Action::Hold, good) => {
+                let state = good.ok().map(|(q, h)| (q, self.estimator.update(&q, h)));
+                self.hold(state.as_ref(), &mut report)
+            }
+            (Action::Held, _) => {
+                report.output = Output::Held;
+                self.last_tau
+            }
+            _ => SVector::zeros(),
         };
         self.last_tau = finite_or_zero(tau);
         let written = actuators.write(&self.last_tau.into());
@@ -274,15 +332,15 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         }
         if report.flags.contains(Flags::OVERRUN) {
             self.overruns = self.overruns.saturating_add(1);
-            if self.overruns > self.faults.max_overruns && self.state.is_active() {
-                self.enter(Fault::Overrun);
+            if self.overruns > self.faults.max_overruns {
+                self.on(Event::Overruns);
             }
         } else {
             self.overruns = 0;
         }
         if let Err(e) = written {
             report.flags.insert(Flags::ACTUATOR);
-            self.enter(Fault::Actuator(e));
+            self.on(Event::WriteFailed(e));
             self.last_tau = SVector::zeros();
             report.output = Output::Off;
             let _ = actuators.write(&[T::zero(); N]);
@@ -305,15 +363,19 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         if L::singular(&status) {
             report.flags.insert(Flags::SINGULAR);
         }
-        if !L::healthy(&status) || raw.iter().any(|x| !x.finite()) {
-            let (fault, flag) = if L::model_fault(&status) {
-                (Fault::Model, Flags::MODEL_FAULT)
-            } else {
-                (Fault::Controller, Flags::LAW_FAULT)
-            };
-            report.flags.insert(flag);
-            self.enter(fault);
-            return self.hold(fault, Some(&(*q, *qd)), report);
+        let event = if L::healthy(&status) && raw.iter().all(|x| x.finite()) {
+            Event::Healthy
+        } else if L::model_fault(&status) {
+            report.flags.insert(Flags::MODEL_FAULT);
+            Event::ModelFault
+        } else {
+            report.flags.insert(Flags::LAW_FAULT);
+            Event::LawFault
+        };
+        match self.on(event) {
+            Action::Apply => {}
+            Action::Hold => return self.hold(Some(&(*q, *qd)), report),
+            _ => return SVector::zeros(),
         }
         let f = &self.faults;
         let (limit, inside) = soft_limit_torque(
@@ -328,29 +390,21 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         if inside {
             report.flags.insert(Flags::JOINT_LIMIT);
         }
-        self.state = ServoState::Running;
         report.output = Output::Law;
         self.saturate(&(raw + limit), report)
     }
 
-    /// Latches `fault` (restarting the hold clock).
-    fn enter(&mut self, fault: Fault) {
-        self.state = ServoState::Faulted(fault);
-        self.fault_ticks = 0;
-    }
-
-    /// The output of [`ServoState::Faulted`] (module table): the hold on a good frame
-    /// within the hold time, zero otherwise.
+    /// The fault hold of the current state (module table of [`crate::fault`]): on a good
+    /// frame within the hold time, zero otherwise.
     fn hold(
         &mut self,
-        fault: Fault,
         state: Option<&(SVector<T, N>, SVector<T, N>)>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        let gravity = match fault {
-            Fault::Sensor(_) | Fault::Actuator(_) => return SVector::zeros(),
-            Fault::Model => false,
-            Fault::Controller | Fault::Overrun => true,
+        let gravity = match self.state {
+            ServoState::Faulted(Fault::Model) => false,
+            ServoState::Faulted(Fault::Controller | Fault::Overrun) => true,
+            _ => return SVector::zeros(),
         };
         let elapsed = self.config.dt * T::from_count(self.fault_ticks);
         let D = self.faults.damping;
@@ -365,55 +419,21 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         self.saturate(&tau, report)
     }
 
-    /// A rejected frame while controlling: hold the last command, or latch a sensor fault.
-    fn missed(
-        &mut self,
-        missed: u32,
-        reason: FrameFault,
-        report: &mut TickReport<L::Status, N>,
-    ) -> SVector<T, N> {
-        self.state = self.miss(missed, reason);
-        if let ServoState::Faulted(f) = self.state {
-            self.fault_ticks = 0;
-            return self.hold(f, None, report);
-        }
-        report.output = Output::Held;
-        self.last_tau
-    }
-
-    /// The state after one more bad frame.
-    fn miss(&self, missed: u32, reason: FrameFault) -> ServoState {
-        let missed = missed.saturating_add(1);
-        if missed > self.config.max_missed {
-            ServoState::Faulted(Fault::Sensor(reason))
-        } else {
-            ServoState::Degraded { missed, reason }
-        }
-    }
-
-    /// Clamps to `+-tau_max`, marking the joints at or clipped to their limit.
+    /// Clamps to `+-tau_max` ([`rbd_dynamics::safe::saturate`]), marking the joints at or
+    /// clipped to their limit.
     fn saturate(
         &self,
         raw: &SVector<T, N>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        let tau = SVector::from_fn(|i, _| {
-            let lim = self.config.tau_max[i];
-            if !(lim > T::zero() && lim.finite()) {
-                report.saturated[i] = true;
-                return T::zero();
-            }
-            let t = clamp(raw[i], -lim, lim);
-            report.saturated[i] = t != raw[i] || t.abs() >= lim;
-            t
-        });
+        let mut tau = *raw;
+        report.saturated = saturate(&mut tau, &self.config.tau_max);
         if report.saturated.iter().any(|&s| s) {
             report.flags.insert(Flags::SATURATED);
         }
         tau
     }
 }
-
 /// Microseconds as seconds.
 fn seconds<T: Real>(us: u64) -> T {
     // Saturated at u32::MAX us (71 min), far beyond every limit it is compared with, so the

@@ -195,9 +195,9 @@ fn overruns_are_flagged_and_persistent_ones_latch_a_hold() {
     r.fresh();
     let rep = r.tick();
     assert_eq!(rep.output, Output::Hold);
-    let g = *rnea::gravity(&r.servo.model, &mut Data::new(), &SVector::from(Q0));
+    let g = *rnea::gravity(r.servo.model(), &mut Data::new(), &SVector::from(Q0));
     let qd = r.servo.velocity();
-    let D = r.servo.faults.damping;
+    let D = r.servo.faults().damping;
     let want = g - D.component_mul(&qd);
     assert!((r.drive.last() - want).amax() < 1e-9, "{} vs {want}", r.drive.last());
     // Torque off after the hold time (1 s = 500 ticks).
@@ -219,9 +219,9 @@ fn an_indefinite_model_latches_pure_damping_then_torque_off() {
     r.bus.frame.q[1] += 0.002;
     r.tick();
     // The wrist link with a negative rotational inertia: M is not positive definite.
-    let mut inertias = r.servo.model.inertias;
+    let mut inertias = r.servo.model().inertias;
     inertias[6] = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
-    r.servo.model = r.servo.model.with_inertias(inertias);
+    r.servo.set_model(r.servo.model().with_inertias(inertias));
     r.fresh();
     r.bus.frame.q[1] += 0.002;
     let rep = r.tick();
@@ -229,7 +229,7 @@ fn an_indefinite_model_latches_pure_damping_then_torque_off() {
     assert_eq!(rep.state, ServoState::Faulted(Fault::Model));
     let qd = r.servo.velocity();
     assert!(qd.amax() > 0.1);
-    let want = -r.servo.faults.damping.component_mul(&qd);
+    let want = -r.servo.faults().damping.component_mul(&qd);
     assert_eq!(rep.output, Output::Hold);
     assert!((r.drive.last() - want).amax() < 1e-12, "pure damping, no gravity term");
     for _ in 0..500 {
@@ -248,7 +248,9 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     let mut q = Q0;
     q[6] = m.q_min[6] + 0.02;
     let mut plain = Rig::at(q);
-    plain.servo.faults.limit_stiffness = SVector::zeros();
+    let mut f = *plain.servo.faults();
+    f.limit_stiffness = SVector::zeros();
+    plain.servo.set_faults(f);
     plain.fresh();
     let rep = plain.tick();
     assert!(rep.flags.contains(Flags::JOINT_LIMIT), "flag even without repulsion");
@@ -258,7 +260,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     assert!(rep.flags.contains(Flags::JOINT_LIMIT));
     let q_mid = SVector::from([0.0; 7]);
     let M77 = rbd_dynamics::crba::crba(&m, &mut Data::new(), &q_mid)[(6, 6)];
-    let k = r.servo.faults.limit_stiffness[6];
+    let k = r.servo.faults().limit_stiffness[6];
     assert!((k - (2.0 * std::f64::consts::PI * 5.0).powi(2) * M77).abs() < 1e-9 * k, "{k}");
     let extra = r.drive.last() - plain.drive.last();
     assert!((extra[6] - 0.03 * k).abs() < 1e-9, "{extra}");

@@ -97,9 +97,9 @@ fn engages_on_the_first_valid_frame_and_holds_gravity() {
     sen.error = None;
     let r = s.tick(&mut sen, &mut act, &q0);
     assert_eq!(r.state, ServoState::Running);
-    assert_eq!(s.law.engaged, 1);
+    assert_eq!(s.law().engaged, 1);
     let mut data = Data::new();
-    let g = *rnea::gravity(&s.model, &mut data, &q0);
+    let g = *rnea::gravity(s.model(), &mut data, &q0);
     for i in 0..7 {
         assert!((act.last[i] - g[i]).abs() < 1e-12);
     }
@@ -144,7 +144,7 @@ fn stale_frames_degrade_then_fault_and_reset_recovers() {
     s.reset();
     sen.frame.sequence = 4;
     assert_eq!(s.tick(&mut sen, &mut act, &q0).state, ServoState::Running);
-    assert_eq!(s.law.engaged, 2, "re-engaged after reset");
+    assert_eq!(s.law().engaged, 2, "re-engaged after reset");
 }
 
 #[test]
@@ -180,9 +180,9 @@ fn saturation_controller_and_actuator_faults() {
     let r = s.tick(&mut sen, &mut act, &far);
     assert!(r.saturated.iter().all(|&x| x), "{:?}", act.last);
     for i in 0..7 {
-        assert_eq!(act.last[i].abs(), s.model.tau_max[i]);
+        assert_eq!(act.last[i].abs(), s.model().tau_max[i]);
     }
-    s.law.fail = true;
+    s.law_mut().fail = true;
     sen.frame.sequence = 2;
     assert_eq!(s.tick(&mut sen, &mut act, &q0).state, ServoState::Faulted(Fault::Controller));
     assert_eq!(act.last, [0.0; 7]);

@@ -1,0 +1,132 @@
+//! The torques a controller or servo loop falls back on, and the one meaning of a torque
+//! limit.
+//!
+//! [`gravity_and_damping`]: `g(q) - K qd` (or `-K qd`), the torque that brings an arm to
+//! rest where it is when its control law cannot run. Entries that cannot be computed are
+//! dropped term by term: a non-finite `q` drops `g`, a non-finite `qd_i` (or `K_i qd_i`)
+//! drops its damping, a non-finite `g_i` (a broken model) is replaced by zero. In: `q, qd`
+//! (N, joint space), `K` (N, N m s / rad); out: N joint torques, always finite.
+//!
+//! [`saturate`]: the torque limit `tau_max_i` of joint `i` bounds `|tau_i|`. A limit that is
+//! not a positive number (zero, negative, NaN) means **zero torque** on that joint (a joint
+//! without a usable limit is not driven); "no limit" is `+inf` (or any number larger than
+//! the torques in question). This is the meaning everywhere in the workspace: the model's
+//! `tau_max` ([`crate::Model`]), the controllers' saturation and the servo loop's. The
+//! loaders map the "unknown" conventions of their formats (`effort = 0` in URDF) to an
+//! unlimited value before a model is built. A non-finite torque becomes the limit with its
+//! sign (an infinity) or zero (NaN, or an infinity without a finite limit), so the output
+//! is finite for every input.
+use fpu_real::{clamp, Real};
+use nalgebra::SVector;
+
+use crate::{Data, Model};
+
+/// `g(q) - K qd` (or `-K qd` without `gravity`), term by term as in the module docs, always
+/// finite, not saturated. Out of line, so that firmware carries one copy for the
+/// controllers' safe torque and the servo loop's fault hold.
+#[inline(never)]
+pub fn gravity_and_damping<T: Real, const N: usize>(
+    model: &Model<T, N>,
+    data: &mut Data<T, N>,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    k: &SVector<T, N>,
+    gravity: bool,
+) -> SVector<T, N> {
+    let g = if gravity && q.iter().all(|x| x.finite()) {
+        *crate::rnea::gravity(model, data, q)
+    } else {
+        SVector::zeros()
+    };
+    SVector::<T, N>::from_fn(|i, _| {
+        let g_i = if g[i].finite() { g[i] } else { T::zero() };
+        let d_i = k[i] * qd[i];
+        g_i - if d_i.finite() { d_i } else { T::zero() }
+    })
+}
+
+/// Clamps `tau` to `+-tau_max` in place (module docs); entry `i` of the result says whether
+/// joint `i` is at its limit or was clamped, zeroed or replaced.
+#[inline(never)]
+pub fn saturate<T: Real, const N: usize>(
+    tau: &mut SVector<T, N>,
+    tau_max: &SVector<T, N>,
+) -> [bool; N] {
+    let mut at = [false; N];
+    for i in 0..N {
+        let (t, lim) = (tau[i], tau_max[i]);
+        // False for a NaN limit too.
+        let limited = lim > T::zero();
+        let out = if !limited {
+            T::zero()
+        } else if t.finite() {
+            clamp(t, -lim, lim)
+        } else if t > T::zero() {
+            lim
+        } else if t < T::zero() {
+            -lim
+        } else {
+            T::zero()
+        };
+        // An infinite torque under an infinite limit.
+        let out = if out.finite() { out } else { T::zero() };
+        at[i] = !limited || out != t || out.abs() >= lim;
+        tau[i] = out;
+    }
+    at
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::{rnea::gravity, robots::SARCOS_MASTER_ARM};
+    use nalgebra::Vector4;
+
+    #[test]
+    fn gravity_and_damping_drops_what_cannot_be_computed() {
+        let model = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
+        let mut data = Data::new();
+        let q = SVector::<f64, 7>::repeat(0.3);
+        let g = *gravity(&model, &mut data, &q);
+        let k = SVector::<f64, 7>::repeat(2.0);
+        let mut qd = SVector::<f64, 7>::repeat(0.5);
+        qd[2] = f64::NAN;
+        let tau = gravity_and_damping(&model, &mut data, &q, &qd, &k, true);
+        for i in 0..7 {
+            let d = if i == 2 { 0.0 } else { 1.0 };
+            assert_eq!(tau[i], g[i] - d, "joint {i}");
+        }
+        let tau = gravity_and_damping(&model, &mut data, &q, &qd, &k, false);
+        assert_eq!(tau[0], -1.0);
+        assert_eq!(tau[2], 0.0);
+        let mut bad_q = q;
+        bad_q[4] = f64::INFINITY;
+        let tau =
+            gravity_and_damping(&model, &mut data, &bad_q, &SVector::<f64, 7>::zeros(), &k, true);
+        assert_eq!(tau, SVector::<f64, 7>::zeros(), "no gravity without a finite posture");
+    }
+
+    #[test]
+    fn a_limit_that_is_not_positive_gives_zero_torque() {
+        let nan = f64::NAN;
+        let mut t = Vector4::new(5.0, -5.0, 1.0, 0.0);
+        let at = saturate(&mut t, &Vector4::new(0.0, -1.0, nan, 0.0));
+        assert_eq!(t, Vector4::zeros());
+        assert_eq!(at, [true; 4], "an undriven joint counts as saturated");
+    }
+
+    #[test]
+    fn clamps_marks_and_keeps_the_output_finite() {
+        let inf = f64::INFINITY;
+        let mut t = Vector4::new(5.0, -5.0, inf, f64::NAN);
+        let at = saturate(&mut t, &Vector4::new(2.0, 9.0, 3.0, 1.0));
+        assert_eq!(t, Vector4::new(2.0, -5.0, 3.0, 0.0));
+        assert_eq!(at, [true, false, true, true]);
+        // An infinite limit is no limit; an infinite torque under it becomes zero.
+        let mut t = Vector4::new(1e30, -2.0, 2.0, -inf);
+        let at = saturate(&mut t, &Vector4::new(inf, 2.0, 9.0, inf));
+        assert_eq!(t, Vector4::new(1e30, -2.0, 2.0, 0.0));
+        assert_eq!(at, [false, true, false, true], "at the limit counts");
+    }
+}

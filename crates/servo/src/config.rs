@@ -1,0 +1,75 @@
+//! The servo loop's parameters: the loop itself ([`ServoConfig`]) and its fault model
+//! ([`FaultConfig`], the thresholds and gains of the tables in [`crate::fault`]).
+use fpu_real::Real;
+use nalgebra::SVector;
+
+/// Configuration of the loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoConfig<T: Real, const N: usize> {
+    /// Servo period (s).
+    pub dt: T,
+    /// Cut-off of the velocity low-pass (Hz); `<= 0` (or not finite) disables it.
+    pub velocity_cutoff_hz: T,
+    /// Torque saturation per joint (N m), applied after the law; a limit that is not a
+    /// positive number gives zero torque on that joint (the meaning of
+    /// [`rbd_dynamics::safe`]).
+    pub tau_max: SVector<T, N>,
+    /// How far past its limits a measured position may be before the frame is rejected
+    /// (rad); a sensor reading far outside the mechanical range is a sensor fault.
+    pub limit_margin: T,
+    /// Bad frames tolerated in a row before the loop faults.
+    pub max_missed: u32,
+}
+
+/// Parameters of the fault model (see the module table); [`FaultConfig::new`] gives the
+/// documented defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaultConfig<T: Real, const N: usize> {
+    /// Allowed lateness of a tick start beyond the period (s).
+    pub overrun_tolerance: T,
+    /// Compute budget of one tick, read to write (s).
+    pub budget: T,
+    /// Overrunning ticks tolerated in a row before [`Fault::Overrun`].
+    pub max_overruns: u32,
+    /// Largest age of a frame at the tick start (s), with a clock.
+    pub max_age: T,
+    /// Width `w` of the soft-limit zone inside each joint limit (rad or m).
+    pub limit_zone: T,
+    /// Soft-limit stiffness `k` per joint (N m / rad): the repulsion at the limit is `k w`.
+    pub limit_stiffness: SVector<T, N>,
+    /// Soft-limit damping per joint (N m s / rad) of the motion towards a limit.
+    pub limit_damping: SVector<T, N>,
+    /// Joint damping `D` per joint (N m s / rad) of the fault hold.
+    pub damping: SVector<T, N>,
+    /// How long the fault hold lasts before the torque goes off (s).
+    pub hold_time: T,
+}
+
+impl<T: Real, const N: usize> FaultConfig<T, N> {
+    /// Defaults for period `dt`, the joint inertias `m` (diagonal of `M`) and the law's
+    /// joint damping `D`: tolerance `dt / 4`, budget `dt`, 5 overruns, age `2 dt`, zone
+    /// 0.05 rad, hold 1 s; where the law declares damping, a soft limit of
+    /// `w_l = 2 pi 5 Hz` per joint, `k = w_l^2 m` and damping `2 w_l m` (critically damped
+    /// on the joint's own inertia, slow enough for a 500 Hz loop behind a torque loop of
+    /// tens of Hz: a stiffer sampled spring rings on the light wrist joints), and no soft
+    /// limit (flag only) elsewhere.
+    pub fn new(dt: T, m: &SVector<T, N>, damping: &SVector<T, N>) -> Self {
+        let zone = T::c(0.05);
+        let wl = T::two_pi() * T::c(5.0);
+        let on = |i: usize| damping[i] > T::zero() && m[i].finite() && m[i] > T::zero();
+        let gain = |scale: T| {
+            SVector::<T, N>::from_fn(|i, _| if on(i) { scale * m[i] } else { T::zero() })
+        };
+        Self {
+            overrun_tolerance: dt * T::c(0.25),
+            budget: dt,
+            max_overruns: 5,
+            max_age: dt + dt,
+            limit_zone: zone,
+            limit_stiffness: gain(wl * wl),
+            limit_damping: gain(wl + wl),
+            damping: damping.map(|d| if d.finite() && d > T::zero() { d } else { T::zero() }),
+            hold_time: T::one(),
+        }
+    }
+}
