@@ -3,50 +3,29 @@
 //! Task gains are scalars (SPEC sec. 7: "all matrices are the scalar times identity");
 //! joint-space gains are per-joint diagonals. [`Config::high`] and [`Config::low`] are the
 //! two settings of SPEC sec. 7. What the SPEC leaves open is chosen once, for every
-//! controller alike:
+//! controller alike, as the constants below; why each value, and what was tried before, is
+//! in the crate's `DESIGN.md`.
 //!
-//! - **Joint gains** (controllers 1, 2) from the model's inertia diagonal at the rest
-//!   posture, `D = diag(m_i)`, `m_i = M_ii(q_rest)` (floored at `1e-3 max_j M_jj`):
-//!   `K_qp = 100 m_i` (N m/rad) and `K_qd = 20 m_i` (N m s/rad), a critically damped joint
-//!   loop of 10 rad/s on each diagonal. Why not stiffer: the loop acts through `M^-1 D`,
-//!   whose eigenvalues on the built-in arm reach 3.5 (the shoulder-elbow-wrist coupling), and
-//!   behind one tick of delay and the 60 Hz torque loop (about 10 ms of lag in all) the
-//!   former `400 m_i, 40 m_i` left controller 1 a growing 25 Hz oscillation without
-//!   friction (the ideal case); `20 m_i` keeps `3.5 K_qd / m_i` at 70 /s, inside that lag.
+//! - **Joint gains** (controllers 1, 2) from the inertia diagonal at the rest posture,
+//!   `D = diag(m_i)`, `m_i = M_ii(q_rest)` floored at `1e-3 max_j M_jj`: `K_qp = 100 m_i`
+//!   (N m/rad), `K_qd = 20 m_i` (N m s/rad), a critically damped 10 rad/s loop per joint,
+//!   kept this soft by the one tick of delay and the lag of the torque loops.
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
-//!   (controllers 1-3) and `K_N = 10 /s` (controller 3). `K_N` is a scalar: only then is
-//!   `(I - J+ J) d/dt e_N = -K_N e_N` (for a general matrix the law gives
-//!   `-(I - J+ J) K_N e_N`).
-//! - **`xi_2 = qdd_0 = -K_qd qd - alpha grad G` is an acceleration** (SPEC sec. 3: controllers
-//!   4 and 8 premultiply it by `M`), with the null-space damping `K_qd = 7 I` (1/s):
-//!   `alpha = 50 /s^2` and `K_qd = 7 /s` give every joint the same null-space dynamics,
-//!   `omega = 7.1 rad/s`, damping ratio 0.5. The old reuse of the torque gain `40 m_i` as
-//!   this acceleration gain gave the wrist `0.12 /s` (undamped, controller 8).
-//! - **The null-space torque of controllers 5-7 is `tau_null = D_n xi_2`**: the SPEC uses the
-//!   same vector as a torque there, and a torque needs a unit of inertia. `D_n = d I` with
-//!   one scalar `d = 0.03 kg m^2` for all three, not the joint diagonal `D`: controller 5
-//!   projects the torque with the kinematic `I - J+ J`, and only with `D_n` a multiple of
-//!   `I` is `(I - J+ J) D_n` symmetric, i.e. the null-space torque passive; with
-//!   `D_n = D` (inertias 0.003 ... 0.87) a linearised model of the arm at the rest posture
-//!   with 6 ms of delay has controller 5 unstable for m = 6 at every damping tried, and
-//!   the simulation agrees. The value of `d` is the largest that keeps controller 5's
-//!   null-space damping inside the delay margin at the light wrist:
-//!   `d K_qd lambda_max(M^-1 (I - J+ J)) tau ~ 0.03 * 7 * 400 * 0.01 < 1` (m = 3; 170 for
-//!   m = 6). The price, which is physics and not tuning: the joint-space posture stiffness
-//!   of 5-7 is only `d alpha = 1.5 N m/rad`, so controller 6 (gravity compensated through
-//!   the task space only) sags in its null space and 5's leak stays small.
-//! - **Controller 3** uses its own task gains [`Config::hhs`]: in `high()` its orientation
-//!   gains are `K_o = 400`, `K_w_o = 20` (it was unstable with 1000 on the real arm); `low()`
-//!   gives it the common low gains (the low-gain tasks have no orientation part).
+//!   (controllers 1-3), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
+//!   `(I - J+ J) d/dt e_N = -K_N e_N`).
+//! - **`xi_2 = qdd_0 = -K_qd qd - alpha grad G` is an acceleration** (controllers 4 and 8
+//!   premultiply it by `M`) with its own damping [`NullSpace::kqd`] `= 7 I` (1/s): the same
+//!   null-space dynamics on every joint (`sqrt(50)` rad/s, damping ratio 0.5).
+//! - **The null-space torque of controllers 5-7 is `tau_null = D_n xi_2`**, `D_n = d I` with
+//!   `d = 0.03 kg m^2`: a multiple of `I` keeps controller 5's kinematically projected
+//!   torque passive, and `d` is the largest that keeps its null-space damping inside the
+//!   delay margin at the light wrist.
+//! - **Controller 3** has its own task gains [`Config::hhs`]: `K_o = 400`, `K_w_o = 20` in
+//!   `high()`, the common gains in `low()`.
 //! - **Safe torque** damping `K_safe = 10 m_i` (time constant 0.1 s), see [`crate::safe`].
-//!
-//! The numbers are the constants below, identical for every controller.
-//! - **Damping** of the pseudo-inverses: threshold `eps = 0.02` on the estimate `s` of the
-//!   smallest singular value of `J` ([`crate::pinv`]; m/rad for the position rows),
-//!   `lambda_max = 0.05`. On the built-in arm, over postures uniform within the joint
-//!   limits, the median `s` is 0.145 (m = 3) and 0.074 (m = 6); `s < 0.02` for none of
-//!   them with m = 3 (the minimum, about 0.02, is the straight elbow) and for 14 % with
-//!   m = 6 (wrist singularities).
+//! - **Damping** of the pseudo-inverses ([`crate::pinv`]): threshold `eps = 0.02` on the
+//!   estimate `s` of the smallest singular value of `J` (m/rad for the position rows),
+//!   `lambda_max = 0.05`.
 //! - **Differentiation** (controllers 1-3): no low-pass by default (`cutoff_hz = None`);
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
 use fpu_real::Real;
