@@ -29,7 +29,7 @@ pub struct FaultConfig<T: Real, const N: usize> {
     pub overrun_tolerance: T,
     /// Compute budget of one tick, read to write (s).
     pub budget: T,
-    /// Overrunning ticks tolerated in a row before [`Fault::Overrun`].
+    /// Overrunning ticks tolerated in a row before [`crate::Fault::Overrun`].
     pub max_overruns: u32,
     /// Largest age of a frame at the tick start (s), with a clock.
     pub max_age: T,
