@@ -8,6 +8,8 @@ use crate::models::ModelChoice;
 use crate::paper::PaperOptions;
 use std::path::PathBuf;
 
+pub mod sweep;
+
 /// Usage text.
 pub const USAGE: &str = "usage: taskspace-sim <command> [flags]
 
@@ -20,6 +22,9 @@ commands:
                results/identified/{ols,virtual,log_cholesky}.json, results/identification.md
   faults       fault injection during task 1 / controller 5: results/faults.md
                (flags: --controller N --task K --seed S --duration S --out DIR)
+  sweep        a grid of model error, payload, sensor noise, gains, actuator bandwidth x
+               controllers x tasks x seeds: results/sweep/<name>/{runs.csv,report.md,*.png};
+               --shard K/N runs one slice (part-K-of-N.csv), --merge DIR joins them
   help         this text
 
 paper flags:
@@ -44,6 +49,17 @@ identify flags:
   --seed S             excitation and noise seed (default 1)
   --quick              short excitation (8 s), 1,000 postures, no gradient descent (tests)
   --no-controllers     skip running controllers 3, 4, 6-8 on the identified models
+sweep flags:
+  --preset NAME        a named grid: robustness (RMS vs model error, controllers 1-8,
+                       tasks 1 and 7, 20 seeds); other flags override its parts
+  --axis NAME=VALUES   a swept axis, repeatable; NAME model-error (0 = the --model itself,
+                       by default identified) | payload (kg) | noise-scale | gain-scale |
+                       bandwidth (Hz); VALUES START:STOP:COUNT or a,b,c
+  --controllers LIST   (default 1-8)   --tasks LIST (default 1)   --seeds 1-20,25 (default 1-3)
+  --name NAME          output folder results/sweep/NAME (default: the preset's, or custom)
+  --shard K/N          run the K-th of N slices only: OUT/part-K-of-N.csv
+  --merge DIR          join DIR's part files into OUT (default DIR)/runs.csv and the report
+  --max-time S         stop every run after S seconds of the pattern (a preview)
 common flags:
   --model M            controller model (paper, sim, compliance): identified (the
                        virtual-parameter model; default) | ols | log_cholesky | virtual |
@@ -95,6 +111,10 @@ pub enum Command {
     Identify(IdentifyOptions),
     /// `faults`.
     Faults(crate::faults::FaultOptions),
+    /// `sweep` (a grid or one of its shards).
+    Sweep(crate::sweep::SweepOptions),
+    /// `sweep --merge DIR`.
+    Merge(sweep::MergeOptions),
     /// `help`, `--help`.
     Help,
 }
@@ -252,6 +272,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
         "help" | "--help" | "-h" => return Ok(Command::Help),
         "faults" if rest.iter().any(|a| a == "--help") => return Ok(Command::Help),
         "faults" => return crate::faults::parse_args(rest).map(Command::Faults),
+        "sweep" => return sweep::parse(rest),
         "paper" | "sim" | "compliance" | "identify" => {}
         other => {
             return Err(format!(

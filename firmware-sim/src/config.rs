@@ -23,6 +23,7 @@
 //! | sensors | position noise | 5e-5 rad (1 sigma) | assumption: about half a count of analogue noise before the quantiser |
 //! | sensors | load cells | yes, 0.05 N m (1 sigma) | joint torque sensing of hydraulic arms; logged, not used by the controllers |
 //! | experiment | settle time | 1 s | the arm holds the start point before the pattern starts (SPEC sec. 7) |
+//! | experiment | task gain scale | 1 | the gains of SPEC sec. 7 as published; other values (stiffnesses times `s`, dampings times `sqrt s`) only for sensitivity sweeps |
 //! | experiment | divergence | 0.5 m position error or non-finite state | far outside any tracking error; the run is stopped and recorded |
 //! | experiment | start posture | SFE 30, SAA 10, HR 0, EB 90, WR 0, WFE 0, WAA 0 deg | elbow bent, hand in front of the shoulder, away from singularities; wrist joints at the middle of their ranges; also `q_rest`. Over the tasks (controller 3, true model) the joints stay within SFE 21..46, SAA -3..24, HR -12..12, EB 70..95, WR -14..13, WFE -14..13, WAA -20..23 deg: at least 15 deg from every limit |
 //! | experiment | pattern plane | vertical, through the start hand position, facing the shoulder | SPEC sec. 7 ("vertical plane in front of the shoulder") |
@@ -68,6 +69,8 @@ pub struct SimConfig {
     pub settle_time: f64,
     /// Position error that counts as divergence (m).
     pub divergence_m: f64,
+    /// Factor on the task gains (see `crate::experiment`); 1: as published.
+    pub task_gain_scale: f64,
     /// Figure-8 height and width (m).
     pub figure8_size: f64,
     /// Measured figure-8 cycles after the ramp cycle.
@@ -116,6 +119,7 @@ impl SimConfig {
             start_posture: START_POSTURE_DEG.map(f64::to_radians),
             settle_time: 1.0,
             divergence_m: 0.5,
+            task_gain_scale: 1.0,
             figure8_size: 0.225,
             figure8_cycles: 2,
             stroke_length: 0.1125,

@@ -31,7 +31,7 @@ use hamilton_quat::orientation_error;
 use nalgebra::{Matrix3, SVector};
 use rbd_dynamics::{crba, kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
-use taskspace_servo::{ServoConfig, ServoLoop, ServoState};
+use taskspace_servo::{Flags, ServoConfig, ServoLoop, ServoState};
 
 /// A scripted push at the end effector.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,6 +120,8 @@ pub struct RunResult {
     pub peak_position: f64,
     /// Why the run was stopped early, if it was.
     pub diverged: Option<String>,
+    /// Ticks on which each servo flag of `taskspace_servo::Flags::NAMED` was raised.
+    pub flag_ticks: [u32; Flags::NAMED.len()],
     /// The task plane.
     pub plane: Plane,
     /// Desired path over the window, plane coordinates (m).
@@ -205,10 +207,11 @@ fn run_m<const M: usize>(
 ) -> Result<RunResult, String> {
     let dt = cfg.servo_dt();
     let ctrl_model = spec.model.build(&arm.truth)?;
-    let ccfg = match task.gains {
+    let mut ccfg = match task.gains {
         Gains::High => Config::high(&ctrl_model, &arm.q0),
         Gains::Low => Config::low(&ctrl_model, &arm.q0),
     };
+    scale_task_gains(&mut ccfg, cfg.task_gain_scale);
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
     let servo_cfg = ServoConfig {
@@ -245,6 +248,7 @@ fn run_m<const M: usize>(
         rms_orientation: None,
         peak_position: 0.0,
         diverged: None,
+        flag_ticks: [0; Flags::NAMED.len()],
         plane,
         path_desired: Vec::new(),
         path_actual: Vec::new(),
@@ -284,6 +288,9 @@ fn run_m<const M: usize>(
         let q_true: [f64; N] = plant.q.into();
         sensors.sample(&q_true, &plant.actuators.tau, t_us);
         let report = servo.tick(&mut sensors, &mut act, &desired);
+        for (n, (f, _)) in res.flag_ticks.iter_mut().zip(Flags::NAMED) {
+            *n += u32::from(report.flags.intersects(f));
+        }
         if spec.record.log {
             let f = sensors.frame();
             res.log.push(TickRow {
@@ -343,6 +350,24 @@ fn run_m<const M: usize>(
     res.rms_position = (sum_p / n).sqrt();
     res.rms_orientation = task.orientation.then(|| (sum_o / n).sqrt());
     Ok(res)
+}
+
+/// Scales the task gains by `s`: stiffnesses (`K_p`, `K_o`; the velocity-based gains, which
+/// are rates) by `s`, dampings (`K_d`, `K_w_o`) by `sqrt s`, so the damping ratio of the
+/// task error dynamics stays as set and its natural frequency moves by `sqrt s`.
+fn scale_task_gains(c: &mut Config<f64, N>, s: f64) {
+    if s == 1.0 {
+        return;
+    }
+    let r = s.sqrt();
+    c.vel.kp *= s;
+    c.vel.ko *= s;
+    for g in [&mut c.acc, &mut c.hhs] {
+        g.kp *= s;
+        g.ko *= s;
+        g.kd *= r;
+        g.kwo *= r;
+    }
 }
 
 fn tuple(x: [f64; 2]) -> (f64, f64) {

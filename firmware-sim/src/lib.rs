@@ -22,6 +22,7 @@
 //! | [`paper`] | the 8 x 8 x 3 grid, `runs.csv`, tables, plots |
 //! | [`compliance`] | the push experiment |
 //! | [`plot`] | PNG plots |
+//! | [`sweep`] | grids of model error, payload, noise, gains, bandwidth; shards, merge, report |
 //! | [`cli`] | argument parsing of `taskspace-sim` |
 #![allow(non_snake_case)]
 
@@ -39,5 +40,6 @@ pub mod paper;
 pub mod plant;
 pub mod plot;
 pub mod sensors;
+pub mod sweep;
 pub mod tasks;
 pub mod trajectory;

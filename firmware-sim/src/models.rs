@@ -60,6 +60,16 @@ pub enum ModelChoice {
     File(&'static Path),
     /// A resolved model.
     Given(&'static GivenModel),
+    /// A resolved model perturbed as [`ModelChoice::Perturbed`] perturbs the true one
+    /// (the model-error axis of `crate::sweep`); `fraction = 0` is the model itself.
+    PerturbedGiven {
+        /// The model to perturb.
+        base: &'static GivenModel,
+        /// Relative amplitude `F` in `[0, 1)`.
+        fraction: f64,
+        /// Seed of the perturbation factors.
+        seed: u64,
+    },
 }
 
 /// A model held by value, with the label the tables show.
@@ -121,6 +131,10 @@ impl ModelChoice {
             ModelChoice::True => Ok(*truth),
             ModelChoice::Perturbed { fraction, seed } => Ok(perturb(truth, fraction, seed)),
             ModelChoice::Given(g) => Ok(g.model),
+            ModelChoice::PerturbedGiven { base, fraction: 0.0, .. } => Ok(base.model),
+            ModelChoice::PerturbedGiven { base, fraction, seed } => {
+                Ok(perturb(&base.model, fraction, seed))
+            }
             ModelChoice::Identified(_) | ModelChoice::File(_) => Err(format!(
                 "model `{}` was not resolved (identify::resolve_model) before the run",
                 self.label()
@@ -136,6 +150,9 @@ impl ModelChoice {
             ModelChoice::Identified(e) => format!("identified:{}", e.name()),
             ModelChoice::File(p) => format!("file:{}", p.display()),
             ModelChoice::Given(g) => g.label.clone(),
+            ModelChoice::PerturbedGiven { base, fraction, seed } => {
+                format!("{}+perturbed:{fraction}:{seed}", base.label)
+            }
         }
     }
 }

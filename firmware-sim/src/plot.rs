@@ -22,7 +22,7 @@ pub struct Panel {
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         // The embedded font always parses; if it did not, text would be missing, not the plot.
         let _ = plotters::style::register_font(
@@ -111,8 +111,8 @@ pub fn write_panels(path: &Path, title: &str, panels: &[Panel], cols: usize) -> 
     write_png(path, w, h, &buf).map_err(err)
 }
 
-/// Encodes an RGB8 buffer as PNG.
-fn write_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {
+/// Encodes an RGB8 buffer as PNG (also used by the sweep plots).
+pub(crate) fn write_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {
     let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
     enc.set_color(png::ColorType::Rgb);

@@ -21,6 +21,7 @@ fn result(trace: Vec<(f64, Vec3, Vec3)>) -> RunResult {
         rms_orientation: None,
         peak_position: 0.0,
         diverged: None,
+        flag_ticks: Default::default(),
         plane: Plane::facing(Vec3::zeros(), Vec3::x(), Vec3::z()),
         path_desired: vec![],
         path_actual: vec![],

@@ -5,8 +5,9 @@
 //! - `test`: fmt check, clippy `-D warnings` on all targets, all tests, docs with
 //!   `-D warnings`, `cargo package` of every library crate, a release build of each for
 //!   `thumbv7em-none-eabihf` and the firmware in QEMU (the README's test command, `test.rs`).
-//! - `paper`, `sim`, `compliance`, `identify`: the benchmark experiment, single runs, the push
-//!   experiment and the identification of the arm's parameters (`taskspace-sim` of `firmware-sim`).
+//! - `paper`, `sim`, `compliance`, `identify`, `sweep`: the benchmark experiment, single runs,
+//!   the push experiment, the identification of the arm's parameters and the sensitivity
+//!   sweeps (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers`: timing harnesses of the `tests` package.
 //! - `codegen-model`: const Rust model from a URDF (`rbd-model` of `rbd-dynamics`).
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
@@ -31,6 +32,9 @@ commands:
   identify [--seed S] [--out DIR]
                                excitation, OLS / virtual / log-Cholesky fits on the emulated
                                arm: results/identified/*.json, results/identification.md
+  sweep [--preset robustness | --axis NAME=VALUES ...] [--shard K/N] | --merge DIR
+                               grids of model error, payload, noise, gains, bandwidth:
+                               results/sweep/<name>/{runs.csv,report.md,*.png}
   bench dynamics|controllers   timing harnesses (median ns per call)
   codegen-model --urdf FILE --ee FRAME [--name NAME] [--out FILE]
                                const Rust model for firmware
@@ -47,7 +51,7 @@ fn main() -> ExitCode {
     };
     let result = match cmd.as_str() {
         "test" => test::run(rest),
-        "paper" | "sim" | "compliance" | "identify" | "faults" => {
+        "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" => {
             cargo::run_bin("taskspace-sim", "taskspace-sim", &[], cmd, rest)
         }
         "codegen-model" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "codegen", rest),

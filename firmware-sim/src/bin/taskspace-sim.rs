@@ -1,5 +1,5 @@
-//! `taskspace-sim`: the benchmark, single runs, the compliance experiment and the identification
-//! on the emulated arm. See `taskspace-sim --help`; `cargo xtask paper | sim | compliance |
+//! `taskspace-sim`: the benchmark, single runs, the compliance experiment, the identification
+//! and the sweeps on the emulated arm. See `taskspace-sim --help`; `cargo xtask paper | sim | compliance |
 //! identify` call it in release mode.
 //!
 //! Identified models (`--model identified|ols|log_cholesky|file:PATH`, the default being
@@ -9,7 +9,7 @@ use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
-use taskspace_sim::cli::{parse, Command, IdentifyOptions, SimOptions, USAGE};
+use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
 use taskspace_sim::compliance::compliance;
 use taskspace_sim::config::SimConfig;
 use taskspace_sim::experiment::{arm, log_csv, run, Record, RunSpec};
@@ -17,6 +17,7 @@ use taskspace_sim::identify::{self, controllers, resolve_model, Protocol};
 use taskspace_sim::models::ModelChoice;
 use taskspace_sim::paper::paper;
 use taskspace_sim::plot::{write_panels, Panel};
+use taskspace_sim::sweep::{merge_into, sweep, SweepOptions};
 
 /// The documented configuration, with the ideal-case switches applied.
 fn config(noiseless: bool, frictionless: bool) -> SimConfig {
@@ -122,6 +123,27 @@ fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
     Ok(())
 }
 
+/// `sweep`: the identified model comes from the workspace's `results/identified/` (that of
+/// `paper`), whatever the output folder.
+fn sweep_cmd(mut o: SweepOptions) -> Result<(), String> {
+    let started = Instant::now();
+    let cfg = config(o.noiseless, o.frictionless);
+    o.model = resolved(o.model, &default_out())?;
+    let out = sweep(&o, &cfg, &arm(&cfg)?)?;
+    let secs = started.elapsed().as_secs_f64();
+    let n = out.rows.len();
+    let diverged = out.rows.iter().filter(|r| r.diverged).count();
+    println!(
+        "{n} runs ({diverged} diverged) in {secs:.1} s on {} threads: {:.1} runs/s",
+        o.jobs,
+        n as f64 / secs.max(1e-9)
+    );
+    for f in &out.files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let cmd = match parse(&args) {
@@ -142,6 +164,13 @@ fn main() -> ExitCode {
             arm(&cfg).and_then(|a| taskspace_sim::faults::main(&o, &cfg, &a))
         }
         Command::Identify(o) => identify_cmd(&o),
+        Command::Sweep(o) => sweep_cmd(o),
+        Command::Merge(o) => merge_into(&o.dir, &o.out, o.plots).map(|out| {
+            println!("merged {} runs", out.rows.len());
+            for f in &out.files {
+                println!("wrote {}", f.display());
+            }
+        }),
         Command::Paper(mut o) => {
             let started = Instant::now();
             let cfg = config(o.noiseless, o.frictionless);
