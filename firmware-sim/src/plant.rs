@@ -173,7 +173,13 @@ impl<const N: usize> Plant<N> {
     /// Advances one step under the torque command `cmd`.
     pub fn step(&mut self, cmd: &[f64; N]) {
         let tau_act = SVector::<f64, N>::from(*self.actuators.step(cmd, self.dt));
-        self.qdd = self.acceleration(&tau_act);
+        self.step_applied(&tau_act);
+    }
+
+    /// Advances one step with `tau_act` applied at the joints as it is (the actuators
+    /// bypassed): the rigid body, friction, stops and external force only.
+    pub fn step_applied(&mut self, tau_act: &SVector<f64, N>) {
+        self.qdd = self.acceleration(tau_act);
         self.qd += self.qdd * self.dt;
         self.q += self.qd * self.dt;
         self.t += self.dt;

@@ -287,6 +287,11 @@ pub fn parse<const N: usize>(text: &str) -> Result<RobotDescription<N>, LoadErro
     parse_dyn(text)?.to_fixed()
 }
 
+/// Loads a JSON model of any size from a file; see [`parse_dyn`].
+pub fn load_dyn(path: impl AsRef<Path>) -> Result<DynDescription, LoadError> {
+    parse_dyn(&read_text(path.as_ref())?)
+}
+
 /// Loads a JSON model with exactly `N` joints from a file.
 pub fn load<const N: usize>(path: impl AsRef<Path>) -> Result<RobotDescription<N>, LoadError> {
     parse(&read_text(path.as_ref())?)

@@ -406,6 +406,15 @@ pub fn parse<const N: usize>(
     build(text, ee_frame, locked)?.to_fixed()
 }
 
+/// Loads a URDF file into a chain of any size; see [`parse_dyn`].
+pub fn load_dyn(
+    path: impl AsRef<Path>,
+    ee_frame: &str,
+    locked: &[(&str, f64)],
+) -> Result<DynDescription, LoadError> {
+    parse_dyn(&read_text(path.as_ref())?, ee_frame, locked)
+}
+
 /// Loads a URDF file into an `N`-joint chain, other moving joints locked at 0.
 pub fn load<const N: usize>(
     path: impl AsRef<Path>,

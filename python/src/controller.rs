@@ -1,0 +1,227 @@
+//! `taskspace.Controller`: one of the eight task-space controllers of `taskspace-control`
+//! (`TaskController<f64, N, M>`) for `N = 1..=7` joints and a task of `m = 3` (position) or
+//! `m = 6` (position and orientation) rows.
+//!
+//! `tick(model, q, qd, desired, dt)` runs one servo period on the model's `f64` workspace and
+//! returns the torques `(N,)` and the status bits (`taskspace.Status`). The controller
+//! engages itself at the state of its first tick (as `engage(q, qd)` would); non-finite
+//! inputs are not an exception but the controller's own fault path: the safe torque with
+//! `INPUT_FAULT`, exactly as on the firmware.
+use crate::arm::AnyArm;
+use crate::config::{from_py, to_dict};
+use crate::desired::Desired;
+use crate::dispatch;
+use crate::errors::{value_error, vector, vector_any, ConfigError};
+use crate::model::Model;
+use numpy::{PyArray1, ToPyArray};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rbd_dynamics::Data;
+use taskspace_control::{Config, ControllerKind, Status, TaskController, TickInput};
+
+/// A controller with its flag "engage at the next tick".
+pub struct Ctl<const N: usize, const M: usize> {
+    law: TaskController<f64, N, M>,
+    engage_next: bool,
+}
+
+macro_rules! any_controller {
+    ($($v:ident => ($n:literal, $m:literal, $arm:ident)),* $(,)?) => {
+        /// A controller of any supported `(N, M)`.
+        pub enum AnyController { $($v(Box<Ctl<$n, $m>>)),* }
+
+        impl AnyController {
+            fn new(kind: ControllerKind, m: usize, config: &Bound<'_, PyAny>, n: usize) -> PyResult<Self> {
+                match (n, m) {
+                    $(($n, $m) => Ok(AnyController::$v(Box::new(Ctl {
+                        law: TaskController::new(kind, from_py::<$n>(config)?)
+                            .map_err(|_| ConfigError::new_err("configuration refused"))?,
+                        engage_next: true,
+                    })))),*,
+                    _ => Err(value_error(format!("no controller for N = {n} joints and m = {m} (m is 3 or 6, N 1 to 7)"))),
+                }
+            }
+
+            fn tick<'py>(
+                &mut self,
+                py: Python<'py>,
+                arm: &mut AnyArm,
+                q: &Bound<'py, PyAny>,
+                qd: &Bound<'py, PyAny>,
+                desired: &Desired,
+                dt: f64,
+            ) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
+                match (self, arm) {
+                    $((AnyController::$v(c), AnyArm::$arm(a)) => tick(py, c, &a.m64, &mut a.d64, q, qd, desired, dt)),*,
+                    (c, a) => Err(value_error(format!(
+                        "the controller has {} joints, the model {}", c.dof(), a.dof()
+                    ))),
+                }
+            }
+
+            fn dof(&self) -> usize {
+                match self { $(AnyController::$v(_) => $n),* }
+            }
+
+            fn m(&self) -> usize {
+                match self { $(AnyController::$v(_) => $m),* }
+            }
+
+            fn kind(&self) -> ControllerKind {
+                match self { $(AnyController::$v(c) => c.law.kind()),* }
+            }
+
+            fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                match self { $(AnyController::$v(c) => to_dict(py, c.law.config())),* }
+            }
+
+            fn engage(&mut self, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>) -> PyResult<()> {
+                match self {
+                    $(AnyController::$v(c) => {
+                        c.law.engage(&vector(q, "q")?, &vector(qd, "qd")?);
+                        c.engage_next = false;
+                    }),*
+                }
+                Ok(())
+            }
+
+            fn disengage(&mut self) {
+                match self { $(AnyController::$v(c) => { c.law.disengage(); c.engage_next = false; }),* }
+            }
+        }
+    };
+}
+
+any_controller! {
+    N1M3 => (1, 3, N1), N1M6 => (1, 6, N1), N2M3 => (2, 3, N2), N2M6 => (2, 6, N2),
+    N3M3 => (3, 3, N3), N3M6 => (3, 6, N3), N4M3 => (4, 3, N4), N4M6 => (4, 6, N4),
+    N5M3 => (5, 3, N5), N5M6 => (5, 6, N5), N6M3 => (6, 3, N6), N6M6 => (6, 6, N6),
+    N7M3 => (7, 3, N7), N7M6 => (7, 6, N7),
+}
+
+#[allow(clippy::too_many_arguments)]
+fn tick<'py, const N: usize, const M: usize>(
+    py: Python<'py>,
+    c: &mut Ctl<N, M>,
+    model: &rbd_dynamics::Model<f64, N>,
+    data: &mut Data<f64, N>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    desired: &Desired,
+    dt: f64,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
+    let input =
+        TickInput { q: vector_any(q, "q")?, qd: vector_any(qd, "qd")?, desired: desired.inner };
+    if c.engage_next {
+        c.law.engage(&input.q, &input.qd);
+        c.engage_next = false;
+    }
+    let out = c.law.tick(model, data, &input, dt);
+    Ok((out.tau.as_slice().to_pyarray(py), out.status.bits()))
+}
+
+/// One task-space controller.
+#[pyclass(module = "taskspace._native")]
+pub struct Controller {
+    inner: AnyController,
+}
+
+#[pymethods]
+impl Controller {
+    /// Controller `kind` (1-8, SPEC sec. 3) for a task of `m` rows (3 or 6) with the
+    /// configuration `config` (a `taskspace.Config`, whose vectors give `N`).
+    #[new]
+    #[pyo3(signature = (kind, m, config))]
+    fn new(kind: u8, m: usize, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let kind = ControllerKind::from_number(kind)
+            .ok_or_else(|| value_error(format!("controller kind {kind}: expected 1 to 8")))?;
+        let n: usize = config.getattr("null")?.getattr("q_rest")?.len()?;
+        Ok(Self { inner: AnyController::new(kind, m, config, n)? })
+    }
+
+    /// One servo period: `(tau (N,), status bits)`; `dt` is the period (s).
+    #[pyo3(signature = (model, q, qd, desired, dt=0.002))]
+    fn tick<'py>(
+        &mut self,
+        py: Python<'py>,
+        model: &mut Model,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        desired: PyRef<'py, Desired>,
+        dt: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
+        self.inner.tick(py, &mut model.arm, q, qd, &desired, dt)
+    }
+
+    /// Engages at the measured state (`q_r = q`, no derivative history).
+    fn engage(&mut self, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.engage(q, qd)
+    }
+
+    /// Stops the law: ticks return the safe torque with `NOT_ENGAGED` until `engage`.
+    fn disengage(&mut self) {
+        self.inner.disengage();
+    }
+
+    /// Controller number 1-8.
+    #[getter]
+    fn kind(&self) -> u8 {
+        self.inner.kind().number()
+    }
+    /// Controller name.
+    #[getter]
+    fn name(&self) -> &'static str {
+        self.inner.kind().name()
+    }
+    /// Task rows (3 or 6).
+    #[getter]
+    fn m(&self) -> usize {
+        self.inner.m()
+    }
+    /// Joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    /// The configuration as nested dicts (`taskspace.Config.from_dict` reads them).
+    fn config_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.inner.config(py)
+    }
+}
+
+/// The documented default configuration `gains` (`high` or `low`, SPEC sec. 7) of `model`
+/// around the rest posture `q_rest`, as nested dicts.
+#[pyfunction]
+#[pyo3(signature = (model, q_rest, gains="high"))]
+pub fn default_config<'py>(
+    py: Python<'py>,
+    model: &Model,
+    q_rest: &Bound<'py, PyAny>,
+    gains: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    dispatch!(&model.arm, a => {
+        let q = vector(q_rest, "q_rest")?;
+        let cfg = match gains {
+            "high" => Config::high(&a.m64, &q),
+            "low" => Config::low(&a.m64, &q),
+            other => return Err(value_error(format!("gains `{other}`: expected `high` or `low`"))),
+        };
+        to_dict(py, &cfg)
+    })
+}
+
+/// The status flags of `taskspace_control::Status` by name.
+pub fn status_bits(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, s) in [
+        ("DAMPED", Status::DAMPED),
+        ("MODEL_FAULT", Status::MODEL_FAULT),
+        ("INPUT_FAULT", Status::INPUT_FAULT),
+        ("SATURATED", Status::SATURATED),
+        ("NOT_ENGAGED", Status::NOT_ENGAGED),
+        ("RESTARTED", Status::RESTARTED),
+    ] {
+        d.set_item(name, s.bits())?;
+    }
+    Ok(d)
+}

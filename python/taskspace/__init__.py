@@ -1,0 +1,45 @@
+"""taskspace: rigid-body dynamics, the eight task-space controllers and the emulated
+hydraulic arm of the ``taskspace`` Rust crates, from Python.
+
+- :class:`Model`: a robot from URDF (``Model.from_urdf(path, ee, locked=None)``), the JSON
+  model format (``Model.from_json``) or the built-in list (``Model.builtin("panda")``), with
+  ``rnea, nle, gravity, crba, aba, jacobian, fk, jdot_qd, compute_all`` on NumPy arrays
+  (``float64``; ``*_f32`` in ``float32``), 1 to 7 joints.
+- :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`), ``tick(model, q, qd,
+  desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
+  the bits.
+- The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
+  benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
+  (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL.
+
+Conventions: SI units; Jacobians and ``jdot_qd`` rows ``[linear; angular]`` in world axes
+at the end-effector origin; quaternions ``[w, x, y, z]``. Errors are :class:`ValueError`
+(subclasses :class:`LoadError`, :class:`ConfigError`) with the Rust message.
+"""
+from enum import IntFlag
+
+from . import _native
+from ._native import (
+    MAX_DOF,
+    ConfigError,
+    Controller,
+    Desired,
+    LoadError,
+    Model,
+    Task,
+    TaskPath,
+    paper,
+    rollout,
+    simulate,
+)
+from .config import AccelGains, Config, Damping, JointGains, NullSpace, VelocityGains
+
+
+#: Status bits of a controller tick (``taskspace_control::Status``), e.g. ``Status(bits)``.
+Status = IntFlag("Status", _native.STATUS_BITS)
+
+__all__ = [
+    "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
+    "JointGains", "LoadError", "Model", "NullSpace", "Status", "Task", "TaskPath",
+    "VelocityGains", "paper", "rollout", "simulate",
+]
