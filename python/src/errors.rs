@@ -12,8 +12,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rbd_dynamics::Real;
 
-pyo3::create_exception!(_native, LoadError, PyValueError, "A robot description was refused.");
-pyo3::create_exception!(_native, ConfigError, PyValueError, "A configuration was refused.");
+pyo3::create_exception!(taskspace, LoadError, PyValueError, "A robot description was refused.");
+pyo3::create_exception!(taskspace, ConfigError, PyValueError, "A configuration was refused.");
 
 /// A `ValueError` with `msg`.
 pub fn value_error(msg: impl Into<String>) -> PyErr {
