@@ -48,6 +48,8 @@ pub enum Injection {
     Frozen,
     /// Reads time out.
     Dropped,
+    /// Joint 4's reading stays at its value before the injection (a stuck encoder).
+    StuckEncoder,
     /// Each tick starts 1 ms late and computes for 2.5 ms (budget 2 ms).
     Overrun,
     /// A desired acceleration spike (m/s^2) along the plane's horizontal axis.
@@ -81,6 +83,11 @@ pub struct Scenario {
     pub latches: bool,
 }
 
+/// Identical fresh readings of a joint that the servo rejects as a stuck encoder (0.2 s at
+/// 500 Hz; with the emulator's half a count of noise a still joint repeats its reading this
+/// often with probability below 1e-17, see `taskspace_servo::fault`).
+const STUCK_FRAMES: u32 = 100;
+
 /// The scenarios, in report order.
 pub fn scenarios() -> Vec<Scenario> {
     let tick = 0.002;
@@ -113,6 +120,14 @@ pub fn scenarios() -> Vec<Scenario> {
             false,
         ),
         s("sensor loss (100 ms)", Injection::Dropped, 0.1, Some(Flags::DROPPED), 0.0, true),
+        s(
+            "stuck encoder, joint 4 (300 ms)",
+            Injection::StuckEncoder,
+            0.3,
+            Some(Flags::STUCK),
+            STUCK_FRAMES as f64 * tick,
+            true,
+        ),
         s(
             "tick overrun (3 ticks)",
             Injection::Overrun,
@@ -294,6 +309,12 @@ fn run_m<const M: usize>(
         max_missed: 5,
     };
     let mut servo = ServoLoop::new(model, law, servo_cfg);
+    let mut faults = *servo.faults();
+    // The stuck-encoder check is sound when the noise dithers the last count.
+    let dithered = cfg.sensors.position_noise > 0.3 * cfg.sensors.resolution;
+    faults.stuck_frames = if dithered { STUCK_FRAMES } else { 0 };
+    servo.set_faults(faults);
+    let mut stuck_reading = None;
     let mut sensors = SimSensors::<N>::new(cfg.sensors, o.seed);
     let mut act = SimActuators::<N>::default();
     let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };
@@ -355,6 +376,9 @@ fn run_m<const M: usize>(
             // A frozen bus replays the last frame before the injection, stamp and all.
             Injection::Frozen if active => frozen = Some(*frozen_frame.get_or_insert(previous)),
             Injection::Dropped if active => error = Some(SensorError::Timeout),
+            Injection::StuckEncoder if active => {
+                sensors.frame_mut().q[3] = *stuck_reading.get_or_insert(previous.q[3])
+            }
             Injection::Overrun if active => {
                 clock.start.set(t_us + 1000);
                 clock.compute.set(2500);

@@ -43,12 +43,15 @@ pub struct FaultConfig<T: Real, const N: usize> {
     pub damping: SVector<T, N>,
     /// How long the fault hold lasts before the torque goes off (s).
     pub hold_time: T,
+    /// Fresh frames with a bit-identical reading of one joint that reject the frame as
+    /// stuck; 0 disables the check (see [`crate::fault`] for when it is sound).
+    pub stuck_frames: u32,
 }
 
 impl<T: Real, const N: usize> FaultConfig<T, N> {
     /// Defaults for period `dt`, the joint inertias `m` (diagonal of `M`) and the law's
     /// joint damping `D`: tolerance `dt / 4`, budget `dt`, 5 overruns, age `2 dt`, zone
-    /// 0.05 rad, hold 1 s; where the law declares damping, a soft limit of
+    /// 0.05 rad, hold 1 s, no stuck-encoder check; where the law declares damping, a soft limit of
     /// `w_l = 2 pi 5 Hz` per joint, `k = w_l^2 m` and damping `2 w_l m` (critically damped
     /// on the joint's own inertia, slow enough for a 500 Hz loop behind a torque loop of
     /// tens of Hz: a stiffer sampled spring rings on the light wrist joints), and no soft
@@ -70,6 +73,7 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             limit_damping: gain(wl + wl),
             damping: damping.map(|d| if d.finite() && d > T::zero() { d } else { T::zero() }),
             hold_time: T::one(),
+            stuck_frames: 0,
         }
     }
 }

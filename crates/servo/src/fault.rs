@@ -9,6 +9,7 @@
 //! | `OUT_OF_RANGE` | `q_i` outside `[q_min - margin, q_max + margin]` | the tick it arrives | frame rejected | next good frame |
 //! | `INVALID` | the electronics flagged joint `i` invalid | the tick it arrives | frame rejected | next good frame |
 //! | `STALE` | the sequence number did not advance, the timestamp went back, or (with a clock) the frame is older than `max_age` | the tick it arrives | frame rejected | next fresh frame |
+//! | `STUCK` | (with `stuck_frames = K > 0`) joint `i` read the bit-identical position in `K` consecutive fresh frames | the `K`-th such frame | frame rejected; persisting: [`Fault::Sensor`] | a changing reading |
 //! | `DROPPED` | the read failed, or the sequence skipped frames | the tick it happens | read failure: rejected; skipped frames: used, velocity differenced over the gap | next frame in sequence |
 //! | `OVERRUN` | (with a clock) the tick started more than `overrun_tolerance` after `dt` since the last, or ran longer than `budget` | the tick it happens | velocity differenced over the measured interval; more than `max_overruns` in a row: [`Fault::Overrun`] | a tick on time |
 //! | `SATURATED` | a commanded torque was clamped to `+-tau_max` | the tick it happens | clamp | the next unclamped tick |
@@ -17,6 +18,17 @@
 //! | `LAW_FAULT` | the law is otherwise unhealthy (e.g. a non-finite reference) or returned a non-finite torque | the tick it happens | [`Fault::Controller`]: gravity compensation and joint damping | latched; reset |
 //! | `JOINT_LIMIT` | `q_i` within `limit_zone` of a limit | the first tick in the zone | repulsive spring `k (w - d)` plus damping of the motion towards the limit, added to the law's torque (see [`crate::limits`]) | leaves the zone |
 //! | `ACTUATOR` | the torque write failed | the tick it happens | [`Fault::Actuator`]: zero torque | latched; reset |
+//!
+//! A stuck encoder (a constant reading while the sequence advances) is told from a still
+//! joint by the analogue noise before the quantiser: with noise of standard deviation
+//! `sigma` (in counts) a reading repeats with probability at most
+//! `p = erf(0.5 / (sigma sqrt 2))` whatever the position, so `K` identical fresh frames
+//! happen by chance with probability at most `p^(K-1)`; for `sigma = 0.5` counts `p = 0.68`
+//! and `K = 100` give `1e-17`. A quiet encoder (`sigma << 1` count) repeats its reading
+//! whenever the joint holds still, and then neither the reading nor the commanded torque
+//! (unchanged while a joint drifts unseen) tells a stuck encoder from a still joint:
+//! that takes a second sensor or a model-based observer. So the check is off by default
+//! (`stuck_frames = 0`) and is for sensors whose noise dithers the last count.
 //!
 //! # States
 //!
@@ -83,6 +95,8 @@ pub enum FrameFault {
     /// The frame is not fresh: its sequence number did not advance, its timestamp went
     /// back, or it is older than the allowed age.
     Stale,
+    /// Joint `i`'s reading has not changed over `stuck_frames` fresh frames.
+    Stuck(usize),
 }
 
 impl FrameFault {
@@ -94,6 +108,7 @@ impl FrameFault {
             FrameFault::NonFinite(_) => Flags::NON_FINITE,
             FrameFault::OutOfRange(_) => Flags::OUT_OF_RANGE,
             FrameFault::Stale => Flags::STALE,
+            FrameFault::Stuck(_) => Flags::STUCK,
         }
     }
 }

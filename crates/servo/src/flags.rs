@@ -31,9 +31,11 @@ impl Flags {
     pub const JOINT_LIMIT: Flags = Flags(1 << 10);
     /// The torque write failed.
     pub const ACTUATOR: Flags = Flags(1 << 11);
+    /// A joint's reading did not change over `stuck_frames` fresh frames.
+    pub const STUCK: Flags = Flags(1 << 12);
 
     /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 12] = [
+    pub const NAMED: [(Flags, &'static str); 13] = [
         (Self::NON_FINITE, "non-finite"),
         (Self::OUT_OF_RANGE, "out-of-range"),
         (Self::INVALID, "invalid"),
@@ -46,6 +48,7 @@ impl Flags {
         (Self::LAW_FAULT, "law-fault"),
         (Self::JOINT_LIMIT, "joint-limit"),
         (Self::ACTUATOR, "actuator"),
+        (Self::STUCK, "stuck"),
     ];
 
     /// Whether every flag of `other` is set.

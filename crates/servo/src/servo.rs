@@ -79,6 +79,9 @@ pub struct ServoLoop<T: Real, const N: usize, L: ControlLaw<T, N>> {
     overruns: u32,
     /// Ticks spent in `Faulted`.
     fault_ticks: u32,
+    /// The last fresh reading per joint and how many fresh frames in a row repeated it.
+    last_q: SVector<T, N>,
+    repeats: [u32; N],
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
@@ -105,6 +108,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
             since_good: 0,
             overruns: 0,
             fault_ticks: 0,
+            last_q: SVector::zeros(),
+            repeats: [0; N],
         }
     }
 
@@ -170,6 +175,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         self.since_good = 0;
         self.overruns = 0;
         self.fault_ticks = 0;
+        self.repeats = [0; N];
     }
 
     /// Feeds `event` to the state machine; the action to take. Entering a fault (or
@@ -185,7 +191,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
 
     /// Checks a frame; `Ok(q)` when it may be used. `now`: the tick start, with a clock.
     fn check(
-        &self,
+        &mut self,
         frame: &SensorFrame<T, N>,
         now: Option<u64>,
     ) -> Result<SVector<T, N>, FrameFault> {
@@ -214,7 +220,22 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
                 return Err(FrameFault::OutOfRange(i));
             }
         }
-        Ok(SVector::from(frame.q))
+        let q = SVector::from(frame.q);
+        if self.faults.stuck_frames > 0 {
+            let mut stuck = None;
+            for i in 0..N {
+                let same = q[i] == self.last_q[i];
+                self.repeats[i] = if same { self.repeats[i].saturating_add(1) } else { 0 };
+                if stuck.is_none() && self.repeats[i] >= self.faults.stuck_frames - 1 {
+                    stuck = Some(i);
+                }
+            }
+            self.last_q = q;
+            if let Some(i) = stuck {
+                return Err(FrameFault::Stuck(i));
+            }
+        }
+        Ok(q)
     }
 
     /// One servo tick without a clock (no overrun or frame-age checks).

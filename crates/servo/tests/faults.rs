@@ -281,3 +281,41 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     assert!(rep.flags.contains(Flags::SINGULAR), "{:?} {:?}", rep.flags, rep.law);
     assert!(r.drive.last().iter().all(|x| x.is_finite()));
 }
+
+#[test]
+fn a_stuck_encoder_is_rejected_then_latched_and_a_dithering_one_is_not() {
+    let count = 2.0 * std::f64::consts::PI / 65536.0;
+    for stuck_joint in [None, Some(2)] {
+        let mut r = Rig::engaged();
+        let mut f = *r.servo.faults();
+        f.stuck_frames = 10;
+        r.servo.set_faults(f);
+        let mut flagged = None;
+        for k in 0..40 {
+            r.fresh();
+            // Noise of about one count on every joint, except the stuck one.
+            for i in 0..7 {
+                let dither = [0.0, count, -count][(k + i) % 3];
+                r.bus.frame.q[i] = if stuck_joint == Some(i) { Q0[i] } else { Q0[i] + dither };
+            }
+            let rep = r.tick();
+            if rep.flags.contains(Flags::STUCK) && flagged.is_none() {
+                flagged = Some(k);
+            }
+        }
+        match stuck_joint {
+            None => {
+                assert_eq!(flagged, None);
+                assert_eq!(r.servo.state(), ServoState::Running);
+            }
+            Some(j) => {
+                // Frames 0..=9 repeat the reading the engaging frame already had: the 10th
+                // identical one (k = 8) is rejected, then three more are tolerated.
+                assert_eq!(flagged, Some(8));
+                let want = Fault::Sensor(FrameFault::Stuck(j));
+                assert_eq!(r.servo.state(), ServoState::Faulted(want));
+                assert_eq!(r.drive.last(), SVector::<f64, 7>::zeros());
+            }
+        }
+    }
+}
