@@ -10,6 +10,10 @@
 //!   `D = diag(m_i)`, `m_i = M_ii(q_rest)` floored at `1e-3 max_j M_jj`: `K_qp = 100 m_i`
 //!   (N m/rad), `K_qd = 20 m_i` (N m s/rad), a critically damped 10 rad/s loop per joint,
 //!   kept this soft by the one tick of delay and the lag of the torque loops.
+//!   On an arm whose coupling `lambda_max(M^-1 D)` at the rest posture exceeds
+//!   [`JOINT_COUPLING_MAX`] = 4 (the built-in arm: 3.5, its gains unchanged; the Panda at its
+//!   automatic start posture: 19), `D` is scaled by `JOINT_COUPLING_MAX / lambda_max`, so the
+//!   fastest joint-loop mode is no faster than on the built-in arm.
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
 //!   (controllers 1-3), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
 //!   `(I - J+ J) d/dt e_N = -K_N e_N`).
@@ -30,12 +34,14 @@
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
 use fpu_real::Real;
 use nalgebra::SVector;
-use rbd_dynamics::{crba::crba, Data, Model};
+use rbd_dynamics::{crba::crba, Cholesky, Data, Model};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
 pub const JOINT_KP: f64 = 100.0;
 /// Joint damping rate of controllers 1, 2: `K_qd = JOINT_KD D` (1/s).
 pub const JOINT_KD: f64 = 20.0;
+/// Largest `lambda_max(M^-1 D)` at the rest posture for which `D` is used unscaled.
+pub const JOINT_COUPLING_MAX: f64 = 4.0;
 /// Damping rate of the safe torque: `K_safe = SAFE_KD D` (1/s).
 pub const SAFE_KD: f64 = 10.0;
 /// Null-space damping rate `K_qd` of `xi_2` (1/s, every joint).
@@ -170,6 +176,30 @@ fn all_non_negative<T: Real>(v: &[T]) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError;
 
+/// `lambda_max(M^-1 D)` at `q_rest` by power iteration (its eigenvalues are real and
+/// positive: it is similar to `D^1/2 M^-1 D^1/2`); `None` if `M` is not positive definite
+/// or the iteration does not give a finite number.
+fn coupling<T: Real, const N: usize>(
+    model: &Model<T, N>,
+    q_rest: &SVector<T, N>,
+    d: &SVector<T, N>,
+) -> Option<T> {
+    let mut data = Data::new();
+    let chol = Cholesky::factor(crba(model, &mut data, q_rest)).ok()?;
+    let mut x = SVector::<T, N>::repeat(T::one());
+    let mut lambda = T::zero();
+    for _ in 0..200 {
+        let y = chol.solve(&d.component_mul(&x));
+        let norm = y.norm();
+        if !(norm.finite() && norm > T::zero()) {
+            return None;
+        }
+        lambda = norm / x.norm();
+        x = y / norm;
+    }
+    Some(lambda)
+}
+
 /// `m_i = M_ii(q_rest)` of `model`, floored at `1e-3 max_j M_jj` (and `1` if `M` is
 /// unusable there): the joint-inertia diagonal `D` that scales every joint-space gain.
 pub fn joint_inertia<T: Real, const N: usize>(
@@ -199,7 +229,13 @@ impl<T: Real, const N: usize> JointGains<T, N> {
     /// The documented rule: `K_qp = JOINT_KP m_i`, `K_qd = JOINT_KD m_i`,
     /// `K_safe = SAFE_KD m_i` with `m_i` from [`joint_inertia`].
     pub fn from_model(model: &Model<T, N>, q_rest: &SVector<T, N>) -> Self {
-        let m = joint_inertia(model, q_rest);
+        let mut m = joint_inertia(model, q_rest);
+        let limit = T::c(JOINT_COUPLING_MAX);
+        if let Some(lambda) = coupling(model, q_rest, &m) {
+            if lambda > limit {
+                m *= limit / lambda;
+            }
+        }
         Self { kqp: m * T::c(JOINT_KP), kqd: m * T::c(JOINT_KD), ksafe: m * T::c(SAFE_KD) }
     }
 }

@@ -55,7 +55,8 @@ mod velocity;
 
 pub use config::{
     joint_inertia, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains, MassCheck,
-    NullSpace, VelocityGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, NULL_TORQUE_INERTIA, SAFE_KD,
+    NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
+    NULL_TORQUE_INERTIA, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
 pub use hamilton_quat::Quat;

@@ -13,7 +13,7 @@
 //! | gear ratio `r` | `OMEGA_MOTOR / qd_max` | the joint's top speed is the motor's top speed, 600 rad/s (5,700 rpm), through the gear |
 //! | rotor inertia `J_m` | `(tau_max / r) / ACCEL_MOTOR` | motor torque `tau_max / r`; a torque-to-rotor-inertia ratio of 5e4 rad/s^2, the order of small servo motors' catalogue values |
 //! | armature `I_a` | `J_m r^2 = tau_max r / ACCEL_MOTOR` | the rotor's inertia seen at the joint |
-//! | transmission stiffness `K` | `tau_max / THETA_FULL` | full torque winds the gear and sensor up by 0.2 deg, the order of harmonic drives with a torque sensor |
+//! | transmission stiffness `K` | `tau_max / THETA_FULL` | full torque winds the gear up by 0.1 deg, the order of harmonic drives' catalogue stiffness at rated torque |
 //! | torque-loop bandwidth | `sqrt(K / I_a) / 2 pi`, within 20..100 Hz | the rotor against the transmission is the loop's lowest resonance; a torque loop on the output sensor reaches about that frequency; the clamp keeps it within what such loops are reported to reach |
 //! | damping ratio | `1 / sqrt 2` | as the hydraulic loop: the bandwidth is the -3 dB point |
 //! | slew limit | `2 pi f_bw tau_max` | the steepest slope of a full-range sine at the bandwidth |
@@ -31,8 +31,8 @@ use rbd_dynamics::JointSpec;
 pub const OMEGA_MOTOR: f64 = 600.0;
 /// Motor torque over rotor inertia (rad/s^2).
 pub const ACCEL_MOTOR: f64 = 5.0e4;
-/// Transmission wind-up at full torque (rad): 0.2 deg.
-pub const THETA_FULL: f64 = 0.2 * core::f64::consts::PI / 180.0;
+/// Transmission wind-up at full torque (rad): 0.1 deg.
+pub const THETA_FULL: f64 = 0.1 * core::f64::consts::PI / 180.0;
 /// Range of the torque-loop bandwidth (Hz).
 pub const BANDWIDTH_HZ: (f64, f64) = (20.0, 100.0);
 
@@ -114,8 +114,8 @@ mod tests {
         let d = drive(&j).unwrap();
         assert!((d.ratio - 275.86).abs() < 0.01, "{}", d.ratio);
         assert!((d.armature - 0.48).abs() < 0.001, "{}", d.armature);
-        // sqrt(K / I_a) / 2 pi = sqrt(ACCEL_MOTOR / (r THETA_FULL)) / 2 pi = 36.3 Hz.
-        assert!((d.actuator.bandwidth_hz - 36.27).abs() < 0.01, "{}", d.actuator.bandwidth_hz);
+        // sqrt(K / I_a) / 2 pi = sqrt(ACCEL_MOTOR / (r THETA_FULL)) / 2 pi = 51.3 Hz.
+        assert!((d.actuator.bandwidth_hz - 51.29).abs() < 0.01, "{}", d.actuator.bandwidth_hz);
         assert!((d.friction.coulomb - 0.261).abs() < 1e-9);
         assert!(drive(&JointSpec { qd_max: 0.0, ..j }).is_err());
         assert!(drive(&JointSpec { tau_max: 1e9, ..j }).is_err());
