@@ -10,6 +10,8 @@
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |
 //! | [`report`] | integer-only text output over semihosting |
+//! | [`link`] | the link-driven image: bus cycles on the UART through a `taskspace-link` node |
+//! | [`uart`] | polled driver of the board's CMSDK APB UART0 |
 //!
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
@@ -23,10 +25,12 @@
 pub mod app;
 #[rustfmt::skip]
 pub mod frames;
+pub mod link;
 pub mod probe;
 pub mod replay;
 pub mod report;
 pub mod stack;
+pub mod uart;
 
 #[cfg(feature = "panic-never")]
 use panic_never as _;

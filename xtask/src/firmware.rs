@@ -420,6 +420,11 @@ pub fn lint() -> Result<(), String> {
     Ok(())
 }
 
+/// Builds every image of the firmware workspace `dir` (release, `panic-never`).
+pub fn build_images(dir: &Path) -> Result<(), String> {
+    firmware_cargo(dir, &["build", "--release", "--features", "panic-never"])
+}
+
 /// Runs the whole firmware check; `--strict` makes the budgets errors.
 pub fn run(args: &[String]) -> Result<(), String> {
     let mut strict = false;
@@ -439,7 +444,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ));
     }
     let dir = root().join("firmware");
-    firmware_cargo(&dir, &["build", "--release", "--features", "panic-never"])?;
+    build_images(&dir)?;
     let bin = dir.join("target/thumbv7em-none-eabihf/release");
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();

@@ -14,10 +14,13 @@
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
 //!   stack, flash (`firmware.rs`).
+//! - `pil`: processor in the loop, the link image in QEMU against the emulated arm
+//!   (`pil.rs`, `taskspace-pil`).
 use std::process::ExitCode;
 
 mod cargo;
 mod firmware;
+mod pil;
 mod test;
 
 const USAGE: &str = "usage: cargo xtask <command> [args]
@@ -41,6 +44,10 @@ commands:
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
                                tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
   firmware [--strict]          Cortex-M4F image in QEMU: instructions/tick, stack, flash
+  pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst T0,LEN]
+      [--max-time S] [--out STEM]
+                               processor in the loop: the image in QEMU controls the
+                               emulated arm over the serial link: results/pil.{md,csv}
   help                         this text";
 
 fn main() -> ExitCode {
@@ -58,6 +65,7 @@ fn main() -> ExitCode {
         "dynamics" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "dynamics", rest),
         "bench" => bench(rest),
         "firmware" => firmware::run(rest),
+        "pil" => pil::run(rest),
         "help" | "-h" | "--help" => {
             println!("{USAGE}");
             Ok(())

@@ -79,7 +79,8 @@ impl<const N: usize> SensorFrame<N> {
 pub struct CommandFrame<const N: usize> {
     /// Frame counter (+1 per frame, wrapping).
     pub sequence: u32,
-    /// The sequence number of the sensor frame this command answers.
+    /// The sequence number of the sensor frame this command was computed from; 0 when the
+    /// tick had no valid one (the command is then a hold).
     pub ack: u32,
     /// Joint torque command (N m).
     pub tau: [f32; N],

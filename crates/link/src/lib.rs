@@ -1,0 +1,38 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # The bus cycle
+//!
+//! The arm side sends, per servo period, two frames: a [`SetpointFrame`] (the desired task
+//! state) then a [`SensorFrame`] (the joint readings), each ending in its `0x00` delimiter.
+//! The second delimiter of a cycle triggers the tick: the loop is *bus-synchronous*, as
+//! with EtherCAT distributed clocks or a CAN SYNC, rather than timed by a local 500 Hz
+//! timer. Why: the sample instant and the tick are then locked to the arm's clock, with a
+//! constant one-period latency and no drift or beat between two oscillators; and the
+//! processor-in-the-loop run is deterministic, since the guest does nothing between cycles
+//! that depends on when the host's bytes arrive. A frame lost on the way still leaves its
+//! delimiter (the cycle happened, its data did not arrive: an empty frame) and a corrupted
+//! frame fails its CRC; in both cases the tick still runs, on no data, which is what the
+//! servo loop's missed-frame and watchdog rules are for.
+//!
+//! Per cycle:
+//! 1. a valid setpoint becomes the reference (a rejected or non-finite one leaves the
+//!    previous reference; its `mode` selects the controller, and a new mode builds and
+//!    engages a fresh servo loop);
+//! 2. a valid sensor frame becomes the servo loop's reading (`q = counts * rad_per_count`,
+//!    validity and load-cell bits from `status`); a rejected one is a failed read
+//!    ([`taskspace_hal::SensorError::Timeout`] for an empty frame, `Bus` otherwise), never
+//!    a reading;
+//! 3. the servo ticks (no servo yet: zero torque) and the command frame answers with the
+//!    sensor sequence it used (`ack`), the torques, and the enable/hold/fault bits.
+//!
+//! A valid setpoint whose mode is [`SetpointFrame::END`] ends the run ([`Node::finished`]).
+//! Every rejected frame is counted in [`Node::setpoints`] / [`Node::sensors`].
+#![no_std]
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+#![allow(non_snake_case)]
+
+mod node;
+
+pub use node::{Node, NodeConfig, CYCLE_BYTES};
+pub use taskspace_wire::{CommandFrame, SensorFrame, SetpointFrame};

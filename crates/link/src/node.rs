@@ -1,0 +1,226 @@
+//! [`Node`]: one bus cycle in, one servo tick, one command frame out (see the crate docs).
+use nalgebra::{SVector, Vector3};
+use rbd_dynamics::Model;
+use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
+use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState};
+use taskspace_wire::{
+    encode_frame, CommandFrame, Deframer, FrameError, LinkStats, SensorFrame, SetpointFrame,
+    MAX_PAYLOAD, MAX_WIRE,
+};
+
+/// Bytes of one bus cycle (a setpoint and a sensor frame on the wire), the buffer a
+/// receiver collects before calling [`Node::cycle`].
+pub const CYCLE_BYTES: usize = 2 * MAX_WIRE;
+
+/// What the node is built with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeConfig<const N: usize> {
+    /// The controller's model.
+    pub model: Model<f32, N>,
+    /// Null-space rest posture (rad).
+    pub q_rest: [f32; N],
+    /// Servo loop settings.
+    pub servo: ServoConfig<f32, N>,
+    /// Encoder resolution (rad per count).
+    pub rad_per_count: f32,
+}
+
+type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>>;
+
+/// The joint controller's end of the link, at task dimension `M`.
+pub struct Node<const N: usize, const M: usize> {
+    config: NodeConfig<N>,
+    servo: Option<(u8, Servo<N, M>)>,
+    desired: Option<Desired<f32>>,
+    rx: Deframer<MAX_WIRE>,
+    sequence: u32,
+    /// What arrived in setpoint slots.
+    pub setpoints: LinkStats,
+    /// What arrived in sensor slots.
+    pub sensors: LinkStats,
+    /// Valid setpoints whose content was refused (unknown mode, non-finite values).
+    pub refused_setpoints: u32,
+    finished: bool,
+}
+
+/// The servo loop's sensor bus for one tick: the cycle's decoded frame or why there is none.
+struct Slot<const N: usize>(Result<hal::SensorFrame<f32, N>, SensorError>);
+
+impl<const N: usize> Sensors<f32, N> for Slot<N> {
+    fn read(&mut self) -> Result<hal::SensorFrame<f32, N>, SensorError> {
+        self.0
+    }
+}
+
+/// The servo loop's actuators for one tick: the command goes into the reply.
+struct Reply<const N: usize>([f32; N]);
+
+impl<const N: usize> Actuators<f32, N> for Reply<N> {
+    fn write(&mut self, tau: &[f32; N]) -> Result<(), ActuatorError> {
+        self.0 = *tau;
+        Ok(())
+    }
+}
+
+fn state_code(s: ServoState) -> u8 {
+    match s {
+        ServoState::Init => 0,
+        ServoState::Running => 1,
+        ServoState::Degraded { .. } => 2,
+        ServoState::Faulted(_) => 3,
+    }
+}
+
+fn desired(s: &SetpointFrame) -> Option<Desired<f32>> {
+    let all = [&s.p[..], &s.quat, &s.p_dot, &s.w, &s.p_ddot, &s.w_dot];
+    if !all.iter().all(|v| v.iter().all(|x| x.is_finite())) {
+        return None;
+    }
+    let v = |a: [f32; 3]| Vector3::new(a[0], a[1], a[2]);
+    let [w, x, y, z] = s.quat;
+    Some(Desired {
+        p: v(s.p),
+        p_dot: v(s.p_dot),
+        p_ddot: v(s.p_ddot),
+        quat: Quat::new(w, x, y, z),
+        w: v(s.w),
+        w_dot: v(s.w_dot),
+    })
+}
+
+impl<const N: usize, const M: usize> Node<N, M> {
+    /// A node with no controller yet (the first valid setpoint selects it).
+    pub fn new(config: NodeConfig<N>) -> Self {
+        Self {
+            config,
+            servo: None,
+            desired: None,
+            rx: Deframer::new(),
+            sequence: 0,
+            setpoints: LinkStats::default(),
+            sensors: LinkStats::default(),
+            refused_setpoints: 0,
+            finished: false,
+        }
+    }
+
+    /// Whether a valid setpoint with mode [`SetpointFrame::END`] has arrived.
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The servo loop, once a setpoint has selected the controller.
+    pub fn servo(&self) -> Option<&Servo<N, M>> {
+        self.servo.as_ref().map(|(_, s)| s)
+    }
+
+    /// Runs one bus cycle: `bytes` are everything received since the last cycle (two
+    /// delimiters expected; missing slots count as empty frames). Writes the command frame's
+    /// wire bytes into `out`; their length (0 if `out` is too small, and for the end-of-run
+    /// cycle, which is not answered, ticks nothing and is not counted).
+    pub fn cycle(&mut self, bytes: &[u8], out: &mut [u8]) -> usize {
+        let mut sensor = Err(FrameError::Empty);
+        let mut slot = 0usize;
+        for &b in bytes {
+            let Some(r) = self.rx.push(b) else { continue };
+            match slot {
+                0 => {
+                    let r = r.and_then(SetpointFrame::decode);
+                    if r.is_ok_and(|s| s.controller() == SetpointFrame::END) {
+                        self.finished = true;
+                        return 0;
+                    }
+                    self.setpoints.record(&r);
+                    if let Ok(s) = r {
+                        self.setpoint(&s);
+                    }
+                }
+                1 => sensor = r.and_then(SensorFrame::<N>::decode),
+                _ => {}
+            }
+            slot += 1;
+        }
+        if slot == 0 {
+            self.setpoints.record::<()>(&Err(FrameError::Empty));
+        }
+        self.sensors.record(&sensor);
+        let (ack, read) = match sensor {
+            Ok(f) => (f.sequence, Ok(self.reading(&f))),
+            Err(FrameError::Empty) => (0, Err(SensorError::Timeout)),
+            Err(_) => (0, Err(SensorError::Bus)),
+        };
+        let mut cmd = CommandFrame::<N> {
+            sequence: self.sequence,
+            ack,
+            tau: [0.0; N],
+            bits: 0,
+            state: 0,
+            flags: 0,
+        };
+        self.sequence = self.sequence.wrapping_add(1);
+        if let (Some((_, servo)), Some(d)) = (self.servo.as_mut(), self.desired.as_ref()) {
+            let mut reply = Reply([0.0; N]);
+            let report = servo.tick(&mut Slot(read), &mut reply, d);
+            cmd.tau = reply.0;
+            cmd.state = state_code(report.state);
+            cmd.flags = report.flags.0;
+            let mut bits = 0;
+            if report.output != Output::Off {
+                bits |= CommandFrame::<N>::ENABLE;
+            }
+            if report.output == Output::Hold {
+                bits |= CommandFrame::<N>::HOLD;
+            }
+            if matches!(report.state, ServoState::Faulted(_)) {
+                bits |= CommandFrame::<N>::FAULT;
+            }
+            cmd.bits = bits;
+        }
+        let mut payload = [0u8; MAX_PAYLOAD];
+        match cmd.encode(&mut payload) {
+            Ok(n) => payload.get(..n).and_then(|p| encode_frame(p, out).ok()).unwrap_or(0),
+            Err(_) => 0,
+        }
+    }
+
+    /// A valid setpoint: the reference, and the controller its mode selects.
+    fn setpoint(&mut self, s: &SetpointFrame) {
+        let kind = ControllerKind::from_number(s.controller());
+        let (Some(kind), Some(d)) = (kind, desired(s)) else {
+            self.refused_setpoints = self.refused_setpoints.saturating_add(1);
+            return;
+        };
+        self.desired = Some(d);
+        if self.servo.as_ref().is_some_and(|(mode, _)| *mode == s.mode) {
+            return;
+        }
+        let c = &self.config;
+        let q_rest = SVector::from(c.q_rest);
+        let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 {
+            Config::low(&c.model, &q_rest)
+        } else {
+            Config::high(&c.model, &q_rest)
+        };
+        self.servo = match TaskController::<f32, N, M>::new(kind, gains) {
+            Ok(law) => Some((s.mode, ServoLoop::new(c.model, law, c.servo))),
+            Err(_) => {
+                self.refused_setpoints = self.refused_setpoints.saturating_add(1);
+                None
+            }
+        };
+    }
+
+    /// The servo loop's reading of a valid sensor frame.
+    fn reading(&self, f: &SensorFrame<N>) -> hal::SensorFrame<f32, N> {
+        let k = self.config.rad_per_count;
+        hal::SensorFrame {
+            q: core::array::from_fn(|i| f.counts[i] as f32 * k),
+            tau_measured: f.tau,
+            has_torque: f.status & SensorFrame::<N>::TORQUE_VALID != 0,
+            sequence: f.sequence,
+            timestamp_us: 0,
+            valid: core::array::from_fn(|i| f.valid(i)),
+        }
+    }
+}

@@ -1,0 +1,22 @@
+//! `cargo xtask pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P]
+//! [--burst START,LENGTH] [--max-time S] [--out STEM]`: builds the firmware images
+//! (`firmware/`, release, `panic-never`, the link images `taskspace-firmware-link-m3`/`-m6`
+//! among them) and runs `taskspace-pil` (package `taskspace-pil`), which does the work:
+//! the emulated arm on the host, the image in QEMU, lockstep over the serial link; see
+//! `pil/src/cli.rs`. Needs the tools of `cargo xtask firmware`. (`--robot` is not offered:
+//! the emulator has one built-in arm.)
+use crate::cargo::{root, run_bin};
+use crate::firmware::{build_images, missing_tools};
+
+/// Builds the images, then runs the PIL command with `args`.
+pub fn run(args: &[String]) -> Result<(), String> {
+    let missing = missing_tools();
+    if !missing.is_empty() {
+        return Err(format!(
+            "missing {} (Debian: apt-get install -y qemu-system-arm binutils-arm-none-eabi gcc)",
+            missing.join(", ")
+        ));
+    }
+    build_images(&root().join("firmware"))?;
+    run_bin("taskspace-pil", "taskspace-pil", &[], "pil", args)
+}
