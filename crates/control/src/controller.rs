@@ -25,6 +25,7 @@ use crate::config::{Config, ConfigError, MassCheck};
 use crate::decoupling::{c7, c8};
 use crate::hhs::{c3, HhsState};
 use crate::kind::ControllerKind;
+use crate::law::{LawInput, LawOutput};
 use crate::osc::c6;
 use crate::pinv::{gram_into, DampedCholesky, WeightedInverse};
 use crate::safe::{safe_torque, saturate};
@@ -225,7 +226,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             status |= Status::RESTARTED;
         }
         match self.law(model, data, input, dt) {
-            Some((mut tau, error, reference, damped)) if finite(&tau) => {
+            Some(LawOutput { mut tau, error, reference, damped }) if finite(&tau) => {
                 if damped {
                     status |= Status::DAMPED;
                 }
@@ -238,16 +239,14 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         }
     }
 
-    /// The control law; `None` on a model fault. Returns the torque, the task error and
-    /// reference, and whether damping was active.
-    #[allow(clippy::type_complexity)]
+    /// The control law; `None` on a model fault.
     fn law(
         &mut self,
         model: &Model<T, N>,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
-    ) -> Option<(SVector<T, N>, TaskError<T>, SVector<T, M>, bool)> {
+    ) -> Option<LawOutput<T, N, M>> {
         let (q, qd) = (&input.q, &input.qd);
         compute_all(model, data, q, qd);
         let kind = self.kind;
@@ -275,41 +274,34 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         if !ws.A.refactor(&ws.gram, &cfg.damping) {
             return None;
         }
-        let (J, A) = (&ws.J, &ws.A);
+        if kind.inverts_mass() && !ws.W.update(&ws.mass, &ws.J, &ws.A, &cfg.damping) {
+            return None;
+        }
         let error =
             TaskError::new(&Measured::from_data(data, qd), &input.desired, cfg.shortest_path);
         let d = &input.desired;
-        if kind.is_velocity_based() {
-            let xd_r: SVector<T, M> = velocity_reference(d, &error, &cfg.vel);
-            let tau = match kind {
-                ControllerKind::C1 => c1(cfg, model, data, J, A, &xd_r, q, qd, &mut self.vel, dt),
-                _ => c2(cfg, data, J, A, &xd_r, q, qd, &mut self.vel, dt),
-            };
-            return Some((tau, error, xd_r, A.is_damped()));
-        }
-        let gains = if kind == ControllerKind::C3 { &cfg.hhs } else { &cfg.acc };
-        let xdd_r: SVector<T, M> = acceleration_reference(d, &error, gains);
-        let y = xdd_r - top_rows::<T, 6, M, 1>(&data.ee_bias);
-        let (tau, damped) = match kind {
-            ControllerKind::C6 | ControllerKind::C7 | ControllerKind::C8 => {
-                if !ws.W.update(&ws.mass, J, A, &cfg.damping) {
-                    return None;
-                }
-                let (Mchol, W) = (&ws.mass, &ws.W);
-                let tau = match kind {
-                    ControllerKind::C6 => c6(cfg, data, Mchol, J, W, &y, q, qd),
-                    ControllerKind::C7 => c7(cfg, data, Mchol, J, W, &y, q, qd),
-                    _ => c8(cfg, data, J, W, &y, q, qd),
-                };
-                (tau, W.B.is_damped())
-            }
-            ControllerKind::C3 => {
-                (c3(cfg, model, data, J, A, &y, q, qd, &mut self.hhs, dt), A.is_damped())
-            }
-            ControllerKind::C4 => (c4(cfg, data, J, A, &y, q, qd), A.is_damped()),
-            // C5 (C1 and C2 returned above).
-            _ => (c5(cfg, data, J, A, &y, q, qd), A.is_damped()),
+        use ControllerKind as K;
+        let reference: SVector<T, M> = match kind {
+            K::C1 | K::C2 => velocity_reference(d, &error, &cfg.vel),
+            K::C3 => acceleration_reference(d, &error, &cfg.hhs),
+            K::C4 | K::C5 | K::C6 | K::C7 | K::C8 => acceleration_reference(d, &error, &cfg.acc),
         };
-        Some((tau, error, xdd_r, damped))
+        // `y = xdd_r - Jdot qd` of controllers 3-8.
+        let y = reference - top_rows::<T, 6, M, 1>(&data.ee_bias);
+        let ws = &self.ws;
+        let damped = if kind.inverts_mass() { ws.W.B.is_damped() } else { ws.A.is_damped() };
+        let mut x =
+            LawInput { cfg, model, data, J: &ws.J, A: &ws.A, mass: &ws.mass, W: &ws.W, q, qd, dt };
+        let tau = match kind {
+            K::C1 => c1(&mut x, &reference, &mut self.vel),
+            K::C2 => c2(&x, &reference, &mut self.vel),
+            K::C3 => c3(&x, &y, &mut self.hhs),
+            K::C4 => c4(&x, &y),
+            K::C5 => c5(&x, &y),
+            K::C6 => c6(&x, &y),
+            K::C7 => c7(&x, &y),
+            K::C8 => c8(&x, &y),
+        };
+        Some(LawOutput { tau, error, reference, damped })
     }
 }

@@ -8,40 +8,30 @@
 //! 7. `tau = M Jbar y + C + g + (I - J^T Jbar^T) tau_null
 //!        = C + g + tau_null + J^T B^-1 (y - J M^-1 tau_null)`
 //! 8. `tau = M (Jbar y + (I - Jbar J) qdd_0) + C + g = M qdd_0 + C + g + J^T B^-1 (y - J qdd_0)`
-use crate::config::Config;
 use crate::joint;
+use crate::law::LawInput;
 use crate::nullspace::{tau_null, xi2};
-use crate::pinv::{pinv_mul, WeightedInverse};
+use crate::pinv::pinv_mul;
 use fpu_real::Real;
-use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Cholesky, Data};
+use nalgebra::SVector;
 
 /// Controller 7.
 pub(crate) fn c7<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    Mchol: &Cholesky<T, N>,
-    J: &SMatrix<T, M, N>,
-    W: &WeightedInverse<T, N, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let tau_null = tau_null(cfg, q, qd);
-    let z = Mchol.solve(&tau_null);
-    data.nle + tau_null + pinv_mul(J, &W.B, &(y - J * z))
+    let (J, W) = (x.J, x.W);
+    let tau_null = tau_null(x.cfg, x.q, x.qd);
+    let z = x.mass.solve(&tau_null);
+    x.data.nle + tau_null + pinv_mul(J, &W.B, &(y - J * z))
 }
 
 /// Controller 8.
 pub(crate) fn c8<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    W: &WeightedInverse<T, N, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let qdd_0 = xi2(cfg, q, qd);
-    joint::torque(data, &qdd_0) + pinv_mul(J, &W.B, &(y - J * qdd_0))
+    let (J, W) = (x.J, x.W);
+    let qdd_0 = xi2(x.cfg, x.q, x.qd);
+    joint::torque(x.data, &qdd_0) + pinv_mul(J, &W.B, &(y - J * qdd_0))
 }

@@ -18,22 +18,22 @@
 //! The matrices are applied to vectors (`u = J (h - qd)`, `a = A^-1 u`):
 //! `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and, analytically,
 //! `d/dt(J+) u = Jdot^T a - J^T A^-1 (Jdot J^T + J Jdot^T) a` (SPEC sec. 3, with the damped
-//! `A` where damping is active); `Jdot` from [`crate::jdot`]. With
+//! `A` where damping is active); `Jdot` from [`rbd_dynamics::jacobian_dot`]. With
 //! `Derivatives::Numerical` (feature `numerical-derivatives`), `Jdot` and `d/dt(J+)` are
 //! causal differences of `J` and `J+` over one tick, as in the original experiments.
-use crate::config::{Config, Derivatives};
+use crate::config::Derivatives;
 #[cfg(feature = "numerical-derivatives")]
 use crate::deriv::Differentiator;
-use crate::jdot::ee_jacobian_dot;
 use crate::joint;
+use crate::law::LawInput;
 use crate::nullspace::{h, h_dot, project};
 #[cfg(feature = "numerical-derivatives")]
 use crate::pinv::pinv;
-use crate::pinv::{pinv_mul, DampedCholesky};
+use crate::pinv::pinv_mul;
 use crate::task::top_rows;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Data, Model};
+use rbd_dynamics::jacobian_dot::ee_jacobian_dot;
 
 /// The state of controller 3 (used with numerical derivatives only; empty without them).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,24 +62,18 @@ impl<T: Real, const N: usize, const M: usize> HhsState<T, N, M> {
 /// Controller 3.
 #[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
 pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    model: &Model<T, N>,
-    data: &Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    A: &DampedCholesky<T, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
     s: &mut HhsState<T, N, M>,
-    dt: T,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     let ns = &cfg.null;
     let r = h(ns, q) - qd;
     let u = J * r;
     let e_N = project(J, A, &r);
     let (Jdot, dJpinv_u) = match cfg.hhs_derivatives {
         Derivatives::Analytic => {
-            let Jdot: SMatrix<T, M, N> = top_rows(&ee_jacobian_dot(model, data));
+            let Jdot: SMatrix<T, M, N> = top_rows(&ee_jacobian_dot(x.model, x.data));
             let a = A.solve(&u);
             let Jdot_T_a = Jdot.tr_mul(&a);
             let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;
@@ -94,5 +88,5 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
     };
     let Jpinv_Jdot_Jpinv_u = pinv_mul(J, A, &(Jdot * pinv_mul(J, A, &u)));
     let phi_N = project(J, A, &(h_dot(ns, qd) + e_N * ns.kn)) - (Jpinv_Jdot_Jpinv_u + dJpinv_u);
-    joint::torque(data, &(pinv_mul(J, A, y) + phi_N))
+    joint::torque(x.data, &(pinv_mul(J, A, y) + phi_N))
 }

@@ -19,7 +19,7 @@
 //! Cholesky solves of the small `M x M` matrices `J J^T` and `J M^-1 J^T` ([`pinv`]),
 //! damped smoothly near singular postures, and with solves of `M`; projectors are applied
 //! in rank-`M` form ([`nullspace`]). `Jdot qd` comes from the dynamics recursion, the full
-//! `Jdot` that controller 3 needs from [`jdot`].
+//! `Jdot` that controller 3 needs from [`rbd_dynamics::jacobian_dot`].
 //!
 //! Feature `numerical-derivatives` (off by default): controller 3's `Jdot` and `d/dt(J+)`
 //! by causal differences, the original experiments' method ([`Derivatives`]). Measured on
@@ -41,9 +41,9 @@ pub mod controller;
 mod decoupling;
 pub mod deriv;
 mod hhs;
-pub mod jdot;
 mod joint;
 pub mod kind;
+mod law;
 pub mod nullspace;
 mod osc;
 pub mod pinv;

@@ -9,25 +9,19 @@
 //! and `Jbar^T = B^-1 X^T` this is
 //! `tau = tau_null + J^T B^-1 (y + J M^-1 (C + g - tau_null))`: one solve with `M`, one with
 //! `B`. `C + g` reaches the joints only through the task space.
-use crate::config::Config;
+use crate::law::LawInput;
 use crate::nullspace::tau_null;
-use crate::pinv::{pinv_mul, WeightedInverse};
+use crate::pinv::pinv_mul;
 use fpu_real::Real;
-use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Cholesky, Data};
+use nalgebra::SVector;
 
 /// Controller 6.
 pub(crate) fn c6<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    Mchol: &Cholesky<T, N>,
-    J: &SMatrix<T, M, N>,
-    W: &WeightedInverse<T, N, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let tau_null = tau_null(cfg, q, qd);
-    let z = Mchol.solve(&(data.nle - tau_null));
+    let (J, W) = (x.J, x.W);
+    let tau_null = tau_null(x.cfg, x.q, x.qd);
+    let z = x.mass.solve(&(x.data.nle - tau_null));
     tau_null + pinv_mul(J, &W.B, &(y + J * z))
 }

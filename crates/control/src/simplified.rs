@@ -10,40 +10,31 @@
 //!
 //! Controller 5 never needs `M^-1`, which makes it the most robust to an inaccurate `M`;
 //! its price is the task-space leak `J M^-1 (I - J+ J) t` of the null-space torque.
-use crate::config::Config;
 use crate::joint;
+use crate::law::LawInput;
 use crate::nullspace::{tau_null, xi2};
-use crate::pinv::{pinv_mul, DampedCholesky};
+use crate::pinv::pinv_mul;
 use fpu_real::Real;
-use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::Data;
+use nalgebra::SVector;
 
 /// Controller 4.
 pub(crate) fn c4<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    A: &DampedCholesky<T, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
     let xi = xi2(cfg, q, qd);
     let qdd = pinv_mul(J, A, &(y - J * xi)) + xi;
-    joint::torque(data, &qdd)
+    joint::torque(x.data, &qdd)
 }
 
 /// Controller 5.
 pub(crate) fn c5<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    A: &DampedCholesky<T, M>,
+    x: &LawInput<T, N, M>,
     y: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
     let xi = tau_null(cfg, q, qd);
     let qdd = pinv_mul(J, A, y);
-    joint::torque(data, &qdd) + xi - pinv_mul(J, A, &(J * xi))
+    joint::torque(x.data, &qdd) + xi - pinv_mul(J, A, &(J * xi))
 }

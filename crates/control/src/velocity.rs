@@ -17,11 +17,12 @@
 use crate::config::Config;
 use crate::deriv::Differentiator;
 use crate::joint;
+use crate::law::LawInput;
 use crate::nullspace::grad_G;
 use crate::pinv::{pinv_mul, DampedCholesky};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{rnea::rnea, Data, Model};
+use rbd_dynamics::rnea::rnea;
 
 /// The state of controllers 1 and 2.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,39 +52,28 @@ pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
 
 /// Controller 1; advances `s` (`q_r`, `qd_r`, the differentiator).
 pub(crate) fn c1<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    model: &Model<T, N>,
-    data: &mut Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    A: &DampedCholesky<T, M>,
+    x: &mut LawInput<T, N, M>,
     xd_r: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
     s: &mut VelocityState<T, N>,
-    dt: T,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     s.q_r += s.qd_r * dt;
-    let tau_ff = *rnea(model, data, &s.q_r, &s.qd_r, &qdd_r);
+    let tau_ff = *rnea(x.model, x.data, &s.q_r, &s.qd_r, &qdd_r);
     tau_ff + cfg.joint.kqd.component_mul(&(s.qd_r - qd)) + cfg.joint.kqp.component_mul(&(s.q_r - q))
 }
 
 /// Controller 2; advances `s` (`qd_r`, the differentiator). `data` holds `M(q)` and
 /// `C + g` of the measured state.
 pub(crate) fn c2<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
-    data: &Data<T, N>,
-    J: &SMatrix<T, M, N>,
-    A: &DampedCholesky<T, M>,
+    x: &LawInput<T, N, M>,
     xd_r: &SVector<T, M>,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
     s: &mut VelocityState<T, N>,
-    dt: T,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     s.q_r = *q;
-    joint::torque(data, &qdd_r) + cfg.joint.kqd.component_mul(&(s.qd_r - qd))
+    joint::torque(x.data, &qdd_r) + cfg.joint.kqd.component_mul(&(s.qd_r - qd))
 }

@@ -1,4 +1,4 @@
-//! `Jdot` of [`taskspace_control::jdot`]: `Jdot qd` equals the dynamics' analytic bias
+//! `Jdot` of [`rbd_dynamics::jacobian_dot`]: `Jdot qd` equals the dynamics' analytic bias
 //! `data.ee_bias`, and `Jdot` equals the central difference of `J` along the motion, on the
 //! built-in arm and on a chain with a prismatic joint and general axes.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
@@ -7,9 +7,9 @@ mod common;
 use common::*;
 use nalgebra::SVector;
 use proptest::prelude::*;
+use rbd_dynamics::jacobian_dot::ee_jacobian_dot;
 use rbd_dynamics::{state::compute_all, Data, JointSpec, Model, ModelSpec};
 use spatial_algebra::JointType;
-use taskspace_control::jdot::ee_jacobian_dot;
 
 fn check<const N: usize>(
     model: &Model<f64, N>,

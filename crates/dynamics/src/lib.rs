@@ -12,6 +12,7 @@
 //! |---|---|---|
 //! | [`kinematics`] | body and end-effector poses, body velocities | RBDA sec. 4.3 |
 //! | [`jacobian`] | end-effector Jacobian and classical bias `Jdot qd` | RBDA sec. 4.4 |
+//! | [`jacobian_dot`] | the full `Jdot` of the end-effector Jacobian | Siciliano et al. 2009, sec. 3.1 |
 //! | [`rnea`] | `tau = M qdd + C + g`, `C + g`, `g` | RBDA sec. 5.3 |
 //! | [`crba`] | `M(q)` | RBDA sec. 6.2 |
 //! | [`aba`] | `qdd = M^-1 (tau - C - g)` | RBDA sec. 7.3 |
@@ -34,6 +35,7 @@ pub mod data;
 #[cfg(feature = "std")]
 pub mod io;
 pub mod jacobian;
+pub mod jacobian_dot;
 mod joint;
 pub mod kinematics;
 pub mod model;

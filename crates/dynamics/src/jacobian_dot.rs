@@ -1,6 +1,6 @@
 //! The time derivative `Jdot` (6 x N) of the end-effector Jacobian, column by column.
 //!
-//! In: [`Data`] after [`rbd_dynamics::state::compute_all`] (or forward kinematics with
+//! In: [`Data`] after [`crate::state::compute_all`] (or forward kinematics with
 //! velocity) at `(q, qd)`: body poses `oX_i`, body velocities `v[i]`, `oX_ee`. Out: `Jdot`
 //! with the layout of `data.J` (rows `[linear; angular]`, world-aligned axes at the end
 //! effector), so that `Jdot qd = data.ee_bias`.
@@ -11,11 +11,11 @@
 //! `d/dt (z_i x (p_e - p_i)) = (w_i x z_i) x (p_e - p_i) + z_i x (v_e - v_i)`
 //! with `v_i` the velocity of body i's origin and `v_e` that of the end effector
 //! (Siciliano et al., *Robotics*, 2009, sec. 3.1).
+use crate::jacobian::support;
+use crate::kinematics::ee_velocity;
+use crate::{Data, Model};
 use fpu_real::Real;
 use nalgebra::SMatrix;
-use rbd_dynamics::jacobian::support;
-use rbd_dynamics::kinematics::ee_velocity;
-use rbd_dynamics::{Data, Model};
 use spatial_algebra::{JointType, Vec3};
 
 /// `Jdot(q, qd)` of the end-effector frame (6 x N, `[linear; angular]`).
