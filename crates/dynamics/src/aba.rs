@@ -86,18 +86,18 @@ pub fn aba<'a, T: Real, const N: usize>(
     qd: &SVector<T, N>,
     tau: &SVector<T, N>,
 ) -> &'a SVector<T, N> {
-    // Pass 1; `data.a` holds the velocity-product accelerations c[i] until pass 3.
+    // Pass 1.
     for i in 0..N {
         let j = &model.joints[i];
         let X = X_p_i(j, q[i]);
-        let v = match j.parent.filter(|&p| p < i) {
+        let v = match model.parent(i) {
             Some(p) => add_S(&X.inv_apply_motion(&data.v[p]), j, qd[i]),
             None => S_times(j, qd[i]),
         };
         let I = &model.inertias[i];
-        data.a[i] = cross_S(&v, j, qd[i]);
+        data.c[i] = cross_S(&v, j, qd[i]);
         data.I_A[i] = I.matrix();
-        data.f[i] = v.cross_force(&I.mul_motion(&v));
+        data.pA[i] = v.cross_force(&I.mul_motion(&v));
         data.v[i] = v;
         data.X_p_i[i] = X;
     }
@@ -106,17 +106,17 @@ pub fn aba<'a, T: Real, const N: usize>(
         let j = &model.joints[i];
         let U = mul_S6(&data.I_A[i], j);
         let D = S_dot6(j, &U);
-        let u = tau[i] - S_dot(j, &data.f[i]);
+        let u = tau[i] - S_dot(j, &data.pA[i]);
         data.U[i] = U;
         data.D[i] = D;
         data.u[i] = u;
-        if let Some(p) = j.parent.filter(|&p| p < i) {
+        if let Some(p) = model.parent(i) {
             let U_D = U / D;
             let Ia = data.I_A[i] - U_D * U.transpose();
-            let pa = force(&(six_f(&data.f[i]) + Ia * six(&data.a[i]) + U_D * u));
+            let pa = force(&(six_f(&data.pA[i]) + Ia * six(&data.c[i]) + U_D * u));
             let X = &data.X_p_i[i];
             data.I_A[p] += transform_articulated(X, &Ia);
-            data.f[p] += X.apply_force(&pa);
+            data.pA[p] += X.apply_force(&pa);
         }
     }
     // Pass 3.
@@ -124,11 +124,11 @@ pub fn aba<'a, T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         let X = &data.X_p_i[i];
-        let a_p = match j.parent.filter(|&p| p < i) {
+        let a_p = match model.parent(i) {
             Some(p) => X.inv_apply_motion(&data.a[p]),
             None => X.inv_apply_motion(&a_0),
         };
-        let a1 = a_p + data.a[i];
+        let a1 = a_p + data.c[i];
         let qdd = (data.u[i] - data.U[i].dot(&six(&a1))) / data.D[i];
         data.qdd[i] = qdd;
         data.a[i] = add_S(&a1, j, qdd);

@@ -18,12 +18,6 @@ use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
 use spatial_algebra::Force;
 
-/// The parent of joint `i`, if it is an earlier joint.
-#[inline]
-fn parent<T: Real, const N: usize>(model: &Model<T, N>, i: usize) -> Option<usize> {
-    model.joints.get(i).and_then(|j| j.parent).filter(|&p| p < i)
-}
-
 /// `M(q)` into `data.M`.
 pub fn crba<'a, T: Real, const N: usize>(
     model: &Model<T, N>,
@@ -42,7 +36,7 @@ pub fn crba_from_kinematics<'a, T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &'a mut Data<T, N>,
 ) -> &'a SMatrix<T, N, N> {
-    if (0..N).all(|i| model.joints[i].parent == i.checked_sub(1)) {
+    if (0..N).all(|i| model.parent(i) == i.checked_sub(1)) {
         chain(model, data);
     } else {
         tree(model, data);
@@ -101,10 +95,10 @@ fn tree<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
         let mut F = I_S(&data.Ic[i], ji);
         data.M[(i, i)] = S_dot(ji, &F);
         let mut k = i;
-        // `parent(k) < k` keeps the walk finite on a malformed hand-built model.
-        while let Some(p) = parent(model, k) {
+        // `parent(k) < k`: the walk ends.
+        while let Some(p) = model.parent(k) {
             let jp = &model.joints[p];
-            let m = match parent(model, p) {
+            let m = match model.parent(p) {
                 Some(_) => {
                     F = data.X_p_i[k].apply_force(&F);
                     S_dot(jp, &F)
@@ -115,7 +109,7 @@ fn tree<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
             data.M[(p, i)] = m;
             k = p;
         }
-        if let Some(p) = parent(model, i) {
+        if let Some(p) = model.parent(i) {
             let Ic_p = data.Ic[i].transformed(&data.X_p_i[i]);
             data.Ic[p] = if seeded[p] { data.Ic[p] + Ic_p } else { model.inertias[p] + Ic_p };
             seeded[p] = true;

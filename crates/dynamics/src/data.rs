@@ -18,10 +18,17 @@ pub struct Data<T: Real, const N: usize> {
     pub oX_ee: Transform<T>,
     /// Body velocities, body frame.
     pub v: [Motion<T>; N],
-    /// Body spatial accelerations, body frame.
+    /// Body spatial accelerations, body frame, of the last algorithm's `qdd`, propagated
+    /// from its base acceleration (`-g` in RNEA, ABA and `compute_all`, which so account
+    /// for gravity; zero in the `Jdot qd` pass of [`crate::jacobian::ee_acc_bias`]).
     pub a: [Motion<T>; N],
-    /// Body forces (RNEA) or articulated bias forces (ABA), body frame.
+    /// Body forces of the RNEA sweeps: after the backward pass, the force that body i's
+    /// joint transmits from its parent, body frame.
     pub f: [Force<T>; N],
+    /// Velocity-product accelerations `c_i = v_i x S_i qd_i` (ABA), body frame.
+    pub c: [Motion<T>; N],
+    /// Articulated bias forces `p_A` (ABA), body frame.
+    pub pA: [Force<T>; N],
     /// Composite inertias (CRBA), body frame.
     pub Ic: [Inertia<T>; N],
     /// Articulated-body inertias (ABA), body frame, angular-first.
@@ -64,6 +71,8 @@ impl<T: Real, const N: usize> Data<T, N> {
             v: [Motion::zero(); N],
             a: [Motion::zero(); N],
             f: [Force::zero(); N],
+            c: [Motion::zero(); N],
+            pA: [Force::zero(); N],
             Ic: [Inertia::zero(); N],
             I_A: [Matrix6::zeros(); N],
             U: [Vector6::zeros(); N],

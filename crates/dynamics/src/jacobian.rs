@@ -17,15 +17,10 @@ use spatial_algebra::{JointType, Motion, Transform, Vec3};
 pub fn support<T: Real, const N: usize>(model: &Model<T, N>) -> [bool; N] {
     let mut on = [false; N];
     let mut k = Some(model.ee_parent);
-    // At most N steps even if a hand-built model breaks `parent[i] < i`.
-    for _ in 0..N {
-        match k {
-            Some(i) if i < N => {
-                on[i] = true;
-                k = model.joints[i].parent;
-            }
-            _ => break,
-        }
+    // Parents are earlier joints, so the walk ends after at most N steps.
+    while let Some(i) = k.filter(|&i| i < N) {
+        on[i] = true;
+        k = model.parent(i);
     }
     on
 }
@@ -60,7 +55,7 @@ pub(crate) fn bias_accelerations<T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         let c = cross_S(&data.v[i], j, qd[i]);
-        data.a[i] = match j.parent.filter(|&p| p < i) {
+        data.a[i] = match model.parent(i) {
             Some(p) => data.X_p_i[i].inv_apply_motion(&data.a[p]) + c,
             None => c,
         };

@@ -18,7 +18,7 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
-        data.oX_i[i] = match j.parent.filter(|&p| p < i) {
+        data.oX_i[i] = match model.parent(i) {
             Some(p) => data.oX_i[p] * data.X_p_i[i],
             None => data.X_p_i[i],
         };
@@ -36,7 +36,7 @@ pub fn forward_kinematics_vel<T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
-        match j.parent.filter(|&p| p < i) {
+        match model.parent(i) {
             Some(p) => {
                 data.oX_i[i] = data.oX_i[p] * data.X_p_i[i];
                 data.v[i] = add_S(&data.X_p_i[i].inv_apply_motion(&data.v[p]), j, qd[i]);

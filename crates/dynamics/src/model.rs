@@ -243,6 +243,14 @@ impl<T: Real, const N: usize> Model<T, N> {
         })
     }
 
+    /// The parent joint of joint `i`: always an earlier joint (`< i`), `None` for a base
+    /// joint or an `i` out of range. [`Model::new`] refuses any other parent; this one check
+    /// keeps the sweeps in bounds for a model assembled field by field, too.
+    #[inline]
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.joints.get(i).and_then(|j| j.parent).filter(|&p| p < i)
+    }
+
     /// The same model with the body inertias replaced (identification, perturbation).
     pub fn with_inertias(&self, inertias: [Inertia<T>; N]) -> Self {
         Self { inertias, ..*self }

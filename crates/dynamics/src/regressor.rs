@@ -91,14 +91,14 @@ pub fn regressor<T: Real, const N: usize>(
         }
         out.Y[j][j][INERTIAL] = qd[j];
         let mut l = Some(j);
-        for _ in 0..N {
-            let Some(i) = l.filter(|&i| i < N) else { break };
+        // Parents are earlier joints: the walk to the base ends.
+        while let Some(i) = l.filter(|&i| i < N) {
             let ji = &model.joints[i];
             for (k, f) in F.iter_mut().enumerate() {
                 out.Y[i][j][k] = S_dot(ji, f);
                 *f = data.X_p_i[i].apply_force(f);
             }
-            l = ji.parent.filter(|&p| p < i);
+            l = model.parent(i);
         }
     }
 }

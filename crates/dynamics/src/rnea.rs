@@ -27,7 +27,7 @@ pub(crate) fn forward_pass<T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         let X = X_p_i(j, q[i]);
-        let (v_p, a_p) = match j.parent.filter(|&p| p < i) {
+        let (v_p, a_p) = match model.parent(i) {
             Some(p) => (X.inv_apply_motion(&data.v[p]), X.inv_apply_motion(&data.a[p])),
             None => (Motion::zero(), X.inv_apply_motion(&a_0)),
         };
@@ -54,7 +54,7 @@ pub(crate) fn backward_pass<T: Real, const N: usize>(
     for i in (0..N).rev() {
         let j = &model.joints[i];
         out[i] = S_dot(j, &f[i]);
-        if let Some(p) = j.parent.filter(|&p| p < i) {
+        if let Some(p) = model.parent(i) {
             let f_p = X_p_i[i].apply_force(&f[i]);
             f[p] += f_p;
         }
@@ -96,7 +96,7 @@ pub fn gravity<'a, T: Real, const N: usize>(
     for i in 0..N {
         let j = &model.joints[i];
         let X = X_p_i(j, q[i]);
-        let a_p = match j.parent.filter(|&p| p < i) {
+        let a_p = match model.parent(i) {
             Some(p) => data.a[p].v,
             None => -model.gravity,
         };

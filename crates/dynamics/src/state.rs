@@ -32,7 +32,7 @@ pub fn compute_all<T: Real, const N: usize>(
         let j = &model.joints[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
         let X = &data.X_p_i[i];
-        let (oX, v, a) = match j.parent.filter(|&p| p < i) {
+        let (oX, v, a) = match model.parent(i) {
             Some(p) => {
                 let v = add_S(&X.inv_apply_motion(&data.v[p]), j, qd[i]);
                 let a = X.inv_apply_motion(&data.a[p]) + cross_S(&v, j, qd[i]);
