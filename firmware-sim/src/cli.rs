@@ -2,13 +2,20 @@
 //!
 //! Every problem is reported as one line naming the flag and the value at fault; the binary
 //! prints it and exits with status 2 (usage) or 1 (a failed run), never with a panic.
-use crate::compliance::ComplianceOptions;
-use crate::experiment::Push;
-use crate::models::ModelChoice;
-use crate::paper::PaperOptions;
+use crate::experiments::compliance::ComplianceOptions;
+use crate::experiments::faults::{FaultOptions, INJECT_AT};
+use crate::experiments::models::ModelChoice;
+use crate::experiments::paper::PaperOptions;
+use crate::runner::run::Push;
 use std::path::PathBuf;
 
+pub mod args;
 pub mod sweep;
+
+pub use args::{default_out, parse_model, DEFAULT_MODEL, DEFAULT_MODEL_SEED};
+use args::{
+    non_negative, number, one_to_eight, pairs, parse_list, parse_push, parse_seeds, positive,
+};
 
 /// Usage text.
 pub const USAGE: &str = "usage: taskspace-sim <command> [flags]
@@ -110,9 +117,9 @@ pub enum Command {
     /// `identify`.
     Identify(IdentifyOptions),
     /// `faults`.
-    Faults(crate::faults::FaultOptions),
+    Faults(FaultOptions),
     /// `sweep` (a grid or one of its shards).
-    Sweep(crate::sweep::SweepOptions),
+    Sweep(crate::experiments::sweep::SweepOptions),
     /// `sweep --merge DIR`.
     Merge(sweep::MergeOptions),
     /// `help`, `--help`.
@@ -138,130 +145,6 @@ pub struct IdentifyOptions {
     pub jobs: usize,
 }
 
-/// The default model of the controllers: identified on the emulated arm, virtual parameters
-/// (as on the real arm).
-pub const DEFAULT_MODEL: &str = "identified";
-
-/// `results/` of the workspace: the current directory's when it is the workspace root
-/// (where `cargo xtask` runs), else the one next to this crate's sources.
-pub fn default_out() -> PathBuf {
-    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    if cwd.join("firmware-sim").is_dir() && cwd.join("Cargo.toml").is_file() {
-        return cwd.join("results");
-    }
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    match here.parent() {
-        Some(root) if root.join("Cargo.toml").is_file() => root.join("results"),
-        _ => cwd.join("results"),
-    }
-}
-
-fn number<T: std::str::FromStr>(flag: &str, v: &str) -> Result<T, String> {
-    v.parse().map_err(|_| format!("{flag}: `{v}` is not a valid number"))
-}
-
-fn positive(flag: &str, v: &str) -> Result<f64, String> {
-    let x: f64 = number(flag, v)?;
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(format!("{flag}: `{v}` must be a positive number"))
-    }
-}
-
-fn non_negative(flag: &str, v: &str) -> Result<f64, String> {
-    let x: f64 = number(flag, v)?;
-    if x.is_finite() && x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(format!("{flag}: `{v}` must be a non-negative number"))
-    }
-}
-
-/// A controller or task number 1-8.
-fn one_to_eight(flag: &str, v: &str) -> Result<u8, String> {
-    match v.parse::<u8>() {
-        Ok(n) if (1..=8).contains(&n) => Ok(n),
-        _ => Err(format!("{flag}: `{v}` is not a number from 1 to 8")),
-    }
-}
-
-/// `all`, or comma-separated numbers 1-8 and ranges `a-b`; sorted, without duplicates.
-pub fn parse_list(flag: &str, v: &str) -> Result<Vec<u8>, String> {
-    if v == "all" {
-        return Ok((1..=8).collect());
-    }
-    let mut out = Vec::new();
-    for part in v.split(',') {
-        match part.split_once('-') {
-            Some((a, b)) => {
-                let (a, b) = (one_to_eight(flag, a)?, one_to_eight(flag, b)?);
-                if a > b {
-                    return Err(format!("{flag}: empty range `{part}`"));
-                }
-                out.extend(a..=b);
-            }
-            None => out.push(one_to_eight(flag, part)?),
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    Ok(out)
-}
-
-fn parse_seeds(flag: &str, v: &str) -> Result<Vec<u64>, String> {
-    let mut out = Vec::new();
-    for part in v.split(',') {
-        out.push(
-            part.parse::<u64>()
-                .map_err(|_| format!("{flag}: `{part}` is not an unsigned integer seed"))?,
-        );
-    }
-    let mut seen = out.clone();
-    seen.sort_unstable();
-    seen.dedup();
-    if seen.len() != out.len() {
-        return Err(format!("{flag}: `{v}` repeats a seed"));
-    }
-    Ok(out)
-}
-
-fn parse_push(v: &str) -> Result<(f64, f64), String> {
-    let (f, t) =
-        v.split_once('@').ok_or_else(|| format!("--push: `{v}` is not NEWTONS@SECONDS"))?;
-    Ok((non_negative("--push", f)?, non_negative("--push", t)?))
-}
-
-/// Splits `--flag=value` and `--flag value` into pairs; bare switches get no value; a flag
-/// not in `allowed` is an error before any value is taken.
-fn pairs(
-    cmd: &str,
-    args: &[String],
-    switches: &[&str],
-    allowed: &[&str],
-) -> Result<Vec<(String, Option<String>)>, String> {
-    let mut out = Vec::new();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        if !a.starts_with("--") {
-            return Err(format!("unexpected argument `{a}` (flags start with --; see --help)"));
-        }
-        let name = a.split_once('=').map_or(a.as_str(), |(k, _)| k);
-        if name != "--help" && !allowed.contains(&name) {
-            return Err(format!("unknown flag `{name}` for `{cmd}` (see --help)"));
-        }
-        if let Some((k, v)) = a.split_once('=') {
-            out.push((k.to_string(), Some(v.to_string())));
-        } else if switches.contains(&a.as_str()) || a == "--help" {
-            out.push((a.clone(), None));
-        } else {
-            let v = it.next().ok_or_else(|| format!("{a}: missing value"))?;
-            out.push((a.clone(), Some(v.clone())));
-        }
-    }
-    Ok(out)
-}
-
 /// Parses the arguments after the program name.
 pub fn parse(args: &[String]) -> Result<Command, String> {
     let Some((cmd, rest)) = args.split_first() else {
@@ -270,10 +153,14 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     let switches = ["--noiseless", "--no-friction", "--no-plots", "--quick", "--no-controllers"];
     match cmd.as_str() {
         "help" | "--help" | "-h" => return Ok(Command::Help),
-        "faults" if rest.iter().any(|a| a == "--help") => return Ok(Command::Help),
-        "faults" => return crate::faults::parse_args(rest).map(Command::Faults),
-        "sweep" => return sweep::parse(rest),
-        "paper" | "sim" | "compliance" | "identify" => {}
+        "sweep" => {
+            return sweep::parse(rest).map(|s| match s {
+                sweep::Sweep::Help => Command::Help,
+                sweep::Sweep::Run(o) => Command::Sweep(o),
+                sweep::Sweep::Merge(o) => Command::Merge(o),
+            })
+        }
+        "paper" | "sim" | "compliance" | "identify" | "faults" => {}
         other => {
             return Err(format!(
                 "unknown command `{other}` (paper, sim, compliance, identify; see --help)"
@@ -307,6 +194,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--jobs",
             "--max-time",
         ],
+        "faults" => &["--controller", "--task", "--seed", "--duration", "--out"],
         "identify" => &[
             "--seed",
             "--out",
@@ -334,7 +222,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
         return Ok(Command::Help);
     }
     let jobs_default = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let mut model = ModelChoice::parse(DEFAULT_MODEL)?;
+    let mut model = parse_model(DEFAULT_MODEL)?;
     let (mut jobs, mut out, mut noiseless, mut plots) = (jobs_default, default_out(), false, true);
     let mut frictionless = false;
     let (mut controllers, mut tasks, mut seeds) =
@@ -342,7 +230,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     let (mut controller, mut task, mut seed) = (None, None, 1u64);
     let (mut payload, mut push, mut push_duration) = (0.0, None, 0.3);
     let (mut force, mut at) = (30.0, 5.0);
-    let mut max_time = None;
+    let (mut max_time, mut duration) = (None, 6.0);
     let (mut quick, mut controllers_check) = (false, true);
     for (k, v) in &flags {
         let val = v.as_deref().unwrap_or("");
@@ -350,7 +238,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--controllers" => controllers = parse_list(k, val)?,
             "--tasks" => tasks = parse_list(k, val)?,
             "--seeds" => seeds = parse_seeds(k, val)?,
-            "--model" => model = ModelChoice::parse(val).map_err(|e| format!("--model: {e}"))?,
+            "--model" => model = parse_model(val).map_err(|e| format!("--model: {e}"))?,
             "--jobs" => {
                 jobs = match val.parse::<usize>() {
                     Ok(j) if j >= 1 => j,
@@ -372,6 +260,14 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--force" => force = positive(k, val)?,
             "--at" => at = non_negative(k, val)?,
             "--max-time" => max_time = Some(positive(k, val)?),
+            "--duration" => {
+                duration = match val.parse::<f64>() {
+                    Ok(x) if x.is_finite() && x >= INJECT_AT + 0.5 => x,
+                    _ => {
+                        return Err(format!("{k}: `{val}` must be a number >= {}", INJECT_AT + 0.5))
+                    }
+                }
+            }
             _ => return Err(format!("unknown flag `{k}`")),
         }
     }
@@ -400,6 +296,14 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             out,
             plots,
             max_time,
+        }),
+        "faults" => Command::Faults(FaultOptions {
+            controller: controller.unwrap_or(5),
+            task: task.unwrap_or(1),
+            seed,
+            duration,
+            inject_at: INJECT_AT,
+            out,
         }),
         "identify" => Command::Identify(IdentifyOptions {
             seed,

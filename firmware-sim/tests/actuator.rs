@@ -1,7 +1,7 @@
 //! Hydraulic actuator model: step response against the analytic second-order response,
 //! -3 dB bandwidth, torque and slew limits.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use taskspace_sim::actuator::{ActuatorParams, Actuators};
+use taskspace_sim::emulator::actuator::{ActuatorParams, Actuators};
 
 fn params(bw: f64) -> ActuatorParams {
     ActuatorParams {

@@ -1,17 +1,20 @@
 //! The compliance measures on synthetic traces with known answers.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use taskspace_sim::compliance::{measure, ComplianceOptions};
-use taskspace_sim::experiment::{Record, RunResult, RunSpec};
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::trajectory::{Plane, Vec3};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::experiments::compliance::{measure, ComplianceOptions};
+use taskspace_sim::experiments::models::ModelChoice;
+use taskspace_sim::runner::run::{Record, RunResult, RunSpec};
+use taskspace_sim::runner::trajectory::{Plane, Vec3};
 
-fn result(trace: Vec<(f64, Vec3, Vec3)>) -> RunResult {
+fn result(trace: Vec<(f64, Vec3, Vec3)>) -> RunResult<7> {
+    let arm = Arm::builtin(&SimConfig::builtin()).unwrap();
     RunResult {
         spec: RunSpec {
             controller: 4,
             task: 1,
             seed: 1,
-            model: ModelChoice::True,
+            model: arm.truth,
             payload_kg: 0.0,
             push: None,
             record: Record::default(),

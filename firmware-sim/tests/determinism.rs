@@ -2,18 +2,19 @@
 //! a different one; `runs.csv` has the exact header and one row per run; the ideal case
 //! (true model, no noise, no friction) tracks with small error.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::{arm, log_csv, run, Record, RunResult, RunSpec};
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::paper::{runs_csv, RUNS_HEADER};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::perturb::perturb;
+use taskspace_sim::experiments::paper::{runs_csv, RUNS_HEADER};
+use taskspace_sim::runner::run::{log_csv, run, Record, RunResult, RunSpec};
 
-fn short(controller: u8, task: u8, seed: u64, max_time: f64, log: bool) -> RunSpec {
+/// A short run of `a` with the model perturbed by 20 % (seed 1).
+fn short(a: &Arm<7>, controller: u8, task: u8, seed: u64, max_time: f64, log: bool) -> RunSpec<7> {
     RunSpec {
         controller,
         task,
         seed,
-        model: ModelChoice::parse("perturbed:0.2").unwrap(),
+        model: perturb(&a.truth, 0.2, 1),
         payload_kg: 0.0,
         push: None,
         record: Record { log, ..Record::default() },
@@ -21,8 +22,8 @@ fn short(controller: u8, task: u8, seed: u64, max_time: f64, log: bool) -> RunSp
     }
 }
 
-fn quick_cfg() -> SimConfig {
-    let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+fn quick_cfg() -> SimConfig<7> {
+    let mut cfg = SimConfig::builtin();
     cfg.settle_time = 0.1;
     cfg
 }
@@ -30,8 +31,8 @@ fn quick_cfg() -> SimConfig {
 #[test]
 fn same_seed_same_bytes_other_seed_other_bytes() {
     let cfg = quick_cfg();
-    let a = arm(&cfg).unwrap();
-    let log = |seed| log_csv(&run(&short(3, 4, seed, 0.3, true), &cfg, &a).unwrap().log);
+    let a = Arm::builtin(&cfg).unwrap();
+    let log = |seed| log_csv(&run(&short(&a, 3, 4, seed, 0.3, true), &cfg, &a).unwrap().log);
     let (x, y, z) = (log(7), log(7), log(8));
     assert!(x.len() > 10_000, "a real log");
     assert_eq!(x.as_bytes(), y.as_bytes());
@@ -47,11 +48,12 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
 #[test]
 fn runs_csv_has_the_exact_schema() {
     let cfg = quick_cfg();
-    let a = arm(&cfg).unwrap();
-    let results: Vec<RunResult> = [short(5, 3, 1, 0.2, false), short(6, 7, 2, 0.2, false)]
-        .iter()
-        .map(|s| run(s, &cfg, &a).unwrap())
-        .collect();
+    let a = Arm::builtin(&cfg).unwrap();
+    let results: Vec<RunResult<7>> =
+        [short(&a, 5, 3, 1, 0.2, false), short(&a, 6, 7, 2, 0.2, false)]
+            .iter()
+            .map(|s| run(s, &cfg, &a).unwrap())
+            .collect();
     let csv = runs_csv(&results);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], "controller,task,seed,rms_position_m,rms_orientation");
@@ -77,9 +79,9 @@ fn ideal_case_tracks_with_small_error() {
     // compensates gravity only through the task space), and the delayed torque lets part
     // of that motion into the task.
     let cfg = quick_cfg().noiseless().frictionless();
-    let a = arm(&cfg).unwrap();
+    let a = Arm::builtin(&cfg).unwrap();
     for (c, bound) in [(3, 1e-3), (4, 1e-3), (6, 2e-3), (7, 1.5e-3)] {
-        let spec = RunSpec { model: ModelChoice::True, ..short(c, 3, 1, 0.8, false) };
+        let spec = RunSpec { model: a.truth, ..short(&a, c, 3, 1, 0.8, false) };
         let r = run(&spec, &cfg, &a).unwrap();
         assert!(r.diverged.is_none(), "controller {c}: {:?}", r.diverged);
         assert!(r.peak_position < bound, "controller {c}: peak error {} m", r.peak_position);

@@ -3,22 +3,22 @@
 //! one above the limits, and the latched faults latch; and `taskspace-sim` refuses bad command
 //! lines and missing or malformed files with one error line and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::process::Command;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::faults::{markdown, parse_args, run_all, scenarios, FaultOptions};
+use taskspace_sim::cli::{parse, Command as Cli};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::experiments::faults::{markdown, run_all, scenarios, FaultOptions};
 
 #[test]
 fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     // Short: 0.1 s settling, faults at 0.3 s, 0.8 s of the pattern.
-    let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let mut cfg = SimConfig::builtin();
     cfg.settle_time = 0.1;
-    let arm = arm(&cfg).unwrap();
+    let arm = Arm::builtin(&cfg).unwrap();
     let out = std::env::temp_dir().join("taskspace-faults-test");
     let o = FaultOptions { controller: 5, task: 1, seed: 1, duration: 0.8, inject_at: 0.3, out };
     let results = run_all(&o, &cfg, &arm).unwrap();
-    assert_eq!(results.len(), scenarios().len());
+    assert_eq!(results.len(), scenarios(&cfg).len());
     for r in &results {
         let name = r.scenario.name;
         assert!(!r.non_finite, "{name}: non-finite torque");
@@ -42,7 +42,14 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
 
 #[test]
 fn fault_flags_parse_and_refuse() {
-    let args = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let parse_args = |v: &[&str]| {
+        let args: Vec<String> = ["faults"].iter().chain(v).map(|s| s.to_string()).collect();
+        parse(&args).map(|c| match c {
+            Cli::Faults(o) => o,
+            other => panic!("{other:?}"),
+        })
+    };
+    let args = |v: &[&'static str]| v.to_vec();
     let o = parse_args(&args(&["--controller", "7", "--task=2", "--duration", "3"])).unwrap();
     assert_eq!((o.controller, o.task, o.duration), (7, 2, 3.0));
     assert!(parse_args(&args(&["--controller", "9"])).unwrap_err().contains("1 to 8"));

@@ -8,16 +8,17 @@
 //! the standard protocol's numbers are in `results/identification.md`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use rbd_dynamics::io::json;
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::Model;
 use std::path::PathBuf;
 use std::process::Command;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::identify::{
-    self, evaluate, files, record, resolve_model, DataSource, Estimator, Identification, Protocol,
+use taskspace_sim::cli::parse_model;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::perturb::perturb;
+use taskspace_sim::experiments::identify::{
+    self, cache, evaluate, files, record, DataSource, Estimator, Identification, Protocol,
 };
-use taskspace_sim::models::ModelChoice;
+use taskspace_sim::experiments::models::{resolve, ModelChoice, DEFAULT_SEED};
 
 /// A short protocol: 5 s of training, 2 s of test data, 500 postures, short fit budgets.
 fn tiny(seed: u64) -> Protocol {
@@ -51,8 +52,8 @@ fn taskspace_sim(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn noise_free_emulator_every_estimator_reproduces_held_out_torques() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM).noiseless().frictionless();
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin().noiseless().frictionless();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut p = tiny(3);
     p.settings.rel = 1e-10;
     let rec = record(&p, &cfg, &a).unwrap();
@@ -77,8 +78,8 @@ fn noise_free_emulator_every_estimator_reproduces_held_out_torques() {
 
 #[test]
 fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let p = tiny(5);
     let rec = record(&p, &cfg, &a).unwrap();
     let ident = identify::identify_recorded(&p, &cfg, &a, &rec).unwrap();
@@ -147,8 +148,22 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     }
     assert_eq!(identify::report::markdown(&ident, None), identify::report::markdown(&again, None));
 
-    // The experiments pick the files up (no identification run), and an OLS model whose
-    // M(q) is indefinite at the start posture makes the controller fault on its first tick.
+    // The files carry the key of their identification: the experiments' lookup (the
+    // standard protocol) does not take them, nor files of another key.
+    let own = cache::key(&cfg, &a, &p);
+    let standard = cache::key(&cfg, &a, &Protocol::standard(DEFAULT_SEED));
+    assert_ne!(own, standard);
+    for e in Estimator::ALL {
+        assert!(cache::cached(&dir, e, &own).is_some(), "{e:?}");
+        assert!(cache::cached(&dir, e, &standard).is_none(), "{e:?}");
+    }
+    // Named with the standard key, the experiments pick the files up (no identification
+    // run), and an OLS model whose M(q) is indefinite at the start posture makes the
+    // controller fault on its first tick.
+    for m in &ident.models {
+        let name = cache::model_name(&a, m.estimator, DEFAULT_SEED, &standard);
+        files::save(&m.estimator.path(&dir), &json_named(&m.desc, name)).unwrap();
+    }
     let d = dir.to_str().unwrap();
     let (code, out, err) = taskspace_sim(&[
         "sim",
@@ -195,8 +210,8 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
 
 #[test]
 fn the_same_seed_records_the_same_excitation() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut p = tiny(9);
     (p.train.period, p.train.periods, p.train.ramp) = (1.0, 1, 0.2);
     (p.test.period, p.test.periods, p.test.ramp) = (1.0, 1, 0.2);
@@ -208,37 +223,62 @@ fn the_same_seed_records_the_same_excitation() {
     assert_ne!(record(&p, &cfg, &a).unwrap().train.q_meas, x.train.q_meas);
 }
 
+/// `desc` renamed.
+fn json_named(
+    desc: &rbd_dynamics::io::RobotDescription<7>,
+    name: String,
+) -> rbd_dynamics::io::RobotDescription<7> {
+    rbd_dynamics::io::RobotDescription { name, ..desc.clone() }
+}
+
 #[test]
 fn model_choices_and_their_resolution() {
-    let parse = |s: &str| ModelChoice::parse(s).unwrap();
+    let parse = |s: &str| parse_model(s).unwrap();
     assert_eq!(parse("identified"), ModelChoice::Identified(Estimator::Virtual));
     assert_eq!(parse("identified:ols"), ModelChoice::Identified(Estimator::Ols));
     assert_eq!(parse("log_cholesky"), ModelChoice::Identified(Estimator::LogCholesky));
     assert_eq!(parse("virtual").label(), "identified:virtual");
     assert_eq!(parse("file:a/b.json").label(), "file:a/b.json");
     for bad in ["identified:", "identified:foo", "file:", "olss"] {
-        assert!(ModelChoice::parse(bad).is_err(), "{bad}");
+        assert!(parse_model(bad).is_err(), "{bad}");
     }
-    let truth = arm(&SimConfig::for_arm(&SARCOS_MASTER_ARM)).unwrap().truth;
-    let err = parse("ols").build(&truth).unwrap_err();
-    assert!(err.contains("not resolved"), "{err}");
-    // A file model: written from the true parameters, resolved, built; other choices pass.
+    let a = Arm::builtin(&SimConfig::builtin()).unwrap();
+    let truth = a.truth;
+    // A file model: written from the true parameters, resolved into the model itself.
     let dir = tmp("resolve");
-    let desc =
-        files::with_theta(&files::base_description("test"), &inertial_ident::model_params(&truth))
-            .unwrap();
+    let base = json_named(&a.desc, "test".into());
+    let desc = files::with_theta(&base, &inertial_ident::model_params(&truth)).unwrap();
     let path = dir.join("m.json");
     files::save(&path, &desc).unwrap();
-    let leaked: &'static std::path::Path = Box::leak(path.clone().into_boxed_path());
-    let (choice, notes) = resolve_model(ModelChoice::File(leaked), &dir).unwrap();
+    let (m, notes) = resolve(&ModelChoice::File(path.clone()), &a, &dir).unwrap();
     assert!(notes.is_empty(), "{notes:?}");
-    let m = choice.build(&truth).unwrap();
+    assert_eq!(m.label, format!("file:{}", path.display()));
+    let m = m.model;
     assert_eq!(m, files::model_of(&desc).unwrap());
     let (mass, h) =
         (m.inertias[3].m - truth.inertias[3].m, (m.inertias[3].h - truth.inertias[3].h).norm());
     assert!(mass.abs() < 1e-12 && h < 1e-12 && (m.viscous - truth.viscous).norm() < 1e-15);
-    assert_eq!(resolve_model(ModelChoice::True, &dir).unwrap().0, ModelChoice::True);
+    let (m, _) = resolve(&ModelChoice::True, &a, &dir).unwrap();
+    assert_eq!((m.label.as_str(), m.model), ("true", truth));
+    let (m, _) = resolve(&parse("perturbed:0.2:3"), &a, &dir).unwrap();
+    assert_eq!((m.label.as_str(), m.model), ("perturbed:0.2:3", perturb(&truth, 0.2, 3)));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_cache_key_changes_with_what_determines_the_identification() {
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
+    let p = Protocol::standard(DEFAULT_SEED);
+    let k = cache::key(&cfg, &a, &p);
+    assert_eq!(k.len(), 16);
+    assert_eq!(k, cache::key(&cfg, &a, &p));
+    assert_ne!(k, cache::key(&cfg.noiseless(), &a, &p));
+    assert_ne!(k, cache::key(&cfg, &a, &Protocol::standard(DEFAULT_SEED + 1)));
+    assert_ne!(k, cache::key(&cfg, &a, &Protocol::quick(DEFAULT_SEED)));
+    let mut heavier = a.clone();
+    heavier.desc.spec.joints[6].mass *= 1.01;
+    assert_ne!(k, cache::key(&cfg, &heavier, &p));
 }
 
 #[test]

@@ -1,20 +1,21 @@
 //! The controller's model: perturbation stays physical and is reproducible; payload; the
-#![allow(non_snake_case)]
 //! `--model` syntax; tasks and sensors.
+#![allow(non_snake_case)]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use taskspace_hal::Sensors;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::models::{perturb, with_payload, ModelChoice};
-use taskspace_sim::noise::Rng;
-use taskspace_sim::sensors::{quantise, SensorParams, SimSensors};
-use taskspace_sim::tasks::{task, Gains};
+use taskspace_sim::cli::parse_model;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::noise::Rng;
+use taskspace_sim::emulator::perturb::{perturb, with_payload};
+use taskspace_sim::emulator::sensors::{quantise, SensorParams, SimSensors};
+use taskspace_sim::experiments::models::ModelChoice;
+use taskspace_sim::runner::tasks::{task, Gains};
 
 #[test]
 fn perturbation_is_physical_bounded_and_seeded() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let truth = arm(&cfg).unwrap().truth;
+    let cfg = SimConfig::builtin();
+    let truth = Arm::builtin(&cfg).unwrap().truth;
     let p = perturb(&truth, 0.2, 1);
     assert_eq!(p, perturb(&truth, 0.2, 1));
     assert_ne!(p, perturb(&truth, 0.2, 2));
@@ -45,13 +46,13 @@ fn perturbation_is_physical_bounded_and_seeded() {
 
 #[test]
 fn model_syntax() {
-    assert_eq!(ModelChoice::parse("true").unwrap(), ModelChoice::True);
+    assert_eq!(parse_model("true").unwrap(), ModelChoice::True);
     assert_eq!(
-        ModelChoice::parse("perturbed:0.1").unwrap(),
+        parse_model("perturbed:0.1").unwrap(),
         ModelChoice::Perturbed { fraction: 0.1, seed: 1 }
     );
     assert_eq!(
-        ModelChoice::parse("perturbed:0.3:9").unwrap(),
+        parse_model("perturbed:0.3:9").unwrap(),
         ModelChoice::Perturbed { fraction: 0.3, seed: 9 }
     );
     for bad in [
@@ -64,13 +65,13 @@ fn model_syntax() {
         "perturbed:0.1:1:2",
         "ideal",
     ] {
-        assert!(ModelChoice::parse(bad).is_err(), "{bad}");
+        assert!(parse_model(bad).is_err(), "{bad}");
     }
 }
 
 #[test]
 fn the_eight_tasks() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let cfg = SimConfig::builtin();
     assert!(task(0, &cfg).is_none() && task(9, &cfg).is_none());
     let gains: Vec<Gains> = (1..=8).map(|t| task(t, &cfg).unwrap().gains).collect();
     assert_eq!(gains[4], Gains::Low);

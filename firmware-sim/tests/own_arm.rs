@@ -6,12 +6,12 @@
 
 use nalgebra::SVector;
 use rbd_dynamics::io::DynDescription;
-use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
+use rbd_dynamics::Model;
 use std::path::PathBuf;
 use taskspace_sim::arm::{file, place, reach, setup, start};
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::tasks;
-use taskspace_sim::trajectory::Pattern;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::runner::tasks;
+use taskspace_sim::runner::trajectory::Pattern;
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures").join(name)
@@ -28,7 +28,7 @@ fn arms() -> Vec<(DynDescription, &'static str)> {
 /// The eight tasks' patterns at the built-in sizes scaled by `scale`, and whether each
 /// holds the orientation.
 fn patterns(scale: f64) -> Vec<(u8, Pattern, bool)> {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let cfg = SimConfig::builtin();
     tasks::ALL
         .iter()
         .map(|&n| {
@@ -141,7 +141,7 @@ fn setup_refuses_a_task_out_of_reach_and_builds_the_electric_arm() {
     let (desc, _) = arms().remove(2);
     let robot = desc.to_fixed::<6>().unwrap();
     let shapes: Vec<(u8, String, Pattern, bool)> = {
-        let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+        let cfg = SimConfig::builtin();
         tasks::ALL
             .iter()
             .map(|&n| {

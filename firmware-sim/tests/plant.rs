@@ -3,13 +3,12 @@
 //! actuation, friction and stop laws, and the stability margin of the explicit friction term.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use nalgebra::{SMatrix, SVector, Vector3};
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{crba, rnea, Cholesky, Data};
-use taskspace_sim::actuator::ActuatorParams;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::noise::Rng;
-use taskspace_sim::plant::{FrictionParams, Plant, StopParams};
+use taskspace_sim::emulator::actuator::ActuatorParams;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::noise::Rng;
+use taskspace_sim::emulator::plant::{FrictionParams, Plant, StopParams};
 
 fn locked_actuators() -> [ActuatorParams; 7] {
     [ActuatorParams { bandwidth_hz: 60.0, damping: 0.7, tau_max: 0.0, rate_max: 0.0 }; 7]
@@ -17,8 +16,8 @@ fn locked_actuators() -> [ActuatorParams; 7] {
 
 #[test]
 fn plant_acceleration_agrees_with_crba_and_rnea() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut rng = Rng::new(99);
     let mut data = Data::new();
     for _ in 0..20 {
@@ -45,8 +44,8 @@ fn plant_acceleration_agrees_with_crba_and_rnea() {
 
 /// Largest energy error and largest kinetic energy of a free swing of `seconds`.
 fn energy_drift(dt: f64, seconds: f64) -> (f64, f64) {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut p = Plant::new(a.truth, [FrictionParams::none(); 7], locked_actuators(), dt, a.q0);
     let e0 = p.energy();
     let (mut worst, mut kinetic): (f64, f64) = (0.0, 0.0);
@@ -106,8 +105,8 @@ fn explicit_friction_is_stable() {
     // Largest eigenvalue of dt D^1/2 M^-1 D^1/2 with D = diag(F_s / v_eps + b), the slope of
     // the regularised friction at rest, at the start posture: explicit Euler on
     // `M qdd = -D qd` is stable below 2; require 1.
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut data = Data::new();
     let M = *crba::crba(&a.truth, &mut data, &a.q0);
     let Minv = Cholesky::factor(&M).unwrap().solve_mat(&SMatrix::<f64, 7, 7>::identity());
@@ -123,8 +122,8 @@ fn explicit_friction_is_stable() {
 
 #[test]
 fn plant_holds_still_when_the_actuators_hold_gravity() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     let mut p = Plant::new(a.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), a.q0);
     let hold = p.actuators.tau;
     for _ in 0..400 {

@@ -2,16 +2,15 @@
 //! missing, duplicated, truncated or foreign part is an error naming it; bad axis specs are
 //! one clear error line each (through the binary).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::sweep::axis::parse_axis;
-use taskspace_sim::sweep::grid::Grid;
-use taskspace_sim::sweep::shard::Shard;
-use taskspace_sim::sweep::{merge_into, sweep, SweepOptions};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::experiments::models::{ControllerModel, ModelChoice};
+use taskspace_sim::experiments::sweep::axis::parse_axis;
+use taskspace_sim::experiments::sweep::grid::Grid;
+use taskspace_sim::experiments::sweep::shard::Shard;
+use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 
 fn tmp(name: &str) -> PathBuf {
     let d =
@@ -21,8 +20,8 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-fn quick_cfg() -> SimConfig {
-    let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+fn quick_cfg() -> SimConfig<7> {
+    let mut cfg = SimConfig::builtin();
     cfg.settle_time = 0.1;
     cfg
 }
@@ -59,18 +58,19 @@ fn read(dir: &Path, name: &str) -> Vec<u8> {
 }
 
 fn shards(dir: &Path) {
-    let (cfg, a) = (quick_cfg(), arm(&quick_cfg()).unwrap());
+    let (cfg, a) = (quick_cfg(), Arm::builtin(&quick_cfg()).unwrap());
     for k in 1..=3 {
-        sweep(&options(dir, Some(Shard { k, n: 3 }), 1), &cfg, &a).unwrap();
+        sweep(&options(dir, Some(Shard { k, n: 3 }), 1), &ControllerModel::truth(&a), &cfg, &a)
+            .unwrap();
     }
 }
 
 #[test]
 fn merged_shards_are_byte_identical_to_the_whole_sweep() {
     let cfg = quick_cfg();
-    let a = arm(&cfg).unwrap();
+    let a = Arm::builtin(&cfg).unwrap();
     let whole = tmp("whole");
-    let out = sweep(&options(&whole, None, 2), &cfg, &a).unwrap();
+    let out = sweep(&options(&whole, None, 2), &ControllerModel::truth(&a), &cfg, &a).unwrap();
     assert_eq!(out.rows.len(), 16);
     let parts = tmp("parts");
     shards(&parts);
@@ -164,12 +164,12 @@ fn bad_sweep_flags_are_one_clear_line() {
 
 #[test]
 fn neutral_axes_are_the_plain_experiment() {
-    use taskspace_sim::experiment::{run, Record, RunSpec};
-    use taskspace_sim::sweep::axis::{AxisKind, ALL_AXES, NEUTRAL_BANDWIDTH_HZ};
-    use taskspace_sim::sweep::run::run_cell;
+    use taskspace_sim::experiments::sweep::axis::{AxisKind, ALL_AXES, NEUTRAL_BANDWIDTH_HZ};
+    use taskspace_sim::experiments::sweep::run::run_cell;
+    use taskspace_sim::runner::run::{run, Record, RunSpec};
     let cfg = quick_cfg();
     assert!(cfg.actuators.iter().all(|a| a.bandwidth_hz == NEUTRAL_BANDWIDTH_HZ));
-    let a = arm(&cfg).unwrap();
+    let a = Arm::builtin(&cfg).unwrap();
     let grid = Grid {
         name: "n".into(),
         axes: vec![],
@@ -180,12 +180,12 @@ fn neutral_axes_are_the_plain_experiment() {
     };
     let cell = grid.cell(0).unwrap();
     assert_eq!(cell.values, ALL_AXES.map(AxisKind::neutral));
-    let row = run_cell(&cell, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let row = run_cell(&cell, &cfg, &a, &a.truth, Some(0.5)).unwrap();
     let spec = RunSpec {
         controller: 6,
         task: 3,
         seed: 5,
-        model: ModelChoice::True,
+        model: a.truth,
         payload_kg: 0.0,
         push: None,
         record: Record::default(),
@@ -197,10 +197,10 @@ fn neutral_axes_are_the_plain_experiment() {
     // A gain scale changes the run; so does a bandwidth.
     let mut other = cell;
     other.values[AxisKind::GainScale as usize] = 2.0;
-    let scaled = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let scaled = run_cell(&other, &cfg, &a, &a.truth, Some(0.5)).unwrap();
     assert_ne!(scaled.rms_position, row.rms_position);
     let mut other = cell;
     other.values[AxisKind::Bandwidth as usize] = 20.0;
-    let slow = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let slow = run_cell(&other, &cfg, &a, &a.truth, Some(0.5)).unwrap();
     assert_ne!(slow.rms_position, row.rms_position);
 }

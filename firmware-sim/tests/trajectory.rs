@@ -1,7 +1,7 @@
 //! Trajectory generators: minimum-jerk boundary conditions, star geometry, figure-8 size,
 //! period and ramp, and derivatives consistent with finite differences.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use taskspace_sim::trajectory::{min_jerk, Figure8, Pattern, PlanarRef, Plane, Star, Vec3};
+use taskspace_sim::runner::trajectory::{min_jerk, Figure8, Pattern, PlanarRef, Plane, Star, Vec3};
 
 #[test]
 fn min_jerk_boundary_conditions() {

@@ -5,8 +5,8 @@
 //! torque sensor on the output, the local torque loop closed on that sensor (as on the arms
 //! of the fixtures, the Panda and the iiwa, which both have joint torque sensors). It is
 //! emulated with the same reduced torque-loop model as the hydraulic joints
-//! ([`crate::actuator`]) and the same friction law ([`crate::plant::FrictionParams`]); only the
-//! numbers differ. Each number and its basis (all assumptions, no manufacturer data):
+//! ([`crate::emulator::actuator`]) and the same friction law
+//! ([`crate::emulator::plant::FrictionParams`]); only the numbers differ. Each number and its basis (all assumptions, no manufacturer data):
 //!
 //! | quantity | formula | basis |
 //! |---|---|---|
@@ -22,9 +22,9 @@
 //!
 //! The armature sits behind the torque sensor, inside the loop: it sets the loop's bandwidth
 //! and is not added to the link dynamics (the controller's model, like the URDF, has none).
-use crate::actuator::ActuatorParams;
-use crate::config::FRICTION_RESIDUAL;
-use crate::plant::FrictionParams;
+use crate::emulator::actuator::ActuatorParams;
+use crate::emulator::config::FRICTION_RESIDUAL;
+use crate::emulator::plant::FrictionParams;
 use rbd_dynamics::JointSpec;
 
 /// Motor top speed (rad/s).

@@ -1,7 +1,7 @@
 //! Where the benchmark patterns go on an arm of one's own, and how large they are.
 //!
-//! - Plane: as for the built-in arm (see [`crate::experiment`]), vertical, through the hand
-//!   position at the start posture, its normal the horizontal direction from the first
+//! - Plane: as for the built-in arm (see [`crate::runner::tasks::plane`]), vertical, through
+//!   the hand position at the start posture, its normal the horizontal direction from the first
 //!   joint's origin (the base axis) to the hand.
 //! - Size: the built-in sizes (figure 8 of 0.225 m, strokes of 0.1125 m) for arms whose
 //!   reach is at least 0.9 m, scaled by `reach / 0.9 m` below, so that the figure 8 spans a
@@ -10,7 +10,7 @@
 //!
 //! In: the model (world frame at its root) and the start posture. Out: the plane and the
 //! scale factor of the pattern sizes.
-use crate::trajectory::{Figure8, Pattern, Plane, Star, Vec3};
+use crate::runner::trajectory::{Figure8, Pattern, Plane, Star, Vec3};
 use nalgebra::SVector;
 use rbd_dynamics::{kinematics, Data, Model};
 
@@ -36,7 +36,7 @@ pub fn shoulder<const N: usize>(model: &Model<f64, N>, q: &SVector<f64, N>) -> V
 
 /// Largest shoulder-to-hand distance over deterministic samples of the joint ranges (m).
 pub fn reach<const N: usize>(model: &Model<f64, N>) -> f64 {
-    let mut rng = crate::noise::Rng::new(0x5EAC4);
+    let mut rng = crate::emulator::noise::Rng::new(0x5EAC4);
     let mut d = Data::new();
     let mut best = 0.0_f64;
     for _ in 0..REACH_SAMPLES {

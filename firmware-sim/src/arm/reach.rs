@@ -15,7 +15,7 @@
 //! quaternions). A sample fails when [`MAX_ITER`] steps leave more than [`TOL_P`] (m) or
 //! [`TOL_O`] of error. A path the check accepts is one the joints can follow; the
 //! controllers' own motion may differ, but not by leaving what is reachable.
-use crate::trajectory::{Pattern, Plane, Vec3};
+use crate::runner::trajectory::{Pattern, Plane, Vec3};
 use core::fmt;
 use hamilton_quat::{orientation_error, Quat};
 use nalgebra::{Matrix3, SMatrix, SVector};

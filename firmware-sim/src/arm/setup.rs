@@ -6,9 +6,9 @@
 //! the built-in size, orientation held)`. Out: an [`OwnArm`], or one line saying which task
 //! leaves the workspace or the limits, where, and which joint stops it.
 use super::{electric, place, reach, start};
-use crate::actuator::ActuatorParams;
-use crate::plant::FrictionParams;
-use crate::trajectory::{Pattern, Plane};
+use crate::emulator::actuator::ActuatorParams;
+use crate::emulator::plant::FrictionParams;
+use crate::runner::trajectory::{Pattern, Plane};
 use nalgebra::SVector;
 use rbd_dynamics::io::RobotDescription;
 use rbd_dynamics::Model;
@@ -19,7 +19,7 @@ pub type TaskShape<'a> = (u8, &'a str, Pattern, bool);
 /// Which drive preset emulates the joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Drives {
-    /// The hydraulic torque loops of the built-in arm ([`crate::config`]).
+    /// The hydraulic torque loops of the built-in arm ([`crate::emulator::config`]).
     Hydraulic,
     /// Electric drives derived from the effort and velocity limits ([`electric`]).
     Electric,

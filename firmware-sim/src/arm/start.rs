@@ -72,7 +72,7 @@ pub fn automatic<const N: usize>(
     fits: impl Fn(&SVector<f64, N>) -> bool,
 ) -> Option<SVector<f64, N>> {
     let reach = place::reach(model);
-    let mut rng = crate::noise::Rng::new(0x57A27);
+    let mut rng = crate::emulator::noise::Rng::new(0x57A27);
     let mut d = Data::new();
     let base = {
         kinematics::forward_kinematics(model, &mut d, &SVector::zeros());

@@ -1,27 +1,28 @@
-//! `taskspace-sim`: the benchmark, single runs, the compliance experiment, the identification
-//! and the sweeps on the emulated arm. See `taskspace-sim --help`; `cargo xtask paper | sim | compliance |
-//! identify` call it in release mode.
+//! `taskspace-sim`: the benchmark, single runs, the compliance experiment, the identification,
+//! fault injection and the sweeps on the emulated arm. See `taskspace-sim --help`;
+//! `cargo xtask paper | sim | compliance | identify | faults | sweep` call it in release mode.
 //!
-//! Identified models (`--model identified|ols|log_cholesky|file:PATH`, the default being
-//! `identified`) are resolved before any run, from `OUT/identified/` or by identifying
-//! first (`taskspace_sim::identify::resolve_model`).
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+//! The controller's model (`--model`, default `identified`) is resolved once before any run,
+//! identified models from `OUT/identified/` or by identifying first
+//! (`taskspace_sim::experiments::models::resolve`).
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
-use taskspace_sim::compliance::compliance;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::{arm, log_csv, run, Record, RunSpec};
-use taskspace_sim::identify::{self, controllers, resolve_model, Protocol};
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::paper::paper;
-use taskspace_sim::plot::{write_panels, Panel};
-use taskspace_sim::sweep::{merge_into, sweep, SweepOptions};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
+use taskspace_sim::experiments::compliance::compliance;
+use taskspace_sim::experiments::faults;
+use taskspace_sim::experiments::identify::{self, controllers, Protocol};
+use taskspace_sim::experiments::models::{resolve, ControllerModel, ModelChoice};
+use taskspace_sim::experiments::paper::paper;
+use taskspace_sim::experiments::plot::{write_panels, Panel};
+use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
+use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
 
 /// The documented configuration, with the ideal-case switches applied.
-fn config(noiseless: bool, frictionless: bool) -> SimConfig {
-    let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+fn config(noiseless: bool, frictionless: bool) -> SimConfig<BUILTIN_N> {
+    let mut cfg = SimConfig::builtin();
     if noiseless {
         cfg = cfg.noiseless();
     }
@@ -31,24 +32,28 @@ fn config(noiseless: bool, frictionless: bool) -> SimConfig {
     cfg
 }
 
-/// The model choice with identified and file models loaded (notes printed).
-fn resolved(choice: ModelChoice, out: &Path) -> Result<ModelChoice, String> {
-    let (choice, notes) = resolve_model(choice, out)?;
+/// The controllers' model for runs on `arm` (notes printed).
+fn resolved(
+    choice: &ModelChoice,
+    arm: &Arm<BUILTIN_N>,
+    out: &Path,
+) -> Result<ControllerModel<BUILTIN_N>, String> {
+    let (model, notes) = resolve(choice, arm, out)?;
     for n in notes {
         println!("{n}");
     }
-    Ok(choice)
+    Ok(model)
 }
 
 fn sim(o: &SimOptions) -> Result<(), String> {
     let cfg = config(o.noiseless, o.frictionless);
-    let arm = arm(&cfg)?;
-    let model = resolved(o.model, &o.out)?;
+    let arm = Arm::builtin(&cfg)?;
+    let model = resolved(&o.model, &arm, &o.out)?;
     let spec = RunSpec {
         controller: o.controller,
         task: o.task,
         seed: o.seed,
-        model,
+        model: model.model,
         payload_kg: o.payload_kg,
         push: o.push,
         record: Record { log: true, path: true, trace: false },
@@ -63,10 +68,7 @@ fn sim(o: &SimOptions) -> Result<(), String> {
         .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
     println!(
         "controller {}, task {}, seed {}, model {}",
-        o.controller,
-        o.task,
-        o.seed,
-        model.label()
+        o.controller, o.task, o.seed, model.label
     );
     println!("rms position error: {:.3} mm", r.rms_position * 1e3);
     if let Some(x) = r.rms_orientation {
@@ -98,7 +100,7 @@ fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
     identify::prepare_out(&o.out)?;
     let started = Instant::now();
     let cfg = config(o.noiseless, o.frictionless);
-    let arm = arm(&cfg)?;
+    let arm = Arm::builtin(&cfg)?;
     let protocol = if o.quick { Protocol::quick(o.seed) } else { Protocol::standard(o.seed) };
     let ident = identify::identify(&protocol, &cfg, &arm)?;
     let identified = started.elapsed().as_secs_f64();
@@ -125,11 +127,12 @@ fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
 
 /// `sweep`: the identified model comes from the workspace's `results/identified/` (that of
 /// `paper`), whatever the output folder.
-fn sweep_cmd(mut o: SweepOptions) -> Result<(), String> {
+fn sweep_cmd(o: &SweepOptions) -> Result<(), String> {
     let started = Instant::now();
     let cfg = config(o.noiseless, o.frictionless);
-    o.model = resolved(o.model, &default_out())?;
-    let out = sweep(&o, &cfg, &arm(&cfg)?)?;
+    let arm = Arm::builtin(&cfg)?;
+    let model = resolved(&o.model, &arm, &default_out())?;
+    let out = sweep(o, &model, &cfg, &arm)?;
     let secs = started.elapsed().as_secs_f64();
     let n = out.rows.len();
     let diverged = out.rows.iter().filter(|r| r.diverged).count();
@@ -161,26 +164,22 @@ fn main() -> ExitCode {
         Command::Sim(o) => sim(&o),
         Command::Faults(o) => {
             let cfg = config(false, false);
-            arm(&cfg).and_then(|a| taskspace_sim::faults::main(&o, &cfg, &a))
+            Arm::builtin(&cfg).and_then(|a| faults::main(&o, &cfg, &a))
         }
         Command::Identify(o) => identify_cmd(&o),
-        Command::Sweep(o) => sweep_cmd(o),
+        Command::Sweep(o) => sweep_cmd(&o),
         Command::Merge(o) => merge_into(&o.dir, &o.out, o.plots).map(|out| {
             println!("merged {} runs", out.rows.len());
             for f in &out.files {
                 println!("wrote {}", f.display());
             }
         }),
-        Command::Paper(mut o) => {
+        Command::Paper(o) => {
             let started = Instant::now();
             let cfg = config(o.noiseless, o.frictionless);
-            let model = resolved(o.model, &o.out);
-            model
-                .and_then(|m| {
-                    o.model = m;
-                    arm(&cfg)
-                })
-                .and_then(|a| paper(&o, &cfg, &a))
+            Arm::builtin(&cfg)
+                .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
+                .and_then(|(m, a)| paper(&o, &m, &cfg, &a))
                 .map(|out| {
                     println!("{}", out.tables);
                     println!(
@@ -193,15 +192,11 @@ fn main() -> ExitCode {
                     }
                 })
         }
-        Command::Compliance(mut o) => {
+        Command::Compliance(o) => {
             let cfg = config(o.noiseless, o.frictionless);
-            let model = resolved(o.model, &o.out);
-            model
-                .and_then(|m| {
-                    o.model = m;
-                    arm(&cfg)
-                })
-                .and_then(|a| compliance(&o, &cfg, &a))
+            Arm::builtin(&cfg)
+                .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
+                .and_then(|(m, a)| compliance(&o, &m, &cfg, &a))
                 .and_then(|(_, md)| {
                     std::fs::create_dir_all(&o.out)
                         .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;

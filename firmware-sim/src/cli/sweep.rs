@@ -7,14 +7,25 @@
 //! its parts (`--axis` replaces all its axes). Seeds are a list of numbers and ranges
 //! `a-b`. The output folder defaults to `results/sweep/<name>` (name `custom` without a
 //! preset) and, for a merge, to `DIR`.
-use super::{default_out, pairs, parse_list, positive, Command, DEFAULT_MODEL};
-use crate::models::ModelChoice;
-use crate::sweep::axis::parse_axis;
-use crate::sweep::grid::Grid;
-use crate::sweep::preset::preset;
-use crate::sweep::shard::Shard;
-use crate::sweep::SweepOptions;
+use super::args::{default_out, pairs, parse_list, parse_model, positive, DEFAULT_MODEL};
+use crate::experiments::models::ModelChoice;
+use crate::experiments::sweep::axis::{parse_axis, AxisKind};
+use crate::experiments::sweep::grid::Grid;
+use crate::experiments::sweep::preset::preset;
+use crate::experiments::sweep::shard::Shard;
+use crate::experiments::sweep::SweepOptions;
 use std::path::PathBuf;
+
+/// A parsed `sweep` command line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sweep {
+    /// `--help`.
+    Help,
+    /// A grid or one of its shards.
+    Run(SweepOptions),
+    /// `--merge DIR`.
+    Merge(MergeOptions),
+}
 
 /// `taskspace-sim sweep --merge`.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,10 +84,10 @@ pub fn parse_seed_ranges(flag: &str, v: &str) -> Result<Vec<u64>, String> {
 }
 
 /// Parses the arguments after `sweep`.
-pub fn parse(args: &[String]) -> Result<Command, String> {
+pub fn parse(args: &[String]) -> Result<Sweep, String> {
     let flags = pairs("sweep", args, &["--noiseless", "--no-friction", "--no-plots"], &FLAGS)?;
     if flags.iter().any(|(k, _)| k == "--help") {
-        return Ok(Command::Help);
+        return Ok(Sweep::Help);
     }
     let get = |name: &str| {
         flags.iter().rev().find(|(k, _)| k == name).map(|(_, v)| v.as_deref().unwrap_or(""))
@@ -93,7 +104,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
         }
         let dir = PathBuf::from(dir);
         let out = get("--out").map_or_else(|| dir.clone(), PathBuf::from);
-        return Ok(Command::Merge(MergeOptions { dir, out, plots }));
+        return Ok(Sweep::Merge(MergeOptions { dir, out, plots }));
     }
     let mut grid = Grid {
         name: "custom".into(),
@@ -138,11 +149,9 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
         grid.name = v.into();
     }
     grid.validate()?;
-    let model = ModelChoice::parse(get("--model").unwrap_or(DEFAULT_MODEL))
+    let model = parse_model(get("--model").unwrap_or(DEFAULT_MODEL))
         .map_err(|e| format!("--model: {e}"))?;
-    if grid.axis(crate::sweep::axis::AxisKind::ModelError).is_some()
-        && matches!(model, ModelChoice::Perturbed { .. })
-    {
+    if grid.axis(AxisKind::ModelError).is_some() && matches!(model, ModelChoice::Perturbed { .. }) {
         return Err("--model: the model-error axis perturbs the base model itself; give `true`, an identified or a file model".into());
     }
     let jobs = match get("--jobs") {
@@ -154,7 +163,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     };
     let out =
         get("--out").map_or_else(|| default_out().join("sweep").join(&grid.name), PathBuf::from);
-    Ok(Command::Sweep(SweepOptions {
+    Ok(Sweep::Run(SweepOptions {
         model,
         shard: get("--shard").map(Shard::parse).transpose()?,
         jobs,

@@ -1,0 +1,304 @@
+//! The estimators, all on the streaming normal equations of the training samples
+//! (`inertial_ident`, SPEC section 5).
+//!
+//! In: training [`Sample`]s, the arm's kinematics (known: only the 11 parameters per link
+//! are identified) and the nominal parameters. Out: [`Estimates`].
+//!
+//! | estimator | call | prior toward the nominal model |
+//! |---|---|---|
+//! | OLS | `inertial_ident::ols::solve` | ridge on `theta`, `w = rel tr(A) / P` (rank deficiency only) |
+//! | virtual parameters | `levenberg_marquardt::<Virtual>`, Gauss-Newton then full Newton; also full Newton from the log-Cholesky solution (below) | MAP: entropic, `gamma = sigma^2 / rho^2` |
+//! | log-Cholesky | `levenberg_marquardt::<LogCholesky>` | the same MAP prior |
+//! | gradient descent (comparison) | `gradient_descent::<Virtual>` | the same MAP prior |
+//!
+//! How many combinations are identifiable is reported: the numerical rank of the
+//! column-equilibrated `Y^T Y` (`inertial_ident::ols::spectrum`).
+//!
+//! The prior of the consistent estimators, and why its weight is not tiny. Rank is not
+//! the issue on this arm: 52 of 77 combinations are numerically identifiable, but several of
+//! them only in name. The wrist's inertial torques (`~1e-3 kg m^2 x 8 rad/s^2 ~ 0.01 N m`)
+//! are below the load-cell noise (0.05 N m) and the unmodelled Coulomb friction
+//! (0.025-0.03 N m, which the regression absorbs into whatever parameters fit it). A prior
+//! that only breaks the rank deficiency (the earlier relative weight `1e-8`, scaled per
+//! coordinate by the data's own curvature, so weakest exactly where the data is weakest)
+//! lets the noise set those parameters: wrist links of 0.016 kg with a singular COM
+//! inertia, on which the task-space controllers 4-8 drift away on the 6-D tasks 7-8 while
+//! every perturbed CAD-like model works. So the prior is a Bayesian one (a MAP estimate):
+//! the nominal link is believed to relative accuracy `rho`, as the entropic divergence
+//! (`inertial_ident::entropic`: frame-invariant, `D ~ 1/2 sum (relative deviation)^2` of the
+//! pseudo-inertia, a barrier at the consistency boundary) with per-link weight
+//! `gamma = sigma^2 / rho^2`, i.e. `F = 1/2 |Y theta - tau|^2 + sum_j gamma D_j` is
+//! `sigma^2` times the negative log posterior. `sigma^2` is the OLS residual variance per
+//! torque sample (noise plus unmodelled effects), so the prior weighs against the data's
+//! information exactly as the noise level says: directions the data determines move, the
+//! rest stays at the nominal. `rho` is chosen by validation ([`Settings::prior_stds`]): each
+//! candidate's log-Cholesky fit predicts a separate validation trajectory (not the training
+//! data, not the held-out test set of the report), the lowest torque RMS wins. The per-link
+//! floor `rel` (`inertial_ident::entropic_prior`) keeps the prior well defined on noise-free data
+//! (`sigma^2 ~ 0`, the tests), where the fits then reach rounding level; friction has a ridge
+//! at `rel`. The three estimators share the objective, so they differ only in their
+//! parametrisation; the problem is convex in `theta` with one minimiser, strictly
+//! consistent, so the virtual and log-Cholesky fits meet there. Each fit follows the
+//! continuation path of `inertial_ident::path` in the floor (from `path_start` to `rel`), which
+//! keeps the first steps near the nominal model.
+//!
+//! The virtual-parameter fit, and why it has two starts. SPEC section 5 starts it at the
+//! nominal model; on this arm, with a weak prior (noise-free exact data), that start does
+//! not reach the optimum (held-out error `1e-3` where OLS and log-Cholesky reach `1e-9`):
+//! - with the map's second-order term (`FitOptions::second_order`, `inertial_ident`'s default)
+//!   Levenberg-Marquardt stalls from the start (cost down by 0.03 % in 1000 iterations): far
+//!   from the optimum the residual is large, so `sum_k r_k d^2 theta_k / dv^2` is large and
+//!   indefinite, and Marquardt's scaling by the Gauss-Newton diagonal (tiny in weakly excited
+//!   coordinates) lets only a huge damping make the system positive definite, which shrinks
+//!   every step;
+//! - Gauss-Newton along the prior path descends, but the path leads close to the edge of
+//!   the consistent set (a COM inertia nearly singular, where the squared parametrisation is
+//!   flat) and crawls there; a last full-Newton stage improves it but does not leave.
+//!
+//! So the fit is also started from the log-Cholesky solution (fully consistent, hence
+//! representable by virtual parameters, and close to the optimum, where the full-Newton
+//! model is good), and the start whose result has the lower objective wins ([`VirtualStart`]).
+//! Both results are reported. The log-Cholesky map is a diffeomorphism with no second-order
+//! term and needs none of this.
+use super::samples::Sample;
+use crate::emulator::config::BUILTIN_N as N;
+use inertial_ident::chol::Square;
+use inertial_ident::{
+    chain_free, entropic_prior, flatten, gradient_descent, levenberg_marquardt, ols, ChainParams,
+    Fit, FitOptions, FitPrior, FitReport, Inconsistent, LinkMap, LogCholesky, NormalEquations,
+    Prior, Virtual, Workspace,
+};
+use rbd_dynamics::regressor::{regressor, Regressor};
+use rbd_dynamics::{Data, Model};
+
+/// Stacked parameters of the arm (`11 N`).
+pub const P: usize = 77;
+
+/// Relative eigenvalue tolerance of the rank.
+pub const RANK_TOL: f64 = 1e-10;
+
+/// Weights and budgets of the estimators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Relative prior weight: the OLS ridge, and the floor of the MAP prior's per-link weight.
+    pub rel: f64,
+    /// Start of the continuation path of the nonlinear fits.
+    pub path_start: f64,
+    /// Ratio between stages of the path.
+    pub path_factor: f64,
+    /// Options of each stage of the paths (Gauss-Newton: `second_order: false`).
+    pub opts: FitOptions,
+    /// Iterations of the full-Newton stage after the virtual-parameter path (0: none).
+    pub newton_iterations: usize,
+    /// Gradient-descent iterations (0: skip it).
+    pub gd_iterations: usize,
+    /// Candidate relative standard deviations `rho` of the nominal model, the MAP prior's
+    /// width (the validation set picks one; without validation data, or with an empty grid or
+    /// `rho = 0`, only `rel`).
+    pub prior_stds: [f64; 4],
+}
+
+/// The normal equations of `samples`, and how many samples were refused as non-finite.
+pub fn accumulate(
+    model: &Model<f64, N>,
+    samples: &[Sample],
+) -> Result<(Box<NormalEquations<N, P>>, usize), String> {
+    let mut ne = Box::new(NormalEquations::<N, P>::new().map_err(|e| format!("{e:?}"))?);
+    let mut data = Data::new();
+    let mut Y = Box::<Regressor<f64, N>>::default();
+    let mut refused = 0;
+    for s in samples {
+        regressor(model, &mut data, &s.q, &s.qd, &s.qdd, &mut Y);
+        if ne.add(&Y, &s.tau).is_err() {
+            refused += 1;
+        }
+    }
+    Ok((ne, refused))
+}
+
+/// Where the winning virtual-parameter fit started.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VirtualStart {
+    /// The nominal model (Gauss-Newton path, then full Newton).
+    Nominal,
+    /// The log-Cholesky solution (full Newton).
+    LogCholesky,
+}
+
+/// What the estimators returned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimates {
+    /// Regularised least squares.
+    pub ols: ChainParams<N>,
+    /// Virtual parameters: the better of [`Estimates::virt_nominal`] and the fit started at
+    /// the log-Cholesky solution.
+    pub virt: Fit<N>,
+    /// Which start won.
+    pub virt_start: VirtualStart,
+    /// Virtual parameters started at the nominal model.
+    pub virt_nominal: Fit<N>,
+    /// Log-Cholesky, Levenberg-Marquardt along the path.
+    pub log_chol: Fit<N>,
+    /// Virtual parameters, gradient descent (if run).
+    pub gd: Option<Fit<N>>,
+    /// Identifiable combinations (of `P`).
+    pub rank: usize,
+    /// Condition number of the identifiable part of the equilibrated `Y^T Y`.
+    pub condition: f64,
+    /// Torque noise variance per sample and joint estimated from the OLS residual (N^2 m^2).
+    pub noise_var: f64,
+    /// The chosen `rho` (0: no validation data, `rel` only).
+    pub prior_std: f64,
+    /// Per candidate `rho`: the validation torque RMS (N m, over joints and samples) of the
+    /// log-Cholesky MAP fit (NaN without validation data).
+    pub validation: [(f64, f64); 4],
+}
+
+/// `sigma^2 = |Y theta_ols - tau|^2 / (n N - rank)`: the residual variance of the
+/// least-squares fit, the noise level the MAP prior's weight is set against.
+fn noise_variance(ne: &NormalEquations<N, P>, theta_ols: &[f64; P], rank: usize) -> f64 {
+    let dof = (ne.samples() * N).saturating_sub(rank).max(1);
+    ne.residual_sq(theta_ols).max(0.0) / dof as f64
+}
+
+/// The MAP prior: the entropic divergence with per-link weight
+/// `gamma_j = max(sigma^2 / rho^2, gamma_rel_j)` (module docs; `gamma_rel_j` the
+/// data-relative weight `floor` of `inertial_ident::entropic_prior`), ridge on friction at `floor`.
+fn map_prior<M: LinkMap>(
+    ne: &NormalEquations<N, P>,
+    v_nom: &ChainParams<N>,
+    floor: f64,
+    noise_var: f64,
+    rho: f64,
+) -> Result<FitPrior<N, P>, (usize, Inconsistent)> {
+    let mut prior = entropic_prior::<M, N, P>(ne, v_nom, floor)?;
+    let gamma_map = if rho > 0.0 { noise_var / (rho * rho) } else { 0.0 };
+    if let Some(e) = prior.entropic.as_mut() {
+        for g in e.gamma.iter_mut() {
+            *g = g.max(gamma_map);
+        }
+    }
+    Ok(prior)
+}
+
+/// Levenberg-Marquardt (Gauss-Newton model) from `v_nom` on the data plus the MAP prior,
+/// along the continuation path of `inertial_ident::path` in the floor (`path_start` down to
+/// `rel`): where the data is weak the MAP weight takes over and the later stages change
+/// nothing; on noise-free data (`sigma ~ 0`) it is the plain path. Returns the fit and the
+/// final prior.
+fn map_fit<M: LinkMap>(
+    ne: &NormalEquations<N, P>,
+    v_nom: &ChainParams<N>,
+    s: &Settings,
+    noise_var: f64,
+    rho: f64,
+    ws: &mut Workspace<P>,
+) -> Result<(Fit<N>, FitPrior<N, P>), (usize, Inconsistent)> {
+    let valid = s.path_factor > 0.0 && s.path_factor < 1.0;
+    let mut floor = if valid { s.path_start.max(s.rel) } else { s.rel };
+    let mut prior = map_prior::<M>(ne, v_nom, floor, noise_var, rho)?;
+    let mut fit = levenberg_marquardt::<M, N, P>(ne, &prior, v_nom, &s.opts, ws);
+    while floor > s.rel {
+        floor = (floor * s.path_factor).max(s.rel);
+        prior = map_prior::<M>(ne, v_nom, floor, noise_var, rho)?;
+        let mut next = levenberg_marquardt::<M, N, P>(ne, &prior, &fit.v, &s.opts, ws);
+        next.report.iterations += fit.report.iterations;
+        next.report.accepted += fit.report.accepted;
+        next.report.initial_cost = fit.report.initial_cost;
+        fit = next;
+    }
+    Ok((fit, prior))
+}
+
+/// Torque RMS of `theta` on `val` (over joints and samples).
+fn rms(val: &NormalEquations<N, P>, theta: &ChainParams<N>) -> f64 {
+    (val.residual_sq(&flatten(theta)).max(0.0) / (val.samples() * N).max(1) as f64).sqrt()
+}
+
+/// Runs every estimator on `ne` with the prior centred at `nominal`; `val` (validation
+/// samples' normal equations) selects the MAP prior's width.
+pub fn estimate(
+    ne: &NormalEquations<N, P>,
+    val: Option<&NormalEquations<N, P>>,
+    nominal: &ChainParams<N>,
+    s: &Settings,
+) -> Result<Estimates, String> {
+    let mut work: Box<Square<P>> = Box::new([[0.0; P]; P]);
+    let spectrum = ols::spectrum(ne, true, &mut work);
+    let rank = spectrum.rank(RANK_TOL);
+    let smallest = spectrum.values.get(P - rank.max(1)).copied().unwrap_or(f64::NAN);
+    let condition = spectrum.max() / smallest;
+    let ols = ols::solve(ne, &Prior::ridge(ne, nominal, s.rel), &mut work)
+        .map_err(|e| format!("OLS: regularised normal equations not positive definite ({e:?})"))?;
+    let noise_var = noise_variance(ne, &flatten(&ols), rank);
+    let mut ws: Box<Workspace<P>> = Box::default();
+    let failed = |what: &'static str| {
+        move |(j, e): (usize, Inconsistent)| {
+            format!("{what}: nominal link {} unusable: {e:?}", j + 1)
+        }
+    };
+    let v_nom = chain_free::<Virtual, N>(nominal).map_err(failed("virtual parameters"))?;
+    let l_nom = chain_free::<LogCholesky, N>(nominal).map_err(failed("log-Cholesky"))?;
+    let mut validation = s.prior_stds.map(|rho| (rho, f64::NAN));
+    let mut chosen: Option<(f64, Fit<N>)> = None;
+    if let Some(val) = val.filter(|v| v.samples() > 0) {
+        for (rho, score) in validation.iter_mut() {
+            let (fit, _) = map_fit::<LogCholesky>(ne, &l_nom, s, noise_var, *rho, &mut ws)
+                .map_err(failed("log-Cholesky"))?;
+            *score = rms(val, &fit.theta);
+            let best = chosen.as_ref().map_or(f64::INFINITY, |c| rms(val, &c.1.theta));
+            if *score < best {
+                chosen = Some((*rho, fit));
+            }
+        }
+    }
+    let prior_std = chosen.as_ref().map_or(0.0, |c| c.0);
+    let (mut virt, virt_prior) = map_fit::<Virtual>(ne, &v_nom, s, noise_var, prior_std, &mut ws)
+        .map_err(failed("virtual parameters"))?;
+    if s.newton_iterations > 0 {
+        let opts = FitOptions { max_iterations: s.newton_iterations, second_order: true, ..s.opts };
+        let newton = levenberg_marquardt::<Virtual, N, P>(ne, &virt_prior, &virt.v, &opts, &mut ws);
+        let report = FitReport {
+            iterations: virt.report.iterations + newton.report.iterations,
+            accepted: virt.report.accepted + newton.report.accepted,
+            initial_cost: virt.report.initial_cost,
+            ..newton.report
+        };
+        virt = Fit { report, ..newton };
+    }
+    let log_chol = match chosen {
+        Some((_, fit)) => fit,
+        None => {
+            map_fit::<LogCholesky>(ne, &l_nom, s, noise_var, prior_std, &mut ws)
+                .map_err(failed("log-Cholesky"))?
+                .0
+        }
+    };
+    let mut best = (virt, VirtualStart::Nominal);
+    if let Ok(v_lc) = chain_free::<Virtual, N>(&log_chol.theta) {
+        let budget = s.newton_iterations.max(s.opts.max_iterations);
+        let opts = FitOptions { max_iterations: budget, second_order: true, ..s.opts };
+        let from_lc = levenberg_marquardt::<Virtual, N, P>(ne, &virt_prior, &v_lc, &opts, &mut ws);
+        if from_lc.report.cost < virt.report.cost {
+            best = (from_lc, VirtualStart::LogCholesky);
+        }
+    }
+    let gd = (s.gd_iterations > 0).then(|| {
+        let opts = FitOptions { max_iterations: s.gd_iterations, ..s.opts };
+        gradient_descent::<Virtual, N, P>(ne, &virt_prior, &v_nom, &opts)
+    });
+    let (virt_nominal, (virt, virt_start)) = (virt, best);
+    Ok(Estimates {
+        ols,
+        virt,
+        virt_start,
+        virt_nominal,
+        log_chol,
+        gd,
+        rank,
+        condition,
+        noise_var,
+        prior_std,
+        validation,
+    })
+}
