@@ -24,10 +24,10 @@ use std::path::PathBuf;
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
-use taskspace_sim::config::{SimConfig, N};
-use taskspace_sim::experiment::{arm, run, Record, RunSpec};
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::tasks::task;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
+use taskspace_sim::runner::run::{run, Record, RunSpec};
+use taskspace_sim::runner::tasks::{plane, task};
 
 /// Frames in the image.
 const FRAMES: usize = 16;
@@ -38,14 +38,14 @@ const FIRST_TICK: usize = 1500;
 const CONTROLLER: u8 = 6;
 const TASK: u8 = 7;
 const SEED: u64 = 1;
-/// Servo-loop frame checks, as in the simulator's experiments.
-const LIMIT_MARGIN: f64 = 0.2;
-const MAX_MISSED: u32 = 5;
 
 /// What the generator records.
 struct Recording {
     dt: f64,
     cutoff_hz: f64,
+    /// The servo's frame checks, as in the simulator.
+    limit_margin: f64,
+    max_missed: u32,
     q_rest: [f64; N],
     q: Vec<[f64; N]>,
     /// p, p_dot, p_ddot, quaternion `[w, x, y, z]`.
@@ -53,13 +53,13 @@ struct Recording {
 }
 
 fn record() -> Result<Recording, String> {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let arm = arm(&cfg)?;
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg)?;
     let spec = RunSpec {
         controller: CONTROLLER,
         task: TASK,
         seed: SEED,
-        model: ModelChoice::True,
+        model: arm.truth,
         payload_kg: 0.0,
         push: None,
         record: Record { log: true, ..Record::default() },
@@ -72,17 +72,20 @@ fn record() -> Result<Recording, String> {
     }
     let t = task(TASK, &cfg).ok_or("no task 7")?;
     let dt = cfg.servo_dt();
-    let quat = Quat::from_rotation_matrix(&arm.R0);
+    let quat = Quat::from_rotation_matrix(&arm.oR_ee0);
+    let plane = plane(&arm);
     let mut rec = Recording {
         dt,
         cutoff_hz: cfg.velocity_cutoff_hz,
+        limit_margin: cfg.limit_margin,
+        max_missed: cfg.max_missed,
         q_rest: cfg.start_posture,
         q: Vec::new(),
         desired: Vec::new(),
     };
     for row in &res.log[FIRST_TICK..FIRST_TICK + FRAMES] {
         // The simulator's pattern time: the run time less the settling time.
-        let r = arm.plane.to_world(&t.pattern.at(row.t - cfg.settle_time));
+        let r = plane.to_world(&t.pattern.at(row.t - cfg.settle_time));
         let mut d = [0.0; 13];
         for i in 0..3 {
             (d[i], d[3 + i], d[6 + i]) = (r.p[i], r.v[i], r.a[i]);
@@ -143,8 +146,8 @@ fn torques<const M: usize>(rec: &Recording, kind: ControllerKind) -> Result<Vec<
         dt: rec.dt as f32,
         velocity_cutoff_hz: rec.cutoff_hz as f32,
         tau_max: model.tau_max,
-        limit_margin: LIMIT_MARGIN as f32,
-        max_missed: MAX_MISSED,
+        limit_margin: rec.limit_margin as f32,
+        max_missed: rec.max_missed,
     };
     let mut servo = ServoLoop::new(model, law, config);
     let q: Vec<[f32; N]> = rec.q.iter().map(f32s).collect();
@@ -260,13 +263,14 @@ pub const VELOCITY_CUTOFF_HZ: f32 = {:?};
 /// Position margin past the joint limits before a frame is rejected (rad).
 pub const LIMIT_MARGIN: f32 = {:?};
 /// Bad frames tolerated in a row.
-pub const MAX_MISSED: u32 = {MAX_MISSED};
+pub const MAX_MISSED: u32 = {};
 /// Null-space rest posture = start posture (rad).
 pub const Q_REST: [f32; 7] = {};",
         FIRST_TICK + FRAMES,
         rec.dt as f32,
         rec.cutoff_hz as f32,
-        LIMIT_MARGIN as f32,
+        rec.limit_margin as f32,
+        rec.max_missed,
         array(&f32s(&rec.q_rest)),
     );
     let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?;
