@@ -54,7 +54,7 @@ fn automatic_start<const N: usize>(desc: &DynDescription, label: &str) {
     let names = &robot.joint_names;
     let q0 = start::automatic(&model, |q| every_task_fits(&model, names, q)).unwrap();
     for i in 0..N {
-        let (lo, hi) = start::range(&model, i);
+        let (lo, hi) = place::range(&model, i);
         let m = start::MARGIN * (hi - lo);
         assert!(q0[i] >= lo + m - 1e-12 && q0[i] <= hi - m + 1e-12, "{label} joint {i}");
     }

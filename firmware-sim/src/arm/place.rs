@@ -34,6 +34,12 @@ pub fn shoulder<const N: usize>(model: &Model<f64, N>, q: &SVector<f64, N>) -> V
     d.oX_i.get(1).or(d.oX_i.first()).map_or(Vec3::zeros(), |x| x.trans)
 }
 
+/// The range of joint `i` used for sampling: its limits, or `-pi..pi` where unlimited.
+pub fn range<const N: usize>(model: &Model<f64, N>, i: usize) -> (f64, f64) {
+    let pi = core::f64::consts::PI;
+    (model.q_min[i].max(-pi), model.q_max[i].min(pi))
+}
+
 /// Largest shoulder-to-hand distance over deterministic samples of the joint ranges (m).
 pub fn reach<const N: usize>(model: &Model<f64, N>) -> f64 {
     let mut rng = crate::emulator::noise::Rng::new(0x5EAC4);
@@ -41,7 +47,7 @@ pub fn reach<const N: usize>(model: &Model<f64, N>) -> f64 {
     let mut best = 0.0_f64;
     for _ in 0..REACH_SAMPLES {
         let q = SVector::<f64, N>::from_fn(|i, _| {
-            let (lo, hi) = crate::arm::start::range(model, i);
+            let (lo, hi) = range(model, i);
             rng.uniform_in(lo, hi)
         });
         kinematics::forward_kinematics(model, &mut d, &q);

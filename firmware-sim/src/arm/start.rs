@@ -18,12 +18,6 @@ pub const CANDIDATES: usize = 2048;
 /// Fraction of each joint's range kept clear at either end.
 pub const MARGIN: f64 = 0.15;
 
-/// The range of joint `i` used for sampling: its limits, or `-pi..pi` where unlimited.
-pub fn range<const N: usize>(model: &Model<f64, N>, i: usize) -> (f64, f64) {
-    let pi = core::f64::consts::PI;
-    (model.q_min[i].max(-pi), model.q_max[i].min(pi))
-}
-
 /// Parses `--start q1,...,qN` (degrees) and checks it against the limits; radians out.
 pub fn parse_deg<const N: usize>(
     text: &str,
@@ -81,7 +75,7 @@ pub fn automatic<const N: usize>(
     let mut scored: Vec<(f64, SVector<f64, N>)> = Vec::new();
     for _ in 0..CANDIDATES {
         let q = SVector::<f64, N>::from_fn(|i, _| {
-            let (lo, hi) = range(model, i);
+            let (lo, hi) = place::range(model, i);
             let m = MARGIN * (hi - lo);
             rng.uniform_in(lo + m, hi - m)
         });
