@@ -2,7 +2,7 @@
 //! benchmark tasks as reference generators (`Task`, `TaskPath`) and the rigid-body step of
 //! the emulated plant on any model (`rollout`).
 //!
-//! `simulate` and `paper` call `taskspace_sim::experiment::run` and `paper::run_all` (the
+//! `simulate` and `paper` call `taskspace_sim::runner::run::run` and `runner::pool::run_all` (the
 //! code behind `cargo xtask sim` and `cargo xtask paper`) with the GIL released, so Python
 //! threads run experiments in parallel; the same arguments give bit-identical results.
 //! `model` takes the `--model` syntax of the command line; identified models are read from
@@ -17,23 +17,23 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{kinematics, Data};
 use std::path::PathBuf;
-use taskspace_sim::actuator::ActuatorParams;
-use taskspace_sim::cli::default_out;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::{arm, run, Record, RunResult, RunSpec, TickRow};
-use taskspace_sim::identify::resolve_model;
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::paper::{grid, run_all, runs_csv, tables_md, PaperOptions};
-use taskspace_sim::plant::{FrictionParams, Plant};
-use taskspace_sim::tasks::{task, Gains, Task as RsTask};
-use taskspace_sim::trajectory::Plane;
+use taskspace_sim::cli::{default_out, parse_model};
+use taskspace_sim::emulator::actuator::ActuatorParams;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
+use taskspace_sim::emulator::plant::{FrictionParams, Plant};
+use taskspace_sim::experiments::models::{resolve, ControllerModel};
+use taskspace_sim::experiments::paper::{grid, runs_csv, tables_md, PaperOptions};
+use taskspace_sim::runner::pool::run_all;
+use taskspace_sim::runner::run::{run, Record, RunResult, RunSpec, TickRow};
+use taskspace_sim::runner::tasks::{task, Gains, Task as RsTask};
+use taskspace_sim::runner::trajectory::Plane;
 
 /// The emulator configuration with the ideal-case switches.
-fn config(noiseless: bool, frictionless: bool) -> SimConfig {
-    let mut cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+fn config(noiseless: bool, frictionless: bool) -> SimConfig<BUILTIN_N> {
+    let mut cfg = SimConfig::builtin();
     if noiseless {
         cfg = cfg.noiseless();
     }
@@ -43,9 +43,13 @@ fn config(noiseless: bool, frictionless: bool) -> SimConfig {
     cfg
 }
 
-fn resolved(model: &str, out: &Option<PathBuf>) -> Result<ModelChoice, String> {
+fn resolved(
+    model: &str,
+    arm: &Arm<BUILTIN_N>,
+    out: &Option<PathBuf>,
+) -> Result<ControllerModel<BUILTIN_N>, String> {
     let out = out.clone().unwrap_or_else(default_out);
-    Ok(resolve_model(ModelChoice::parse(model)?, &out)?.0)
+    Ok(resolve(&parse_model(model)?, arm, &out)?.0)
 }
 
 fn robot_check(robot: &str) -> PyResult<()> {
@@ -65,14 +69,14 @@ fn controller_number(c: &Bound<'_, PyAny>) -> PyResult<u8> {
 
 fn rows<const K: usize>(
     py: Python<'_>,
-    log: &[TickRow],
-    f: impl Fn(&TickRow) -> [f64; K],
+    log: &[TickRow<BUILTIN_N>],
+    f: impl Fn(&TickRow<BUILTIN_N>) -> [f64; K],
 ) -> Py<PyAny> {
     let a = Array2::from_shape_fn((log.len(), K), |(i, j)| f(&log[i])[j]);
     a.into_pyarray(py).into_any().unbind()
 }
 
-fn result_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>> {
+fn result_dict<'py>(py: Python<'py>, r: &RunResult<BUILTIN_N>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("controller", r.spec.controller)?;
     d.set_item("task", r.spec.task)?;
@@ -110,22 +114,23 @@ pub fn simulate<'py>(
     let r = py
         .detach(|| {
             let cfg = config(noiseless, frictionless);
+            let arm = Arm::builtin(&cfg)?;
             let spec = RunSpec {
                 controller,
                 task,
                 seed,
-                model: resolved(model, &out)?,
+                model: resolved(model, &arm, &out)?.model,
                 payload_kg: payload,
                 push: None,
                 record: Record { log: true, ..Record::default() },
                 max_time,
             };
-            run(&spec, &cfg, &arm(&cfg)?)
+            run(&spec, &cfg, &arm)
         })
         .map_err(value_error)?;
     let d = result_dict(py, &r)?;
     let log = &r.log;
-    let col = |f: fn(&TickRow) -> f64| -> Vec<f64> { log.iter().map(f).collect() };
+    let col = |f: fn(&TickRow<BUILTIN_N>) -> f64| -> Vec<f64> { log.iter().map(f).collect() };
     d.set_item("t", col(|x| x.t).into_pyarray(py))?;
     d.set_item("e_p", col(|x| x.e_p).into_pyarray(py))?;
     d.set_item("e_o", col(|x| x.e_o).into_pyarray(py))?;
@@ -164,11 +169,14 @@ pub fn paper<'py>(
     let (tables, csv, results) = py
         .detach(|| -> Result<_, String> {
             let cfg = config(noiseless, frictionless);
+            let arm = Arm::builtin(&cfg)?;
+            let choice = parse_model(model)?;
+            let resolved_model = resolved(model, &arm, &out)?;
             let opts = PaperOptions {
                 controllers: controllers.unwrap_or_else(|| (1..=8).collect()),
                 tasks: tasks.unwrap_or_else(|| (1..=8).collect()),
                 seeds: seeds.unwrap_or_else(|| vec![1, 2, 3]),
-                model: resolved(model, &out)?,
+                model: choice,
                 jobs,
                 out: out.clone().unwrap_or_else(default_out),
                 noiseless,
@@ -179,10 +187,11 @@ pub fn paper<'py>(
             if let Some(c) = opts.controllers.iter().find(|c| !(1..=8).contains(*c)) {
                 return Err(format!("no controller {c}"));
             }
-            let results: Vec<RunResult> = run_all(&grid(&opts), &cfg, &arm(&cfg)?, jobs, false)
-                .into_iter()
-                .collect::<Result<_, _>>()?;
-            Ok((tables_md(&results, &opts, &cfg), runs_csv(&results), results))
+            let results: Vec<RunResult<BUILTIN_N>> =
+                run_all(&grid(&opts, &resolved_model), &cfg, &arm, jobs, false)
+                    .into_iter()
+                    .collect::<Result<_, _>>()?;
+            Ok((tables_md(&results, &opts, &resolved_model, &cfg), runs_csv(&results), results))
         })
         .map_err(value_error)?;
     let d = PyDict::new(py);
