@@ -12,7 +12,7 @@
 //! Draws: one uniform per frame for its fate, then per corrupted frame one for the number
 //! of bytes and where they start, one per byte for its bit, from a generator seeded by the run's seed and the
 //! direction; the same seed gives the same faults.
-use taskspace_sim::noise::Rng;
+use taskspace_sim::emulator::noise::Rng;
 
 /// What happened to one frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

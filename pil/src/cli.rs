@@ -15,8 +15,8 @@ use crate::qemu::{self, Qemu};
 use crate::report::{self, Case};
 use crate::run::{end_cycle, run, PilResult, PilSpec};
 use std::path::{Path, PathBuf};
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::tasks::task;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::runner::tasks::task;
 
 /// Flash budget of a link image (bytes): 72 KiB. The replay images' 64 KiB carry a 6 KB
 /// test vector; a link image carries instead the wire codec (CRC table, COBS, frames),
@@ -156,7 +156,7 @@ pub fn failures(c: &Case) -> Vec<String> {
 
 fn one<const M: usize>(
     spec: &PilSpec,
-    cfg: &SimConfig,
+    cfg: &SimConfig<7>,
     elf: &Path,
     so: &Path,
 ) -> Result<Case, String> {
@@ -192,7 +192,7 @@ fn one<const M: usize>(
 /// Runs the command; `root` is the repository root.
 pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     let a = parse(args, root)?;
-    let cfg = SimConfig::for_arm(&rbd_dynamics::robots::SARCOS_MASTER_ARM);
+    let cfg = SimConfig::builtin();
     let t = task(a.spec.task, &cfg).ok_or("no such task")?;
     let m = if t.orientation { 6 } else { 3 };
     let elf = a.firmware.join(format!("taskspace-firmware-link-m{m}"));

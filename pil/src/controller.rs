@@ -5,7 +5,7 @@
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_link::{Node, NodeConfig};
 use taskspace_servo::ServoConfig;
-use taskspace_sim::config::{SimConfig, N};
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_wire::MAX_WIRE;
 
 /// A joint controller on the other end of the link.
@@ -18,7 +18,7 @@ pub trait Controller {
 /// The node configuration both ends use: the built-in arm's model converted to `f32`
 /// (what the image embeds), the start posture as rest posture, the servo settings of the
 /// emulator and its encoder resolution. Errors if the model is rejected.
-pub fn node_config(cfg: &SimConfig) -> Result<NodeConfig<N>, String> {
+pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
     let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM)
         .map_err(|e| format!("built-in arm rejected in f32: {e:?}"))?;
     Ok(NodeConfig {
@@ -28,8 +28,8 @@ pub fn node_config(cfg: &SimConfig) -> Result<NodeConfig<N>, String> {
             dt: cfg.servo_dt() as f32,
             velocity_cutoff_hz: cfg.velocity_cutoff_hz as f32,
             tau_max: model.tau_max,
-            limit_margin: 0.2,
-            max_missed: 5,
+            limit_margin: cfg.limit_margin as f32,
+            max_missed: cfg.max_missed,
         },
         rad_per_count: cfg.sensors.resolution as f32,
     })

@@ -2,7 +2,7 @@
 //! [`Controller`] on the other end of a faulty [`Channel`] pair, lockstep, one bus cycle
 //! per servo period.
 //!
-//! Per tick `k` (the timeline of `taskspace_sim::experiment`): the sensors sample the plant
+//! Per tick `k` (the timeline of `taskspace_sim::rig`): the sensors sample the plant
 //! at `t_k`; the arm side sends a setpoint frame (the task's reference at `t_k`, the mode
 //! selecting controller and gains) and a sensor frame (`counts = round(q_meas / res)`,
 //! load-cell torques, all joints valid), each through the down channel; the controller
@@ -21,11 +21,11 @@ use crate::channel::Channel;
 use crate::controller::Controller;
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::Quat;
-use taskspace_sim::config::{SimConfig, N};
-use taskspace_sim::experiment::arm;
-use taskspace_sim::plant::Plant;
-use taskspace_sim::sensors::SimSensors;
-use taskspace_sim::tasks::{task, Gains};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
+use taskspace_sim::emulator::plant::Plant;
+use taskspace_sim::emulator::sensors::SimSensors;
+use taskspace_sim::runner::tasks::{plane, task, Gains};
 use taskspace_wire::{
     encode_frame, CommandFrame, Deframer, LinkStats, SensorFrame, SetpointFrame, MAX_PAYLOAD,
     MAX_WIRE,
@@ -125,14 +125,15 @@ pub fn end_cycle() -> Result<Vec<u8>, String> {
 /// Runs `spec` against `controller`.
 pub fn run(
     spec: &PilSpec,
-    cfg: &SimConfig,
+    cfg: &SimConfig<N>,
     controller: &mut dyn Controller,
 ) -> Result<PilResult, String> {
     let task = task(spec.task, cfg).ok_or_else(|| format!("no task {}", spec.task))?;
     if !(1..=8).contains(&spec.controller) {
         return Err(format!("no controller {}", spec.controller));
     }
-    let arm = arm(cfg)?;
+    let arm = Arm::builtin(cfg)?;
+    let plane = plane(&arm);
     let tau_max = Model::<f64, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?.tau_max;
     let dt = cfg.servo_dt();
     let res = cfg.sensors.resolution;
@@ -144,7 +145,7 @@ pub fn run(
     plant.stops = Some(arm.stops);
     let mut applied = plant.actuators.tau;
     let mut accepted = applied;
-    let quat_d = Quat::from_rotation_matrix(&arm.R0);
+    let quat_d = Quat::from_rotation_matrix(&arm.oR_ee0);
     let mode =
         spec.controller | if task.gains == Gains::Low { SetpointFrame::LOW_GAINS } else { 0 };
     let (mut down, mut up) = (
@@ -169,7 +170,7 @@ pub fn run(
     for k in 0..total {
         let t = k as f64 * dt;
         let tp = (k - settle) as f64 * dt;
-        let r = arm.plane.to_world(&task.pattern.at(tp));
+        let r = plane.to_world(&task.pattern.at(tp));
         let (p, _) = plant.ee_pose();
         let e_p = (r.p - p).norm();
         if (w0..w1).contains(&k) {

@@ -1,10 +1,9 @@
 //! The lockstep run against the host node (no QEMU): deterministic, every corrupted frame
 //! rejected and every dropped one seen as empty, torques finite and within limits.
 #![allow(clippy::unwrap_used)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use taskspace_pil::controller::{node_config, HostNode};
 use taskspace_pil::run::{run, PilSpec};
-use taskspace_sim::config::SimConfig;
+use taskspace_sim::emulator::config::SimConfig;
 
 fn spec(drop: f64, corrupt: f64) -> PilSpec {
     PilSpec { controller: 5, task: 1, seed: 3, drop, corrupt, burst: None, max_time: Some(1.0) }
@@ -12,7 +11,7 @@ fn spec(drop: f64, corrupt: f64) -> PilSpec {
 
 #[test]
 fn faulty_link_runs_are_deterministic_and_every_bad_frame_is_caught() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let cfg = SimConfig::builtin();
     let mut a = HostNode::<3>::new(node_config(&cfg).unwrap());
     let ra = run(&spec(0.02, 0.02), &cfg, &mut a).unwrap();
     let mut b = HostNode::<3>::new(node_config(&cfg).unwrap());
