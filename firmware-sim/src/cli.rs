@@ -10,6 +10,7 @@ use crate::runner::run::Push;
 use std::path::PathBuf;
 
 pub mod args;
+pub mod own_arm;
 pub mod sweep;
 
 pub use args::{default_out, parse_model, DEFAULT_MODEL, DEFAULT_MODEL_SEED};
@@ -76,7 +77,16 @@ common flags:
   --no-friction        no joint friction (with --model true --noiseless: the ideal case)
   --jobs J             worker threads (default: available cores)
   --out DIR            output directory (default: results/ in the workspace root)
-  --no-plots           skip the PNG plots (paper, sim)";
+  --no-plots           skip the PNG plots (paper, sim)
+an arm of one's own (paper, sim, compliance, faults):
+  --robot PATH         URDF or JSON model of a 6- or 7-DOF arm (default: the built-in arm);
+                       output in results/arms/NAME/ unless --out is given
+  --ee FRAME           end-effector link (required for a URDF)
+  --actuators KIND     electric (default for --robot: derived from the effort and velocity
+                       limits) | hydraulic (the built-in arm's torque loops)
+  --start Q1,...,QN    start and rest posture in degrees (default: chosen automatically:
+                       within the limits, manipulable, every task reachable)
+                       --model: true (default for --robot) | perturbed:F[:SEED]";
 
 /// Options of `taskspace-sim sim`.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,9 +5,13 @@
 //! The controller's model (`--model`, default `identified`) is resolved once before any run,
 //! identified models from `OUT/identified/` or by identifying first
 //! (`taskspace_sim::experiments::models::resolve`).
+use rbd_dynamics::io::DynDescription;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
+use taskspace_sim::arm::file::{load_robot, tag};
+use taskspace_sim::arm::setup::{build, TaskShape};
+use taskspace_sim::cli::own_arm;
 use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
@@ -19,6 +23,7 @@ use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
+use taskspace_sim::runner::tasks::{task, ALL};
 
 /// The documented configuration, with the ideal-case switches applied.
 fn config(noiseless: bool, frictionless: bool) -> SimConfig<BUILTIN_N> {
@@ -49,6 +54,16 @@ fn sim(o: &SimOptions) -> Result<(), String> {
     let cfg = config(o.noiseless, o.frictionless);
     let arm = Arm::builtin(&cfg)?;
     let model = resolved(&o.model, &arm, &o.out)?;
+    sim_on(o, &cfg, &arm, &model)
+}
+
+/// One run on any arm, its log, plot and the RMS lines.
+fn sim_on<const N: usize>(
+    o: &SimOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    model: &ControllerModel<N>,
+) -> Result<(), String> {
     let spec = RunSpec {
         controller: o.controller,
         task: o.task,
@@ -59,7 +74,7 @@ fn sim(o: &SimOptions) -> Result<(), String> {
         record: Record { log: true, path: true, trace: false },
         max_time: o.max_time,
     };
-    let r = run(&spec, &cfg, &arm)?;
+    let r = run(&spec, cfg, arm)?;
     std::fs::create_dir_all(&o.out)
         .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
     let stem = format!("sim_c{}_t{}_s{}", o.controller, o.task, o.seed);
@@ -149,6 +164,16 @@ fn sweep_cmd(o: &SweepOptions) -> Result<(), String> {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let (flags, args) = match own_arm::split(&args) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(flags) = flags {
+        return finish(own(&flags, args));
+    }
     let cmd = match parse(&args) {
         Ok(c) => c,
         Err(e) => {
@@ -209,11 +234,116 @@ fn main() -> ExitCode {
                 })
         }
     };
+    finish(result)
+}
+
+fn finish(result: Result<(), String>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// A command on an arm of one's own (`--robot`): the arm loaded, its DOF fixed here.
+fn own(flags: &own_arm::ArmFlags, rest: Vec<String>) -> Result<(), String> {
+    let desc = load_robot(&flags.robot, flags.ee.as_deref())?;
+    let dir = default_out().join("arms").join(tag(&desc, &flags.robot));
+    let mut rest = own_arm::with_out(rest, &dir);
+    if !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
+        rest.extend(["--model".to_string(), "true".to_string()]);
+    }
+    let cmd = parse(&rest)?;
+    match desc.joints.len() {
+        6 => own_n::<6>(flags, &desc, cmd),
+        7 => own_n::<7>(flags, &desc, cmd),
+        n => Err(format!("{n} joints: --robot needs 6 or 7")),
+    }
+}
+
+/// The tasks a command runs.
+fn tasks_of(cmd: &Command) -> Vec<u8> {
+    match cmd {
+        Command::Sim(o) => vec![o.task],
+        Command::Paper(o) => o.tasks.clone(),
+        Command::Faults(o) => vec![o.task],
+        _ => vec![1],
+    }
+}
+
+fn own_n<const N: usize>(
+    flags: &own_arm::ArmFlags,
+    desc: &DynDescription,
+    cmd: Command,
+) -> Result<(), String> {
+    let robot = desc.to_fixed::<N>().map_err(|e| e.to_string())?;
+    let sizes = SimConfig::for_arm(&robot.spec, [0.0; N]);
+    let shape = |n: &u8| task(*n, &sizes).map(|t| (t.number, t.name, t.pattern, t.orientation));
+    let all: Vec<TaskShape<'_>> = ALL.iter().filter_map(shape).collect();
+    let run: Vec<TaskShape<'_>> = tasks_of(&cmd).iter().filter_map(shape).collect();
+    let own = build(robot.clone(), flags.start.as_deref(), flags.drives, &run, &all)?;
+    let (noiseless, frictionless) = match &cmd {
+        Command::Sim(o) => (o.noiseless, o.frictionless),
+        Command::Paper(o) => (o.noiseless, o.frictionless),
+        Command::Compliance(o) => (o.noiseless, o.frictionless),
+        _ => (false, false),
+    };
+    let mut cfg = SimConfig::for_arm(&robot.spec, own.q0.into());
+    cfg.figure8_size *= own.scale;
+    cfg.stroke_length *= own.scale;
+    if let (Some(a), Some(f)) = (own.electric_actuators(), own.electric_friction()) {
+        cfg.actuators = a;
+        cfg.friction = f;
+    }
+    if noiseless {
+        cfg = cfg.noiseless();
+    }
+    if frictionless {
+        cfg = cfg.frictionless();
+    }
+    let arm = Arm::new(robot, &cfg)?;
+    println!(
+        "arm {} ({N} joints, {} drives), start posture{} {:?} deg, pattern scale {:.3}",
+        arm.desc.name,
+        if own.electric.is_some() { "electric" } else { "hydraulic" },
+        if own.start_given { "" } else { " (automatic)" },
+        own.q0.iter().map(|q| (q.to_degrees() * 10.0).round() / 10.0).collect::<Vec<_>>(),
+        own.scale
+    );
+    let model = |choice: &ModelChoice| match choice {
+        ModelChoice::True => Ok(ControllerModel::truth(&arm)),
+        ModelChoice::Perturbed { fraction, seed } => {
+            Ok(ControllerModel::perturbed(&arm, *fraction, *seed))
+        }
+        other => Err(format!(
+            "--model {}: an arm of one's own takes true or perturbed:F (identification on it \
+             is not available)",
+            other.label()
+        )),
+    };
+    match cmd {
+        Command::Sim(o) => sim_on(&o, &cfg, &arm, &model(&o.model)?),
+        Command::Paper(o) => {
+            let out = paper(&o, &model(&o.model)?, &cfg, &arm)?;
+            println!("{}", out.tables);
+            for f in &out.files {
+                println!("wrote {}", f.display());
+            }
+            Ok(())
+        }
+        Command::Compliance(o) => {
+            let (_, md) = compliance(&o, &model(&o.model)?, &cfg, &arm)?;
+            std::fs::create_dir_all(&o.out)
+                .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
+            let p = o.out.join("compliance.md");
+            std::fs::write(&p, &md).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            println!("{md}");
+            println!("wrote {}", p.display());
+            Ok(())
+        }
+        Command::Faults(o) => faults::main(&o, &cfg, &arm),
+        _ => Err(format!("--robot is taken by {}", own_arm::COMMANDS.join(", "))),
     }
 }

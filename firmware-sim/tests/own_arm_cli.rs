@@ -1,0 +1,151 @@
+//! `taskspace-sim --robot` (what `cargo xtask sim | paper | compliance | faults --robot`
+//! runs), through the binary:
+//! - in the ideal case (`--model true --noiseless --no-friction`) every controller tracks
+//!   tasks 1 and 7 on the Panda (URDF) and the iiwa (JSON model) without diverging, on a
+//!   pattern cut to its first measured seconds (`--max-time 6`);
+//! - the 6-DOF test arm end to end: `sim` (the RMS lines) and `paper --tasks 1,7 --seeds 1`
+//!   (16 runs, the tables);
+//! - bad inputs: one `error:` line and a non-zero exit (a joint type outside the supported
+//!   ones, fewer than 6 joints, a start posture outside the limits, a task out of reach, an
+//!   arm flag without `--robot`, a model the arm cannot have).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn fixture(name: &str) -> String {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures").join(name);
+    p.to_str().unwrap().to_string()
+}
+
+fn temp(tag: &str) -> String {
+    let d = std::env::temp_dir().join(format!("own-arm-cli-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.to_str().unwrap().to_string()
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_taskspace-sim")).args(args).output().unwrap()
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{args:?}: {}{text}", String::from_utf8_lossy(&out.stderr));
+    text
+}
+
+fn value(text: &str, prefix: &str) -> Option<f64> {
+    let line = text.lines().find(|l| l.starts_with(prefix))?;
+    line[prefix.len()..].split_whitespace().next()?.parse().ok()
+}
+
+fn every_controller_tracks(robot: &str, ee: Option<&str>, tag: &str) {
+    let out = temp(tag);
+    for task in ["1", "7"] {
+        for c in 1..=8 {
+            let c = c.to_string();
+            let mut args = vec!["sim", "--robot", robot, "--controller", &c, "--task", task];
+            if let Some(ee) = ee {
+                args.extend(["--ee", ee]);
+            }
+            args.extend(["--model", "true", "--noiseless", "--no-friction", "--max-time", "6"]);
+            args.extend(["--no-plots", "--out", &out]);
+            let text = ok(&args);
+            assert!(!text.contains("diverged"), "{tag} c{c} task {task}: {text}");
+            let rms = value(&text, "rms position error: ").unwrap();
+            assert!(rms.is_finite() && rms < 100.0, "{tag} c{c} task {task}: {rms} mm");
+            if task == "7" {
+                let o = value(&text, "rms orientation error |e_o|: ").unwrap();
+                assert!(o < 0.1, "{tag} c{c} task 7: |e_o| {o}");
+            }
+        }
+    }
+}
+
+#[test]
+fn panda_and_iiwa_ideal_case() {
+    every_controller_tracks(&fixture("panda.urdf"), Some("panda_hand_tcp"), "panda");
+    every_controller_tracks(&fixture("iiwa_public.json"), None, "iiwa");
+}
+
+#[test]
+fn six_dof_arm_sim_and_paper() {
+    let arm = fixture("testarm6.urdf");
+    let out = temp("t6");
+    let text = ok(&[
+        "sim",
+        "--robot",
+        &arm,
+        "--ee",
+        "tool",
+        "--controller",
+        "5",
+        "--task",
+        "7",
+        "--no-plots",
+        "--out",
+        &out,
+    ]);
+    assert!(text.contains("arm testarm6 (6 joints, electric drives)"), "{text}");
+    assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
+    assert!(value(&text, "rms orientation error |e_o|: ").is_some(), "{text}");
+    let text = ok(&[
+        "paper",
+        "--robot",
+        &arm,
+        "--ee",
+        "tool",
+        "--tasks",
+        "1,7",
+        "--seeds",
+        "1",
+        "--no-plots",
+        "--out",
+        &out,
+    ]);
+    assert!(text.contains("| 7 figure 8 + orientation, slow |"), "{text}");
+    let csv = std::fs::read_to_string(PathBuf::from(&out).join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 16, "{csv}");
+}
+
+fn fails(args: &[&str]) -> String {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert!(!err.contains("panicked"), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    lines[0].to_string()
+}
+
+#[test]
+fn bad_inputs() {
+    let arm = fixture("testarm6.urdf");
+    let sim = |extra: &[&str]| {
+        let mut a = vec!["sim", "--controller", "5", "--task", "1", "--no-plots"];
+        a.extend_from_slice(extra);
+        fails(&a)
+    };
+    let text = std::fs::read_to_string(&arm).unwrap();
+    let planar = PathBuf::from(temp("bad")).join("planar.urdf");
+    std::fs::write(&planar, text.replacen("type=\"revolute\"", "type=\"planar\"", 1)).unwrap();
+    let e = sim(&["--robot", planar.to_str().unwrap(), "--ee", "tool"]);
+    assert!(e.contains("planar") && e.contains("joint_1"), "{e}");
+    let e = sim(&["--robot", &fixture("panda.urdf"), "--ee", "panda_link5"]);
+    assert!(e.contains("5 moving joints") && e.contains("6 or 7"), "{e}");
+    let e = sim(&["--robot", &arm, "--ee", "tool", "--start", "0,0,200,0,0,0"]);
+    assert!(e.contains("joint 3 (`joint_3`) at 200 deg is outside its limits"), "{e}");
+    let e = sim(&["--robot", &arm, "--ee", "tool", "--start", "0,0,0,0,0,0"]);
+    assert!(e.contains("task 1 (figure 8, slow) leaves what `testarm6` can reach"), "{e}");
+    assert!(sim(&["--ee", "tool"]).contains("needs --robot"));
+    let e = sim(&["--robot", &arm, "--ee", "tool", "--model", "identified"]);
+    assert!(e.contains("true or perturbed"), "{e}");
+    let e = sim(&["--robot", &arm, "--ee", "tool", "--actuators", "steam"]);
+    assert!(e.contains("hydraulic or electric"), "{e}");
+    let e = fails(&["identify", "--robot", &arm, "--ee", "tool"]);
+    assert!(e.contains("--robot is taken by"), "{e}");
+    let e = sim(&["--robot", &arm]);
+    assert!(e.contains("--ee"), "{e}");
+}
