@@ -3,7 +3,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`file`] | the arm from a URDF or JSON model (`--robot PATH --ee FRAME`), 6 or 7 DOF |
+//! | [`mod@file`] | the arm from a URDF or JSON model (`--robot PATH --ee FRAME`), 6 or 7 DOF |
 //! | [`electric`] | the electric-drive preset derived from the URDF's effort and velocity limits |
 //! | [`reach`] | whether a task's path stays in the reachable workspace and the joint limits |
 //! | [`place`] | where the task plane goes and how large the patterns are |
