@@ -20,13 +20,20 @@
 use crate::{frames, probe, report::Out, stack, uart::Uart};
 use core::mem::MaybeUninit;
 use taskspace_link::{Node, NodeConfig, CYCLE_BYTES};
-use taskspace_servo::ServoConfig;
+use taskspace_servo::{ServoConfig, Watchdog};
 use taskspace_wire::MAX_WIRE;
 
 /// Joints of the built-in arm.
 pub const N: usize = 7;
 /// Encoder resolution: a 16-bit absolute encoder over a full turn (rad per count).
 pub const RAD_PER_COUNT: f32 = core::f32::consts::TAU / 65536.0;
+
+/// The command watchdog: 10 ms (5 periods) without an accepted sensor frame engage the
+/// safe hold; 10 good frames in a row (20 ms) end it.
+pub const WATCHDOG: Watchdog<f32> = Watchdog { time: 0.01, recovery_frames: 10 };
+/// Torque-rate limit (N m/s), every joint: libfranka's published limit for the Panda's
+/// joints (1000 N m/s, `kMaxTorqueRate`), for scale; 2 N m per 2 ms tick.
+pub const TORQUE_RATE: f32 = 1000.0;
 
 /// The node of an image at task dimension `M`.
 pub type LinkNode<const M: usize> = Node<N, M>;
@@ -44,6 +51,8 @@ pub fn config() -> NodeConfig<N> {
             max_missed: frames::MAX_MISSED,
         },
         rad_per_count: RAD_PER_COUNT,
+        watchdog: WATCHDOG,
+        torque_rate: TORQUE_RATE,
     }
 }
 

@@ -7,10 +7,11 @@
 //! Checks (any failure is an error): the PIL RMS within 1 % of the host `f32` RMS; every
 //! frame the line corrupted was rejected by its receiver and every dropped one seen as
 //! empty (image counters for setpoint and sensor frames, the arm side's for commands);
-//! no accepted torque non-finite or above `tau_max`; the image ran every cycle, ended on
+//! no accepted torque non-finite or above `tau_max`, no change faster than the torque-rate
+//! limit; with `--burst`, the watchdog engaged and the run ended running again; the image ran every cycle, ended on
 //! the end-of-run setpoint and reported `result ok`; one instruction count per tick; the
 //! image within [`LINK_MAX_FLASH`].
-use crate::controller::{node_config, Controller, HostNode};
+use crate::controller::{node_config, Controller, HostNode, TORQUE_RATE};
 use crate::qemu::{self, Qemu};
 use crate::report::{self, Case};
 use crate::run::{end_cycle, run, PilResult, PilSpec};
@@ -141,6 +142,15 @@ pub fn failures(c: &Case) -> Vec<String> {
         f.push(format!(
             "torques: {} non-finite, peak {:.3} of tau_max",
             p.non_finite, p.peak_ratio
+        ));
+    }
+    if !(p.max_rate <= f64::from(TORQUE_RATE) * (1.0 + 1e-4)) {
+        f.push(format!("a torque changed at {:.1} N m/s (limit {TORQUE_RATE})", p.max_rate));
+    }
+    if c.spec.burst.is_some() && (p.watchdog_ticks == 0 || p.last_state != 1) {
+        f.push(format!(
+            "outage: {} watchdog ticks, final state code {} (want > 0 and 1, running)",
+            p.watchdog_ticks, p.last_state
         ));
     }
     if c.insns.len() as u64 != p.ticks || c.guest("cycles") != p.ticks + 1 {

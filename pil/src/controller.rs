@@ -4,9 +4,14 @@
 //! bytes, so the run loop cannot tell them apart.
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_link::{Node, NodeConfig};
-use taskspace_servo::ServoConfig;
+use taskspace_servo::{ServoConfig, Watchdog};
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_wire::MAX_WIRE;
+
+/// The image's command watchdog (`firmware/src/link.rs`).
+pub const WATCHDOG: Watchdog<f32> = Watchdog { time: 0.01, recovery_frames: 10 };
+/// The image's torque-rate limit (N m/s).
+pub const TORQUE_RATE: f32 = 1000.0;
 
 /// A joint controller on the other end of the link.
 pub trait Controller {
@@ -17,7 +22,8 @@ pub trait Controller {
 
 /// The node configuration both ends use: the built-in arm's model converted to `f32`
 /// (what the image embeds), the start posture as rest posture, the servo settings of the
-/// emulator and its encoder resolution. Errors if the model is rejected.
+/// emulator, its encoder resolution, the image's watchdog and torque-rate limit. Errors if
+/// the model is rejected.
 pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
     let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM)
         .map_err(|e| format!("built-in arm rejected in f32: {e:?}"))?;
@@ -32,6 +38,8 @@ pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
             max_missed: cfg.max_missed,
         },
         rad_per_count: cfg.sensors.resolution as f32,
+        watchdog: WATCHDOG,
+        torque_rate: TORQUE_RATE,
     })
 }
 

@@ -31,3 +31,32 @@ fn faulty_link_runs_are_deterministic_and_every_bad_frame_is_caught() {
     assert_eq!((rc.down[1], rc.down[2], rc.arm_rx.rejected()), (0, 0, 0));
     assert_eq!(c.node().sensors.good as u64, rc.ticks);
 }
+
+#[test]
+fn a_100_ms_outage_is_held_and_recovered_smoothly() {
+    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let mut spec = spec(0.0, 0.0);
+    spec.burst = Some((1.0, 0.1));
+    spec.max_time = Some(2.5);
+    let mut node = HostNode::<3>::new(node_config(&cfg).unwrap());
+    let r = run(&spec, &cfg, &mut node).unwrap();
+    let at = |t: f64| &r.log[(t / 0.002).round() as usize];
+    // Settling 1 s: the outage spans run time [2.0, 2.1) s.
+    // No frame either way during the outage: the drives keep the last command; the first
+    // commands after it are the watchdog's hold (the controller saw the gap), for the 9
+    // good frames before the 10th re-engages the law.
+    let held: Vec<_> = r.log.iter().filter(|row| row.bits & 0b1000 != 0).collect();
+    assert_eq!(held.len(), 9);
+    assert!((held[0].t - 2.1).abs() < 1e-9 && (held[8].t - 2.116).abs() < 1e-9);
+    assert!(held.iter().all(|row| row.bits & 0b10 != 0 && row.state == 4), "hold bits");
+    assert!(r.log.iter().filter(|x| x.t >= 2.0 && x.t < 2.1).all(|x| x.fates == [1, 1, 1]));
+    // Smooth: no torque step, the error stays within twice the error before the outage
+    // and is back to it at the end.
+    assert!(r.max_rate <= 1000.0 * (1.0 + 1e-4), "no torque step: {} N m/s", r.max_rate);
+    let before = at(1.99).e_p;
+    let peak = r.log.iter().filter(|x| x.t >= 2.0).map(|x| x.e_p).fold(0.0, f64::max);
+    assert!(peak < 2.0 * before, "peak {peak} vs {before} before");
+    assert!(r.log.last().unwrap().e_p < 1.2 * before);
+    assert_eq!(r.last_state, 1, "running again");
+    assert_eq!(r.watchdog_ticks, 9);
+}

@@ -13,12 +13,31 @@
 //!    neither `std` nor `alloc`;
 //! 7. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
 //!    `cargo xtask firmware --strict` (the images in QEMU, torques checked against the host,
-//!    the instruction, stack and flash budgets enforced) when
+//!    the instruction, stack and flash budgets enforced) and a short processor-in-the-loop
+//!    run (`cargo xtask pil`, [`CI_PIL`]: its checks are errors) when
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
 //!    error when `CI` is set and a skip otherwise.
 //!
 //! `--no-thumb` skips steps 6 and 7 (a quicker local loop without the embedded target).
 use crate::cargo::{cargo, cargo_env, cargo_test, root};
+
+/// The short processor-in-the-loop case: 6 s of task 1 (the RMS window opens after the
+/// 4 s ramp cycle) under controller 5, 1 % of the frames dropped and 1 % corrupted each
+/// way; its report goes to `target/pil-ci/`, not to `results/`.
+const CI_PIL: [&str; 12] = [
+    "--controller",
+    "5",
+    "--task",
+    "1",
+    "--max-time",
+    "6",
+    "--drop",
+    "0.01",
+    "--corrupt",
+    "0.01",
+    "--out",
+    "target/pil-ci/pil",
+];
 
 /// The embedded target every library crate must build for.
 const THUMB: &str = "thumbv7em-none-eabihf";
@@ -83,6 +102,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         let missing = crate::firmware::missing_tools();
         if missing.is_empty() {
             crate::firmware::run(&["--strict".to_string()])?;
+            crate::pil::run(&CI_PIL.map(String::from))?;
         } else if std::env::var_os("CI").is_some() {
             return Err(format!("CI needs {} for the firmware check", missing.join(", ")));
         } else {

@@ -23,7 +23,10 @@
 //!    ([`taskspace_hal::SensorError::Timeout`] for an empty frame, `Bus` otherwise), never
 //!    a reading;
 //! 3. the servo ticks (no servo yet: zero torque) and the command frame answers with the
-//!    sensor sequence it used (`ack`), the torques, and the enable/hold/fault bits.
+//!    sensor sequence it used (`ack`, 0 for none), the torques, and the
+//!    enable/hold/fault/watchdog bits. The node's servo loop runs with the command
+//!    watchdog and the torque-rate limit of [`NodeConfig`] on: a gap in the frames is held
+//!    with gravity compensation and damping, and no transition steps the torque.
 //!
 //! A valid setpoint whose mode is [`SetpointFrame::END`] ends the run ([`Node::finished`]).
 //! Every rejected frame is counted in [`Node::setpoints`] / [`Node::sensors`].

@@ -3,7 +3,7 @@ use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
-use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState};
+use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{
     encode_frame, CommandFrame, Deframer, FrameError, LinkStats, SensorFrame, SetpointFrame,
     MAX_PAYLOAD, MAX_WIRE,
@@ -24,6 +24,10 @@ pub struct NodeConfig<const N: usize> {
     pub servo: ServoConfig<f32, N>,
     /// Encoder resolution (rad per count).
     pub rad_per_count: f32,
+    /// The servo loop's command watchdog.
+    pub watchdog: Watchdog<f32>,
+    /// Torque-rate limit of every joint (N m/s).
+    pub torque_rate: f32,
 }
 
 type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>>;
@@ -69,6 +73,7 @@ fn state_code(s: ServoState) -> u8 {
         ServoState::Running => 1,
         ServoState::Degraded { .. } => 2,
         ServoState::Faulted(_) => 3,
+        ServoState::Watchdog { .. } => 4,
     }
 }
 
@@ -175,6 +180,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
             if matches!(report.state, ServoState::Faulted(_)) {
                 bits |= CommandFrame::<N>::FAULT;
             }
+            if matches!(report.state, ServoState::Watchdog { .. }) {
+                bits |= CommandFrame::<N>::WATCHDOG;
+            }
             cmd.bits = bits;
         }
         let mut payload = [0u8; MAX_PAYLOAD];
@@ -203,7 +211,14 @@ impl<const N: usize, const M: usize> Node<N, M> {
             Config::high(&c.model, &q_rest)
         };
         self.servo = match TaskController::<f32, N, M>::new(kind, gains) {
-            Ok(law) => Some((s.mode, ServoLoop::new(c.model, law, c.servo))),
+            Ok(law) => {
+                let mut servo = ServoLoop::new(c.model, law, c.servo);
+                let mut faults = *servo.faults();
+                faults.watchdog = Some(c.watchdog);
+                faults.torque_rate = Some(SVector::repeat(c.torque_rate));
+                servo.set_faults(faults);
+                Some((s.mode, servo))
+            }
             Err(_) => {
                 self.refused_setpoints = self.refused_setpoints.saturating_add(1);
                 None

@@ -6,7 +6,7 @@ use rbd_dynamics::{kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_link::*;
-use taskspace_servo::{ServoConfig, ServoLoop};
+use taskspace_servo::{ServoConfig, ServoLoop, Watchdog};
 use taskspace_wire::{encode_frame, Deframer, MAX_PAYLOAD, MAX_WIRE};
 
 const N: usize = 7;
@@ -25,6 +25,8 @@ fn config() -> NodeConfig<N> {
             max_missed: 5,
         },
         rad_per_count: RES,
+        watchdog: Watchdog { time: 0.01, recovery_frames: 10 },
+        torque_rate: 1e6,
     }
 }
 
@@ -106,6 +108,10 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
     )
     .unwrap();
     let mut direct = ServoLoop::new(c.model, law, c.servo);
+    let mut faults = *direct.faults();
+    faults.watchdog = Some(c.watchdog);
+    faults.torque_rate = Some(SVector::repeat(c.torque_rate));
+    direct.set_faults(faults);
     let mut reply = [0u8; MAX_WIRE];
     for k in 0..20u32 {
         let (s, f) = frames(k);

@@ -46,12 +46,32 @@ pub struct FaultConfig<T: Real, const N: usize> {
     /// Fresh frames with a bit-identical reading of one joint that reject the frame as
     /// stuck; 0 disables the check (see [`crate::fault`] for when it is sound).
     pub stuck_frames: u32,
+    /// The command watchdog ([`Watchdog`]); `None`: the `max_missed` rule alone (more
+    /// rejected frames in a row latch [`crate::Fault::Sensor`]).
+    pub watchdog: Option<Watchdog<T>>,
+    /// Largest torque rate per joint (N m/s) of every written command, applied after
+    /// saturation, so that no transition (engaging, a fault, the watchdog's hold, recovery,
+    /// torque off) steps the torque; `None`: no limit. A joint whose limit is not a
+    /// positive number keeps its last command.
+    pub torque_rate: Option<SVector<T, N>>,
+}
+
+/// The command watchdog: no accepted frame for `time` (s, counted in periods) engages the
+/// safe hold ([`crate::ServoState::Watchdog`]: gravity compensation and joint damping); a
+/// run of `recovery_frames` good frames in a row re-engages the law; a hold longer than
+/// [`FaultConfig::hold_time`] without recovery latches [`crate::Fault::Sensor`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Watchdog<T> {
+    /// Time without an accepted frame that engages the hold (s).
+    pub time: T,
+    /// Good frames in a row that end the hold.
+    pub recovery_frames: u32,
 }
 
 impl<T: Real, const N: usize> FaultConfig<T, N> {
     /// Defaults for period `dt`, the joint inertias `m` (diagonal of `M`) and the law's
     /// joint damping `D`: tolerance `dt / 4`, budget `dt`, 5 overruns, age `2 dt`, zone
-    /// 0.05 rad, hold 1 s, no stuck-encoder check; where the law declares damping, a soft limit of
+    /// 0.05 rad, hold 1 s, no stuck-encoder check, no watchdog, no torque-rate limit; where the law declares damping, a soft limit of
     /// `w_l = 2 pi 5 Hz` per joint, `k = w_l^2 m` and damping `2 w_l m` (critically damped
     /// on the joint's own inertia, slow enough for a 500 Hz loop behind a torque loop of
     /// tens of Hz: a stiffer sampled spring rings on the light wrist joints), and no soft
@@ -74,6 +94,8 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             damping: damping.map(|d| if d.finite() && d > T::zero() { d } else { T::zero() }),
             hold_time: T::one(),
             stuck_frames: 0,
+            watchdog: None,
+            torque_rate: None,
         }
     }
 }

@@ -17,6 +17,8 @@
 //! | `MODEL_FAULT` | the law reports its model unusable ([`crate::ControlLaw::model_fault`]; controller `MODEL_FAULT`: `M` not positive definite, non-finite dynamics) | the first tick on that model | [`Fault::Model`]: pure joint damping (no gravity term: the model is the faulty part) | latched; [`crate::ServoLoop::reset`] |
 //! | `LAW_FAULT` | the law is otherwise unhealthy (e.g. a non-finite reference) or returned a non-finite torque | the tick it happens | [`Fault::Controller`]: gravity compensation and joint damping | latched; reset |
 //! | `JOINT_LIMIT` | `q_i` within `limit_zone` of a limit | the first tick in the zone | repulsive spring `k (w - d)` plus damping of the motion towards the limit, added to the law's torque (see [`crate::limits`]) | leaves the zone |
+//! | `WATCHDOG` | (with [`crate::config::Watchdog`]) no accepted frame for its `time` | the tick the time is reached | [`ServoState::Watchdog`]: `sat(g(q) - D qd)` on good frames, `sat(g(q_last))` without (no velocity to damp) | `recovery_frames` good frames in a row: the law re-engages; a hold longer than `hold_time`: [`Fault::Sensor`] |
+//! | `RATE_LIMITED` | (with `torque_rate`) a command changed faster than the limit | the tick it happens | that joint moves `torque_rate dt` towards the command | the first tick within the limit |
 //! | `ACTUATOR` | the torque write failed | the tick it happens | [`Fault::Actuator`]: zero torque | latched; reset |
 //!
 //! A stuck encoder (a constant reading while the sequence advances) is told from a still
@@ -37,13 +39,16 @@
 //! | `Init` | zero, until the first good frame |
 //! | `Running` | `sat(tau_law + tau_limit)` |
 //! | `Degraded { missed, reason }` | the last command, held over `missed <= max_missed` rejected frames in a row |
+//! | `Watchdog { good }` | the safe hold, gravity compensation and joint damping, while `good < recovery_frames` frames in a row have arrived |
 //! | `Faulted(f)` | latched until [`crate::ServoLoop::reset`]. `Sensor`, `Actuator`: zero. `Model`: `sat(-D qd)`; `Controller`, `Overrun`: `sat(g(q) - D qd)`; on good frames only, for `hold_time`, then zero (torque off) |
 //!
 //! # Transitions
 //!
 //! One tick feeds the machine up to four [`Event`]s in this order: the frame
 //! (`Frame`, `Rejected`, or `Lost` when it is the `max_missed + 1`-th rejected frame in a
-//! row), the law's verdict when the frame's [`Action`] ran it (`Healthy`, `ModelFault`,
+//! row; with the watchdog: `Silent` instead of `Lost` once no frame was accepted for its
+//! time, `Recovered` for the good frame that completes its run, and `Lost` when its hold
+//! outlasts `hold_time`), the law's verdict when the frame's [`Action`] ran it (`Healthy`, `ModelFault`,
 //! `LawFault`), `Overruns` when more than `max_overruns` ticks in a row were late or long,
 //! and `WriteFailed` when the torque write failed. [`ServoLoop::reset`](crate::ServoLoop::reset)
 //! is the event `Reset`. [`next`] is the whole machine; this table is [`TRANSITIONS`], and a
@@ -52,22 +57,31 @@
 //! | from | event | to | action |
 //! |---|---|---|---|
 //! | Init | Frame | unchanged | Engage |
-//! | Init | Rejected, Lost | unchanged | Off |
+//! | Init | Rejected, Lost, Silent | unchanged | Off |
 //! | Running, Degraded | Frame | unchanged | Control |
 //! | Running, Degraded | Rejected | Degraded + 1 | Held |
 //! | Running, Degraded | Lost | Faulted(Sensor) | Off |
+//! | Running, Degraded | Silent | Watchdog | Hold |
+//! | Watchdog | Frame | Watchdog + 1 | Hold |
+//! | Watchdog | Rejected, Silent | Watchdog | Hold |
+//! | Watchdog | Recovered | Init | Engage |
+//! | Watchdog | Lost | Faulted(Sensor) | Off |
 //! | Init, Running, Degraded | Healthy | Running | Apply |
 //! | Init, Running, Degraded | ModelFault | Faulted(Model) | Hold |
 //! | Init, Running, Degraded | LawFault | Faulted(Controller) | Hold |
-//! | Running, Degraded | Overruns | Faulted(Overrun) | Keep |
+//! | Watchdog | Healthy, ModelFault, LawFault | unchanged | Keep |
+//! | Running, Degraded, Watchdog | Overruns | Faulted(Overrun) | Keep |
 //! | Init, Faulted | Overruns | unchanged | Keep |
-//! | Faulted | Frame, Rejected, Lost | unchanged | Hold |
+//! | Faulted | Frame, Rejected, Lost, Silent | unchanged | Hold |
 //! | Faulted | Healthy, ModelFault, LawFault | unchanged | Keep |
-//! | Init, Running, Degraded, Faulted | WriteFailed | Faulted(Actuator) | Off |
-//! | Init, Running, Degraded, Faulted | Reset | Init | Off |
+//! | Init, Running, Degraded, Faulted | Recovered | unchanged | Keep |
+//! | Init, Running, Degraded, Watchdog, Faulted | WriteFailed | Faulted(Actuator) | Off |
+//! | Init, Running, Degraded, Watchdog, Faulted | Reset | Init | Off |
 //!
 //! `Degraded + 1` is `Degraded { missed: missed + 1, reason }` (`missed: 1` from
-//! `Running`); `Faulted(Sensor)` carries the rejected frame's reason, `Faulted(Actuator)`
+//! `Running`); `Watchdog` is `Watchdog { good: 0 }` (a rejected frame restarts the run),
+//! `Watchdog + 1` counts a good frame; `Recovered` passes through `Init` so that the law
+//! re-engages at the measured posture, as at start; `Faulted(Sensor)` carries the rejected frame's reason, `Faulted(Actuator)`
 //! the write error. Entering a `Faulted` state (or another fault) restarts the hold clock.
 //!
 //! `D` is the law's joint damping ([`crate::ControlLaw::joint_damping`]); a law that
@@ -142,6 +156,12 @@ pub enum ServoState {
         /// The last bad frame's reason.
         reason: FrameFault,
     },
+    /// The command watchdog's safe hold after no frame was accepted for its time; `good`
+    /// frames in a row have arrived since.
+    Watchdog {
+        /// Good frames in a row so far.
+        good: u32,
+    },
     /// Latched fault; the safe torque of the module table.
     Faulted(Fault),
 }
@@ -160,8 +180,13 @@ pub enum Event {
     Frame,
     /// A frame was rejected, at most `max_missed` in a row.
     Rejected(FrameFault),
-    /// A frame was rejected, the `max_missed + 1`-th in a row.
+    /// A frame was rejected, the `max_missed + 1`-th in a row (with the watchdog: its hold
+    /// lasted `hold_time`).
     Lost(FrameFault),
+    /// With the watchdog: a frame was rejected and none was accepted for its time.
+    Silent,
+    /// With the watchdog: the good frame that completes its run of `recovery_frames`.
+    Recovered,
     /// The law ran and its torque may be applied.
     Healthy,
     /// The law reported its model unusable.
@@ -202,12 +227,29 @@ pub fn next(state: ServoState, event: Event) -> (ServoState, Action) {
     match (state, event) {
         (_, Event::Reset) => (S::Init, A::Off),
         (_, Event::WriteFailed(e)) => (S::Faulted(Fault::Actuator(e)), A::Off),
-        (S::Faulted(_), Event::Frame | Event::Rejected(_) | Event::Lost(_)) => (state, A::Hold),
-        (S::Faulted(_), Event::Healthy | Event::ModelFault | Event::LawFault) => (state, A::Keep),
+        (S::Faulted(_), Event::Frame | Event::Rejected(_) | Event::Lost(_) | Event::Silent) => {
+            (state, A::Hold)
+        }
+        (
+            S::Faulted(_) | S::Watchdog { .. },
+            Event::Healthy | Event::ModelFault | Event::LawFault,
+        ) => (state, A::Keep),
         (S::Init | S::Faulted(_), Event::Overruns) => (state, A::Keep),
-        (S::Running | S::Degraded { .. }, Event::Overruns) => (S::Faulted(Fault::Overrun), A::Keep),
+        (S::Running | S::Degraded { .. } | S::Watchdog { .. }, Event::Overruns) => {
+            (S::Faulted(Fault::Overrun), A::Keep)
+        }
+        (S::Watchdog { .. }, Event::Recovered) => (S::Init, A::Engage),
+        (_, Event::Recovered) => (state, A::Keep),
+        (S::Watchdog { good }, Event::Frame) => {
+            (S::Watchdog { good: good.saturating_add(1) }, A::Hold)
+        }
+        (S::Watchdog { .. }, Event::Rejected(_) | Event::Silent) => {
+            (S::Watchdog { good: 0 }, A::Hold)
+        }
+        (S::Watchdog { .. }, Event::Lost(r)) => (S::Faulted(Fault::Sensor(r)), A::Off),
+        (S::Running | S::Degraded { .. }, Event::Silent) => (S::Watchdog { good: 0 }, A::Hold),
         (S::Init, Event::Frame) => (state, A::Engage),
-        (S::Init, Event::Rejected(_) | Event::Lost(_)) => (state, A::Off),
+        (S::Init, Event::Rejected(_) | Event::Lost(_) | Event::Silent) => (state, A::Off),
         (S::Running | S::Degraded { .. }, Event::Frame) => (state, A::Control),
         (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Held),
         (S::Degraded { missed, .. }, Event::Rejected(reason)) => {
@@ -238,9 +280,14 @@ pub struct Transition {
 }
 
 /// The transition table of the module docs, row by row.
-pub const TRANSITIONS: [Transition; 14] = [
+pub const TRANSITIONS: [Transition; 21] = [
     Transition { from: "Init", event: "Frame", to: "unchanged", action: Action::Engage },
-    Transition { from: "Init", event: "Rejected, Lost", to: "unchanged", action: Action::Off },
+    Transition {
+        from: "Init",
+        event: "Rejected, Lost, Silent",
+        to: "unchanged",
+        action: Action::Off,
+    },
     Transition {
         from: "Running, Degraded",
         event: "Frame",
@@ -259,6 +306,16 @@ pub const TRANSITIONS: [Transition; 14] = [
         to: "Faulted(Sensor)",
         action: Action::Off,
     },
+    Transition { from: "Running, Degraded", event: "Silent", to: "Watchdog", action: Action::Hold },
+    Transition { from: "Watchdog", event: "Frame", to: "Watchdog + 1", action: Action::Hold },
+    Transition {
+        from: "Watchdog",
+        event: "Rejected, Silent",
+        to: "Watchdog",
+        action: Action::Hold,
+    },
+    Transition { from: "Watchdog", event: "Recovered", to: "Init", action: Action::Engage },
+    Transition { from: "Watchdog", event: "Lost", to: "Faulted(Sensor)", action: Action::Off },
     Transition {
         from: "Init, Running, Degraded",
         event: "Healthy",
@@ -278,7 +335,13 @@ pub const TRANSITIONS: [Transition; 14] = [
         action: Action::Hold,
     },
     Transition {
-        from: "Running, Degraded",
+        from: "Watchdog",
+        event: "Healthy, ModelFault, LawFault",
+        to: "unchanged",
+        action: Action::Keep,
+    },
+    Transition {
+        from: "Running, Degraded, Watchdog",
         event: "Overruns",
         to: "Faulted(Overrun)",
         action: Action::Keep,
@@ -286,7 +349,7 @@ pub const TRANSITIONS: [Transition; 14] = [
     Transition { from: "Init, Faulted", event: "Overruns", to: "unchanged", action: Action::Keep },
     Transition {
         from: "Faulted",
-        event: "Frame, Rejected, Lost",
+        event: "Frame, Rejected, Lost, Silent",
         to: "unchanged",
         action: Action::Hold,
     },
@@ -298,12 +361,18 @@ pub const TRANSITIONS: [Transition; 14] = [
     },
     Transition {
         from: "Init, Running, Degraded, Faulted",
+        event: "Recovered",
+        to: "unchanged",
+        action: Action::Keep,
+    },
+    Transition {
+        from: "Init, Running, Degraded, Watchdog, Faulted",
         event: "WriteFailed",
         to: "Faulted(Actuator)",
         action: Action::Off,
     },
     Transition {
-        from: "Init, Running, Degraded, Faulted",
+        from: "Init, Running, Degraded, Watchdog, Faulted",
         event: "Reset",
         to: "Init",
         action: Action::Off,

@@ -33,9 +33,13 @@ impl Flags {
     pub const ACTUATOR: Flags = Flags(1 << 11);
     /// A joint's reading did not change over `stuck_frames` fresh frames.
     pub const STUCK: Flags = Flags(1 << 12);
+    /// The command watchdog holds the arm (no accepted frame for its time).
+    pub const WATCHDOG: Flags = Flags(1 << 13);
+    /// A torque's change was limited to the torque-rate limit.
+    pub const RATE_LIMITED: Flags = Flags(1 << 14);
 
     /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 13] = [
+    pub const NAMED: [(Flags, &'static str); 15] = [
         (Self::NON_FINITE, "non-finite"),
         (Self::OUT_OF_RANGE, "out-of-range"),
         (Self::INVALID, "invalid"),
@@ -49,6 +53,8 @@ impl Flags {
         (Self::JOINT_LIMIT, "joint-limit"),
         (Self::ACTUATOR, "actuator"),
         (Self::STUCK, "stuck"),
+        (Self::WATCHDOG, "watchdog"),
+        (Self::RATE_LIMITED, "rate-limited"),
     ];
 
     /// Whether every flag of `other` is set.

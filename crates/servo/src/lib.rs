@@ -11,6 +11,7 @@
 //! | [`fault`] | the fault model: detections, safe behaviours, the state machine `next` |
 //! | [`flags`] | what a tick detected |
 //! | [`limits`] | soft joint limits |
+//! | [`rate`] | the torque-rate limit |
 //! | [`law`] | the controller interface |
 //! | [`servo`] | the tick |
 #![no_std]
@@ -24,9 +25,10 @@ pub mod fault;
 pub mod flags;
 pub mod law;
 pub mod limits;
+pub mod rate;
 pub mod servo;
 
-pub use config::{FaultConfig, ServoConfig};
+pub use config::{FaultConfig, ServoConfig, Watchdog};
 pub use estimator::VelocityEstimator;
 pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, TRANSITIONS};
 pub use flags::Flags;

@@ -13,6 +13,7 @@ use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
 use crate::flags::Flags;
 use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
+use crate::rate::rate_limit;
 use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
@@ -82,6 +83,13 @@ pub struct ServoLoop<T: Real, const N: usize, L: ControlLaw<T, N>> {
     /// The last fresh reading per joint and how many fresh frames in a row repeated it.
     last_q: SVector<T, N>,
     repeats: [u32; N],
+    /// The last accepted posture (the watchdog's hold without a frame).
+    last_good_q: Option<SVector<T, N>>,
+    /// Ticks spent in `Watchdog`.
+    watch_ticks: u32,
+    /// Whether a command was written since `new` or `reset` (else engaging starts the
+    /// torque-rate limit from the measured torque).
+    commanded: bool,
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
@@ -110,6 +118,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
             fault_ticks: 0,
             last_q: SVector::zeros(),
             repeats: [0; N],
+            last_good_q: None,
+            watch_ticks: 0,
+            commanded: false,
         }
     }
 
@@ -176,6 +187,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         self.overruns = 0;
         self.fault_ticks = 0;
         self.repeats = [0; N];
+        self.last_good_q = None;
+        self.watch_ticks = 0;
+        self.commanded = false;
     }
 
     /// Feeds `event` to the state machine; the action to take. Entering a fault (or
@@ -184,6 +198,10 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         let (state, action) = next(self.state, event);
         if matches!(state, ServoState::Faulted(_)) && state != self.state {
             self.fault_ticks = 0;
+        }
+        let watching = |s: ServoState| matches!(s, ServoState::Watchdog { .. });
+        if watching(state) && !watching(self.state) {
+            self.watch_ticks = 0;
         }
         self.state = state;
         action
@@ -289,6 +307,10 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
             Ok(frame) => self.check(&frame, start).map(|q| (q, frame)),
             Err(e) => Err(FrameFault::Read(e)),
         };
+        let measured = match &checked {
+            Ok((_, f)) if f.has_torque => Some(SVector::from(f.tau_measured)),
+            _ => None,
+        };
         let accepted = match checked {
             Ok((q, frame)) => {
                 let advance = self.last_sequence.map_or(1, |s| frame.sequence.wrapping_sub(s));
@@ -317,22 +339,32 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         if let ServoState::Faulted(_) = self.state {
             self.fault_ticks = self.fault_ticks.saturating_add(1);
         }
-        let event = match accepted {
-            Ok(_) => Event::Frame,
-            Err(r) if self.since_good > self.config.max_missed => Event::Lost(r),
-            Err(r) => Event::Rejected(r),
-        };
+        if let ServoState::Watchdog { .. } = self.state {
+            self.watch_ticks = self.watch_ticks.saturating_add(1);
+        }
+        let event = self.frame_event(&accepted);
         let tau = match (self.on(event), accepted) {
             (action @ (Action::Engage | Action::Control), Ok((q, h))) => {
                 if action == Action::Engage {
                     self.estimator.reset(&q);
                     self.law.engage(&self.model, &mut self.data, &q);
+                    if let (false, Some(m)) = (self.commanded, measured) {
+                        self.last_tau = finite_or_zero(m);
+                    }
                 }
+                self.last_good_q = Some(q);
                 let qd = self.estimator.update(&q, h);
                 self.control(&q, &qd, reference, &mut report)
             }
             (Action::Hold, good) => {
-                let state = good.ok().map(|(q, h)| (q, self.estimator.update(&q, h)));
+                let state = match good {
+                    Ok((q, h)) => {
+                        self.last_good_q = Some(q);
+                        Some((q, self.estimator.update(&q, h)))
+                    }
+                    // The watchdog's hold without a frame: the last posture, no velocity.
+                    Err(_) => self.last_good_q.map(|q| (q, SVector::zeros())),
+                };
                 self.hold(state.as_ref(), &mut report)
             }
             (Action::Held, _) => {
@@ -341,7 +373,21 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
             }
             _ => SVector::zeros(),
         };
-        self.last_tau = finite_or_zero(tau);
+        let tau = finite_or_zero(tau);
+        self.last_tau = match self.faults.torque_rate {
+            Some(rate) => {
+                let (limited, any) = rate_limit(&tau, &self.last_tau, &(rate * dt));
+                if any {
+                    report.flags.insert(Flags::RATE_LIMITED);
+                }
+                limited
+            }
+            None => tau,
+        };
+        if let ServoState::Watchdog { .. } = self.state {
+            report.flags.insert(Flags::WATCHDOG);
+        }
+        self.commanded = true;
         let written = actuators.write(&self.last_tau.into());
         if let Some(c) = clock {
             let end = c.now_us();
@@ -368,6 +414,35 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         }
         report.state = self.state;
         report
+    }
+
+    /// The frame's event (module docs of [`crate::fault`]): the `max_missed` rule, or with
+    /// the watchdog its time, run and hold limit.
+    fn frame_event(&self, accepted: &Result<(SVector<T, N>, T), FrameFault>) -> Event {
+        let watching = matches!(self.state, ServoState::Watchdog { .. });
+        let Some(w) = self.faults.watchdog else {
+            return match accepted {
+                Ok(_) => Event::Frame,
+                Err(r) if self.since_good > self.config.max_missed => Event::Lost(*r),
+                Err(r) => Event::Rejected(*r),
+            };
+        };
+        let dt = self.config.dt;
+        match (accepted, self.state) {
+            (Ok(_), ServoState::Watchdog { good })
+                if good.saturating_add(1) >= w.recovery_frames =>
+            {
+                Event::Recovered
+            }
+            (Ok(_), _) => Event::Frame,
+            (Err(r), _)
+                if watching && !(dt * T::from_count(self.watch_ticks) < self.faults.hold_time) =>
+            {
+                Event::Lost(*r)
+            }
+            (Err(_), _) if !(dt * T::from_count(self.since_good) < w.time) => Event::Silent,
+            (Err(r), _) => Event::Rejected(*r),
+        }
     }
 
     /// Runs the law on an accepted frame; the torque to write.
@@ -422,12 +497,14 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         state: Option<&(SVector<T, N>, SVector<T, N>)>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        let gravity = match self.state {
-            ServoState::Faulted(Fault::Model) => false,
-            ServoState::Faulted(Fault::Controller | Fault::Overrun) => true,
+        let (gravity, ticks) = match self.state {
+            ServoState::Faulted(Fault::Model) => (false, self.fault_ticks),
+            ServoState::Faulted(Fault::Controller | Fault::Overrun) => (true, self.fault_ticks),
+            // The watchdog ends its own hold (`Lost`).
+            ServoState::Watchdog { .. } => (true, 0),
             _ => return SVector::zeros(),
         };
-        let elapsed = self.config.dt * T::from_count(self.fault_ticks);
+        let elapsed = self.config.dt * T::from_count(ticks);
         let D = self.faults.damping;
         let (Some((q, qd)), true) = (state, elapsed < self.faults.hold_time) else {
             return SVector::zeros();

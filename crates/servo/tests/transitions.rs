@@ -27,6 +27,7 @@ fn states(name: &str) -> Vec<ServoState> {
             .zip(REASONS)
             .map(|(&missed, reason)| ServoState::Degraded { missed, reason })
             .collect(),
+        "Watchdog" => [0, 3, u32::MAX].iter().map(|&good| ServoState::Watchdog { good }).collect(),
         "Faulted" => FAULTS.iter().map(|&f| ServoState::Faulted(f)).collect(),
         other => panic!("unknown state `{other}` in the table"),
     }
@@ -38,6 +39,8 @@ fn events(name: &str) -> Vec<Event> {
         "Frame" => vec![Event::Frame],
         "Rejected" => REASONS.iter().map(|&r| Event::Rejected(r)).collect(),
         "Lost" => REASONS.iter().map(|&r| Event::Lost(r)).collect(),
+        "Silent" => vec![Event::Silent],
+        "Recovered" => vec![Event::Recovered],
         "Healthy" => vec![Event::Healthy],
         "ModelFault" => vec![Event::ModelFault],
         "LawFault" => vec![Event::LawFault],
@@ -70,6 +73,11 @@ fn target(to: &str, state: ServoState, event: Event) -> ServoState {
             };
             ServoState::Degraded { missed, reason: reason.unwrap() }
         }
+        "Watchdog" => ServoState::Watchdog { good: 0 },
+        "Watchdog + 1" => match state {
+            ServoState::Watchdog { good } => ServoState::Watchdog { good: good.saturating_add(1) },
+            _ => panic!("`Watchdog + 1` from {state:?}"),
+        },
         "Faulted(Sensor)" => ServoState::Faulted(Fault::Sensor(reason.unwrap())),
         "Faulted(Model)" => ServoState::Faulted(Fault::Model),
         "Faulted(Controller)" => ServoState::Faulted(Fault::Controller),
@@ -100,11 +108,13 @@ fn next_follows_every_row_of_the_table() {
 
 #[test]
 fn the_rows_cover_every_state_and_event_once() {
-    let all_states = ["Init", "Running", "Degraded", "Faulted"];
+    let all_states = ["Init", "Running", "Degraded", "Watchdog", "Faulted"];
     let all_events = [
         "Frame",
         "Rejected",
         "Lost",
+        "Silent",
+        "Recovered",
         "Healthy",
         "ModelFault",
         "LawFault",

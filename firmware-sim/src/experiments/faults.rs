@@ -28,7 +28,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::{SensorError, SensorFrame};
-use taskspace_servo::{Flags, ServoState, TickReport};
+use taskspace_servo::{Flags, ServoState, TickReport, Watchdog};
 
 /// Pattern time of every injection (s).
 pub const INJECT_AT: f64 = 1.0;
@@ -50,6 +50,9 @@ pub enum Injection {
     Frozen,
     /// Reads time out.
     Dropped,
+    /// Reads time out, with the servo's command watchdog ([`OUTAGE_WATCHDOG`]) and
+    /// torque-rate limit ([`OUTAGE_TORQUE_RATE`]) on.
+    Outage,
     /// Joint 4's reading stays at its value before the injection (a stuck encoder).
     StuckEncoder,
     /// Each tick starts half a period late and computes for 1.25 periods (at 500 Hz: 1 ms
@@ -91,6 +94,11 @@ pub struct Scenario {
 /// often with probability below 1e-17, see `taskspace_servo::fault`).
 const STUCK_FRAMES: u32 = 100;
 
+/// The command watchdog of the outage scenario: the link image's (10 ms, 10 good frames).
+pub const OUTAGE_WATCHDOG: Watchdog<f64> = Watchdog { time: 0.01, recovery_frames: 10 };
+/// The torque-rate limit of the outage scenario (N m/s, every joint): the link image's.
+pub const OUTAGE_TORQUE_RATE: f64 = 1000.0;
+
 /// The scenarios, in report order; glitches last whole servo periods of `cfg`.
 pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
     let tick = cfg.servo_dt();
@@ -123,6 +131,14 @@ pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
             false,
         ),
         s("sensor loss (100 ms)", Injection::Dropped, 0.1, Some(Flags::DROPPED), 0.0, true),
+        s(
+            "sensor loss (100 ms), watchdog and rate limit",
+            Injection::Outage,
+            0.1,
+            Some(Flags::WATCHDOG),
+            OUTAGE_WATCHDOG.time,
+            false,
+        ),
         s(
             "stuck encoder, joint 4 (300 ms)",
             Injection::StuckEncoder,
@@ -332,7 +348,7 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Inje
             Injection::Frozen => {
                 delivery.replay = Some(*self.frozen.get_or_insert(delivery.previous))
             }
-            Injection::Dropped => delivery.error = Some(SensorError::Timeout),
+            Injection::Dropped | Injection::Outage => delivery.error = Some(SensorError::Timeout),
             Injection::StuckEncoder => {
                 if let Some(&q) = delivery.previous.q.get(3) {
                     set(&mut frame.q, 3, *self.stuck.get_or_insert(q));
@@ -416,6 +432,10 @@ fn run_m<const N: usize, const M: usize>(
     // The stuck-encoder check is sound when the noise dithers the last count.
     let dithered = cfg.sensors.position_noise > 0.3 * cfg.sensors.resolution;
     faults.stuck_frames = if dithered { STUCK_FRAMES } else { 0 };
+    if sc.injection == Injection::Outage {
+        faults.watchdog = Some(OUTAGE_WATCHDOG);
+        faults.torque_rate = Some(nalgebra::SVector::repeat(OUTAGE_TORQUE_RATE));
+    }
     rig.servo.set_faults(faults);
     let settle = cfg.ticks(cfg.settle_time);
     let total = settle + cfg.ticks(o.duration.min(task.pattern.duration()));

@@ -97,7 +97,7 @@ pub struct TickRow<const N: usize> {
     pub tau_act: [f64; N],
     /// Load-cell reading (N m).
     pub tau_meas: [f64; N],
-    /// Servo state: 0 init, 1 running, 2 degraded, 3 faulted.
+    /// Servo state: 0 init, 1 running, 2 degraded, 3 faulted, 4 watchdog hold.
     pub state: u8,
     /// Controller status bits (`taskspace_control::Status`).
     pub status: u16,
@@ -136,6 +136,7 @@ fn state_code(s: ServoState) -> u8 {
         ServoState::Running => 1,
         ServoState::Degraded { .. } => 2,
         ServoState::Faulted(_) => 3,
+        ServoState::Watchdog { .. } => 4,
     }
 }
 
