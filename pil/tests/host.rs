@@ -34,7 +34,7 @@ fn faulty_link_runs_are_deterministic_and_every_bad_frame_is_caught() {
 
 #[test]
 fn a_100_ms_outage_is_held_and_recovered_smoothly() {
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
+    let cfg = SimConfig::builtin();
     let mut spec = spec(0.0, 0.0);
     spec.burst = Some((1.0, 0.1));
     spec.max_time = Some(2.5);
