@@ -3,9 +3,9 @@
 //! Input: the grid and its rows. Output: Markdown tables of the mean RMS error over seeds
 //! of every (task, controller) cell with its 95 % bootstrap interval
 //! ([`super::bootstrap`]), at model error 0 (the base model: by default the identified
-//! one, as in `cargo xtask paper`) and the other axes nominal; then, per task, the paired
-//! interval of the difference between the best and the second-best controller, which says
-//! whether the ranking at the top is more than seed-to-seed noise.
+//! one, as in `cargo xtask paper`) and the other axes nominal; then, per task, the ranking
+//! with the paired interval of the difference between neighbours, which says which steps
+//! of the ranking are more than seed-to-seed noise.
 use super::axis::AxisKind;
 use super::bootstrap::{mean_interval, paired_difference, Interval, SEED};
 use super::grid::Grid;
@@ -87,25 +87,34 @@ pub fn section(grid: &Grid, rows: &[Row], task_name: &dyn Fn(u8) -> String) -> S
         table(&mut s, grid, rows, &orient, Measure::Orientation, task_name);
     }
     s.push_str(
-        "\n### Best against second best (RMS position)\n\nDifference of the means, second \
-         best minus best, with its paired 95 % bootstrap interval (the seeds resampled \
-         jointly). *yes*: the interval excludes zero.\n\n\
-         | task | best | second | difference (mm) | real |\n|---|---:|---:|---:|---|\n",
+        "\n### Ranking (RMS position)\n\nControllers by mean, best first; after each, \
+         the difference to the next one's mean with its paired 95 % bootstrap interval \
+         (the seeds resampled jointly; at model error 0 the seeds differ only in their \
+         sensor noise). *yes*: the interval excludes zero, the order of the two is more than \
+         noise; *no*: the two are indistinguishable.\n\n\
+         | task | rank | controller | mean (mm) | to the next (mm) | real |\n\
+         |---|---:|---:|---:|---:|---|\n",
     );
     for &t in &grid.tasks {
         let mut cs = cells(grid, rows, t, Measure::Position);
         cs.sort_by(|a, b| a.2.estimate.total_cmp(&b.2.estimate).then(a.0.cmp(&b.0)));
-        let [(c1, v1, _), (c2, v2, _), ..] = &cs[..] else { continue };
-        let Some(d) = paired_difference(v2, v1, SEED) else { continue };
-        let real = if d.lo > 0.0 || d.hi < 0.0 { "yes" } else { "no" };
-        let _ = writeln!(
-            s,
-            "| {t} {} | {c1} | {c2} | {:.2} [{:.2}, {:.2}] | {real} |",
-            task_name(t),
-            d.estimate * 1e3,
-            d.lo * 1e3,
-            d.hi * 1e3
-        );
+        for (i, (c, v, ci)) in cs.iter().enumerate() {
+            let next = cs.get(i + 1).and_then(|(_, w, _)| paired_difference(w, v, SEED));
+            let (diff, real) = match next {
+                Some(d) => (
+                    format!("{:.2} [{:.2}, {:.2}]", d.estimate * 1e3, d.lo * 1e3, d.hi * 1e3),
+                    if d.lo > 0.0 || d.hi < 0.0 { "yes" } else { "no" },
+                ),
+                None => ("-".to_string(), "-"),
+            };
+            let task = if i == 0 { format!("{t} {}", task_name(t)) } else { String::new() };
+            let _ = writeln!(
+                s,
+                "| {task} | {} | {c} | {:.2} | {diff} | {real} |",
+                i + 1,
+                ci.estimate * 1e3
+            );
+        }
     }
     s
 }

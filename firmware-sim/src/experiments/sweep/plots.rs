@@ -116,7 +116,9 @@ pub fn write_band_plot(
                     .draw_series(LineSeries::new(line, c.stroke_width(2)).point_size(3))
                     .map_err(|e| err(e.to_string()))?
                     .label(format!("controller {}", s.controller))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(3))
+                    });
             }
             chart
                 .configure_series_labels()

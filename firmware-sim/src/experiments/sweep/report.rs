@@ -56,7 +56,7 @@ pub fn markdown(
             }
         }
     }
-    if let Some(d) = divergence::section(grid, rows, task_name) {
+    if let Some(d) = divergence::section(grid, rows) {
         s.push_str(&d);
     }
     s.push_str(&intervals::section(grid, rows, task_name));
