@@ -203,4 +203,23 @@ fn neutral_axes_are_the_plain_experiment() {
     other.values[AxisKind::Bandwidth as usize] = 20.0;
     let slow = run_cell(&other, &cfg, &a, &a.truth, Some(0.5)).unwrap();
     assert_ne!(slow.rms_position, row.rms_position);
+    // Noise scale 0 is the noiseless configuration's noise (quantisation kept).
+    let mut other = cell;
+    other.values[AxisKind::NoiseScale as usize] = 0.0;
+    let quiet = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let mut silent = cfg;
+    silent.sensors.position_noise = 0.0;
+    silent.sensors.torque_noise = 0.0;
+    let plain_quiet = run(&spec, &silent, &a).unwrap();
+    assert_eq!(quiet.rms_position.to_bits(), plain_quiet.rms_position.to_bits());
+    assert_ne!(quiet.rms_position, row.rms_position);
+    // Model error 0 is the base model itself; above it, the run's seed draws the error.
+    let mut other = cell;
+    other.values[AxisKind::ModelError as usize] = 0.3;
+    let off = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let perturbed = RunSpec { model: ModelChoice::Perturbed { fraction: 0.3, seed: 5 }, ..spec };
+    assert_eq!(
+        off.rms_position.to_bits(),
+        run(&perturbed, &cfg, &a).unwrap().rms_position.to_bits()
+    );
 }
