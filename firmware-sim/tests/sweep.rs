@@ -206,7 +206,7 @@ fn neutral_axes_are_the_plain_experiment() {
     // Noise scale 0 is the noiseless configuration's noise (quantisation kept).
     let mut other = cell;
     other.values[AxisKind::NoiseScale as usize] = 0.0;
-    let quiet = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
+    let quiet = run_cell(&other, &cfg, &a, &a.truth, Some(0.5)).unwrap();
     let mut silent = cfg;
     silent.sensors.position_noise = 0.0;
     silent.sensors.torque_noise = 0.0;
@@ -216,8 +216,9 @@ fn neutral_axes_are_the_plain_experiment() {
     // Model error 0 is the base model itself; above it, the run's seed draws the error.
     let mut other = cell;
     other.values[AxisKind::ModelError as usize] = 0.3;
-    let off = run_cell(&other, &cfg, &a, ModelChoice::True, Some(0.5)).unwrap();
-    let perturbed = RunSpec { model: ModelChoice::Perturbed { fraction: 0.3, seed: 5 }, ..spec };
+    let off = run_cell(&other, &cfg, &a, &a.truth, Some(0.5)).unwrap();
+    let model = taskspace_sim::emulator::perturb::perturb(&a.truth, 0.3, 5);
+    let perturbed = RunSpec { model, ..spec };
     assert_eq!(
         off.rms_position.to_bits(),
         run(&perturbed, &cfg, &a).unwrap().rms_position.to_bits()

@@ -10,16 +10,15 @@
 //! work `wall_s` is pessimistic; `runs_per_cpu_s` times the number of free cores bounds
 //! what an idle machine does.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
-use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use std::time::Instant;
-use taskspace_sim::config::SimConfig;
-use taskspace_sim::experiment::arm;
-use taskspace_sim::identify::{resolve_model, Estimator};
-use taskspace_sim::models::ModelChoice;
-use taskspace_sim::sweep::grid::Grid;
-use taskspace_sim::sweep::preset::preset;
-use taskspace_sim::sweep::run::run_cells;
-use taskspace_sim::sweep::shard::Shard;
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::experiments::identify::Estimator;
+use taskspace_sim::experiments::models::{resolve, ModelChoice};
+use taskspace_sim::experiments::sweep::grid::Grid;
+use taskspace_sim::experiments::sweep::preset::preset;
+use taskspace_sim::experiments::sweep::run::run_cells;
+use taskspace_sim::experiments::sweep::shard::Shard;
 
 fn env(name: &str, default: usize) -> usize {
     std::env::var(name).ok().and_then(|s| s.parse().ok()).filter(|&n| n > 0).unwrap_or(default)
@@ -47,15 +46,15 @@ fn main() {
     };
     let cells: Vec<_> =
         Shard { k: 1, n }.indices(grid.len()).filter_map(|i| grid.cell(i)).collect();
-    let cfg = SimConfig::for_arm(&SARCOS_MASTER_ARM);
-    let a = arm(&cfg).unwrap();
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
     // Identified into a scratch folder (same seed, same model as results/identified/).
     let scratch =
         std::env::temp_dir().join(format!("taskspace-bench-sweep-{}", std::process::id()));
-    let (model, _) = resolve_model(ModelChoice::Identified(Estimator::Virtual), &scratch).unwrap();
+    let (model, _) = resolve(&ModelChoice::Identified(Estimator::Virtual), &a, &scratch).unwrap();
     let _ = std::fs::remove_dir_all(&scratch);
     let (t0, c0) = (Instant::now(), cpu_seconds());
-    let rows = run_cells(&cells, &cfg, &a, model, None, jobs, false).unwrap();
+    let rows = run_cells(&cells, &cfg, &a, &model.model, None, jobs, false).unwrap();
     let wall = t0.elapsed().as_secs_f64();
     let r = rows.len() as f64;
     let mut line = format!(
