@@ -5,9 +5,11 @@
 //!    fixtures are covered; `taskspace-tests` also checks the README's copies of `results/`);
 //! 4. `cargo doc --no-deps` of the workspace with `RUSTDOCFLAGS=-D warnings` (broken
 //!    intra-doc links, bad code blocks);
-//! 5. `cargo package` of every crate under `crates/`: each is packaged as it would be
-//!    published and the package is built on its own files (the others resolved from the
-//!    packages just made), so a missing file or version fails here and not on upload;
+//! 5. `cargo package --no-verify` of every crate under `crates/`: each is packaged as it
+//!    would be published (manifest, file list, versions of the path dependencies, resolution
+//!    against the registry and the packages just made), so a missing version or field fails
+//!    here and not on upload. Not rebuilt from the package: cargo keeps the sources it
+//!    unpacked for a version and would verify a later change against the stale ones;
 //! 6. a release build of every crate under `crates/` for `thumbv7em-none-eabihf` with its
 //!    default features (and `taskspace-control` with `numerical-derivatives`), proving they need
 //!    neither `std` nor `alloc`;
@@ -79,7 +81,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let crates = library_crates()?;
     // `--allow-dirty`: the check is that the crates package and build, not that the work
     // tree is committed.
-    let mut package = vec!["package", "--allow-dirty"];
+    let mut package = vec!["package", "--allow-dirty", "--no-verify"];
     for c in &crates {
         package.extend(["-p", c.as_str()]);
     }
