@@ -18,6 +18,7 @@ import os
 import statistics
 import sys
 import time
+from importlib.metadata import version
 
 import numpy as np
 import pinocchio as pin
@@ -57,7 +58,7 @@ def main():
                      (pin.computeFrameJacobian, (model, data, q, frame, lwa))),
     }
     print(f"# Panda, {rounds} interleaved rounds x {calls} calls, median ns per call "
-          f"(taskspace {ts.__name__}, pin {pin.__version__})")
+          f"(taskspace {version('taskspace')}, pin {pin.__version__})")
     print(f"{'call':10s} {'taskspace':>10s} {'pin':>10s} {'ratio':>7s}")
     for name, ((f1, a1), (f2, a2)) in cases.items():
         per_call(f1, a1, calls // 10)

@@ -21,13 +21,15 @@ use std::process::ExitCode;
 mod cargo;
 mod firmware;
 mod pil;
+mod python;
 mod test;
 
 const USAGE: &str = "usage: cargo xtask <command> [args]
 
 commands:
-  test [--no-thumb]            fmt, clippy, tests, docs, packages, thumbv7em builds,
-                               firmware (what CI runs)
+  test [--no-thumb] [--no-python]
+                               fmt, clippy, tests, the Python package's tests, docs,
+                               packages, thumbv7em builds, firmware (what CI runs)
   paper [flags]                8 controllers x 8 tasks x 3 seeds on the built-in arm
   sim --controller N --task K  one run, CSV log and plot
   faults [flags]               fault injection scenarios: results/faults.md

@@ -3,6 +3,8 @@
 //! 1. `cargo fmt --check`; 2. clippy with `-D warnings` on all targets and features;
 //! 3. all tests of the workspace, doctests included (std features on, so loaders and
 //!    fixtures are covered; `taskspace-tests` also checks the README's copies of `results/`);
+//!    then the Python package: built by `pip install ./python` in a virtual environment under
+//!    `target/`, its pytest suite (against Pinocchio and MuJoCo) and examples (`python.rs`);
 //! 4. `cargo doc --no-deps` of the workspace with `RUSTDOCFLAGS=-D warnings` (broken
 //!    intra-doc links, bad code blocks);
 //! 5. `cargo package --no-verify` of every crate under `crates/`: each is packaged as it
@@ -20,7 +22,8 @@
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
 //!    error when `CI` is set and a skip otherwise.
 //!
-//! `--no-thumb` skips steps 6 and 7 (a quicker local loop without the embedded target).
+//! `--no-thumb` skips steps 6 and 7 (a quicker local loop without the embedded target),
+//! `--no-python` the Python package.
 use crate::cargo::{cargo, cargo_env, cargo_test, root};
 
 /// The short processor-in-the-loop case: 6 s of task 1 (the RMS window opens after the
@@ -62,18 +65,28 @@ fn library_crates() -> Result<Vec<String>, String> {
     Ok(names)
 }
 
-/// Runs the whole suite; `--no-thumb` skips steps 6 and 7.
+/// Runs the whole suite; `--no-thumb` skips steps 6 and 7, `--no-python` the Python package.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let mut thumb = true;
+    let (mut thumb, mut python) = (true, true);
     for a in args {
         match a.as_str() {
             "--no-thumb" => thumb = false,
-            other => return Err(format!("unknown flag `{other}` for `test` (known: --no-thumb)")),
+            "--no-python" => python = false,
+            other => {
+                return Err(format!(
+                    "unknown flag `{other}` for `test` (known: --no-thumb, --no-python)"
+                ))
+            }
         }
     }
     cargo(&["fmt", "--all", "--check"])?;
     cargo(&["clippy", "--workspace", "--all-targets", "--all-features", "--", "-D", "warnings"])?;
-    let counts = cargo_test(&["test", "--workspace", "--all-features"])?;
+    let mut counts = cargo_test(&["test", "--workspace", "--all-features"])?;
+    if python {
+        let py = crate::python::test()?;
+        counts.passed += py.passed;
+        counts.failed += py.failed;
+    }
     cargo_env(
         &["doc", "--no-deps", "--workspace", "--all-features"],
         &[("RUSTDOCFLAGS", "-D warnings")],
