@@ -110,6 +110,12 @@ pub fn simulate<'py>(
     max_time: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     robot_check(robot)?;
+    if !(payload.is_finite() && payload >= 0.0) {
+        return Err(value_error(format!("payload {payload} kg: expected a finite mass >= 0")));
+    }
+    if let Some(m) = max_time.filter(|m| !(m.is_finite() && *m >= 0.0)) {
+        return Err(value_error(format!("max_time {m} s: expected a finite time >= 0")));
+    }
     let controller = controller_number(controller)?;
     let r = py
         .detach(|| {

@@ -87,3 +87,7 @@ def test_controller_errors_and_fault_path():
         ts.simulate(5, 1, robot="nope")
     with pytest.raises(ValueError, match="unknown model"):
         ts.simulate(5, 1, model="guess")
+    with pytest.raises(ValueError, match="payload"):
+        ts.simulate(5, 1, model="true", payload=-1.0)
+    with pytest.raises(ValueError, match="max_time"):
+        ts.simulate(5, 1, model="true", max_time=float("nan"))
