@@ -27,6 +27,8 @@ use rbd_dynamics::Model;
 use taskspace_hal::{Clock, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
 
+pub mod probe;
+
 /// The servo loop's settings for the configuration `cfg` and the torque limits `tau_max`.
 pub fn servo_config<const N: usize>(
     cfg: &SimConfig<N>,

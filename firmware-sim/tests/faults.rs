@@ -1,13 +1,22 @@
 //! Fault injection on the emulated arm (short scenarios of `taskspace-sim faults`): every injected
-//! fault is flagged within its documented time, no scenario writes a non-finite torque or
-//! one above the limits, and the latched faults latch; and `taskspace-sim` refuses bad command
-//! lines and missing or malformed files with one error line and a non-zero exit.
+//! fault is flagged within its documented time (and a detection after the deadline does not
+//! count), no scenario makes the controller compute a non-finite torque or writes one above
+//! the limits, and the latched faults latch; the probe that sees non-finite torques sees them
+//! before the servo replaces them; and `taskspace-sim` refuses bad command lines and missing
+//! or malformed files with one error line naming the file and the reason, and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+use nalgebra::SVector;
+use rbd_dynamics::{Data, Model};
 use std::process::Command;
+use taskspace_servo::{ControlLaw, TickReport};
 use taskspace_sim::cli::{parse, Command as Cli};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
-use taskspace_sim::experiments::faults::{markdown, run_all, scenarios, FaultOptions};
+use taskspace_sim::experiments::faults::{
+    markdown, run, run_all, scenarios, FaultOptions, Scenario,
+};
+use taskspace_sim::rig::probe::Probe;
+use taskspace_sim::rig::{Flow, Hook, Rig};
 
 #[test]
 fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
@@ -24,8 +33,7 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
         assert!(!r.non_finite, "{name}: non-finite torque");
         assert!(r.peak_ratio <= 1.0, "{name}: torque above its limit ({})", r.peak_ratio);
         if let Some(flag) = r.scenario.expect {
-            let t = r.detect_time.unwrap_or_else(|| panic!("{name}: {flag:?} not raised in time"));
-            assert!(t <= r.scenario.deadline + 1e-9, "{name}: {t} s");
+            assert!(r.detect_time.is_some(), "{name}: {flag:?} not raised in time");
         }
         assert_eq!(r.latched, r.scenario.latches, "{name}: latched {}", r.latched);
         assert!(r.passed(), "{name}");
@@ -38,6 +46,72 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     }
     let md = markdown(&o, &results);
     assert!(md.contains("| NaN sensor (1 tick) | non-finite | yes | 0 |"), "{md}");
+
+    // A detection later than the deadline does not count: the first scenario detected after
+    // the injection tick, with half that time as its deadline, is not detected and fails.
+    let late = results.iter().find(|r| r.detect_time.is_some_and(|t| t > 0.0)).unwrap();
+    let t = late.detect_time.unwrap();
+    let strict = Scenario { deadline: 0.5 * t, ..late.scenario };
+    let again = run(&strict, &o, &cfg, &arm, base).unwrap();
+    assert_eq!(again.detect_time, None, "{}: detected at {t} s", strict.name);
+    assert!(!again.passed(), "{}", strict.name);
+}
+
+/// A law whose torque is NaN on every tick.
+struct NanLaw;
+
+impl ControlLaw<f64, 7> for NanLaw {
+    type Reference = ();
+    type Status = ();
+
+    fn engage(&mut self, _: &Model<f64, 7>, _: &mut Data<f64, 7>, _: &SVector<f64, 7>) {}
+
+    fn tick(
+        &mut self,
+        _: &Model<f64, 7>,
+        _: &mut Data<f64, 7>,
+        _: &SVector<f64, 7>,
+        _: &SVector<f64, 7>,
+        _: &(),
+        _: f64,
+    ) -> (SVector<f64, 7>, ()) {
+        (SVector::repeat(f64::NAN), ())
+    }
+
+    fn healthy(_: &()) -> bool {
+        true
+    }
+}
+
+/// Counts the ticks whose written command is finite.
+struct Finite(usize);
+
+impl Hook<7, Probe<NanLaw>> for Finite {
+    fn reference(&mut self, _: u64, _: &mut Rig<7, Probe<NanLaw>>) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn observe(
+        &mut self,
+        _: u64,
+        rig: &Rig<7, Probe<NanLaw>>,
+        _: &TickReport<(), 7>,
+    ) -> Result<Flow, String> {
+        self.0 += usize::from(rig.actuators.command.iter().all(|x| x.is_finite()));
+        Ok(Flow::Continue)
+    }
+}
+
+#[test]
+fn the_probe_sees_the_non_finite_torque_that_the_servo_never_writes() {
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg).unwrap();
+    let law = Probe::new(NanLaw);
+    let mut rig = Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, law, 1);
+    let mut hook = Finite(0);
+    rig.run(20, &mut hook).unwrap();
+    assert_eq!(hook.0, 20, "the servo writes only finite torques");
+    assert!(rig.servo.law().non_finite, "the probe saw the law's NaN");
 }
 
 #[test]
@@ -97,10 +171,18 @@ fn taskspace_sim_refuses_bad_input_with_one_line() {
     a.extend(["--model", "file:/nonexistent/model.json", out.as_str()]);
     let e = sim_fails(&a);
     assert!(e.contains("/nonexistent/model.json"), "{e}");
-    for (tag, text) in [
-        ("truncated", "{\"meta\": {\"robot\": \"x\"}, \"model\": {\"joints\": ["),
-        ("garbage", "not json at all"),
-        ("nan", "{\"meta\": {\"robot\": \"x\"}, \"model\": {\"gravity\": NaN}}"),
+    for (tag, text, reason) in [
+        (
+            "truncated",
+            "{\"meta\": {\"robot\": \"x\"}, \"model\": {\"joints\": [",
+            "JSON text ends early",
+        ),
+        ("garbage", "not json at all", "JSON parse error at line 1"),
+        (
+            "nan",
+            "{\"meta\": {\"robot\": \"x\"}, \"model\": {\"gravity\": NaN}}",
+            "non-finite number",
+        ),
     ] {
         let p = dir.join(format!("{tag}.json"));
         std::fs::write(&p, text).unwrap();
@@ -108,6 +190,9 @@ fn taskspace_sim_refuses_bad_input_with_one_line() {
         let mut a: Vec<&str> = common.to_vec();
         a.extend(["--model", m.as_str(), out.as_str()]);
         let e = sim_fails(&a);
-        assert!(e.contains(tag) || e.contains("JSON") || e.contains("json"), "{tag}: {e}");
+        // The file, then why it was refused (the tag alone would match the file name).
+        let (file, why) = e.split_once(".json: ").unwrap_or_else(|| panic!("{tag}: {e}"));
+        assert!(file.ends_with(&format!("model {}", p.with_extension("").display())), "{e}");
+        assert!(why.contains(reason), "{tag}: {e}");
     }
 }

@@ -9,6 +9,9 @@
 //! pattern time [`INJECT_AT`] = 1 s (after the 1 s settling; `FaultOptions::inject_at`). Measures:
 //! - *detected*: the scenario's flag was raised within its deadline after the injection;
 //! - *peak torque*: the largest `|tau_cmd|` written, and its ratio to `tau_max` (<= 1);
+//! - *non-finite*: the controller returned a NaN or infinite torque on some tick (seen by
+//!   [`Probe`] inside the servo loop, which writes only finite torques) or a written torque
+//!   was one;
 //! - *max error*: the largest `|p_nominal - p|` after the settling, against the undisturbed
 //!   pattern (a step or out-of-reach target moves the reference on purpose; what matters is
 //!   how far the arm left the task);
@@ -19,6 +22,7 @@ use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
 use crate::emulator::perturb::with_payload;
 use crate::emulator::plant::Plant;
+use crate::rig::probe::Probe;
 use crate::rig::{Delivery, Flow, Hook, Rig, Timing};
 use crate::runner::tasks::{plane, task, Gains, Task};
 use crate::runner::trajectory::{Plane, Vec3};
@@ -203,7 +207,8 @@ pub struct Outcome {
     pub recovery: Option<f64>,
     /// Whether the servo ended latched in a fault.
     pub latched: bool,
-    /// Whether any written torque was NaN or infinite.
+    /// Whether the controller returned a NaN or infinite torque on some tick (seen by a
+    /// [`Probe`] before the servo replaces it) or any written torque was one.
     pub non_finite: bool,
     /// Every flag seen during the run.
     pub seen: Flags,
@@ -302,11 +307,11 @@ impl<const N: usize> Inject<'_, N> {
     }
 }
 
-impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Inject<'_, N> {
+impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> for Inject<'_, N> {
     fn reference(
         &mut self,
         k: u64,
-        rig: &mut Rig<N, TaskController<f64, N, M>>,
+        rig: &mut Rig<N, Probe<TaskController<f64, N, M>>>,
     ) -> Result<Desired<f64>, String> {
         let tp = self.tp(k);
         let active = self.active(k);
@@ -321,13 +326,13 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Inje
             Injection::IndefiniteModel if at == k0 => rig.servo.set_model(self.bad_model),
             Injection::JointLimit if at == k0 || at == k1 => {
                 let last = N - 1;
-                let mut c = *rig.servo.law().config();
+                let mut c = *rig.servo.law().law.config();
                 let q_rest =
                     if at == k0 { self.arm.truth.q_max[last] + 0.3 } else { self.arm.q0[last] };
                 if let Some(q) = c.null.q_rest.get_mut(last) {
                     *q = q_rest;
                 }
-                rig.servo.law_mut().set_config(c).map_err(|e| format!("{e:?}"))?;
+                rig.servo.law_mut().law.set_config(c).map_err(|e| format!("{e:?}"))?;
             }
             _ => {}
         }
@@ -366,7 +371,7 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Inje
     fn observe(
         &mut self,
         k: u64,
-        rig: &Rig<N, TaskController<f64, N, M>>,
+        rig: &Rig<N, Probe<TaskController<f64, N, M>>>,
         report: &TickReport<Status, N>,
     ) -> Result<Flow, String> {
         self.seen.insert(report.flags);
@@ -427,6 +432,7 @@ fn run_m<const N: usize, const M: usize>(
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
     let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };
     let plant = with_payload(&arm.truth, payload);
+    let law = Probe::new(law);
     let mut rig = Rig::new(cfg, arm, plant, arm.q0, model, law, o.seed).timed(NOMINAL_COMPUTE_US);
     let mut faults = *rig.servo.faults();
     // The stuck-encoder check is sound when the noise dithers the last count.
@@ -497,7 +503,7 @@ fn run_m<const N: usize, const M: usize>(
         max_error,
         recovery,
         latched,
-        non_finite: hook.non_finite,
+        non_finite: hook.non_finite || rig.servo.law().non_finite,
         seen: hook.seen,
     })
 }

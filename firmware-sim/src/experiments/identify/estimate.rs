@@ -14,52 +14,12 @@
 //! How many combinations are identifiable is reported: the numerical rank of the
 //! column-equilibrated `Y^T Y` (`inertial_ident::ols::spectrum`).
 //!
-//! The prior of the consistent estimators, and why its weight is not tiny. Rank is not
-//! the issue on this arm: 52 of 77 combinations are numerically identifiable, but several of
-//! them only in name. The wrist's inertial torques (`~1e-3 kg m^2 x 8 rad/s^2 ~ 0.01 N m`)
-//! are below the load-cell noise (0.05 N m) and the unmodelled Coulomb friction
-//! (0.025-0.03 N m, which the regression absorbs into whatever parameters fit it). A prior
-//! that only breaks the rank deficiency (the earlier relative weight `1e-8`, scaled per
-//! coordinate by the data's own curvature, so weakest exactly where the data is weakest)
-//! lets the noise set those parameters: wrist links of 0.016 kg with a singular COM
-//! inertia, on which the task-space controllers 4-8 drift away on the 6-D tasks 7-8 while
-//! every perturbed CAD-like model works. So the prior is a Bayesian one (a MAP estimate):
-//! the nominal link is believed to relative accuracy `rho`, as the entropic divergence
-//! (`inertial_ident::entropic`: frame-invariant, `D ~ 1/2 sum (relative deviation)^2` of the
-//! pseudo-inertia, a barrier at the consistency boundary) with per-link weight
-//! `gamma = sigma^2 / rho^2`, i.e. `F = 1/2 |Y theta - tau|^2 + sum_j gamma D_j` is
-//! `sigma^2` times the negative log posterior. `sigma^2` is the OLS residual variance per
-//! torque sample (noise plus unmodelled effects), so the prior weighs against the data's
-//! information exactly as the noise level says: directions the data determines move, the
-//! rest stays at the nominal. `rho` is chosen by validation ([`Settings::prior_stds`]): each
-//! candidate's log-Cholesky fit predicts a separate validation trajectory (not the training
-//! data, not the held-out test set of the report), the lowest torque RMS wins. The per-link
-//! floor `rel` (`inertial_ident::entropic_prior`) keeps the prior well defined on noise-free data
-//! (`sigma^2 ~ 0`, the tests), where the fits then reach rounding level; friction has a ridge
-//! at `rel`. The three estimators share the objective, so they differ only in their
-//! parametrisation; the problem is convex in `theta` with one minimiser, strictly
-//! consistent, so the virtual and log-Cholesky fits meet there. Each fit follows the
-//! continuation path of `inertial_ident::path` in the floor (from `path_start` to `rel`), which
-//! keeps the first steps near the nominal model.
-//!
-//! The virtual-parameter fit, and why it has two starts. SPEC section 5 starts it at the
-//! nominal model; on this arm, with a weak prior (noise-free exact data), that start does
-//! not reach the optimum (held-out error `1e-3` where OLS and log-Cholesky reach `1e-9`):
-//! - with the map's second-order term (`FitOptions::second_order`, `inertial_ident`'s default)
-//!   Levenberg-Marquardt stalls from the start (cost down by 0.03 % in 1000 iterations): far
-//!   from the optimum the residual is large, so `sum_k r_k d^2 theta_k / dv^2` is large and
-//!   indefinite, and Marquardt's scaling by the Gauss-Newton diagonal (tiny in weakly excited
-//!   coordinates) lets only a huge damping make the system positive definite, which shrinks
-//!   every step;
-//! - Gauss-Newton along the prior path descends, but the path leads close to the edge of
-//!   the consistent set (a COM inertia nearly singular, where the squared parametrisation is
-//!   flat) and crawls there; a last full-Newton stage improves it but does not leave.
-//!
-//! So the fit is also started from the log-Cholesky solution (fully consistent, hence
-//! representable by virtual parameters, and close to the optimum, where the full-Newton
-//! model is good), and the start whose result has the lower objective wins ([`VirtualStart`]).
-//! Both results are reported. The log-Cholesky map is a diffeomorphism with no second-order
-//! term and needs none of this.
+//! The prior of the consistent estimators is a MAP prior toward the nominal model (the
+//! entropic divergence with per-link weight `gamma = sigma^2 / rho^2`, `sigma^2` the OLS
+//! residual variance per torque sample, `rho` chosen on a validation trajectory from
+//! [`Settings::prior_stds`]); the virtual-parameter fit has two starts (the nominal model and
+//! the log-Cholesky solution, the lower objective wins: [`VirtualStart`]). Why the prior is
+//! not a tiny regulariser and why the second start is needed: `firmware-sim/DESIGN.md`.
 use super::samples::Sample;
 use crate::emulator::config::BUILTIN_N as N;
 use inertial_ident::chol::Square;

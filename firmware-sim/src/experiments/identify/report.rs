@@ -187,11 +187,11 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
         s,
         "Seed {}, {} protocol. Plant: the built-in arm (`SARCOS_MASTER_ARM`) on the emulator \
          (ABA, 60 Hz hydraulic torque loops, viscous + Coulomb/Stribeck joint friction: \
-         `firmware-sim/src/config.rs`; {}). Nominal model (the prior of every estimator and \
+         `firmware-sim/src/emulator/config.rs`; {}). Nominal model (the prior of every estimator and \
          the excitation controller's model): the arm with masses, COM inertias and viscous \
          friction scaled by up to {:.0} % and COMs moved by up to {} radii of gyration (seed \
          {}). `cargo xtask identify --seed {}` (with `--quick` for the quick protocol) \
-         reproduces it; `firmware-sim/src/identify.rs` documents the method.\n",
+         reproduces it; `firmware-sim/src/experiments/identify.rs` documents the method.\n",
         p.seed,
         p.name,
         ident.emulator,
@@ -248,7 +248,7 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
         e.validation.iter().map(|(rho, rms)| format!("rho = {rho}: {rms:.5}")).collect();
     let _ = writeln!(
         s,
-        "Prior of the consistent estimators (MAP, `firmware-sim/src/identify/estimate.rs`): the \
+        "Prior of the consistent estimators (MAP, `firmware-sim/DESIGN.md`): the \
          entropic divergence from the nominal link, weight `sigma^2 / rho^2` per link, \
          `sigma^2` = {:.3e} N^2 m^2 the OLS residual variance per torque sample. Many \
          combinations are identifiable only in name: the wrist's inertial torques (about \
@@ -282,7 +282,7 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
          (the same entropic prior for all three fits, so their `F` are comparable and, the \
          problem being convex in `theta`, the virtual and log-Cholesky fits meet at one \
          optimum). The virtual-parameter model is the start with the lower final `F` \
-         (`firmware-sim/src/identify/estimate.rs` says why there are two).\n"
+         (`firmware-sim/DESIGN.md` says why there are two).\n"
     );
     let _ = writeln!(s, "| fit | start | iterations | accepted | stop | F at start | F at end |");
     let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|");
