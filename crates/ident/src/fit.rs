@@ -1,6 +1,7 @@
 //! What the nonlinear fits ([`crate::lm`], [`crate::gd`]) share: the per-link parameter
 //! maps, options, report and scratch memory. The objective (evaluated from the normal
-//! equations alone) is in `objective.rs`, the priors in [`crate::prior`].
+//! equations alone) is in `objective.rs`, the priors in [`crate::prior`], the shared start
+//! in `start.rs`.
 use crate::chol::Square;
 use crate::link::Inconsistent;
 use crate::stacked::{flatten, unflatten, ChainParams};
@@ -171,41 +172,4 @@ pub(crate) fn sandwich(
         }
     }
     out
-}
-
-/// Where both fits begin: the free parameters `v0`, their `theta`, the data residual
-/// `A theta - b` and the full residual with the prior; or, when any is non-finite, the
-/// finished [`Fit`] that says so.
-pub(crate) struct Start<const P: usize> {
-    pub(crate) v: [f64; P],
-    pub(crate) theta: [f64; P],
-    pub(crate) r_data: [f64; P],
-    pub(crate) r: [f64; P],
-    pub(crate) report: FitReport,
-}
-
-/// Evaluates the start of a fit (shared by Levenberg-Marquardt and gradient descent).
-pub(crate) fn start<M: LinkMap, const N: usize, const P: usize>(
-    obj: &crate::objective::Objective<'_, N, P>,
-    v0: &ChainParams<N>,
-) -> Result<Start<P>, Fit<N>> {
-    let v: [f64; P] = flatten(v0);
-    let theta = stacked_theta::<M, N, P>(&v);
-    let initial_cost = obj.value(&theta, &v);
-    let mut report = FitReport {
-        iterations: 0,
-        accepted: 0,
-        stop: Stop::MaxIterations,
-        initial_cost,
-        cost: 0.0,
-    };
-    let r_data = obj.data_residual(&theta);
-    match (obj.residual(&theta, &r_data), theta.iter().all(|x| x.is_finite())) {
-        (Some(r), true) => Ok(Start { v, theta, r_data, r, report }),
-        _ => {
-            report.stop = Stop::NonFinite;
-            report.cost = f64::NAN;
-            Err(Fit { v: *v0, theta: unflatten(&theta), report })
-        }
-    }
 }

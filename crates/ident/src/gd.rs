@@ -9,11 +9,12 @@
 //! Wright 2006, sec. 3.1). On the ill-conditioned identification problem it converges
 //! linearly at a rate near `1 - 1/cond(H)`: thousands of iterations where
 //! Levenberg-Marquardt needs tens, which is the point of the comparison.
-use crate::fit::{jacobians, stacked_theta, start, Fit, FitOptions, LinkMap, Start, Stop};
+use crate::fit::{jacobians, stacked_theta, Fit, FitOptions, LinkMap, Stop};
 use crate::normal::NormalEquations;
 use crate::objective::Objective;
 use crate::prior::FitPrior;
 use crate::stacked::{unflatten, ChainParams};
+use crate::start::{start, Start};
 use rbd_dynamics::params::PARAMS_PER_LINK;
 
 /// Halvings of the step before giving up.

@@ -46,6 +46,7 @@ pub mod ols;
 pub mod path;
 pub mod prior;
 pub mod stacked;
+mod start;
 pub mod virtual_params;
 
 pub use consistency::{check_link, check_mass_matrix, LinkConsistency, MassMatrixCheck};

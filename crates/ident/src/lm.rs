@@ -15,13 +15,12 @@
 //! term `H` may be indefinite, and more damping is then exactly what is needed). The
 //! parameters are physically consistent after every step by construction of the map.
 use crate::chol::{factor_in_place, mat_vec, solve_in_place, Square};
-use crate::fit::{
-    jacobians, stacked_theta, start, Fit, FitOptions, LinkMap, Start, Stop, Workspace,
-};
+use crate::fit::{jacobians, stacked_theta, Fit, FitOptions, LinkMap, Stop, Workspace};
 use crate::normal::NormalEquations;
 use crate::objective::Objective;
 use crate::prior::FitPrior;
 use crate::stacked::{unflatten, ChainParams};
+use crate::start::{start, Start};
 use rbd_dynamics::params::PARAMS_PER_LINK;
 
 /// Damping beyond which no decrease is to be expected any more.
