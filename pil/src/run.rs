@@ -88,7 +88,8 @@ pub struct PilResult {
     pub non_finite: u64,
     /// Largest `|tau_i| / tau_max_i` of the accepted commands.
     pub peak_ratio: f64,
-    /// Largest torque rate between consecutive accepted commands, any joint (N m/s).
+    /// Largest torque rate between consecutive accepted commands, any joint, over the
+    /// periods between them (N m/s).
     pub max_rate: f64,
     /// Ticks whose accepted command was a hold (the [`CommandFrame::HOLD`] bit).
     pub hold_ticks: u64,
@@ -166,7 +167,7 @@ pub fn run(
     let mut out = PilResult { last_state: 255, ..PilResult::default() };
     let (mut sum, mut count) = (0.0, 0usize);
     let mut payload = [0u8; MAX_PAYLOAD];
-    let mut last_accepted: Option<[f64; N]> = None;
+    let mut last_accepted: Option<([f64; N], i64)> = None;
     for k in 0..total {
         let t = k as f64 * dt;
         let tp = (k - settle) as f64 * dt;
@@ -237,11 +238,13 @@ pub fn run(
                 let tau = c.tau.map(f64::from);
                 for i in 0..N {
                     out.peak_ratio = out.peak_ratio.max(tau[i].abs() / tau_max[i]);
-                    if let Some(prev) = last_accepted {
-                        out.max_rate = out.max_rate.max((tau[i] - prev[i]).abs() / dt);
+                    // Per controller tick: commands lost in between span several periods.
+                    if let Some((prev, k_prev)) = last_accepted {
+                        let span = (k - k_prev).max(1) as f64 * dt;
+                        out.max_rate = out.max_rate.max((tau[i] - prev[i]).abs() / span);
                     }
                 }
-                last_accepted = Some(tau);
+                last_accepted = Some((tau, k));
                 accepted = tau;
                 row.state = c.state;
                 row.bits = c.bits;
