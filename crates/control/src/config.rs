@@ -33,7 +33,7 @@
 //! - **Differentiation** (controllers 1-3): no low-pass by default (`cutoff_hz = None`);
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
 use fpu_real::Real;
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{crba::crba, Cholesky, Data, Model};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
@@ -176,25 +176,23 @@ fn all_non_negative<T: Real>(v: &[T]) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError;
 
-/// `lambda_max(M^-1 D)` at `q_rest` by power iteration (its eigenvalues are real and
-/// positive: it is similar to `D^1/2 M^-1 D^1/2`); `None` if `M` is not positive definite
-/// or the iteration does not give a finite number.
-fn coupling<T: Real, const N: usize>(
-    model: &Model<T, N>,
-    q_rest: &SVector<T, N>,
-    d: &SVector<T, N>,
-) -> Option<T> {
-    let mut data = Data::new();
-    let chol = Cholesky::factor(crba(model, &mut data, q_rest)).ok()?;
+/// `lambda_max(M^-1 D)` by power iteration (its eigenvalues are real and positive: it is
+/// similar to `D^1/2 M^-1 D^1/2`); `None` if `M` is not positive definite or the iteration
+/// does not give a finite number. In-place factor and solve: the controllers' own code.
+fn coupling<T: Real, const N: usize>(M: &SMatrix<T, N, N>, d: &SVector<T, N>) -> Option<T> {
+    let mut chol = Cholesky::default();
+    chol.refactor(M).ok()?;
     let mut x = SVector::<T, N>::repeat(T::one());
     let mut lambda = T::zero();
     for _ in 0..200 {
-        let y = chol.solve(&d.component_mul(&x));
-        let norm = y.norm();
+        let mut y = d.component_mul(&x);
+        chol.solve_in_place(&mut y);
+        // `root` is the FPU's square root; nalgebra's `norm` would link a software one.
+        let norm = y.norm_squared().root();
         if !(norm.finite() && norm > T::zero()) {
             return None;
         }
-        lambda = norm / x.norm();
+        lambda = norm / x.norm_squared().root();
         x = y / norm;
     }
     Some(lambda)
@@ -207,7 +205,11 @@ pub fn joint_inertia<T: Real, const N: usize>(
     q_rest: &SVector<T, N>,
 ) -> SVector<T, N> {
     let mut data = Data::new();
-    let M = crba(model, &mut data, q_rest);
+    inertia_diagonal(crba(model, &mut data, q_rest))
+}
+
+/// The floored diagonal of [`joint_inertia`] from `M`.
+fn inertia_diagonal<T: Real, const N: usize>(M: &SMatrix<T, N, N>) -> SVector<T, N> {
     let mut max = T::zero();
     for i in 0..N {
         if M[(i, i)].finite() && M[(i, i)] > max {
@@ -227,11 +229,14 @@ pub fn joint_inertia<T: Real, const N: usize>(
 
 impl<T: Real, const N: usize> JointGains<T, N> {
     /// The documented rule: `K_qp = JOINT_KP m_i`, `K_qd = JOINT_KD m_i`,
-    /// `K_safe = SAFE_KD m_i` with `m_i` from [`joint_inertia`].
+    /// `K_safe = SAFE_KD m_i` with `m_i` from [`joint_inertia`], scaled down where the
+    /// coupling exceeds [`JOINT_COUPLING_MAX`].
     pub fn from_model(model: &Model<T, N>, q_rest: &SVector<T, N>) -> Self {
-        let mut m = joint_inertia(model, q_rest);
+        let mut data = Data::new();
+        let M = crba(model, &mut data, q_rest);
+        let mut m = inertia_diagonal(M);
         let limit = T::c(JOINT_COUPLING_MAX);
-        if let Some(lambda) = coupling(model, q_rest, &m) {
+        if let Some(lambda) = coupling(M, &m) {
             if lambda > limit {
                 m *= limit / lambda;
             }

@@ -57,19 +57,12 @@ pub fn saturate<T: Real, const N: usize>(
         let (t, lim) = (tau[i], tau_max[i]);
         // False for a NaN limit too.
         let limited = lim > T::zero();
-        let out = if !limited {
-            T::zero()
-        } else if t.finite() {
-            clamp(t, -lim, lim)
-        } else if t > T::zero() {
-            lim
-        } else if t < T::zero() {
-            -lim
-        } else {
-            T::zero()
-        };
-        // An infinite torque under an infinite limit.
-        let out = if out.finite() { out } else { T::zero() };
+        // NaN becomes 0; the clamp takes +-inf to +-lim; what is still not finite (an
+        // infinite command under an infinite limit) and an undriven joint give 0.
+        #[allow(clippy::eq_op)]
+        let t0 = if t == t { t } else { T::zero() };
+        let c = clamp(t0, -lim, lim);
+        let out = if limited && c.finite() { c } else { T::zero() };
         at[i] = !limited || out != t || out.abs() >= lim;
         tau[i] = out;
     }

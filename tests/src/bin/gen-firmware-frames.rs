@@ -11,7 +11,7 @@
 //! 3. The host runs the same frames through the firmware's servo loop in `f32`: that model,
 //!    `Config::high` at the start posture,
 //!    every controller 1-8 at `M = 3` and `M = 6`, each in a fresh `ServoLoop` engaged on the
-//!    first frame. Their torques are what the firmware must reproduce (relative 1e-4).
+//!    first frame. Their torques are what the firmware must reproduce, bit for bit.
 //!
 //! `cargo run -p taskspace-tests --bin gen-firmware-frames` rewrites the file (`--check`: exit 1 if
 //! it is stale instead); the unit test below fails while the committed file is stale, e.g.
@@ -30,7 +30,7 @@ use taskspace_sim::runner::run::{run, Record, RunSpec};
 use taskspace_sim::runner::tasks::{plane, task};
 
 /// Frames in the image.
-const FRAMES: usize = 16;
+const FRAMES: usize = 12;
 /// First recorded tick: 1 s settling + 2 s into the 4 s-period figure 8 (its ramp cycle, the
 /// arm well in motion) at 500 Hz.
 const FIRST_TICK: usize = 1500;
