@@ -34,6 +34,9 @@ commands:
   sim --controller N --task K  one run, CSV log and plot
   faults [flags]               fault injection scenarios: results/faults.md
   compliance [flags]           push during the slow figure 8, per controller
+                               sim, paper, compliance, faults on an arm of your own:
+                               --robot URDF|JSON --ee FRAME [--actuators electric|hydraulic]
+                               [--start DEG,...]
   identify [--seed S] [--out DIR]
                                excitation, OLS / virtual / log-Cholesky fits on the emulated
                                arm: results/identified/*.json, results/identification.md
