@@ -31,18 +31,6 @@ use taskspace_sim::runner::run::{run, Record, RunResult, RunSpec, TickRow};
 use taskspace_sim::runner::tasks::{task, Gains, Task as RsTask};
 use taskspace_sim::runner::trajectory::Plane;
 
-/// The emulator configuration with the ideal-case switches.
-fn config(noiseless: bool, frictionless: bool) -> SimConfig<BUILTIN_N> {
-    let mut cfg = SimConfig::builtin();
-    if noiseless {
-        cfg = cfg.noiseless();
-    }
-    if frictionless {
-        cfg = cfg.frictionless();
-    }
-    cfg
-}
-
 fn resolved(
     model: &str,
     arm: &Arm<BUILTIN_N>,
@@ -119,7 +107,7 @@ pub fn simulate<'py>(
     let controller = controller_number(controller)?;
     let r = py
         .detach(|| {
-            let cfg = config(noiseless, frictionless);
+            let cfg = SimConfig::builtin().ideal(noiseless, frictionless);
             let arm = Arm::builtin(&cfg)?;
             let spec = RunSpec {
                 controller,
@@ -174,7 +162,7 @@ pub fn paper<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (tables, csv, results) = py
         .detach(|| -> Result<_, String> {
-            let cfg = config(noiseless, frictionless);
+            let cfg = SimConfig::builtin().ideal(noiseless, frictionless);
             let arm = Arm::builtin(&cfg)?;
             let choice = parse_model(model)?;
             let resolved_model = resolved(model, &arm, &out)?;
@@ -219,7 +207,7 @@ pub struct Task {
 impl Task {
     #[new]
     fn new(number: u8) -> PyResult<Self> {
-        let cfg = config(false, false);
+        let cfg = SimConfig::builtin();
         let t = task(number, &cfg).ok_or_else(|| value_error(format!("no task {number} (1-8)")))?;
         Ok(Self { task: t, settle_time: cfg.settle_time })
     }

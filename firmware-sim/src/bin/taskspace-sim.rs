@@ -25,18 +25,6 @@ use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
 use taskspace_sim::runner::tasks::{task, ALL};
 
-/// The documented configuration, with the ideal-case switches applied.
-fn config(noiseless: bool, frictionless: bool) -> SimConfig<BUILTIN_N> {
-    let mut cfg = SimConfig::builtin();
-    if noiseless {
-        cfg = cfg.noiseless();
-    }
-    if frictionless {
-        cfg = cfg.frictionless();
-    }
-    cfg
-}
-
 /// The controllers' model for runs on `arm` (notes printed).
 fn resolved(
     choice: &ModelChoice,
@@ -51,7 +39,7 @@ fn resolved(
 }
 
 fn sim(o: &SimOptions) -> Result<(), String> {
-    let cfg = config(o.noiseless, o.frictionless);
+    let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
     let arm = Arm::builtin(&cfg)?;
     let model = resolved(&o.model, &arm, &o.out)?;
     sim_on(o, &cfg, &arm, &model)
@@ -114,7 +102,7 @@ fn sim_on<const N: usize>(
 fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
     identify::prepare_out(&o.out)?;
     let started = Instant::now();
-    let cfg = config(o.noiseless, o.frictionless);
+    let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
     let arm = Arm::builtin(&cfg)?;
     let protocol = if o.quick { Protocol::quick(o.seed) } else { Protocol::standard(o.seed) };
     let ident = identify::identify(&protocol, &cfg, &arm)?;
@@ -144,7 +132,7 @@ fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
 /// `paper`), whatever the output folder.
 fn sweep_cmd(o: &SweepOptions) -> Result<(), String> {
     let started = Instant::now();
-    let cfg = config(o.noiseless, o.frictionless);
+    let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
     let arm = Arm::builtin(&cfg)?;
     let model = resolved(&o.model, &arm, &default_out())?;
     let out = sweep(o, &model, &cfg, &arm)?;
@@ -188,7 +176,7 @@ fn main() -> ExitCode {
         }
         Command::Sim(o) => sim(&o),
         Command::Faults(o) => {
-            let cfg = config(false, false);
+            let cfg = SimConfig::builtin();
             Arm::builtin(&cfg).and_then(|a| faults::main(&o, &cfg, &a))
         }
         Command::Identify(o) => identify_cmd(&o),
@@ -201,7 +189,7 @@ fn main() -> ExitCode {
         }),
         Command::Paper(o) => {
             let started = Instant::now();
-            let cfg = config(o.noiseless, o.frictionless);
+            let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
             Arm::builtin(&cfg)
                 .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
                 .and_then(|(m, a)| paper(&o, &m, &cfg, &a))
@@ -218,7 +206,7 @@ fn main() -> ExitCode {
                 })
         }
         Command::Compliance(o) => {
-            let cfg = config(o.noiseless, o.frictionless);
+            let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
             Arm::builtin(&cfg)
                 .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
                 .and_then(|(m, a)| compliance(&o, &m, &cfg, &a))

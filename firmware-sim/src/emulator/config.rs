@@ -128,6 +128,16 @@ impl<const N: usize> SimConfig<N> {
         self
     }
 
+    /// The ideal-case switches of the command line: without noise, without friction.
+    pub fn ideal(self, noiseless: bool, frictionless: bool) -> Self {
+        let cfg = if noiseless { self.noiseless() } else { self };
+        if frictionless {
+            cfg.frictionless()
+        } else {
+            cfg
+        }
+    }
+
     /// The same configuration without sensor noise or quantisation.
     pub fn noiseless(mut self) -> Self {
         self.sensors.resolution = 0.0;
