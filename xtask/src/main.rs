@@ -8,7 +8,7 @@
 //! - `paper`, `sim`, `compliance`, `identify`, `sweep`: the benchmark experiment, single runs,
 //!   the push experiment, the identification of the arm's parameters and the sensitivity
 //!   sweeps (`taskspace-sim` of `firmware-sim`).
-//! - `bench dynamics|controllers|sweep`: timing harnesses of the `tests` package.
+//! - `bench dynamics|controllers|sweep|plant`: timing harnesses of the `tests` package.
 //! - `codegen-model`: const Rust model from a URDF (`rbd-model` of `rbd-dynamics`).
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
@@ -43,8 +43,9 @@ commands:
   sweep [--preset robustness | --axis NAME=VALUES ...] [--shard K/N] | --merge DIR
                                grids of model error, payload, noise, gains, bandwidth:
                                results/sweep/<name>/{runs.csv,report.md,*.png}
-  bench dynamics|controllers|sweep
-                               timing harnesses (median ns per call; sweep: runs/s)
+  bench dynamics|controllers|sweep|plant
+                               timing harnesses (median ns per call; plant: per emulator
+                               step; sweep: runs/s)
   codegen-model --urdf FILE --ee FRAME [--name NAME] [--out FILE]
                                const Rust model for firmware
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
@@ -89,9 +90,9 @@ fn main() -> ExitCode {
 
 fn bench(args: &[String]) -> Result<(), String> {
     match args {
-        [which] if ["dynamics", "controllers", "sweep"].contains(&which.as_str()) => {
+        [which] if ["dynamics", "controllers", "sweep", "plant"].contains(&which.as_str()) => {
             cargo::cargo(&["bench", "--quiet", "-p", "taskspace-tests", "--bench", which])
         }
-        _ => Err("usage: cargo xtask bench dynamics|controllers|sweep".into()),
+        _ => Err("usage: cargo xtask bench dynamics|controllers|sweep|plant".into()),
     }
 }

@@ -1,0 +1,98 @@
+//! Timing of one emulator step, in the format of the MuJoCo anchor benchmark: one line
+//! `<robot>.<name> <median ns per step>` each. Run: `cargo bench -p taskspace-tests --bench
+//! plant` (or `cargo xtask bench plant`).
+//!
+//! - `plant_step`: what `taskspace-sim` does per plant substep: the actuators' torque loops,
+//!   friction, end stops, ABA and semi-implicit Euler (`Plant::step`).
+//! - `plant_rigid`: the rigid body alone, ABA and semi-implicit Euler at a given joint torque
+//!   (`Plant::step_applied` without friction or stops): the work of MuJoCo's `step_euler` on
+//!   a model without contacts, limits or actuator dynamics.
+//!
+//! Arms: the built-in arm with its hydraulic drives, and the Panda of `tests/fixtures` with
+//! the electric preset at its ready posture (0, -45, 0, -135, 0, 90, 45 deg). The command
+//! is the torque that holds the start posture plus a ±2 N m sweep per joint, so the arm
+//! moves as in an experiment; the step is the simulator's plant step (0.25 ms). Timing
+//! parameters and `BENCH_FILTER` in `harness`. Pin to a core from outside, as the anchor's
+//! `run.sh` does.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+mod harness;
+
+use harness::{Rng, Timer};
+use nalgebra::SVector;
+use rbd_dynamics::{rnea, Data};
+use std::hint::black_box;
+use std::path::Path;
+use taskspace_sim::arm::file::load_robot;
+use taskspace_sim::arm::setup::{build, Drives};
+use taskspace_sim::emulator::arm::Arm;
+use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::plant::{FrictionParams, Plant};
+
+const N: usize = 7;
+const PANDA_READY_DEG: &str = "0,-45,0,-135,0,90,45";
+
+/// The built-in arm's plant as the simulator builds it.
+fn builtin() -> Plant<N> {
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg).expect("built-in arm");
+    let mut plant =
+        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    plant.stops = Some(arm.stops);
+    plant
+}
+
+/// The Panda with the electric preset, as `--robot panda.urdf --actuators electric` builds it.
+fn panda() -> Plant<N> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/panda.urdf");
+    let robot = load_robot(&path, Some("panda_hand_tcp")).expect("panda").to_fixed::<N>();
+    let own = build(robot.expect("7 joints"), Some(PANDA_READY_DEG), Drives::Electric, &[], &[])
+        .expect("panda arm");
+    let mut cfg = SimConfig::for_arm(&own.robot.spec, own.q0.into());
+    cfg.actuators = own.electric_actuators().expect("electric preset");
+    cfg.friction = own.electric_friction().expect("electric preset");
+    let arm = Arm::new(own.robot, &cfg).expect("panda arm");
+    let mut plant =
+        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    plant.stops = Some(arm.stops);
+    plant
+}
+
+/// 1024 commands: the holding torque at the start posture plus a uniform ±2 N m per joint.
+fn commands(plant: &Plant<N>) -> Vec<[f64; N]> {
+    let g = *rnea::gravity(&plant.model, &mut Data::new(), &plant.q);
+    let mut rng = Rng::new(7);
+    (0..1024).map(|_| core::array::from_fn(|i| g[i] + rng.uniform(-2.0, 2.0))).collect()
+}
+
+fn bench(timer: &Timer, robot: &str, start: &Plant<N>) {
+    let cmds = commands(start);
+    let mut plant = start.clone();
+    timer.run(&format!("{robot}.plant_step"), &cmds, |c| {
+        plant.step(c);
+        black_box(&plant.q);
+    });
+    assert!(plant.q.iter().chain(&plant.qd).all(|x| x.is_finite()), "{robot}: state diverged");
+
+    let mut rigid = start.clone();
+    rigid.friction = [FrictionParams::none(); N];
+    rigid.stops = None;
+    let taus: Vec<SVector<f64, N>> = cmds.iter().map(|c| SVector::from(*c)).collect();
+    timer.run(&format!("{robot}.plant_rigid"), &taus, |t| {
+        rigid.step_applied(t);
+        black_box(&rigid.q);
+    });
+    assert!(rigid.q.iter().chain(&rigid.qd).all(|x| x.is_finite()), "{robot}: state diverged");
+}
+
+fn main() {
+    let timer = Timer::from_env();
+    let arms = [("sarcos", builtin()), ("panda", panda())];
+    println!(
+        "# taskspace-sim plant, median ns per step of {} repeats x {} steps; dt {} s",
+        timer.repeats, timer.iters, arms[0].1.dt
+    );
+    for (robot, plant) in &arms {
+        bench(&timer, robot, plant);
+    }
+}
