@@ -36,8 +36,7 @@ const PANDA_READY_DEG: &str = "0,-45,0,-135,0,90,45";
 fn builtin() -> Plant<N> {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).expect("built-in arm");
-    let mut plant =
-        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);
     plant
 }
@@ -52,8 +51,7 @@ fn panda() -> Plant<N> {
     cfg.actuators = own.electric_actuators().expect("electric preset");
     cfg.friction = own.electric_friction().expect("electric preset");
     let arm = Arm::new(own.robot, &cfg).expect("panda arm");
-    let mut plant =
-        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);
     plant
 }
