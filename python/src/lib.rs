@@ -13,6 +13,7 @@ mod controller;
 mod desired;
 mod errors;
 mod model;
+mod run;
 mod sim;
 
 use pyo3::prelude::*;
@@ -25,8 +26,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::Task>()?;
     m.add_class::<sim::TaskPath>()?;
     m.add_function(wrap_pyfunction!(controller::default_config, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::paper, m)?)?;
+    m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(run::paper, m)?)?;
     m.add_function(wrap_pyfunction!(sim::rollout, m)?)?;
     m.add("LoadError", m.py().get_type::<errors::LoadError>())?;
     m.add("ConfigError", m.py().get_type::<errors::ConfigError>())?;

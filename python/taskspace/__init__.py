@@ -10,7 +10,9 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
   the bits.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
-  (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL.
+  (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL and run on the
+  built-in arm or, with ``robot=PATH, ee=FRAME`` (and ``actuators``, ``start``, as the
+  command line's ``--robot``), on a 6- or 7-joint arm of one's own.
 
 Conventions: SI units; Jacobians and ``jdot_qd`` rows ``[linear; angular]`` in world axes
 at the end-effector origin; quaternions ``[w, x, y, z]``. Errors are :class:`ValueError`

@@ -5,9 +5,10 @@ import os
 import threading
 
 import numpy as np
+import pytest
 
 import taskspace as ts
-from conftest import REPO, report
+from conftest import FIXTURES, PANDA, REPO, report
 
 RUN = dict(task=1, seed=2, max_time=5.0)
 
@@ -65,6 +66,41 @@ def test_paper_reproduces_the_committed_tables(ident_out):
     assert len(out["runs"]) == 8 * 8 * 3
     assert out["runs_csv"] == committed_csv
     assert out["tables"] == committed
+
+
+def test_paper_on_the_panda_reproduces_its_committed_tables():
+    urdf, ee = PANDA
+    out = ts.paper(tasks=[1, 7], robot=urdf, ee=ee, jobs=2)
+    folder = os.path.join(REPO, "results", "arms", "panda")
+    committed = open(os.path.join(folder, "tables.md")).read()
+    committed_csv = open(os.path.join(folder, "runs.csv")).read()
+    assert len(out["runs"]) == 8 * 2 * 3
+    assert out["runs_csv"] == committed_csv
+    assert out["tables"] == committed
+
+
+def test_simulate_on_a_six_joint_arm():
+    urdf = os.path.join(FIXTURES, "testarm6.urdf")
+    r = ts.simulate(5, 7, robot=urdf, ee="tool", noiseless=True, frictionless=True, max_time=3.0)
+    assert r["q"].shape == (len(r["t"]), 6) and r["tau_cmd"].shape[1] == 6
+    assert r["diverged"] is None and r["rms_position"] < 0.01
+    assert r["rms_orientation"] is not None
+
+
+def test_robot_arguments_are_checked():
+    urdf, ee = PANDA
+    with pytest.raises(ts.LoadError, match="missing.urdf"):
+        ts.simulate(5, 1, robot=os.path.join(FIXTURES, "missing.urdf"), ee=ee)
+    with pytest.raises(ts.LoadError, match="nope"):
+        ts.simulate(5, 1, robot=urdf, ee="nope")
+    with pytest.raises(ValueError, match="--actuators pneumatic"):
+        ts.simulate(5, 1, robot=urdf, ee=ee, actuators="pneumatic")
+    with pytest.raises(ValueError, match="built-in arm"):
+        ts.simulate(5, 1, ee=ee)
+    with pytest.raises(ValueError, match="identification"):
+        ts.simulate(5, 1, robot=urdf, ee=ee, model="identified:ols")
+    with pytest.raises(ValueError, match="start"):
+        ts.simulate(5, 1, robot=urdf, ee=ee, start="0,0,0")
 
 
 def test_task_references():

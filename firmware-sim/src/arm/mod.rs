@@ -9,9 +9,11 @@
 //! | [`place`] | where the task plane goes and how large the patterns are |
 //! | [`start`] | the start posture: `--start` in degrees, or the automatic choice |
 //! | [`setup`] | all of it together, and the check of the tasks to run |
+//! | [`ready`] | the configuration and the emulated arm for one command |
 pub mod electric;
 pub mod file;
 pub mod place;
 pub mod reach;
+pub mod ready;
 pub mod setup;
 pub mod start;

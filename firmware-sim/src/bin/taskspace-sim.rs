@@ -10,7 +10,7 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 use taskspace_sim::arm::file::{load_robot, tag};
-use taskspace_sim::arm::setup::{build, TaskShape};
+use taskspace_sim::arm::ready::{ready, Ready};
 use taskspace_sim::cli::own_arm;
 use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
 use taskspace_sim::emulator::arm::Arm;
@@ -18,12 +18,11 @@ use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
 use taskspace_sim::experiments::compliance::compliance;
 use taskspace_sim::experiments::faults;
 use taskspace_sim::experiments::identify::{self, controllers, Protocol};
-use taskspace_sim::experiments::models::{resolve, ControllerModel, ModelChoice};
+use taskspace_sim::experiments::models::{resolve, resolve_own, ControllerModel, ModelChoice};
 use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
-use taskspace_sim::runner::tasks::{task, ALL};
 
 /// The controllers' model for runs on `arm` (notes printed).
 fn resolved(
@@ -267,54 +266,22 @@ fn own_n<const N: usize>(
     cmd: Command,
 ) -> Result<(), String> {
     let robot = desc.to_fixed::<N>().map_err(|e| e.to_string())?;
-    let sizes = SimConfig::for_arm(&robot.spec, [0.0; N]);
-    let shape = |n: &u8| task(*n, &sizes).map(|t| (t.number, t.name, t.pattern, t.orientation));
-    let all: Vec<TaskShape<'_>> = ALL.iter().filter_map(shape).collect();
-    let run: Vec<TaskShape<'_>> = tasks_of(&cmd).iter().filter_map(shape).collect();
-    let own = build(robot.clone(), flags.start.as_deref(), flags.drives, &run, &all)?;
     let (noiseless, frictionless) = match &cmd {
         Command::Sim(o) => (o.noiseless, o.frictionless),
         Command::Paper(o) => (o.noiseless, o.frictionless),
         Command::Compliance(o) => (o.noiseless, o.frictionless),
         _ => (false, false),
     };
-    let mut cfg = SimConfig::for_arm(&robot.spec, own.q0.into());
-    cfg.figure8_size *= own.scale;
-    cfg.stroke_length *= own.scale;
-    if let (Some(a), Some(f)) = (own.electric_actuators(), own.electric_friction()) {
-        cfg.actuators = a;
-        cfg.friction = f;
-    }
-    if noiseless {
-        cfg = cfg.noiseless();
-    }
-    if frictionless {
-        cfg = cfg.frictionless();
-    }
-    let arm = Arm::new(robot, &cfg)?;
-    println!(
-        "arm {} ({N} joints, {} drives), start posture{} {:?} deg, pattern scale {:.3}",
-        arm.desc.name,
-        if own.electric.is_some() { "electric" } else { "hydraulic" },
-        if own.start_given { "" } else { " (automatic)" },
-        own.q0.iter().map(|q| (q.to_degrees() * 10.0).round() / 10.0).collect::<Vec<_>>(),
-        own.scale
-    );
-    let model = |choice: &ModelChoice| match choice {
-        ModelChoice::True => Ok(ControllerModel::truth(&arm)),
-        ModelChoice::Perturbed { fraction, seed } => {
-            Ok(ControllerModel::perturbed(&arm, *fraction, *seed))
-        }
-        other => Err(format!(
-            "--model {}: an arm of one's own takes true or perturbed:F (identification on it \
-             is not available)",
-            other.label()
-        )),
-    };
+    let start = flags.start.as_deref();
+    let tasks = tasks_of(&cmd);
+    let own = ready(robot, start, flags.drives, &tasks, noiseless, frictionless)?;
+    println!("{}", own.summary());
+    let Ready { cfg, arm, .. } = &own;
+    let model = |choice: &ModelChoice| resolve_own(choice, arm);
     match cmd {
-        Command::Sim(o) => sim_on(&o, &cfg, &arm, &model(&o.model)?),
+        Command::Sim(o) => sim_on(&o, cfg, arm, &model(&o.model)?),
         Command::Paper(o) => {
-            let out = paper(&o, &model(&o.model)?, &cfg, &arm)?;
+            let out = paper(&o, &model(&o.model)?, cfg, arm)?;
             println!("{}", out.tables);
             for f in &out.files {
                 println!("wrote {}", f.display());
@@ -322,7 +289,7 @@ fn own_n<const N: usize>(
             Ok(())
         }
         Command::Compliance(o) => {
-            let (_, md) = compliance(&o, &model(&o.model)?, &cfg, &arm)?;
+            let (_, md) = compliance(&o, &model(&o.model)?, cfg, arm)?;
             std::fs::create_dir_all(&o.out)
                 .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
             let p = o.out.join("compliance.md");
@@ -331,7 +298,7 @@ fn own_n<const N: usize>(
             println!("wrote {}", p.display());
             Ok(())
         }
-        Command::Faults(o) => faults::main(&o, &cfg, &arm),
+        Command::Faults(o) => faults::main(&o, cfg, arm),
         _ => Err(format!("--robot is taken by {}", own_arm::COMMANDS.join(", "))),
     }
 }

@@ -149,3 +149,22 @@ pub fn resolve(
     notes.extend(consistency_note(&label, &loaded));
     Ok((ControllerModel { label, model: loaded.model }, notes))
 }
+
+/// Resolves `choice` for runs on an arm of one's own: the true or a perturbed model
+/// (identification on such an arm is not available).
+pub fn resolve_own<const N: usize>(
+    choice: &ModelChoice,
+    arm: &Arm<N>,
+) -> Result<ControllerModel<N>, String> {
+    match choice {
+        ModelChoice::True => Ok(ControllerModel::truth(arm)),
+        ModelChoice::Perturbed { fraction, seed } => {
+            Ok(ControllerModel::perturbed(arm, *fraction, *seed))
+        }
+        other => Err(format!(
+            "--model {}: an arm of one's own takes true or perturbed:F (identification on it \
+             is not available)",
+            other.label()
+        )),
+    }
+}
