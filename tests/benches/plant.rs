@@ -11,7 +11,9 @@
 //! Arms: the built-in arm with its hydraulic drives, and the Panda of `tests/fixtures` with
 //! the electric preset at its ready posture (0, -45, 0, -135, 0, 90, 45 deg). The command
 //! is the torque that holds the start posture plus a ±2 N m sweep per joint, so the arm
-//! moves as in an experiment; the step is the simulator's plant step (0.25 ms). Timing
+//! moves as in an experiment; the step is the simulator's plant step (0.25 ms). As in the
+//! anchor, the arm is put back at rest at the start posture every [`RESET_EVERY`] steps (1 s),
+//! so that a long run cannot wind the free rigid body up to unbounded speeds. Timing
 //! parameters and `BENCH_FILTER` in `harness`. Pin to a core from outside, as the anchor's
 //! `run.sh` does.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
@@ -31,6 +33,8 @@ use taskspace_sim::emulator::plant::{FrictionParams, Plant};
 
 const N: usize = 7;
 const PANDA_READY_DEG: &str = "0,-45,0,-135,0,90,45";
+/// Steps between resets to the start state (1 s of plant time).
+const RESET_EVERY: usize = 4000;
 
 /// The built-in arm's plant as the simulator builds it.
 fn builtin() -> Plant<N> {
@@ -65,18 +69,27 @@ fn commands(plant: &Plant<N>) -> Vec<[f64; N]> {
 
 fn bench(timer: &Timer, robot: &str, start: &Plant<N>) {
     let cmds = commands(start);
-    let mut plant = start.clone();
+    let (mut plant, mut k) = (start.clone(), 0);
     timer.run(&format!("{robot}.plant_step"), &cmds, |c| {
+        k += 1;
+        if k % RESET_EVERY == 0 {
+            plant.clone_from(start);
+        }
         plant.step(c);
         black_box(&plant.q);
     });
     assert!(plant.q.iter().chain(&plant.qd).all(|x| x.is_finite()), "{robot}: state diverged");
 
-    let mut rigid = start.clone();
-    rigid.friction = [FrictionParams::none(); N];
-    rigid.stops = None;
+    let mut bare = start.clone();
+    bare.friction = [FrictionParams::none(); N];
+    bare.stops = None;
+    let (mut rigid, mut k) = (bare.clone(), 0);
     let taus: Vec<SVector<f64, N>> = cmds.iter().map(|c| SVector::from(*c)).collect();
     timer.run(&format!("{robot}.plant_rigid"), &taus, |t| {
+        k += 1;
+        if k % RESET_EVERY == 0 {
+            rigid.clone_from(&bare);
+        }
         rigid.step_applied(t);
         black_box(&rigid.q);
     });
