@@ -12,22 +12,52 @@
 //! stack image=5678 init=1234
 //! result ok
 //! ```
-use crate::replay::{self, Servo};
+use crate::replay::{self, Servo, N};
+use crate::single::Only;
 use crate::{frames, report::Out, stack};
 use core::mem::MaybeUninit;
 use cortex_m_semihosting::debug;
+use taskspace_servo::ServoLoop;
 
 /// Runs and reports every case at task dimension `M`; whether all torques matched the
 /// host's and every tick ran the control law.
 pub fn run<const M: usize>(slot: &mut MaybeUninit<Servo<M>>) -> bool {
+    let init = header(M);
+    report(init, &replay::run_all::<M>(&frames::MODEL, slot))
+}
+
+/// Runs and reports controller `C` alone at task dimension `M` (the single-controller
+/// image: no other law, no dynamics-only case).
+pub fn run_single<const C: u8, const M: usize>(
+    slot: &mut MaybeUninit<ServoLoop<f32, N, Only<C, M>>>,
+) -> bool {
+    let init = header(M);
+    let model = &frames::MODEL;
+    let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1));
+    let law = || replay::controller::<M>(model, Only::<C, M>::KIND).map(Only);
+    let case = match host {
+        Some(host) => replay::run_case::<_, M>(slot, model, C, law, host).0,
+        None => replay::CaseResult { controller: C, m: M as u8, ..Default::default() },
+    };
+    report(init, &[case])
+}
+
+/// The first line; the stack the image used before its first case.
+#[inline(always)]
+fn header(m: usize) -> usize {
     let mut out = Out::new();
-    out.str("taskspace-firmware").kv("m", M as u32).kv("frames", frames::FRAMES as u32);
+    out.str("taskspace-firmware").kv("m", m as u32).kv("frames", frames::FRAMES as u32);
     out.kv("tolerance_e9", (replay::TOLERANCE * 1e9) as u32).str("\n");
-    let init = stack::top() - stack::deepest(stack::top());
-    let cases = replay::run_all::<M>(&frames::MODEL, slot);
+    stack::top() - stack::deepest(stack::top())
+}
+
+/// One line per case, the stack summary and the verdict; whether every case passed.
+#[inline(always)]
+fn report(init: usize, cases: &[replay::CaseResult]) -> bool {
+    let mut out = Out::new();
     let mut ok = true;
     let mut deepest = stack::top();
-    for c in &cases {
+    for c in cases {
         if c.ticks > 0 {
             deepest = deepest.min(c.deepest as usize);
         }

@@ -7,6 +7,7 @@
 //! | [`app`] | one image's run: every case, one line each, the verdict |
 //! | [`frames`] | generated: sensor frames, desired states, the host's `f32` torques |
 //! | [`replay`] | the HAL implementations, one case (controller, `M`) through a `ServoLoop` |
+//! | [`single`] | one controller fixed at compile time (the single-controller image) |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |
 //! | [`report`] | integer-only text output over semihosting |
@@ -15,7 +16,8 @@
 //!
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
-//! would carry every controller twice). With the `panic-never` feature the images link
+//! would carry every controller twice); `taskspace-firmware-c5-m6`, controller 5 alone at
+//! `M = 6`, shows what one law costs. With the `panic-never` feature the images link
 //! against a panic handler that does not exist, so the link fails if any panic path is
 //! reachable anywhere in them; `cargo xtask firmware` builds them that way. Without it a
 //! panic prints `result panic` and exits non-zero.
@@ -29,6 +31,7 @@ pub mod link;
 pub mod probe;
 pub mod replay;
 pub mod report;
+pub mod single;
 pub mod stack;
 pub mod uart;
 

@@ -15,7 +15,7 @@ use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{state::compute_all, Data, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
-use taskspace_servo::{ServoConfig, ServoLoop, TickReport};
+use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 /// Joints of the built-in arm.
 pub const N: usize = 7;
@@ -110,28 +110,42 @@ pub fn exact(tau: &[f32; N], host: &[f32; N]) -> bool {
 
 /// One servo tick, kept out of line so that its stack frame is measured.
 #[inline(never)]
-fn tick<const M: usize>(
-    servo: &mut Servo<M>,
+fn tick<L: ControlLaw<f32, N, Reference = Desired<f32>>>(
+    servo: &mut ServoLoop<f32, N, L>,
     sensors: &mut Replay,
     act: &mut Capture,
     desired: &Desired<f32>,
-) -> TickReport<Status, N> {
+) -> TickReport<L::Status, N> {
     servo.tick(sensors, act, desired)
 }
 
-/// Runs controller `kind` at task dimension `M` over every frame, comparing with `host`;
-/// returns the result and the loop it built in `slot`. Out of line, so that the setup
-/// temporaries of one case at a time occupy the stack.
-#[inline(never)]
-pub fn run_case<'a, const M: usize>(
-    slot: &'a mut MaybeUninit<Servo<M>>,
+/// Controller `kind` at task dimension `M` as the host generator built it: `Config::high`
+/// at the rest posture; `None` if the configuration is refused.
+pub fn controller<const M: usize>(
     model: &Model<f32, N>,
     kind: ControllerKind,
-    host: &[[f32; N]; frames::FRAMES],
-) -> (CaseResult, Option<&'a mut Servo<M>>) {
-    let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
+) -> Option<TaskController<f32, N, M>> {
     let q_rest = SVector::from(frames::Q_REST);
-    let Ok(law) = TaskController::<f32, N, M>::new(kind, Config::high(model, &q_rest)) else {
+    TaskController::<f32, N, M>::new(kind, Config::high(model, &q_rest)).ok()
+}
+
+/// Runs the law `make` builds (controller `number` at task dimension `M`) over every frame,
+/// comparing with `host`; returns the result and the loop it built in `slot`. Out of line,
+/// so that the setup temporaries of one case at a time occupy the stack (and the law is
+/// built there, not moved in).
+#[inline(never)]
+pub fn run_case<'a, L, const M: usize>(
+    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L>>,
+    model: &Model<f32, N>,
+    number: u8,
+    make: impl FnOnce() -> Option<L>,
+    host: &[[f32; N]; frames::FRAMES],
+) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L>>)
+where
+    L: ControlLaw<f32, N, Reference = Desired<f32>, Status = Status>,
+{
+    let mut res = CaseResult { controller: number, m: M as u8, ..CaseResult::default() };
+    let Some(law) = make() else {
         return (res, None);
     };
     let config = ServoConfig {
@@ -151,7 +165,7 @@ pub fn run_case<'a, const M: usize>(
         probe::probe_start();
         let report = tick(servo, &mut sensors, &mut act, &d);
         probe::probe_stop();
-        let status = report.law.unwrap_or(Status::MODEL_FAULT);
+        let status: Status = report.law.unwrap_or(Status::MODEL_FAULT);
         res.status |= status.bits();
         res.healthy &= !status.is_safe_torque();
         let e = rel_diff(&act.0, expected);
@@ -210,7 +224,7 @@ fn dynamics(
 pub const CASES: usize = 9;
 
 /// The host's torques for task dimension `M` (none for other `M`).
-fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
+pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3),
         6 => Some(&frames::TAU_M6),
@@ -229,7 +243,8 @@ pub fn run_all<const M: usize>(
     let (laws, dyn_case) = out.split_at_mut(8);
     let mut last = None;
     for ((r, kind), host) in laws.iter_mut().zip(ControllerKind::ALL).zip(host) {
-        (*r, last) = run_case::<M>(slot, model, kind, host);
+        let law = || controller::<M>(model, kind);
+        (*r, last) = run_case::<_, M>(slot, model, kind.number(), law, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
         let (model, data) = servo.model_and_workspace();

@@ -4,28 +4,24 @@
 //!
 //! Steps: (1) `cargo build --release --features panic-never`: the two images, one per task
 //! dimension (`taskspace-firmware-m3`, `taskspace-firmware-m6`, each with all eight controllers),
+//! and the single-controller image `taskspace-firmware-c5-m6` (controller 5 at `M = 6`),
 //! linked against a panic handler that does not exist, so the build fails if any panic
-//! path is reachable in either; (2) `tools/qemu-insn/count.sh` runs each image: its
+//! path is reachable in any; (2) `tools/qemu-insn/count.sh` runs each image: its
 //! semihosting output says per case (controller) whether the torques matched the host's
 //! and how much stack a tick took, the plugin prints one count per tick between
 //! `probe_start` and `probe_stop`; (3) `arm-none-eabi-size -A` gives each image's sections.
 //! Errors: a build or link failure, a torque mismatch (an image exits non-zero), a failed
-//! run. With `--strict` also the budgets (controller 5 at `M = 6` <= 15,000 instructions,
-//! tick stack <= 4 KiB, flash <= 64 KiB per image, no software double-precision routine
-//! linked, from `arm-none-eabi-nm`); without, they are reported as PASS/FAIL.
+//! run. With `--strict` also the enforced budgets of [`crate::firmware_budgets`] (where the
+//! limits and targets are, as data); without, they are reported as PASS/FAIL.
 use crate::cargo::root;
+use crate::firmware_budgets::{self as budgets, Measured};
 use std::path::Path;
 use std::process::Command;
 
 /// Host tools the command needs (Debian: qemu-system-arm, binutils-arm-none-eabi, gcc).
 pub const TOOLS: [&str; 4] = ["qemu-system-arm", "arm-none-eabi-nm", "arm-none-eabi-size", "gcc"];
-/// The images, by task dimension.
-const IMAGES: [u64; 2] = [3, 6];
-/// Budgets.
-const MAX_INSNS_C5_M6: u64 = 15_000;
-const GOAL_INSNS_C5_M6: u64 = 8_000;
-const MAX_STACK: u64 = 4096;
-const MAX_FLASH: u64 = 65_536;
+/// The images: binary suffix, task dimension, whether it holds one controller only.
+const IMAGES: [(&str, u64, bool); 3] = [("m3", 3, false), ("m6", 6, false), ("c5-m6", 6, true)];
 
 /// Whether `tool` runs (found on `PATH`).
 pub fn have(tool: &str) -> bool {
@@ -256,48 +252,54 @@ fn controller_name(n: u64) -> &'static str {
 /// One image's run and sections.
 #[derive(Debug, Default, PartialEq)]
 struct Image {
+    /// Whether it holds one controller only.
+    single: bool,
     run: Run,
     sizes: Sizes,
     /// Software double-precision routines linked into the image (see [`soft_double`]).
     soft_double: Vec<String>,
 }
 
-/// The controller cases of every image, in table order (m = 3, then m = 6).
+impl Image {
+    fn label(&self) -> String {
+        match (self.single, self.run.cases.first()) {
+            (true, Some(c)) => format!("c{}, m = {}", c.controller, self.run.m),
+            _ => format!("m = {}", self.run.m),
+        }
+    }
+}
+
+/// The controller cases of the eight-controller images, in table order (m = 3, then m = 6).
 fn laws(images: &[Image]) -> impl Iterator<Item = &Case> {
+    images
+        .iter()
+        .filter(|i| !i.single)
+        .flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
+}
+
+/// The controller cases of every image (the host comparison covers them all).
+fn all_laws(images: &[Image]) -> impl Iterator<Item = &Case> {
     images.iter().flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
 }
 
-/// The budget checks: (what, measured, limit, pass).
-fn checks(images: &[Image]) -> Vec<(String, u64, u64, bool)> {
+/// What the budgets read, from the images' runs and sections.
+fn measured(images: &[Image]) -> Measured {
     let c5 = laws(images).find(|c| c.controller == 5 && c.m == 6).map_or(0, Case::max_insns);
+    let worst = laws(images)
+        .filter(|c| c.m == 6)
+        .map(|c| (c.controller, c.max_insns()))
+        .max_by_key(|w| w.1)
+        .unwrap_or_default();
     let stack = images.iter().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
-    let mut out = vec![
-        (
-            "instructions per tick, controller 5, m = 6".into(),
-            c5,
-            MAX_INSNS_C5_M6,
-            c5 <= MAX_INSNS_C5_M6,
-        ),
-        ("  goal".into(), c5, GOAL_INSNS_C5_M6, c5 < GOAL_INSNS_C5_M6),
-        ("tick stack, worst case (bytes)".into(), stack, MAX_STACK, stack <= MAX_STACK),
-    ];
-    let doubles: usize = images.iter().map(|i| i.soft_double.len()).sum();
-    out.push((
-        "software double-precision routines linked, both images".into(),
-        doubles as u64,
-        0,
-        doubles == 0,
-    ));
-    for i in images {
-        let flash = i.sizes.flash();
-        out.push((
-            format!("flash, image m = {} with all eight controllers (bytes)", i.run.m),
-            flash,
-            MAX_FLASH,
-            flash <= MAX_FLASH,
-        ));
+    let flash = |i: &Image| (i.label(), i.sizes.flash());
+    Measured {
+        insns_c5_m6: c5,
+        insns_worst_m6: worst,
+        tick_stack: stack,
+        soft_double: images.iter().map(|i| i.soft_double.len() as u64).sum(),
+        flash_each: images.iter().filter(|i| !i.single).map(flash).collect(),
+        flash_single: images.iter().find(|i| i.single).map(flash),
     }
-    out
 }
 
 fn csv(images: &[Image]) -> String {
@@ -310,10 +312,10 @@ fn csv(images: &[Image]) -> String {
 
 /// The host comparison: exact ticks (equal `f32` bits), else the largest relative difference.
 fn host_comparison(images: &[Image]) -> String {
-    let ticks: u64 = laws(images).map(|c| c.ticks).sum();
-    let inexact: u64 = laws(images).map(|c| c.inexact).sum();
-    let worst = laws(images).map(|c| c.max_rel_e9).max().unwrap_or(0);
-    let mism: u64 = laws(images).map(|c| c.mismatches).sum();
+    let ticks: u64 = all_laws(images).map(|c| c.ticks).sum();
+    let inexact: u64 = all_laws(images).map(|c| c.inexact).sum();
+    let worst = all_laws(images).map(|c| c.max_rel_e9).max().unwrap_or(0);
+    let mism: u64 = all_laws(images).map(|c| c.mismatches).sum();
     let exactness = if inexact == 0 {
         format!("bit-identical (`f32::to_bits`) at all {ticks} ticks")
     } else {
@@ -332,8 +334,9 @@ fn markdown(images: &[Image]) -> String {
         "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          Written by `cargo xtask firmware`. Two images (`firmware/`, `thumbv7em-none-eabihf`, \
          opt-level 3, fat LTO, `panic = \"abort\"`), one per task dimension m = 3 and 6, each \
-         with all eight controllers, replay recorded sensor frames through the servo loop \
-         and check the torques against the host's `f32` results. Instructions are guest \
+         with all eight controllers, and a third with controller 5 alone at m = 6, replay \
+         recorded sensor frames through the servo loop and check the torques against the \
+         host's `f32` results. Instructions are guest \
          instructions counted exactly by a QEMU TCG plugin between `probe_start` and \
          `probe_stop` around each servo tick (sensor read, velocity estimate, controller \
          tick, saturation, actuator write), the maximum over the frames; QEMU has no timing \
@@ -357,6 +360,11 @@ fn markdown(images: &[Image]) -> String {
     for c in laws(images) {
         row(&mut s, c, c.controller.to_string(), c.m.to_string());
     }
+    for i in images.iter().filter(|i| i.single) {
+        for c in &i.run.cases {
+            row(&mut s, c, c.controller.to_string(), format!("{} (image {})", c.m, i.label()));
+        }
+    }
     for i in images {
         for c in i.run.cases.iter().filter(|c| c.controller == 0) {
             row(&mut s, c, "-".into(), format!("(image m = {})", i.run.m));
@@ -368,8 +376,8 @@ fn markdown(images: &[Image]) -> String {
     for i in images {
         let z = &i.sizes;
         s.push_str(&format!(
-            "| m = {} | {} | {} | {} | {} | {} | {} | {} |\n",
-            i.run.m,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            i.label(),
             z.flash(),
             z.text,
             z.rodata,
@@ -384,7 +392,7 @@ fn markdown(images: &[Image]) -> String {
          embedded model, frames and host torques; RAM holds the servo loop (a static), the \
          stack comes on top. The whole run's stack high-water is set by the setup of each \
          case (the servo loop, some 6 KB, is built on the stack and moved into its static), \
-         not by the ticks. Both images are linked against the `panic-never` crate's panic \
+         not by the ticks. All images are linked against the `panic-never` crate's panic \
          handler, a function that does not exist: they link, so no panic path is reachable \
          anywhere in them.\n\n",
     );
@@ -395,13 +403,7 @@ fn markdown(images: &[Image]) -> String {
          FPU is single precision, so the `f32` path, tick and setup, runs on it alone.\n\n",
         if doubles.is_empty() { "none".to_string() } else { doubles.join(", ") }
     ));
-    s.push_str("| budget | measured | limit | |\n|---|---|---|---|\n");
-    for (what, got, lim, pass) in checks(images) {
-        s.push_str(&format!(
-            "| {what} | {got} | {lim} | {} |\n",
-            if pass { "PASS" } else { "FAIL" }
-        ));
-    }
+    s.push_str(&budgets::table(&budgets::checks(&measured(images))));
     s
 }
 
@@ -448,11 +450,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let bin = dir.join("target/thumbv7em-none-eabihf/release");
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();
-    for m in IMAGES {
-        let elf = bin.join(format!("taskspace-firmware-m{m}"));
-        let (image, ok) = measure(&dir, &elf)?;
+    for (name, m, single) in IMAGES {
+        let elf = bin.join(format!("taskspace-firmware-{name}"));
+        let (mut image, ok) = measure(&dir, &elf)?;
+        image.single = single;
         if !ok || image.run.m != m {
-            failed_runs.push(format!("m = {m}"));
+            failed_runs.push(name.to_string());
         }
         images.push(image);
     }
@@ -473,11 +476,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             failed_runs.join(", ")
         ));
     }
-    let failed: Vec<String> = checks(&images)
-        .into_iter()
-        .filter(|c| !c.3 && !c.0.starts_with(' '))
-        .map(|c| c.0)
-        .collect();
+    let failed = budgets::failures(&budgets::checks(&measured(&images)));
     if strict && !failed.is_empty() {
         return Err(format!("budgets exceeded: {}", failed.join("; ")));
     }
@@ -503,7 +502,7 @@ fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
     let nm = String::from_utf8_lossy(&nm.stdout);
     sizes.test_vector = test_vector_bytes(&nm);
     let ok = counted.status.success() && run.ok;
-    Ok((Image { run, sizes, soft_double: soft_double(&nm) }, ok))
+    Ok((Image { single: false, run, sizes, soft_double: soft_double(&nm) }, ok))
 }
 
 #[cfg(test)]
@@ -568,19 +567,30 @@ insncount: window 2: insns=50 est_m4_cycles=1
     }
 
     #[test]
-    fn budgets_fail_when_exceeded() {
+    fn budgets_read_the_images() {
         let run = parse(OUT, ERR).unwrap();
         let small = Sizes { text: 100, ..Sizes::default() };
-        let mut images = vec![Image { run, sizes: small, soft_double: Vec::new() }];
-        assert!(checks(&images).iter().filter(|c| !c.0.starts_with(' ')).all(|c| c.3));
-        images[0].run.cases[0].stack = 5000;
-        assert!(!checks(&images)[2].3);
+        let mut images = vec![Image { single: false, run, sizes: small, soft_double: Vec::new() }];
+        let single = Image { single: true, run: parse(OUT, ERR).unwrap(), ..Image::default() };
+        images.push(single);
+        images[1].sizes.text = 200;
+        images[1].run.cases[0].stack = 3100;
+        let m = measured(&images);
+        assert_eq!((m.insns_c5_m6, m.insns_worst_m6, m.tick_stack), (120, (5, 120), 3100));
+        assert_eq!(m.flash_each, [("m = 6".to_string(), 100)]);
+        assert_eq!(m.flash_single, Some(("c5, m = 6".to_string(), 200)));
         images[0].soft_double =
             soft_double("0000e174 00000010 t __aeabi_dmul\n00001 T __aeabi_l2f\n");
         assert_eq!(images[0].soft_double, ["__aeabi_dmul"]);
-        assert!(!checks(&images)[3].3, "software f64 is a failure");
+        assert!(
+            budgets::failures(&budgets::checks(&measured(&images)))
+                .iter()
+                .any(|f| f.starts_with("software double")),
+            "software f64 is a failure"
+        );
         images[0].sizes.text = 70_000;
-        assert!(!checks(&images)[4].3, "flash is checked per image");
-        assert!(markdown(&images).contains("| m = 6 | 70000 |"));
+        let md = markdown(&images);
+        assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");
+        assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6) | 120 |"), "{md}");
     }
 }

@@ -20,6 +20,7 @@ use std::process::ExitCode;
 
 mod cargo;
 mod firmware;
+mod firmware_budgets;
 mod pil;
 mod python;
 mod test;

@@ -207,6 +207,34 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         input: &TickInput<T, N>,
         dt: T,
     ) -> TickOutput<T, N, M> {
+        self.tick_of::<0>(model, data, input, dt)
+    }
+
+    /// [`Self::tick`] of controller `C` (SPEC number 1-8) fixed at compile time: firmware
+    /// that runs one controller calls this, so the compiler drops the other seven laws.
+    /// A controller of another kind gets an input fault (safe torque).
+    pub fn tick_fixed<const C: u8>(
+        &mut self,
+        model: &Model<T, N>,
+        data: &mut Data<T, N>,
+        input: &TickInput<T, N>,
+        dt: T,
+    ) -> TickOutput<T, N, M> {
+        const { assert!(C >= 1 && C <= 8, "controller number C must be 1-8") };
+        self.tick_of::<C>(model, data, input, dt)
+    }
+
+    /// The tick of controller `C`, or of [`Self::kind`] for `C = 0`.
+    fn tick_of<const C: u8>(
+        &mut self,
+        model: &Model<T, N>,
+        data: &mut Data<T, N>,
+        input: &TickInput<T, N>,
+        dt: T,
+    ) -> TickOutput<T, N, M> {
+        if C != 0 && C != self.kind.number() {
+            return self.fallback(model, data, input, Status::INPUT_FAULT);
+        }
         let (q, qd) = (&input.q, &input.qd);
         let finite = |v: &SVector<T, N>| v.as_slice().iter().all(|x| x.finite());
         if !(dt.finite()
@@ -225,7 +253,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             self.reset_state(q, qd);
             status |= Status::RESTARTED;
         }
-        match self.law(model, data, input, dt) {
+        match self.law::<C>(model, data, input, dt) {
             Some(LawOutput { mut tau, error, reference, damped }) if finite(&tau) => {
                 if damped {
                     status |= Status::DAMPED;
@@ -239,8 +267,8 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         }
     }
 
-    /// The control law; `None` on a model fault.
-    fn law(
+    /// The control law of controller `C` (`C = 0`: [`Self::kind`]); `None` on a model fault.
+    fn law<const C: u8>(
         &mut self,
         model: &Model<T, N>,
         data: &mut Data<T, N>,
@@ -249,7 +277,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     ) -> Option<LawOutput<T, N, M>> {
         let (q, qd) = (&input.q, &input.qd);
         compute_all(model, data, q, qd);
-        let kind = self.kind;
+        let kind = ControllerKind::from_number(C).unwrap_or(self.kind);
         let ws = &mut self.ws;
         let factor_mass = kind.inverts_mass() || self.config.mass_check == MassCheck::Always;
         if factor_mass && ws.mass.refactor(&data.M).is_err() {

@@ -217,6 +217,24 @@ fn input_faults_then_restart() {
 }
 
 #[test]
+fn tick_fixed_to_its_own_kind_is_tick_and_to_another_an_input_fault() {
+    let (model, input) = healthy_input();
+    let cfg = Config::high(&model, &input.q);
+    let mut a = TaskController::<f64, 7, 6>::new(ControllerKind::C5, cfg).unwrap();
+    a.engage(&input.q, &input.qd);
+    let mut b = a;
+    let (mut da, mut db) = (Data::new(), Data::new());
+    for _ in 0..3 {
+        let x = a.tick(&model, &mut da, &input, 1e-3);
+        let y = b.tick_fixed::<5>(&model, &mut db, &input, 1e-3);
+        assert_eq!(x, y);
+        assert!(!x.status.is_safe_torque());
+    }
+    let out = b.tick_fixed::<4>(&model, &mut db, &input, 1e-3);
+    assert!(out.status.contains(Status::INPUT_FAULT) && out.tau.iter().all(|x| x.is_finite()));
+}
+
+#[test]
 fn indefinite_mass_is_a_model_fault_unless_only_multiplied() {
     let (_, input) = healthy_input();
     let model = estimated::<f64>(Estimate::AllNegative);

@@ -1,0 +1,59 @@
+//! One controller fixed at compile time, for the single-controller image.
+//!
+//! [`Only<C, M>`] wraps the `TaskController` of controller `C` (1-8) at task dimension `M`
+//! and runs it through `tick_fixed::<C>`: the law's dispatch folds to one
+//! arm and the other seven laws are not linked. Everything else (engaging, status, joint
+//! damping) is the wrapped controller's, so its torques are bit for bit those of the
+//! eight-controller images.
+use crate::replay::N;
+use nalgebra::SVector;
+use rbd_dynamics::{Data, Model};
+use taskspace_control::{ControllerKind, Desired, Status, TaskController};
+use taskspace_servo::ControlLaw;
+
+/// Controller `C` alone (see the module docs).
+pub struct Only<const C: u8, const M: usize>(pub TaskController<f32, N, M>);
+
+impl<const C: u8, const M: usize> Only<C, M> {
+    /// The controller of SPEC number `C`; an out-of-range `C` does not compile.
+    pub const KIND: ControllerKind = ControllerKind::ALL[C as usize - 1];
+}
+
+impl<const C: u8, const M: usize> ControlLaw<f32, N> for Only<C, M> {
+    type Reference = Desired<f32>;
+    type Status = Status;
+
+    fn engage(&mut self, model: &Model<f32, N>, data: &mut Data<f32, N>, q: &SVector<f32, N>) {
+        ControlLaw::engage(&mut self.0, model, data, q);
+    }
+
+    fn tick(
+        &mut self,
+        model: &Model<f32, N>,
+        data: &mut Data<f32, N>,
+        q: &SVector<f32, N>,
+        qd: &SVector<f32, N>,
+        reference: &Desired<f32>,
+        dt: f32,
+    ) -> (SVector<f32, N>, Status) {
+        let input = taskspace_control::TickInput { q: *q, qd: *qd, desired: *reference };
+        let out = self.0.tick_fixed::<C>(model, data, &input, dt);
+        (out.tau, out.status)
+    }
+
+    fn healthy(status: &Status) -> bool {
+        <TaskController<f32, N, M> as ControlLaw<f32, N>>::healthy(status)
+    }
+
+    fn model_fault(status: &Status) -> bool {
+        <TaskController<f32, N, M> as ControlLaw<f32, N>>::model_fault(status)
+    }
+
+    fn singular(status: &Status) -> bool {
+        <TaskController<f32, N, M> as ControlLaw<f32, N>>::singular(status)
+    }
+
+    fn joint_damping(&self) -> SVector<f32, N> {
+        ControlLaw::joint_damping(&self.0)
+    }
+}

@@ -1,0 +1,223 @@
+//! The firmware's budgets, as data: what is measured, its limit, and whether
+//! `cargo xtask firmware --strict` fails on it.
+//!
+//! Two sets. The limits ([`Gate::Limit`]) hold today and `--strict` enforces them. The
+//! targets ([`Gate::Target`]) are where the robot-specialised model is to take the images:
+//! controller 5 at `M = 6` at most 8,000 instructions per tick, every controller at `M = 6`
+//! at most 10,000, the tick's stack at most 2 KiB, the single-controller image at most
+//! 32 KiB of flash. They are reported with PASS/FAIL and become errors under `--strict`
+//! when [`TARGETS_ENFORCED`] is switched on, once they all hold. The stretch goal is only
+//! reported. In: the measured values ([`Measured`]); out: one [`Check`] per row of the
+//! table in `results/firmware.md`.
+
+/// Whether `--strict` fails on the targets too: switched on when every one of them holds.
+pub const TARGETS_ENFORCED: bool = false;
+
+/// What a budget bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// Instructions per tick of controller 5 at `M = 6` (eight-controller image).
+    InsnsC5M6,
+    /// Instructions per tick of the slowest controller at `M = 6`.
+    InsnsWorstM6,
+    /// The deepest tick stack of every case of every image (bytes).
+    TickStack,
+    /// Software double-precision routines linked, all images.
+    SoftDouble,
+    /// Flash of each eight-controller image (bytes).
+    FlashEach,
+    /// Flash of the single-controller image (bytes).
+    FlashSingle,
+}
+
+/// What `--strict` does with a budget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Gate {
+    /// An error under `--strict`.
+    Limit,
+    /// An error under `--strict` once [`TARGETS_ENFORCED`] is on.
+    Target,
+    /// Reported only.
+    Stretch,
+}
+
+impl Gate {
+    /// Whether `--strict` fails on a missed budget of this gate.
+    pub fn enforced(self) -> bool {
+        match self {
+            Gate::Limit => true,
+            Gate::Target => TARGETS_ENFORCED,
+            Gate::Stretch => false,
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match (self, TARGETS_ENFORCED) {
+            (Gate::Limit, _) | (Gate::Target, true) => "limit, enforced",
+            (Gate::Target, false) => "target, reported",
+            (Gate::Stretch, _) => "stretch goal, reported",
+        }
+    }
+}
+
+/// One budget: the measured value must be at most `limit`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// What it bounds.
+    pub metric: Metric,
+    /// The largest allowed value.
+    pub limit: u64,
+    /// What `--strict` does with it.
+    pub gate: Gate,
+}
+
+/// Every budget of the firmware, in the order of the report.
+pub const BUDGETS: [Budget; 10] = [
+    Budget { metric: Metric::InsnsC5M6, limit: 15_000, gate: Gate::Limit },
+    Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Target },
+    Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
+    Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Target },
+    Budget { metric: Metric::TickStack, limit: 4096, gate: Gate::Limit },
+    Budget { metric: Metric::TickStack, limit: 2048, gate: Gate::Target },
+    Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
+    Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
+    Budget { metric: Metric::FlashSingle, limit: 65_536, gate: Gate::Limit },
+    Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Target },
+];
+
+/// The measured values the budgets read.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Measured {
+    /// Controller 5 at `M = 6`, maximum over the frames.
+    pub insns_c5_m6: u64,
+    /// The slowest controller at `M = 6` (number, maximum over the frames).
+    pub insns_worst_m6: (u64, u64),
+    /// Deepest tick stack (bytes).
+    pub tick_stack: u64,
+    /// Software double-precision routines linked, all images.
+    pub soft_double: u64,
+    /// Flash of each eight-controller image: (label, bytes).
+    pub flash_each: Vec<(String, u64)>,
+    /// Flash of the single-controller image: (label, bytes), if it was built.
+    pub flash_single: Option<(String, u64)>,
+}
+
+/// One row of the budget table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    /// What was measured.
+    pub what: String,
+    /// The value.
+    pub measured: u64,
+    /// Its budget.
+    pub limit: u64,
+    /// What `--strict` does with it.
+    pub gate: Gate,
+    /// `measured <= limit`.
+    pub pass: bool,
+}
+
+/// The rows of every budget for the measured values `m`.
+pub fn checks(m: &Measured) -> Vec<Check> {
+    let mut out = Vec::new();
+    for b in BUDGETS {
+        let rows: Vec<(String, u64)> = match b.metric {
+            Metric::InsnsC5M6 => {
+                vec![("instructions per tick, controller 5, m = 6".into(), m.insns_c5_m6)]
+            }
+            Metric::InsnsWorstM6 => vec![(
+                format!(
+                    "instructions per tick, every controller at m = 6 (worst: {})",
+                    m.insns_worst_m6.0
+                ),
+                m.insns_worst_m6.1,
+            )],
+            Metric::TickStack => vec![("tick stack, worst case (bytes)".into(), m.tick_stack)],
+            Metric::SoftDouble => vec![(
+                "software double-precision routines linked, all images".into(),
+                m.soft_double,
+            )],
+            Metric::FlashEach => m
+                .flash_each
+                .iter()
+                .map(|(l, v)| (format!("flash, {l} with all eight controllers (bytes)"), *v))
+                .collect(),
+            Metric::FlashSingle => m
+                .flash_single
+                .iter()
+                .map(|(l, v)| (format!("flash, single-controller image {l} (bytes)"), *v))
+                .collect(),
+        };
+        for (what, measured) in rows {
+            let pass = measured <= b.limit;
+            out.push(Check { what, measured, limit: b.limit, gate: b.gate, pass });
+        }
+    }
+    out
+}
+
+/// The budget table of `results/firmware.md`.
+pub fn table(checks: &[Check]) -> String {
+    let mut s = String::from("| budget | measured | limit | | |\n|---|---|---|---|---|\n");
+    for c in checks {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            c.what,
+            c.measured,
+            c.limit,
+            c.gate.label(),
+            if c.pass { "PASS" } else { "FAIL" }
+        ));
+    }
+    s
+}
+
+/// The missed budgets `--strict` fails on.
+pub fn failures(checks: &[Check]) -> Vec<String> {
+    checks
+        .iter()
+        .filter(|c| !c.pass && c.gate.enforced())
+        .map(|c| format!("{} = {} > {}", c.what, c.measured, c.limit))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn within() -> Measured {
+        Measured {
+            insns_c5_m6: 7_000,
+            insns_worst_m6: (6, 9_000),
+            tick_stack: 2_000,
+            soft_double: 0,
+            flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
+            flash_single: Some(("c5, m = 6".into(), 30_000)),
+        }
+    }
+
+    #[test]
+    fn every_budget_has_a_row_and_passes_within() {
+        let c = checks(&within());
+        assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
+        assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
+        assert!(failures(&c).is_empty());
+        assert!(table(&c).contains("| flash, m = 6 with all eight controllers (bytes) | 61000 |"));
+    }
+
+    #[test]
+    fn limits_fail_and_targets_fail_only_when_enforced() {
+        let mut m = within();
+        m.flash_each[1].1 = 70_000;
+        assert_eq!(failures(&checks(&m)).len(), 1, "flash is checked per image");
+        let mut m = within();
+        m.insns_c5_m6 = 9_000;
+        m.tick_stack = 3_000;
+        m.flash_single = Some(("c5, m = 6".into(), 40_000));
+        let c = checks(&m);
+        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Target).count(), 3);
+        assert_eq!(failures(&c).len(), if TARGETS_ENFORCED { 3 } else { 0 });
+        m.tick_stack = 5_000;
+        assert!(failures(&checks(&m)).iter().any(|f| f.starts_with("tick stack")));
+    }
+}
