@@ -23,13 +23,14 @@ SERVO_DT = 0.002
 SUBSTEPS = 10
 
 
-def run(controller=5, task=1, pattern_time=None):
-    """``(rms_position_m, peak_position_m, statuses)`` of one closed-loop run in MuJoCo."""
+def run(controller=5, task=1, pattern_time=None, dtype="float64"):
+    """``(rms_position_m, peak_position_m, statuses)`` of one closed-loop run in MuJoCo, the
+    controller computing in ``dtype`` (``"float32"``: the firmware's precision)."""
     model = ts.Model.from_urdf(mujoco_panda.URDF, mujoco_panda.EE)
     t = ts.Task(task)
     path = t.path(model, Q0)
     cfg = ts.Config.high(model, Q0) if t.gains == "high" else ts.Config.low(model, Q0)
-    ctl = ts.Controller(controller, t.m, cfg)
+    ctl = ts.Controller(controller, t.m, cfg, dtype)
     m, d = mujoco_panda.panda(SERVO_DT / SUBSTEPS)
     d.qpos[:] = Q0
     w0, w1 = t.window
@@ -46,7 +47,7 @@ def run(controller=5, task=1, pattern_time=None):
             peak = max(peak, e)
         if w0 <= tp < w1:
             sq, n = sq + e * e, n + 1
-        d.qfrc_applied[:] = tau
+        d.qfrc_applied[:] = tau  # float32 torques widen exactly to MuJoCo's float64
         for _ in range(SUBSTEPS):
             mujoco.mj_step(m, d)
     return (np.sqrt(sq / n) if n else float("nan")), peak, seen

@@ -1,32 +1,38 @@
-//! Controller configurations between Python and `taskspace_control::Config<f64, N>`.
+//! Controller configurations between Python and `taskspace_control::Config<T, N>`
+//! (`T` = `f64` or `f32`).
 //!
 //! Python holds a configuration as nested dataclasses (`taskspace.Config` and its parts,
 //! `python/taskspace/config.py`); Rust reads them by attribute name ([`from_py`]) and
 //! writes the documented defaults (`Config::high` / `Config::low`) as nested dicts of the
 //! same names ([`to_dict`]). Field names and units are those of the Rust structs.
 use crate::errors::{vector, ConfigError};
-use numpy::ToPyArray;
+use numpy::{Element, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rbd_dynamics::Real;
 use taskspace_control::config::{AccelGains, Damping, JointGains, NullSpace, VelocityGains};
 use taskspace_control::{Config, Derivatives, MassCheck};
 
-fn f(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+fn f<T: Real>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
     obj.getattr(name)?
         .extract()
+        .map(T::c)
         .map_err(|_| ConfigError::new_err(format!("config field `{name}` is not a number")))
 }
 
-fn v<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<nalgebra::SVector<f64, N>> {
+fn v<T: Real + Element, const N: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<nalgebra::SVector<T, N>> {
     vector(&obj.getattr(name)?, name).map_err(|e| ConfigError::new_err(e.to_string()))
 }
 
-fn accel(obj: &Bound<'_, PyAny>) -> PyResult<AccelGains<f64>> {
+fn accel<T: Real>(obj: &Bound<'_, PyAny>) -> PyResult<AccelGains<T>> {
     Ok(AccelGains { kp: f(obj, "kp")?, kd: f(obj, "kd")?, ko: f(obj, "ko")?, kwo: f(obj, "kwo")? })
 }
 
-/// The configuration of `N` joints described by the Python object `c`, validated.
-pub fn from_py<const N: usize>(c: &Bound<'_, PyAny>) -> PyResult<Config<f64, N>> {
+/// The configuration of `N` joints described by the Python object `c`, in `T`, validated.
+pub fn from_py<T: Real + Element, const N: usize>(c: &Bound<'_, PyAny>) -> PyResult<Config<T, N>> {
     let vel = c.getattr("vel")?;
     let joint = c.getattr("joint")?;
     let null = c.getattr("null")?;
@@ -78,10 +84,11 @@ pub fn from_py<const N: usize>(c: &Bound<'_, PyAny>) -> PyResult<Config<f64, N>>
     Ok(cfg)
 }
 
-/// `cfg` as nested dicts with the field names of `from_py`.
-pub fn to_dict<'py, const N: usize>(
+/// `cfg` as nested dicts with the field names of `from_py` (numbers as `float`, vectors as
+/// arrays of `T`).
+pub fn to_dict<'py, T: Real + Element, const N: usize>(
     py: Python<'py>,
-    cfg: &Config<f64, N>,
+    cfg: &Config<T, N>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dict = |items: &[(&str, Py<PyAny>)]| -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -90,11 +97,11 @@ pub fn to_dict<'py, const N: usize>(
         }
         Ok(d)
     };
-    let num = |x: f64| -> PyResult<Py<PyAny>> { Ok(x.into_pyobject(py)?.into_any().unbind()) };
-    let arr = |x: &nalgebra::SVector<f64, N>| -> Py<PyAny> {
+    let num = |x: T| -> PyResult<Py<PyAny>> { Ok(x.f64().into_pyobject(py)?.into_any().unbind()) };
+    let arr = |x: &nalgebra::SVector<T, N>| -> Py<PyAny> {
         x.as_slice().to_pyarray(py).into_any().unbind()
     };
-    let acc = |g: &AccelGains<f64>| -> PyResult<Py<PyAny>> {
+    let acc = |g: &AccelGains<T>| -> PyResult<Py<PyAny>> {
         Ok(dict(&[
             ("kp", num(g.kp)?),
             ("kd", num(g.kd)?),
@@ -129,7 +136,7 @@ pub fn to_dict<'py, const N: usize>(
         "damping",
         dict(&[("eps", num(cfg.damping.eps)?), ("lambda_max", num(cfg.damping.lambda_max)?)])?,
     )?;
-    out.set_item("cutoff_hz", cfg.cutoff_hz)?;
+    out.set_item("cutoff_hz", cfg.cutoff_hz.map(Real::f64))?;
     out.set_item("hhs_derivatives", "analytic")?;
     let mc = match cfg.mass_check {
         MassCheck::Always => "always",

@@ -1,9 +1,11 @@
 //! `taskspace.Controller`: one of the eight task-space controllers of `taskspace-control`
-//! (`TaskController<f64, N, M>`) for `N = 1..=7` joints and a task of `m = 3` (position) or
-//! `m = 6` (position and orientation) rows.
+//! (`TaskController<T, N, M>`) for `N = 1..=7` joints and a task of `m = 3` (position) or
+//! `m = 6` (position and orientation) rows, in `float64` or, as on the firmware, `float32`.
 //!
-//! `tick(model, q, qd, desired, dt)` runs one servo period on the model's `f64` workspace and
-//! returns the torques `(N,)` and the status bits (`taskspace.Status`). The controller
+//! `tick(model, q, qd, desired, dt)` runs one servo period on the model's workspace of the
+//! controller's precision and returns the torques `(N,)` in that precision and the status
+//! bits (`taskspace.Status`); a `float32` controller rounds its inputs to `f32` once. The
+//! controller
 //! engages itself at the state of its first tick (as `engage(q, qd)` would); non-finite
 //! inputs are not an exception but the controller's own fault path: the safe torque with
 //! `INPUT_FAULT`, exactly as on the firmware.
@@ -13,28 +15,47 @@ use crate::desired::Desired;
 use crate::dispatch;
 use crate::errors::{value_error, vector, vector_any, ConfigError};
 use crate::model::Model;
-use numpy::{PyArray1, ToPyArray};
+use numpy::{Element, PyArray1, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rbd_dynamics::Data;
+use rbd_dynamics::{Data, Model as RsModel, Real};
 use taskspace_control::{Config, ControllerKind, Status, TaskController, TickInput};
 
+/// A precision the controllers run in, with the model and workspace of that precision.
+pub trait Precision: Real + Element {
+    /// The arm's model and workspace in this precision.
+    fn parts<const N: usize>(a: &mut crate::arm::Arm<N>)
+        -> (&RsModel<Self, N>, &mut Data<Self, N>);
+}
+
+impl Precision for f64 {
+    fn parts<const N: usize>(a: &mut crate::arm::Arm<N>) -> (&RsModel<f64, N>, &mut Data<f64, N>) {
+        (&a.m64, &mut a.d64)
+    }
+}
+
+impl Precision for f32 {
+    fn parts<const N: usize>(a: &mut crate::arm::Arm<N>) -> (&RsModel<f32, N>, &mut Data<f32, N>) {
+        (&a.m32, &mut a.d32)
+    }
+}
+
 /// A controller with its flag "engage at the next tick".
-pub struct Ctl<const N: usize, const M: usize> {
-    law: TaskController<f64, N, M>,
+pub struct Ctl<T: Real, const N: usize, const M: usize> {
+    law: TaskController<T, N, M>,
     engage_next: bool,
 }
 
 macro_rules! any_controller {
     ($($v:ident => ($n:literal, $m:literal, $arm:ident)),* $(,)?) => {
-        /// A controller of any supported `(N, M)`.
-        pub enum AnyController { $($v(Box<Ctl<$n, $m>>)),* }
+        /// A controller of any supported `(N, M)` in precision `T`.
+        pub enum AnyController<T: Real> { $($v(Box<Ctl<T, $n, $m>>)),* }
 
-        impl AnyController {
+        impl<T: Precision> AnyController<T> {
             fn new(kind: ControllerKind, m: usize, config: &Bound<'_, PyAny>, n: usize) -> PyResult<Self> {
                 match (n, m) {
                     $(($n, $m) => Ok(AnyController::$v(Box::new(Ctl {
-                        law: TaskController::new(kind, from_py::<$n>(config)?)
+                        law: TaskController::new(kind, from_py::<T, $n>(config)?)
                             .map_err(|_| ConfigError::new_err("configuration refused"))?,
                         engage_next: true,
                     })))),*,
@@ -50,9 +71,12 @@ macro_rules! any_controller {
                 qd: &Bound<'py, PyAny>,
                 desired: &Desired,
                 dt: f64,
-            ) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
+            ) -> PyResult<(Bound<'py, PyArray1<T>>, u16)> {
                 match (self, arm) {
-                    $((AnyController::$v(c), AnyArm::$arm(a)) => tick(py, c, &a.m64, &mut a.d64, q, qd, desired, dt)),*,
+                    $((AnyController::$v(c), AnyArm::$arm(a)) => {
+                        let (model, data) = T::parts(a);
+                        tick(py, c, model, data, q, qd, desired, dt)
+                    }),*,
                     (c, a) => Err(value_error(format!(
                         "the controller has {} joints, the model {}", c.dof(), a.dof()
                     ))),
@@ -100,43 +124,69 @@ any_controller! {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn tick<'py, const N: usize, const M: usize>(
+fn tick<'py, T: Precision, const N: usize, const M: usize>(
     py: Python<'py>,
-    c: &mut Ctl<N, M>,
-    model: &rbd_dynamics::Model<f64, N>,
-    data: &mut Data<f64, N>,
+    c: &mut Ctl<T, N, M>,
+    model: &RsModel<T, N>,
+    data: &mut Data<T, N>,
     q: &Bound<'py, PyAny>,
     qd: &Bound<'py, PyAny>,
     desired: &Desired,
     dt: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
+) -> PyResult<(Bound<'py, PyArray1<T>>, u16)> {
     let input =
-        TickInput { q: vector_any(q, "q")?, qd: vector_any(qd, "qd")?, desired: desired.inner };
+        TickInput { q: vector_any(q, "q")?, qd: vector_any(qd, "qd")?, desired: desired.cast() };
     if c.engage_next {
         c.law.engage(&input.q, &input.qd);
         c.engage_next = false;
     }
-    let out = c.law.tick(model, data, &input, dt);
+    let out = c.law.tick(model, data, &input, T::c(dt));
     Ok((out.tau.as_slice().to_pyarray(py), out.status.bits()))
+}
+
+/// A controller in either precision.
+enum Either {
+    F64(AnyController<f64>),
+    F32(AnyController<f32>),
+}
+
+/// `$body` with `$c` bound to the controller of either precision.
+macro_rules! either {
+    ($e:expr, $c:ident => $body:expr) => {
+        match $e {
+            Either::F64($c) => $body,
+            Either::F32($c) => $body,
+        }
+    };
 }
 
 /// One task-space controller.
 #[pyclass(module = "taskspace._native")]
 pub struct Controller {
-    inner: AnyController,
+    inner: Either,
 }
 
 #[pymethods]
 impl Controller {
     /// Controller `kind` (1-8, SPEC sec. 3) for a task of `m` rows (3 or 6) with the
-    /// configuration `config` (a `taskspace.Config`, whose vectors give `N`).
+    /// configuration `config` (a `taskspace.Config`, whose vectors give `N`), in `dtype`
+    /// `"float64"` or `"float32"` (the firmware's precision).
     #[new]
-    #[pyo3(signature = (kind, m, config))]
-    fn new(kind: u8, m: usize, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (kind, m, config, dtype="float64"))]
+    fn new(kind: u8, m: usize, config: &Bound<'_, PyAny>, dtype: &str) -> PyResult<Self> {
         let kind = ControllerKind::from_number(kind)
             .ok_or_else(|| value_error(format!("controller kind {kind}: expected 1 to 8")))?;
         let n: usize = config.getattr("null")?.getattr("q_rest")?.len()?;
-        Ok(Self { inner: AnyController::new(kind, m, config, n)? })
+        let inner = match dtype {
+            "float64" => Either::F64(AnyController::new(kind, m, config, n)?),
+            "float32" => Either::F32(AnyController::new(kind, m, config, n)?),
+            other => {
+                return Err(value_error(format!(
+                    "dtype `{other}`: expected `float64` or `float32`"
+                )))
+            }
+        };
+        Ok(Self { inner })
     }
 
     /// One servo period: `(tau (N,), status bits)`; `dt` is the period (s).
@@ -149,43 +199,53 @@ impl Controller {
         qd: &Bound<'py, PyAny>,
         desired: PyRef<'py, Desired>,
         dt: f64,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, u16)> {
-        self.inner.tick(py, &mut model.arm, q, qd, &desired, dt)
+    ) -> PyResult<(Bound<'py, PyAny>, u16)> {
+        either!(&mut self.inner, c => c
+            .tick(py, &mut model.arm, q, qd, &desired, dt)
+            .map(|(tau, status)| (tau.into_any(), status)))
     }
 
     /// Engages at the measured state (`q_r = q`, no derivative history).
     fn engage(&mut self, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.inner.engage(q, qd)
+        either!(&mut self.inner, c => c.engage(q, qd))
     }
 
     /// Stops the law: ticks return the safe torque with `NOT_ENGAGED` until `engage`.
     fn disengage(&mut self) {
-        self.inner.disengage();
+        either!(&mut self.inner, c => c.disengage())
     }
 
     /// Controller number 1-8.
     #[getter]
     fn kind(&self) -> u8 {
-        self.inner.kind().number()
+        either!(&self.inner, c => c.kind().number())
     }
     /// Controller name.
     #[getter]
     fn name(&self) -> &'static str {
-        self.inner.kind().name()
+        either!(&self.inner, c => c.kind().name())
     }
     /// Task rows (3 or 6).
     #[getter]
     fn m(&self) -> usize {
-        self.inner.m()
+        either!(&self.inner, c => c.m())
     }
     /// Joints.
     #[getter]
     fn dof(&self) -> usize {
-        self.inner.dof()
+        either!(&self.inner, c => c.dof())
+    }
+    /// `"float64"` or `"float32"`.
+    #[getter]
+    fn dtype(&self) -> &'static str {
+        match self.inner {
+            Either::F64(_) => "float64",
+            Either::F32(_) => "float32",
+        }
     }
     /// The configuration as nested dicts (`taskspace.Config.from_dict` reads them).
     fn config_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.inner.config(py)
+        either!(&self.inner, c => c.config(py))
     }
 }
 

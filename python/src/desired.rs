@@ -10,6 +10,7 @@ use hamilton_quat::Quat;
 use nalgebra::Vector3;
 use numpy::{PyArray1, ToPyArray};
 use pyo3::prelude::*;
+use rbd_dynamics::Real;
 use taskspace_control::Desired as RsDesired;
 
 /// The desired task state of one tick.
@@ -94,5 +95,21 @@ impl Desired {
             d.p_dot.as_slice(),
             d.quat.to_array()
         )
+    }
+}
+
+impl Desired {
+    /// The desired state in `T` (each entry rounded once, for a `float32` controller).
+    pub fn cast<T: Real>(&self) -> RsDesired<T> {
+        let d = &self.inner;
+        let v = |x: &Vector3<f64>| x.map(T::c);
+        RsDesired {
+            p: v(&d.p),
+            p_dot: v(&d.p_dot),
+            p_ddot: v(&d.p_ddot),
+            quat: Quat::from_array(d.quat.to_array().map(T::c)),
+            w: v(&d.w),
+            w_dot: v(&d.w_dot),
+        }
     }
 }

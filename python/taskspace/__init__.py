@@ -5,8 +5,8 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
   model format (``Model.from_json``) or the built-in list (``Model.builtin("panda")``), with
   ``rnea, nle, gravity, crba, aba, jacobian, fk, jdot_qd, compute_all`` on NumPy arrays
   (``float64``; ``*_f32`` in ``float32``), 1 to 7 joints.
-- :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`), ``tick(model, q, qd,
-  desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
+- :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`, ``dtype`` ``"float64"``
+  or ``"float32"``), ``tick(model, q, qd, desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
   the bits.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`

@@ -21,11 +21,19 @@ def test_controller_5_tracks_figure_8_in_mujoco():
     assert all(not ts.Status(s) & (ts.Status.MODEL_FAULT | ts.Status.INPUT_FAULT) for s in seen)
 
 
+def test_the_float32_controller_tracks_as_well():
+    rms, peak, seen = loop.run(controller=5, task=1, dtype="float32")
+    report(f"controller 5 in float32, task 1, MuJoCo Panda at 500 Hz: rms {rms * 1e3:.3f} mm, "
+           f"peak {peak * 1e3:.3f} mm")
+    assert rms < 2e-3 and peak < 5e-3
+    assert all(not ts.Status(s) & (ts.Status.MODEL_FAULT | ts.Status.INPUT_FAULT) for s in seen)
+
+
 def test_the_bound_needs_the_controller():
     class Idle:
         """Stands in for the controller: gravity compensation at the start posture only."""
 
-        def __init__(self, kind, m, cfg):
+        def __init__(self, kind, m, cfg, dtype="float64"):
             self.model = ts.Model.from_urdf(loop.mujoco_panda.URDF, loop.mujoco_panda.EE)
 
         def tick(self, model, q, qd, desired, dt):
