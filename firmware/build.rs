@@ -1,7 +1,14 @@
 //! Puts `memory.x` where cortex-m-rt's `link.x` finds it and links the binaries with
 //! `link.x` (here rather than in `.cargo/config.toml`, so a `RUSTFLAGS` from the
 //! environment cannot drop it).
+//!
+//! With `TASKSPACE_FIRMWARE_ROBOT=1` in the environment (set by `cargo xtask firmware
+//! --robot`), the images embed the test vector `target/robot/frames.rs` of another arm
+//! instead of `src/frames.rs` (cfg `robot_frames`).
 use std::path::PathBuf;
+
+/// The test vector of another arm, relative to the package.
+const ROBOT_FRAMES: &str = "target/robot/frames.rs";
 
 fn main() {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
@@ -13,4 +20,14 @@ fn main() {
     println!("cargo::rustc-link-arg-bins=-Tlink.x");
     println!("cargo::rerun-if-changed=memory.x");
     println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rustc-check-cfg=cfg(robot_frames)");
+    println!("cargo::rerun-if-env-changed=TASKSPACE_FIRMWARE_ROBOT");
+    if std::env::var_os("TASKSPACE_FIRMWARE_ROBOT").is_some_and(|v| v == "1") {
+        if !std::path::Path::new(ROBOT_FRAMES).is_file() {
+            println!("cargo::error=TASKSPACE_FIRMWARE_ROBOT=1 but {ROBOT_FRAMES} does not exist");
+            return;
+        }
+        println!("cargo::rustc-cfg=robot_frames");
+        println!("cargo::rerun-if-changed={ROBOT_FRAMES}");
+    }
 }

@@ -25,7 +25,10 @@
 #![warn(missing_docs)]
 
 pub mod app;
+// `cargo xtask firmware --robot` builds the images with the test vector of another arm,
+// generated under `target/` (see `build.rs`).
 #[rustfmt::skip]
+#[cfg_attr(robot_frames, path = "../target/robot/frames.rs")]
 pub mod frames;
 pub mod link;
 pub mod probe;

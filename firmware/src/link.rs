@@ -23,8 +23,8 @@ use taskspace_link::{Node, NodeConfig, CYCLE_BYTES};
 use taskspace_servo::{ServoConfig, Watchdog};
 use taskspace_wire::MAX_WIRE;
 
-/// Joints of the built-in arm.
-pub const N: usize = 7;
+/// Joints of the arm (of the test vector's model).
+pub use crate::frames::N;
 /// Encoder resolution: a 16-bit absolute encoder over a full turn (rad per count).
 pub const RAD_PER_COUNT: f32 = core::f32::consts::TAU / 65536.0;
 

@@ -1,7 +1,8 @@
 //! The recorded frames through the servo loop, one case (controller, task dimension `M`)
 //! at a time, checked against the host's `f32` torques.
 //!
-//! Per case: a fresh `ServoLoop<f32, 7, TaskController<f32, 7, M>>` with the built-in arm,
+//! Per case: a fresh `ServoLoop<f32, N, TaskController<f32, N, M>>` with the arm of the test
+//! vector (the built-in one, or that of `cargo xtask firmware --robot`),
 //! `Config::high` at the rest posture and the servo settings of [`frames`] (what the host
 //! generator used); a [`Replay`] sensor bus delivering [`frames::Q`] with increasing
 //! sequence numbers; a [`Capture`] actuator keeping the last command. Each tick runs between
@@ -17,8 +18,8 @@ use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskContr
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
 
-/// Joints of the built-in arm.
-pub const N: usize = 7;
+/// Joints of the arm (of the test vector's model).
+pub use crate::frames::N;
 /// Relative torque tolerance against the host.
 pub const TOLERANCE: f32 = 1e-4;
 /// Torque scale below which the tolerance is absolute (N m).

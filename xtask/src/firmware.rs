@@ -219,15 +219,24 @@ fn output(cmd: &mut Command, what: &str) -> Result<std::process::Output, String>
     cmd.output().map_err(|e| format!("could not start {what}: {e}"))
 }
 
-/// `cargo ARGS` in the firmware workspace, its target directory pinned to `firmware/target`.
+/// `cargo ARGS` in the firmware workspace, its target directory pinned to `firmware/target`,
+/// with the built-in arm's test vector.
 fn firmware_cargo(dir: &Path, args: &[&str]) -> Result<(), String> {
+    firmware_cargo_with(dir, args, false)
+}
+
+/// [`firmware_cargo`]; `robot`: with the test vector of `firmware/target/robot/frames.rs`
+/// (`firmware/build.rs`), whatever the caller's environment says.
+pub fn firmware_cargo_with(dir: &Path, args: &[&str], robot: bool) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .args(args)
-        .current_dir(dir)
-        .env("CARGO_TARGET_DIR", dir.join("target"))
-        .status()
-        .map_err(|e| format!("could not start `{cargo}`: {e}"))?;
+    let mut cmd = Command::new(&cargo);
+    cmd.args(args).current_dir(dir).env("CARGO_TARGET_DIR", dir.join("target"));
+    if robot {
+        cmd.env(ROBOT_ENV, "1");
+    } else {
+        cmd.env_remove(ROBOT_ENV);
+    }
+    let status = cmd.status().map_err(|e| format!("could not start `{cargo}`: {e}"))?;
     if status.success() {
         Ok(())
     } else {
@@ -249,9 +258,12 @@ fn controller_name(n: u64) -> &'static str {
     }
 }
 
+/// The switch of `firmware/build.rs` to another arm's test vector.
+pub const ROBOT_ENV: &str = "TASKSPACE_FIRMWARE_ROBOT";
+
 /// One image's run and sections.
 #[derive(Debug, Default, PartialEq)]
-struct Image {
+pub struct Image {
     /// Whether it holds one controller only.
     single: bool,
     run: Run,
@@ -261,6 +273,11 @@ struct Image {
 }
 
 impl Image {
+    /// The task dimension the image reported.
+    pub fn m(&self) -> u64 {
+        self.run.m
+    }
+
     fn label(&self) -> String {
         match (self.single, self.run.cases.first()) {
             (true, Some(c)) => format!("c{}, m = {}", c.controller, self.run.m),
@@ -329,9 +346,8 @@ fn host_comparison(images: &[Image]) -> String {
     )
 }
 
-fn markdown(images: &[Image]) -> String {
-    let mut s = String::from(
-        "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
+/// The first paragraphs of `results/firmware.md`.
+const INTRO: &str = "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          Written by `cargo xtask firmware`. Two images (`firmware/`, `thumbv7em-none-eabihf`, \
          opt-level 3, fat LTO, `panic = \"abort\"`), one per task dimension m = 3 and 6, each \
          with all eight controllers, and a third with controller 5 alone at m = 6, replay \
@@ -342,8 +358,11 @@ fn markdown(images: &[Image]) -> String {
          tick, saturation, actuator write), the maximum over the frames; QEMU has no timing \
          model, so these are instructions, not cycles. Stack: painted below the stack \
          pointer before the ticks, the deepest overwritten word after them (the tick's own \
-         call frame included).\n\n",
-    );
+         call frame included).\n\n";
+
+/// The report of `images`, after the paragraphs `intro`.
+pub fn markdown(intro: &str, images: &[Image]) -> String {
+    let mut s = String::from(intro);
     let frames = images.first().map_or(0, |i| i.run.frames);
     s.push_str(&format!("Frames per case: {frames}.\n\n"));
     s.push_str("| controller | name | m | instructions per tick (max) | mean | stack bytes |\n");
@@ -427,14 +446,21 @@ pub fn build_images(dir: &Path) -> Result<(), String> {
     firmware_cargo(dir, &["build", "--release", "--features", "panic-never"])
 }
 
-/// Runs the whole firmware check; `--strict` makes the budgets errors.
+/// Runs the whole firmware check; `--strict` makes the budgets errors, `--robot PATH [--ee
+/// FRAME]` runs it on another arm ([`crate::firmware_robot`]).
 pub fn run(args: &[String]) -> Result<(), String> {
-    let mut strict = false;
-    for a in args {
+    let (mut strict, mut robot, mut ee) = (false, None, None);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = || it.next().cloned().ok_or(format!("`{a}` needs a value"));
         match a.as_str() {
             "--strict" => strict = true,
+            "--robot" => robot = Some(value()?),
+            "--ee" => ee = Some(value()?),
             other => {
-                return Err(format!("unknown flag `{other}` for `firmware` (known: --strict)"))
+                return Err(format!(
+                    "unknown flag `{other}` for `firmware` (known: --strict, --robot, --ee)"
+                ))
             }
         }
     }
@@ -445,6 +471,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
             missing.join(", ")
         ));
     }
+    match (robot, ee) {
+        (Some(robot), ee) => crate::firmware_robot::run(&robot, ee.as_deref(), strict),
+        (None, Some(_)) => Err("`--ee` needs `--robot PATH`".into()),
+        (None, None) => builtin(strict),
+    }
+}
+
+/// The built-in arm's images.
+fn builtin(strict: bool) -> Result<(), String> {
     let dir = root().join("firmware");
     build_images(&dir)?;
     let bin = dir.join("target/thumbv7em-none-eabihf/release");
@@ -460,23 +495,33 @@ pub fn run(args: &[String]) -> Result<(), String> {
         images.push(image);
     }
 
-    let md = markdown(&images);
-    println!("\n{md}");
-    let results = root().join("results");
-    std::fs::create_dir_all(&results).map_err(|e| format!("{}: {e}", results.display()))?;
-    for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(&images))] {
-        let p = results.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
-    }
-    println!("wrote results/firmware.md, results/firmware.csv");
+    report(INTRO, &images, &failed_runs, &root().join("results"), strict)
+}
 
+/// Writes `firmware.{md,csv}` of `images` into `out`; an error for a failed run, and with
+/// `strict` for a missed enforced budget.
+pub fn report(
+    intro: &str,
+    images: &[Image],
+    failed_runs: &[String],
+    out: &Path,
+    strict: bool,
+) -> Result<(), String> {
+    let md = markdown(intro, images);
+    println!("\n{md}");
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(images))] {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
+        println!("wrote {}", p.strip_prefix(root()).unwrap_or(&p).display());
+    }
     if !failed_runs.is_empty() {
         return Err(format!(
             "the firmware image(s) {} reported a torque mismatch or a fault (see above)",
             failed_runs.join(", ")
         ));
     }
-    let failed = budgets::failures(&budgets::checks(&measured(&images)));
+    let failed = budgets::failures(&budgets::checks(&measured(images)));
     if strict && !failed.is_empty() {
         return Err(format!("budgets exceeded: {}", failed.join("; ")));
     }
@@ -485,7 +530,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
 
 /// Runs one image under the plugin and reads its sections; whether it exited with success
 /// and reported `result ok`.
-fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
+pub fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
     let counted = output(
         Command::new("sh").arg(dir.join("tools/qemu-insn/count.sh")).arg(elf),
         "qemu-system-arm through count.sh",
@@ -589,7 +634,7 @@ insncount: window 2: insns=50 est_m4_cycles=1
             "software f64 is a failure"
         );
         images[0].sizes.text = 70_000;
-        let md = markdown(&images);
+        let md = markdown(INTRO, &images);
         assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");
         assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6) | 120 |"), "{md}");
     }

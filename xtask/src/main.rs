@@ -21,6 +21,7 @@ use std::process::ExitCode;
 mod cargo;
 mod firmware;
 mod firmware_budgets;
+mod firmware_robot;
 mod pil;
 mod python;
 mod test;
@@ -51,7 +52,9 @@ commands:
                                const Rust model for firmware
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
                                tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
-  firmware [--strict]          Cortex-M4F image in QEMU: instructions/tick, stack, flash
+  firmware [--strict] [--robot URDF|JSON --ee FRAME]
+                               Cortex-M4F images in QEMU: instructions/tick, stack, flash
+                               (--robot: on an arm of your own, results/arms/<arm>/)
   pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst T0,LEN]
       [--max-time S] [--out STEM]
                                processor in the loop: the image in QEMU controls the

@@ -17,8 +17,9 @@
 //!    neither `std` nor `alloc`;
 //! 7. fmt and clippy of the firmware workspace (`firmware/`, not a member), then
 //!    `cargo xtask firmware --strict` (the images in QEMU, torques checked against the host,
-//!    the instruction, stack and flash budgets enforced) and a short processor-in-the-loop
-//!    run (`cargo xtask pil`, [`CI_PIL`]: its checks are errors) when
+//!    the instruction, stack and flash budgets enforced), a short processor-in-the-loop
+//!    run (`cargo xtask pil`, [`CI_PIL`]: its checks are errors) and `cargo xtask firmware
+//!    --robot` on the arms of [`CI_ROBOTS`] (their torques checked bit for bit) when
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
 //!    error when `CI` is set and a skip otherwise.
 //!
@@ -43,6 +44,11 @@ const CI_PIL: [&str; 12] = [
     "--out",
     "target/pil-ci/pil",
 ];
+
+/// The arms of one's own whose images are built and replayed: the 7-DOF Panda and the 6-DOF
+/// test arm (URDF, end-effector link), each reported in `results/arms/TAG/firmware.md`.
+const CI_ROBOTS: [(&str, &str); 2] =
+    [("tests/fixtures/panda.urdf", "panda_hand_tcp"), ("tests/fixtures/testarm6.urdf", "tool")];
 
 /// The embedded target every library crate must build for.
 const THUMB: &str = "thumbv7em-none-eabihf";
@@ -118,6 +124,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         if missing.is_empty() {
             crate::firmware::run(&["--strict".to_string()])?;
             crate::pil::run(&CI_PIL.map(String::from))?;
+            for (robot, ee) in CI_ROBOTS {
+                crate::firmware::run(&["--robot", robot, "--ee", ee].map(String::from))?;
+            }
         } else if std::env::var_os("CI").is_some() {
             return Err(format!("CI needs {} for the firmware check", missing.join(", ")));
         } else {

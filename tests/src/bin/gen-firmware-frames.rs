@@ -16,16 +16,25 @@
 //! `cargo run -p taskspace-tests --bin gen-firmware-frames` rewrites the file (`--check`: exit 1 if
 //! it is stale instead); the unit test below fails while the committed file is stale, e.g.
 //! after a change to the simulator or the controllers.
+//!
+//! `--robot PATH --ee FRAME --out FILE`: the same for an arm of one's own (a 6- or 7-DOF URDF
+//! or JSON model, as `taskspace-sim --robot`: electric drives, the automatic start posture,
+//! task 7 placed in its workspace), written to `FILE` (`cargo xtask firmware --robot` writes
+//! it under `firmware/target/` and builds the images with it). A bad flag or arm: one line
+//! `error: ...` and exit status 2.
 use nalgebra::SVector;
-use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model, ModelSpec};
 use spatial_algebra::{Axis, Inertia, Mat3, Transform, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
+use taskspace_sim::arm::file::{load_robot, tag};
+use taskspace_sim::arm::ready::ready;
+use taskspace_sim::arm::setup::Drives;
 use taskspace_sim::emulator::arm::Arm;
-use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
+use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::runner::run::{run, Record, RunSpec};
 use taskspace_sim::runner::tasks::{plane, task};
 
@@ -39,8 +48,40 @@ const CONTROLLER: u8 = 6;
 const TASK: u8 = 7;
 const SEED: u64 = 1;
 
+/// The arm a recording is made on.
+struct Source<const N: usize> {
+    /// The emulator configuration and arm of the recorded run.
+    cfg: SimConfig<N>,
+    arm: Arm<N>,
+    /// The description the firmware's model is built from.
+    spec: ModelSpec<N>,
+    /// What the file's header says about the arm, and the model's name there.
+    about: String,
+    name: String,
+}
+
+/// The built-in arm, as the committed `firmware/src/frames.rs` has it.
+fn builtin() -> Result<Source<7>, String> {
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg)?;
+    let about = "true model".to_string();
+    Ok(Source { cfg, arm, spec: SARCOS_MASTER_ARM, about, name: "SARCOS_MASTER_ARM".into() })
+}
+
+/// An arm of one's own, set up as `taskspace-sim --robot PATH --ee FRAME` sets it up for task 7.
+fn own<const N: usize>(
+    desc: &rbd_dynamics::io::DynDescription,
+    flags: &str,
+) -> Result<Source<N>, String> {
+    let robot = desc.to_fixed::<N>().map_err(|e| e.to_string())?;
+    let spec = robot.spec;
+    let r = ready(robot, None, Drives::Electric, &[TASK], false, false)?;
+    let about = format!("`{flags}`, electric drives, true model\n//! ({})", r.summary());
+    Ok(Source { cfg: r.cfg, arm: r.arm, spec, about, name: desc.name.clone() })
+}
+
 /// What the generator records.
-struct Recording {
+struct Recording<const N: usize> {
     dt: f64,
     cutoff_hz: f64,
     /// The servo's frame checks, as in the simulator.
@@ -52,9 +93,8 @@ struct Recording {
     desired: Vec<[f64; 13]>,
 }
 
-fn record() -> Result<Recording, String> {
-    let cfg = SimConfig::builtin();
-    let arm = Arm::builtin(&cfg)?;
+fn record<const N: usize>(src: &Source<N>) -> Result<Recording<N>, String> {
+    let (cfg, arm) = (&src.cfg, &src.arm);
     let spec = RunSpec {
         controller: CONTROLLER,
         task: TASK,
@@ -66,14 +106,14 @@ fn record() -> Result<Recording, String> {
         // Pattern time up to the last recorded tick, and a little more.
         max_time: Some((FIRST_TICK + FRAMES) as f64 * cfg.servo_dt()),
     };
-    let res = run(&spec, &cfg, &arm)?;
+    let res = run(&spec, cfg, arm)?;
     if res.log.len() < FIRST_TICK + FRAMES {
         return Err(format!("the recorded run stopped early: {:?}", res.diverged));
     }
-    let t = task(TASK, &cfg).ok_or("no task 7")?;
+    let t = task(TASK, cfg).ok_or("no task 7")?;
     let dt = cfg.servo_dt();
     let quat = Quat::from_rotation_matrix(&arm.oR_ee0);
-    let plane = plane(&arm);
+    let plane = plane(arm);
     let mut rec = Recording {
         dt,
         cutoff_hz: cfg.velocity_cutoff_hz,
@@ -98,12 +138,12 @@ fn record() -> Result<Recording, String> {
 }
 
 /// The frames as the firmware's sensor bus delivers them.
-struct Replay<'a> {
+struct Replay<'a, const N: usize> {
     q: &'a [[f32; N]],
     next: usize,
 }
 
-impl Sensors<f32, N> for Replay<'_> {
+impl<const N: usize> Sensors<f32, N> for Replay<'_, N> {
     fn read(&mut self) -> Result<SensorFrame<f32, N>, SensorError> {
         let q = *self.q.get(self.next).ok_or(SensorError::NotReady)?;
         self.next += 1;
@@ -117,9 +157,9 @@ impl Sensors<f32, N> for Replay<'_> {
 }
 
 /// The last command.
-struct Capture([f32; N]);
+struct Capture<const N: usize>([f32; N]);
 
-impl Actuators<f32, N> for Capture {
+impl<const N: usize> Actuators<f32, N> for Capture<N> {
     fn write(&mut self, tau: &[f32; N]) -> Result<(), ActuatorError> {
         self.0 = *tau;
         Ok(())
@@ -137,8 +177,12 @@ fn desired(d: &[f32; 13]) -> Desired<f32> {
 }
 
 /// The host's `f32` torques of every frame for controller `kind` at task dimension `M`.
-fn torques<const M: usize>(rec: &Recording, kind: ControllerKind) -> Result<Vec<[f32; N]>, String> {
-    let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?;
+fn torques<const N: usize, const M: usize>(
+    rec: &Recording<N>,
+    spec: &ModelSpec<N>,
+    kind: ControllerKind,
+) -> Result<Vec<[f32; N]>, String> {
+    let model = Model::<f32, N>::new(spec).map_err(|e| format!("{e:?}"))?;
     let q_rest = SVector::from(f32s(&rec.q_rest));
     let law = TaskController::<f32, N, M>::new(kind, Config::high(&model, &q_rest))
         .map_err(|e| format!("{e:?}"))?;
@@ -176,7 +220,7 @@ fn vec3(v: &Vec3<f32>) -> String {
     format!("Matrix::from_array_storage(ArrayStorage([{}]))", array(&[v.x, v.y, v.z]))
 }
 
-fn svec(v: &SVector<f32, N>) -> String {
+fn svec<const N: usize>(v: &SVector<f32, N>) -> String {
     let a: [f32; N] = (*v).into();
     format!("Matrix::from_array_storage(ArrayStorage([{}]))", array(&a))
 }
@@ -196,7 +240,7 @@ fn inertia(i: &Inertia<f32>) -> String {
 }
 
 /// `model` as a Rust expression.
-fn model_literal(model: &Model<f32, N>) -> String {
+fn model_literal<const N: usize>(model: &Model<f32, N>) -> String {
     let mut s = String::from("Model {\n    joints: [\n");
     for j in &model.joints {
         let axis = match j.axis {
@@ -239,8 +283,8 @@ fn model_literal(model: &Model<f32, N>) -> String {
 const USES: &str = "use nalgebra::{ArrayStorage, Matrix};\nuse rbd_dynamics::{Joint, Model};\n\
                     use spatial_algebra::{Axis, Inertia, JointType, Transform};";
 
-/// The text of `frames.rs` for a recording.
-fn generate(rec: &Recording) -> Result<String, String> {
+/// The text of `frames.rs` for a recording on `src`.
+fn generate<const N: usize>(src: &Source<N>, rec: &Recording<N>) -> Result<String, String> {
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(
@@ -249,11 +293,13 @@ fn generate(rec: &Recording) -> Result<String, String> {
 //!
 //! GENERATED by `cargo run -p taskspace-tests --bin gen-firmware-frames` (see that file for how);
 //! do not edit. Source: a `taskspace-sim` run of controller {CONTROLLER} on task {TASK}, seed {SEED},
-//! true model, ticks {FIRST_TICK}..{} (500 Hz). Torques: `[controller 1-8][frame][joint]` (N m),
-//! the host's `ServoLoop<f32, 7, TaskController<f32, 7, M>>` on these frames.
+//! {}, ticks {FIRST_TICK}..{} (500 Hz). Torques: `[controller 1-8][frame][joint]` (N m),
+//! the host's `ServoLoop<f32, N, TaskController<f32, N, M>>` on these frames.
 #![allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
 {USES}
 
+/// Joints of the arm.
+pub const N: usize = {N};
 /// Frames in the recording.
 pub const FRAMES: usize = {FRAMES};
 /// Servo period (s).
@@ -265,7 +311,8 @@ pub const LIMIT_MARGIN: f32 = {:?};
 /// Bad frames tolerated in a row.
 pub const MAX_MISSED: u32 = {};
 /// Null-space rest posture = start posture (rad).
-pub const Q_REST: [f32; 7] = {};",
+pub const Q_REST: [f32; N] = {};",
+        src.about,
         FIRST_TICK + FRAMES,
         rec.dt as f32,
         rec.cutoff_hz as f32,
@@ -273,14 +320,15 @@ pub const Q_REST: [f32; 7] = {};",
         rec.max_missed,
         array(&f32s(&rec.q_rest)),
     );
-    let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?;
+    let model = Model::<f32, N>::new(&src.spec).map_err(|e| format!("{e:?}"))?;
     let _ = writeln!(
         w,
-        "\n/// The built-in arm (`SARCOS_MASTER_ARM`), validated and converted to `f32` on the host."
+        "\n/// The arm (`{}`), validated and converted to `f32` on the host.",
+        src.name
     );
-    let _ = writeln!(w, "pub static MODEL: Model<f32, 7> = {};", model_literal(&model));
+    let _ = writeln!(w, "pub static MODEL: Model<f32, N> = {};", model_literal(&model));
     let _ = writeln!(w, "\n/// Measured joint positions (rad), one sensor frame per tick.");
-    let _ = writeln!(w, "pub static Q: [[f32; 7]; FRAMES] = [");
+    let _ = writeln!(w, "pub static Q: [[f32; N]; FRAMES] = [");
     for q in &rec.q {
         let _ = writeln!(w, "    {},", array(&f32s(q)));
     }
@@ -297,9 +345,13 @@ pub const Q_REST: [f32; 7] = {};",
     let _ = writeln!(w, "];");
     for m in [3, 6] {
         let _ = writeln!(w, "\n/// Host torques at M = {m}.");
-        let _ = writeln!(w, "pub static TAU_M{m}: [[[f32; 7]; FRAMES]; 8] = [");
+        let _ = writeln!(w, "pub static TAU_M{m}: [[[f32; N]; FRAMES]; 8] = [");
         for kind in ControllerKind::ALL {
-            let taus = if m == 3 { torques::<3>(rec, kind)? } else { torques::<6>(rec, kind)? };
+            let taus = if m == 3 {
+                torques::<N, 3>(rec, &src.spec, kind)?
+            } else {
+                torques::<N, 6>(rec, &src.spec, kind)?
+            };
             let _ = writeln!(w, "    // controller {}", kind.number());
             let _ = writeln!(w, "    [");
             for t in &taus {
@@ -316,25 +368,88 @@ fn target() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../firmware/src/frames.rs")
 }
 
+/// The command line: `--check`, or `--robot PATH --ee FRAME --out FILE`.
+#[derive(Debug, Default, PartialEq)]
+struct Args {
+    check: bool,
+    robot: Option<String>,
+    ee: Option<String>,
+    out: Option<String>,
+}
+
+fn parse_args(args: &[String]) -> Result<Args, String> {
+    let mut a = Args::default();
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().cloned().ok_or(format!("`{flag}` needs a value"));
+        match flag.as_str() {
+            "--check" => a.check = true,
+            "--robot" => a.robot = Some(value()?),
+            "--ee" => a.ee = Some(value()?),
+            "--out" => a.out = Some(value()?),
+            other => {
+                return Err(format!(
+                    "unknown flag `{other}` (known: --check, --robot, --ee, --out)"
+                ))
+            }
+        }
+    }
+    if a.robot.is_some() != a.out.is_some() || (a.ee.is_some() && a.robot.is_none()) {
+        return Err(
+            "an arm of one's own needs `--robot PATH --out FILE` (and `--ee FRAME` for a URDF)"
+                .into(),
+        );
+    }
+    Ok(a)
+}
+
+/// The file's text, where it goes and, for an arm of one's own, its tag (the name of its
+/// results directory, as `taskspace-sim --robot` has it).
+fn text(a: &Args) -> Result<(String, PathBuf, Option<String>), String> {
+    let (Some(robot), Some(out)) = (&a.robot, &a.out) else {
+        let src = builtin()?;
+        return Ok((generate(&src, &record(&src)?)?, target(), None));
+    };
+    let desc = load_robot(std::path::Path::new(robot), a.ee.as_deref())?;
+    let flags = match &a.ee {
+        Some(ee) => format!("--robot {robot} --ee {ee}"),
+        None => format!("--robot {robot}"),
+    };
+    let text = match desc.joints.len() {
+        6 => own::<6>(&desc, &flags).and_then(|src| generate(&src, &record(&src)?))?,
+        7 => own::<7>(&desc, &flags).and_then(|src| generate(&src, &record(&src)?))?,
+        n => return Err(format!("{n} joints: --robot needs 6 or 7")),
+    };
+    Ok((text, PathBuf::from(out), Some(tag(&desc, std::path::Path::new(robot)))))
+}
+
 fn main() -> std::process::ExitCode {
-    let check = std::env::args().any(|a| a == "--check");
-    let path = target();
-    let result = record().and_then(|rec| generate(&rec)).and_then(|text| {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = parse_args(&args).and_then(|a| {
+        let (text, path, tag) = text(&a)?;
+        if let Some(tag) = tag {
+            // Read by `cargo xtask firmware --robot`.
+            println!("arm {tag}");
+        }
         let old = std::fs::read_to_string(&path).unwrap_or_default();
-        if check {
-            return if old == text { Ok("up to date") } else { Err("stale".to_string()) };
+        if a.check {
+            return if old == text {
+                Ok(format!("{}: up to date", path.display()))
+            } else {
+                Err(format!("{}: stale", path.display()))
+            };
         }
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok("written")
+        Ok(format!("{}: written", path.display()))
     });
     match result {
         Ok(what) => {
-            println!("{}: {what}", path.display());
+            println!("{what}");
             std::process::ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("gen-firmware-frames: {}: {e}", path.display());
-            std::process::ExitCode::FAILURE
+            eprintln!("error: gen-firmware-frames: {e}");
+            std::process::ExitCode::from(2)
         }
     }
 }
@@ -346,19 +461,38 @@ mod tests {
 
     #[test]
     fn frames_are_current_and_meaningful() {
-        let rec = record().unwrap();
+        let src = builtin().unwrap();
+        let rec = record(&src).unwrap();
         assert_eq!((rec.q.len(), rec.desired.len()), (FRAMES, FRAMES));
         // The arm moves over the frames, and two controllers give different torques.
         let (first, last) = (rec.q[0], rec.q[FRAMES - 1]);
-        assert!((0..N).any(|i| first[i] != last[i]));
-        let t4 = torques::<6>(&rec, ControllerKind::C4).unwrap();
-        let t5 = torques::<6>(&rec, ControllerKind::C5).unwrap();
+        assert!((0..7).any(|i| first[i] != last[i]));
+        let t4 = torques::<7, 6>(&rec, &src.spec, ControllerKind::C4).unwrap();
+        let t5 = torques::<7, 6>(&rec, &src.spec, ControllerKind::C5).unwrap();
         assert_ne!(t4, t5);
-        let text = generate(&rec).unwrap();
+        let text = generate(&src, &rec).unwrap();
         let committed = std::fs::read_to_string(target()).unwrap();
         assert!(
             text == committed,
             "firmware/src/frames.rs is stale: run `cargo run -p taskspace-tests --bin gen-firmware-frames`"
         );
+    }
+
+    #[test]
+    fn flags_are_checked() {
+        let args = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+        assert_eq!(parse_args(&args("--check")).unwrap(), Args { check: true, ..Args::default() });
+        let a = parse_args(&args("--robot a.urdf --ee hand --out f.rs")).unwrap();
+        assert_eq!((a.robot.as_deref(), a.ee.as_deref()), (Some("a.urdf"), Some("hand")));
+        for bad in ["--robot a.urdf", "--ee hand", "--out f.rs", "--robot", "--bogus"] {
+            assert!(parse_args(&args(bad)).is_err(), "{bad}");
+        }
+        let missing = Args {
+            robot: Some("no/such.urdf".into()),
+            ee: Some("x".into()),
+            out: Some("f".into()),
+            check: false,
+        };
+        assert!(text(&missing).is_err());
     }
 }
