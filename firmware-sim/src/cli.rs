@@ -78,7 +78,7 @@ common flags:
   --jobs J             worker threads (default: available cores)
   --out DIR            output directory (default: results/ in the workspace root)
   --no-plots           skip the PNG plots (paper, sim)
-an arm of one's own (paper, sim, compliance, faults):
+an arm of one's own (paper, sim, compliance, faults, identify):
   --robot PATH         URDF or JSON model of a 6- or 7-DOF arm (default: the built-in arm);
                        output in results/arms/NAME/ unless --out is given
   --ee FRAME           end-effector link (required for a URDF)
@@ -86,7 +86,9 @@ an arm of one's own (paper, sim, compliance, faults):
                        limits) | hydraulic (the built-in arm's torque loops)
   --start Q1,...,QN    start and rest posture in degrees (default: chosen automatically:
                        within the limits, manipulable, every task reachable)
-                       --model: true (default for --robot) | perturbed:F[:SEED]";
+                       --model: true (default for --robot) | perturbed:F[:SEED] |
+                       identified (that arm's, from OUT/identified/, identified first
+                       on its default emulator if missing) | ols | log_cholesky | file:PATH";
 
 /// Options of `taskspace-sim sim`.
 #[derive(Clone, Debug, PartialEq)]

@@ -13,12 +13,15 @@ use std::path::PathBuf;
 use std::process::Command;
 use taskspace_sim::cli::parse_model;
 use taskspace_sim::emulator::arm::Arm;
-use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_sim::emulator::perturb::perturb;
 use taskspace_sim::experiments::identify::{
     self, cache, evaluate, files, record, DataSource, Estimator, Identification, Protocol,
 };
 use taskspace_sim::experiments::models::{resolve, ModelChoice, DEFAULT_SEED};
+
+/// Stacked parameters of the built-in arm (`11 N`).
+const P: usize = 11 * N;
 
 /// A short protocol: 5 s of training, 2 s of test data, 500 postures, short fit budgets.
 fn tiny(seed: u64) -> Protocol {
@@ -31,7 +34,7 @@ fn tiny(seed: u64) -> Protocol {
     p
 }
 
-fn relative(ident: &Identification, row: &str) -> f64 {
+fn relative(ident: &Identification<N>, row: &str) -> f64 {
     ident.row(row).unwrap().held_out.relative
 }
 
@@ -61,7 +64,7 @@ fn noise_free_emulator_every_estimator_reproduces_held_out_torques() {
     // The plant's exact state and actuator torque: the model class is exact, so only the
     // prior's bias and rounding remain.
     let exact = Protocol { data: DataSource::Exact, ..p };
-    let ident = identify::identify_recorded(&exact, &cfg, &a, &rec).unwrap();
+    let ident = identify::identify_recorded::<N, P>(&exact, &cfg, &a, &rec).unwrap();
     let rms: Vec<f64> = ["OLS", "virtual", "log-Cholesky"].map(|r| relative(&ident, r)).to_vec();
     println!("exact data: rank {}, relative held-out RMS OLS/virtual/log-Cholesky {rms:?}, nominal {:.2e}", ident.estimates.rank, relative(&ident, "nominal"));
     assert_eq!(ident.estimates.rank, 52);
@@ -69,7 +72,7 @@ fn noise_free_emulator_every_estimator_reproduces_held_out_torques() {
     assert!(relative(&ident, "nominal") > 1e-2);
     // The same runs through the sensors, the zero-phase filter and central differences:
     // close, limited by the differentiation of the sampled motion.
-    let ident = identify::identify_recorded(&p, &cfg, &a, &rec).unwrap();
+    let ident = identify::identify_recorded::<N, P>(&p, &cfg, &a, &rec).unwrap();
     let rms: Vec<f64> = ["OLS", "virtual", "log-Cholesky"].map(|r| relative(&ident, r)).to_vec();
     println!("filtered data: {rms:?}, true model {:.2e}", relative(&ident, "true (plant)"));
     assert!(rms.iter().all(|&x| x < 5e-3), "{rms:?}");
@@ -82,7 +85,7 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     let a = Arm::builtin(&cfg).unwrap();
     let p = tiny(5);
     let rec = record(&p, &cfg, &a).unwrap();
-    let ident = identify::identify_recorded(&p, &cfg, &a, &rec).unwrap();
+    let ident = identify::identify_recorded::<N, P>(&p, &cfg, &a, &rec).unwrap();
     let (ols, virt, lc) = (
         ident.row("OLS").unwrap(),
         ident.row("virtual").unwrap(),
@@ -142,7 +145,7 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
         }
     }
     // Regenerating from the same recordings gives the same bytes.
-    let again = identify::identify_recorded(&p, &cfg, &a, &rec).unwrap();
+    let again = identify::identify_recorded::<N, P>(&p, &cfg, &a, &rec).unwrap();
     for (x, y) in ident.models.iter().zip(&again.models) {
         assert_eq!(files::to_json(&x.desc).unwrap(), files::to_json(&y.desc).unwrap());
     }
@@ -154,8 +157,8 @@ fn noisy_emulator_consistent_models_stay_consistent_and_files_round_trip() {
     let standard = cache::key(&cfg, &a, &Protocol::standard(DEFAULT_SEED));
     assert_ne!(own, standard);
     for e in Estimator::ALL {
-        assert!(cache::cached(&dir, e, &own).is_some(), "{e:?}");
-        assert!(cache::cached(&dir, e, &standard).is_none(), "{e:?}");
+        assert!(cache::cached::<N>(&dir, e, &own).is_some(), "{e:?}");
+        assert!(cache::cached::<N>(&dir, e, &standard).is_none(), "{e:?}");
     }
     // Named with the standard key, the experiments pick the files up (no identification
     // run), and an OLS model whose M(q) is indefinite at the start posture makes the

@@ -3,8 +3,9 @@
 //! - in the ideal case (`--model true --noiseless --no-friction`) every controller tracks
 //!   tasks 1 and 7 on the Panda (URDF) and the iiwa (JSON model) without diverging, on a
 //!   pattern cut to its first measured seconds (`--max-time 6`);
-//! - the 6-DOF test arm end to end: `sim` (the RMS lines) and `paper --tasks 1,7 --seeds 1`
-//!   (16 runs, the tables);
+//! - the 6-DOF test arm end to end: `sim` (the RMS lines), `paper --tasks 1,7 --seeds 1`
+//!   (16 runs, the tables), `identify --quick` (66 parameters, both consistent models pass
+//!   their checks, the files carry the arm's key) and `sim --model identified` on its cache;
 //! - bad inputs: one `error:` line and a non-zero exit (a joint type outside the supported
 //!   ones, fewer than 6 joints, a start posture outside the limits, a task out of reach, an
 //!   arm flag without `--robot`, a model the arm cannot have).
@@ -109,6 +110,75 @@ fn six_dof_arm_sim_and_paper() {
     assert_eq!(csv.lines().count(), 1 + 16, "{csv}");
 }
 
+#[test]
+fn six_dof_arm_identify() {
+    let arm = fixture("testarm6.urdf");
+    let out = temp("t6-ident");
+    let text = ok(&[
+        "identify",
+        "--robot",
+        &arm,
+        "--ee",
+        "tool",
+        "--quick",
+        "--no-controllers",
+        "--out",
+        &out,
+    ]);
+    assert!(text.contains("Identifiable parameter combinations: ") && text.contains(" of 66 "));
+    assert!(text.contains("| model | joint_1 |"), "{text}");
+    let checks: Vec<&str> = text.lines().filter(|l| l.starts_with("- PASS ")).collect();
+    assert_eq!(checks.len(), 6, "{text}");
+    assert!(!text.contains("- FAIL "), "{text}");
+    let md = std::fs::read_to_string(PathBuf::from(&out).join("identification.md")).unwrap();
+    assert!(md.contains(&format!("`cargo xtask identify --robot {arm} --ee tool --seed 1`")));
+    let virt = PathBuf::from(&out).join("identified/virtual.json");
+    let name = std::fs::read_to_string(&virt).unwrap();
+    assert!(name.contains("testarm6 identified: virtual, seed 1, key "), "{name}");
+    // The quick protocol's key is not the standard one the experiments use: `--model
+    // identified` identifies on the standard protocol first and replaces the files.
+    let text = ok(&[
+        "sim",
+        "--robot",
+        &arm,
+        "--ee",
+        "tool",
+        "--controller",
+        "5",
+        "--task",
+        "1",
+        "--model",
+        "identified",
+        "--max-time",
+        "2",
+        "--no-plots",
+        "--out",
+        &out,
+    ]);
+    assert!(text.contains("no identified models with key "), "{text}");
+    assert!(text.contains("model identified:virtual"), "{text}");
+    assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
+    let again = ok(&[
+        "sim",
+        "--robot",
+        &arm,
+        "--ee",
+        "tool",
+        "--controller",
+        "5",
+        "--task",
+        "1",
+        "--model",
+        "identified",
+        "--max-time",
+        "2",
+        "--no-plots",
+        "--out",
+        &out,
+    ]);
+    assert!(!again.contains("no identified models"), "the cache was not used: {again}");
+}
+
 fn fails(args: &[&str]) -> String {
     let out = run(args);
     let err = String::from_utf8_lossy(&out.stderr).to_string();
@@ -140,11 +210,9 @@ fn bad_inputs() {
     let e = sim(&["--robot", &arm, "--ee", "tool", "--start", "0,0,0,0,0,0"]);
     assert!(e.contains("task 1 (figure 8, slow) leaves what `testarm6` can reach"), "{e}");
     assert!(sim(&["--ee", "tool"]).contains("needs --robot"));
-    let e = sim(&["--robot", &arm, "--ee", "tool", "--model", "identified"]);
-    assert!(e.contains("true or perturbed"), "{e}");
     let e = sim(&["--robot", &arm, "--ee", "tool", "--actuators", "steam"]);
     assert!(e.contains("hydraulic or electric"), "{e}");
-    let e = fails(&["identify", "--robot", &arm, "--ee", "tool"]);
+    let e = fails(&["sweep", "--robot", &arm, "--ee", "tool"]);
     assert!(e.contains("--robot is taken by"), "{e}");
     let e = sim(&["--robot", &arm]);
     assert!(e.contains("--ee"), "{e}");

@@ -36,12 +36,13 @@ commands:
   sim --controller N --task K  one run, CSV log and plot
   faults [flags]               fault injection scenarios: results/faults.md
   compliance [flags]           push during the slow figure 8, per controller
-                               sim, paper, compliance, faults on an arm of your own:
+                               sim, paper, compliance, faults, identify on an arm of your own:
                                --robot URDF|JSON --ee FRAME [--actuators electric|hydraulic]
                                [--start DEG,...]
-  identify [--seed S] [--out DIR]
+  identify [--seed S] [--quick] [--out DIR]
                                excitation, OLS / virtual / log-Cholesky fits on the emulated
                                arm: results/identified/*.json, results/identification.md
+                               (with --robot: results/arms/NAME/)
   sweep [--preset robustness | --axis NAME=VALUES ...] [--shard K/N] | --merge DIR
                                grids of model error, payload, noise, gains, bandwidth:
                                results/sweep/<name>/{runs.csv,report.md,*.png}

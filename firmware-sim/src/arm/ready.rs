@@ -16,6 +16,9 @@ use rbd_dynamics::io::RobotDescription;
 pub struct Ready<const N: usize> {
     /// The simulator configuration for this arm.
     pub cfg: SimConfig<N>,
+    /// The same without the ideal-case switches: the arm's default emulator, on which its
+    /// identified models are identified.
+    pub base: SimConfig<N>,
     /// The emulated arm at its start posture.
     pub arm: Arm<N>,
     /// The choices made for it (start posture, plane, scale, drives).
@@ -57,7 +60,8 @@ pub fn ready<const N: usize>(
         cfg.actuators = a;
         cfg.friction = f;
     }
+    let base = cfg;
     let cfg = cfg.ideal(noiseless, frictionless);
     let arm = Arm::new(robot, &cfg)?;
-    Ok(Ready { cfg, arm, own })
+    Ok(Ready { cfg, arm, base, own })
 }

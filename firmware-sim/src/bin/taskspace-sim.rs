@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 use taskspace_sim::arm::file::{load_robot, tag};
 use taskspace_sim::arm::ready::{ready, Ready};
+use taskspace_sim::arm::setup::Drives;
 use taskspace_sim::cli::own_arm;
 use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
 use taskspace_sim::emulator::arm::Arm;
@@ -18,7 +19,9 @@ use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
 use taskspace_sim::experiments::compliance::compliance;
 use taskspace_sim::experiments::faults;
 use taskspace_sim::experiments::identify::{self, controllers, Protocol};
-use taskspace_sim::experiments::models::{resolve, resolve_own, ControllerModel, ModelChoice};
+use taskspace_sim::experiments::models::{
+    resolve, resolve_on, ControllerModel, IdentifiedOn, ModelChoice,
+};
 use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
@@ -99,18 +102,28 @@ fn sim_on<const N: usize>(
 }
 
 fn identify_cmd(o: &IdentifyOptions) -> Result<(), String> {
-    identify::prepare_out(&o.out)?;
-    let started = Instant::now();
     let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
     let arm = Arm::builtin(&cfg)?;
+    identify_on::<BUILTIN_N, { 11 * BUILTIN_N }>(o, &cfg, &arm, None)
+}
+
+/// `identify` on any arm (`P = 11 N`); `robot_flags` as the report should print them.
+fn identify_on<const N: usize, const P: usize>(
+    o: &IdentifyOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    robot_flags: Option<&str>,
+) -> Result<(), String> {
+    identify::prepare_out(&o.out)?;
+    let started = Instant::now();
     let protocol = if o.quick { Protocol::quick(o.seed) } else { Protocol::standard(o.seed) };
-    let ident = identify::identify(&protocol, &cfg, &arm)?;
+    let mut ident = identify::identify::<N, P>(&protocol, cfg, arm)?;
+    if let Some(flags) = robot_flags {
+        ident.robot_flags = flags.to_string();
+    }
     let identified = started.elapsed().as_secs_f64();
-    let comparison = if o.controllers {
-        Some(controllers::compare(&ident, &cfg, &arm, 1, o.jobs)?)
-    } else {
-        None
-    };
+    let comparison =
+        if o.controllers { Some(controllers::compare(&ident, cfg, arm, 1, o.jobs)?) } else { None };
     let files = identify::write(&ident, comparison.as_ref(), &o.out)?;
     println!("{}", identify::report::markdown(&ident, comparison.as_ref()));
     for (phase, secs) in &ident.timings {
@@ -239,13 +252,14 @@ fn own(flags: &own_arm::ArmFlags, rest: Vec<String>) -> Result<(), String> {
     let desc = load_robot(&flags.robot, flags.ee.as_deref())?;
     let dir = default_out().join("arms").join(tag(&desc, &flags.robot));
     let mut rest = own_arm::with_out(rest, &dir);
-    if !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
+    let takes_model = rest.first().is_some_and(|c| c != "identify");
+    if takes_model && !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
         rest.extend(["--model".to_string(), "true".to_string()]);
     }
     let cmd = parse(&rest)?;
     match desc.joints.len() {
-        6 => own_n::<6>(flags, &desc, cmd),
-        7 => own_n::<7>(flags, &desc, cmd),
+        6 => own_n::<6, 66>(flags, &desc, cmd),
+        7 => own_n::<7, 77>(flags, &desc, cmd),
         n => Err(format!("{n} joints: --robot needs 6 or 7")),
     }
 }
@@ -260,7 +274,20 @@ fn tasks_of(cmd: &Command) -> Vec<u8> {
     }
 }
 
-fn own_n<const N: usize>(
+/// The arm flags of `flags` as a command line would give them (for the reports).
+fn robot_flags(flags: &own_arm::ArmFlags, ee: &str) -> String {
+    let mut s = format!(" --robot {} --ee {ee}", flags.robot.display());
+    if flags.drives == Drives::Hydraulic {
+        s.push_str(" --actuators hydraulic");
+    }
+    if let Some(start) = &flags.start {
+        s.push_str(&format!(" --start {start}"));
+    }
+    s
+}
+
+/// A command on an `N`-joint arm of one's own; `P = 11 N` (identification).
+fn own_n<const N: usize, const P: usize>(
     flags: &own_arm::ArmFlags,
     desc: &DynDescription,
     cmd: Command,
@@ -270,18 +297,29 @@ fn own_n<const N: usize>(
         Command::Sim(o) => (o.noiseless, o.frictionless),
         Command::Paper(o) => (o.noiseless, o.frictionless),
         Command::Compliance(o) => (o.noiseless, o.frictionless),
+        Command::Identify(o) => (o.noiseless, o.frictionless),
         _ => (false, false),
     };
     let start = flags.start.as_deref();
     let tasks = tasks_of(&cmd);
     let own = ready(robot, start, flags.drives, &tasks, noiseless, frictionless)?;
     println!("{}", own.summary());
-    let Ready { cfg, arm, .. } = &own;
-    let model = |choice: &ModelChoice| resolve_own(choice, arm);
+    let Ready { cfg, arm, base, .. } = &own;
+    let base_arm = Arm::new(arm.desc.clone(), base)?;
+    let flags_text = robot_flags(flags, &arm.desc.ee_name);
+    let on = IdentifiedOn { cfg: base, arm: &base_arm, robot_flags: Some(&flags_text) };
+    let model = |choice: &ModelChoice, out: &Path| -> Result<ControllerModel<N>, String> {
+        let (model, notes) = resolve_on::<N, P>(choice, arm, &on, out)?;
+        for n in notes {
+            println!("{n}");
+        }
+        Ok(model)
+    };
     match cmd {
-        Command::Sim(o) => sim_on(&o, cfg, arm, &model(&o.model)?),
+        Command::Sim(o) => sim_on(&o, cfg, arm, &model(&o.model, &o.out)?),
+        Command::Identify(o) => identify_on::<N, P>(&o, cfg, arm, Some(&flags_text)),
         Command::Paper(o) => {
-            let out = paper(&o, &model(&o.model)?, cfg, arm)?;
+            let out = paper(&o, &model(&o.model, &o.out)?, cfg, arm)?;
             println!("{}", out.tables);
             for f in &out.files {
                 println!("wrote {}", f.display());
@@ -289,7 +327,7 @@ fn own_n<const N: usize>(
             Ok(())
         }
         Command::Compliance(o) => {
-            let (_, md) = compliance(&o, &model(&o.model)?, cfg, arm)?;
+            let (_, md) = compliance(&o, &model(&o.model, &o.out)?, cfg, arm)?;
             std::fs::create_dir_all(&o.out)
                 .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
             let p = o.out.join("compliance.md");

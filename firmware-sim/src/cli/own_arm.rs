@@ -5,12 +5,12 @@
 //! Without `--robot` the command line is left as it is (the built-in arm). With it, and
 //! without `--out`, the output goes to `results/arms/TAG/` (TAG from the robot's name), so
 //! each arm keeps its own results and caches. `--ee`, `--actuators` and `--start` need
-//! `--robot`; `identify` and `sweep` do not take it yet.
+//! `--robot`; `sweep` does not take it.
 use crate::arm::setup::Drives;
 use std::path::PathBuf;
 
 /// Commands that take `--robot`.
-pub const COMMANDS: [&str; 4] = ["paper", "sim", "compliance", "faults"];
+pub const COMMANDS: [&str; 5] = ["paper", "sim", "compliance", "faults", "identify"];
 
 /// The arm flags of one command line.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,6 +2,12 @@
 //! parameters on the emulated arm (SPEC sections 5 and 8), and the identified models that
 //! the experiments' controllers use.
 //!
+//! Any `N`-joint arm (the built-in one, or `--robot PATH` with 6 or 7 joints): every step is
+//! generic over `N`; the steps that hold the stacked parameters (normal equations, fits) also
+//! over `P`, which must be `11 N` (10 inertial parameters and the viscous friction per link;
+//! stable Rust cannot write `11 * N` in a type, so [`identify`] asserts it at compile time and
+//! the command line picks `(N, P)` = (6, 66) or (7, 77) from the arm's joint count).
+//!
 //! Pipeline (deterministic: the same seed gives the same files, bit for bit):
 //!
 //! | step | what | module |
@@ -12,12 +18,14 @@
 //! | samples | encoder `q` and load-cell torque filtered by a zero-phase 2nd-order Butterworth (8 Hz), `qd`, `qdd` by central differences | [`samples`], [`filter`] |
 //! | fits | streaming normal equations, OLS (ridge to the nominal), then the MAP prior (entropic divergence from the nominal, weight `sigma^2 / rho^2`, `rho` chosen on a validation trajectory) for virtual parameters (LM from the nominal and from the log-Cholesky solution, the better kept), log-Cholesky (LM) and gradient descent for comparison | [`estimate`] |
 //! | files | `DIR/identified/{ols,virtual,log_cholesky}.json` in the fixtures' model format, named with the cache key | [`files`], [`cache`], [`output`] |
-//! | report | held-out torque RMS per joint, per-link consistency, `min eig M(q)` over 10,000 random postures, optionally controllers 3, 4, 6-8 on every identified model; `DIR/identification.md` | [`evaluate`], [`report`], [`controllers`], [`outcome`] |
+//! | report | the plant ([`plant`]), held-out torque RMS per joint, per-link consistency, `min eig M(q)` over 10,000 random postures, optionally controllers 3, 4, 6-8 on every identified model; `DIR/identification.md` | [`evaluate`], [`report`], [`controllers`], [`outcome`] |
 //!
 //! The experiments (`paper`, `sim`, `compliance`) use these models through
 //! `--model identified|ols|log_cholesky` ([`crate::experiments::models::resolve`]): the files
 //! in `DIR/identified/` are used when their key ([`cache`]) is that of the standard protocol
-//! with seed [`crate::experiments::models::DEFAULT_SEED`] on the default emulator; otherwise
+//! with seed [`crate::experiments::models::DEFAULT_SEED`] on the default emulator of the arm
+//! (the key hashes the arm's description, so each arm, with `--robot` in its own
+//! `results/arms/NAME/`, has its own files); otherwise
 //! that identification runs in-process first (about a second in release) and writes them.
 //! So a fresh clone needs no manual step; another identification (`--seed S`, `--quick`,
 //! `--noiseless`) is used with `--model file:PATH`.
@@ -30,6 +38,7 @@ pub mod files;
 pub mod filter;
 pub mod outcome;
 pub mod output;
+pub mod plant;
 pub mod protocol;
 pub mod report;
 pub mod run;

@@ -82,7 +82,7 @@ impl<const N: usize> ControllerModel<N> {
 }
 
 /// What the user should know about a loaded model the strict loader refused.
-fn consistency_note(label: &str, loaded: &files::Loaded) -> Option<String> {
+fn consistency_note<const N: usize>(label: &str, loaded: &files::Loaded<N>) -> Option<String> {
     let why = loaded.refused.as_ref()?;
     let links = evaluate::links(&model_params(&loaded.model));
     let triangle = links.iter().filter(|c| !c.consistent(1e-12)).count();
@@ -102,18 +102,38 @@ fn consistency_note(label: &str, loaded: &files::Loaded) -> Option<String> {
     })
 }
 
-/// The identified model of `e` from the cache in `out`, identifying first on the default
-/// emulator of the built-in arm when the cache does not hold it (module docs).
-fn identified(e: Estimator, out: &Path, notes: &mut Vec<String>) -> Result<files::Loaded, String> {
-    let cfg = SimConfig::builtin();
-    let arm = Arm::builtin(&cfg)?;
+/// What the identified models of an arm are identified on: the arm's default emulator (not
+/// the `--noiseless` or `--no-friction` variant of a run) and the arm on it, with the arm
+/// flags the report names (`None`: [`identify::plant::describe`]'s).
+#[derive(Clone, Copy, Debug)]
+pub struct IdentifiedOn<'a, const N: usize> {
+    /// The default emulator of the arm.
+    pub cfg: &'a SimConfig<N>,
+    /// The arm on it.
+    pub arm: &'a Arm<N>,
+    /// `--robot PATH --ee FRAME` as the report should print them.
+    pub robot_flags: Option<&'a str>,
+}
+
+/// The identified model of `e` from the cache in `out`, identifying first on `on` when the
+/// cache does not hold it (module docs). `P = 11 N` ([`identify::identify`]).
+fn identified<const N: usize, const P: usize>(
+    e: Estimator,
+    on: &IdentifiedOn<'_, N>,
+    out: &Path,
+    notes: &mut Vec<String>,
+) -> Result<files::Loaded<N>, String> {
+    let (cfg, arm) = (on.cfg, on.arm);
     let protocol = Protocol::standard(DEFAULT_SEED);
-    let key = cache::key(&cfg, &arm, &protocol);
+    let key = cache::key(cfg, arm, &protocol);
     if let Some(l) = cache::cached(out, e, &key) {
         return Ok(l);
     }
     let started = Instant::now();
-    let ident = identify::identify(&protocol, &cfg, &arm)?;
+    let mut ident = identify::identify::<N, P>(&protocol, cfg, arm)?;
+    if let Some(flags) = on.robot_flags {
+        ident.robot_flags = flags.to_string();
+    }
     let written = identify::write(&ident, None, out)?;
     notes.push(format!(
         "no identified models with key {key} in {}: identified them ({:.1} s), wrote {}",
@@ -125,13 +145,28 @@ fn identified(e: Estimator, out: &Path, notes: &mut Vec<String>) -> Result<files
         .ok_or_else(|| format!("{} unreadable after writing it", e.path(out).display()))
 }
 
-/// Resolves `choice` for runs on `arm` (identified models from the cache in `out`, see the
-/// module docs); returns the model and notes for the user.
+/// Resolves `choice` for runs on the built-in arm `arm` (identified models from the cache
+/// in `out`, identified on the built-in arm's default emulator; see the module docs); returns
+/// the model and notes for the user.
 pub fn resolve(
     choice: &ModelChoice,
     arm: &Arm<BUILTIN_N>,
     out: &Path,
 ) -> Result<(ControllerModel<BUILTIN_N>, Vec<String>), String> {
+    let cfg = SimConfig::builtin();
+    let default_arm = Arm::builtin(&cfg)?;
+    let on = IdentifiedOn { cfg: &cfg, arm: &default_arm, robot_flags: None };
+    resolve_on::<BUILTIN_N, { 11 * BUILTIN_N }>(choice, arm, &on, out)
+}
+
+/// Resolves `choice` for runs on `arm`, any `N`-joint arm, identified models from the cache
+/// in `out` or identified on `on` (`P = 11 N`).
+pub fn resolve_on<const N: usize, const P: usize>(
+    choice: &ModelChoice,
+    arm: &Arm<N>,
+    on: &IdentifiedOn<'_, N>,
+    out: &Path,
+) -> Result<(ControllerModel<N>, Vec<String>), String> {
     let mut notes = Vec::new();
     let label = choice.label();
     let loaded = match choice {
@@ -140,7 +175,7 @@ pub fn resolve(
             return Ok((ControllerModel::perturbed(arm, *fraction, *seed), notes))
         }
         ModelChoice::Identified(e) => {
-            let loaded = identified(*e, out, &mut notes)?;
+            let loaded = identified::<N, P>(*e, on, out, &mut notes)?;
             notes.push(format!("model {label}: {}", e.path(out).display()));
             loaded
         }

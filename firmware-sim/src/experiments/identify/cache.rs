@@ -13,7 +13,7 @@ use super::files::{self, Loaded};
 use super::outcome::Estimator;
 use super::protocol::Protocol;
 use crate::emulator::arm::Arm;
-use crate::emulator::config::{SimConfig, BUILTIN_N as N};
+use crate::emulator::config::SimConfig;
 use rbd_dynamics::io::json as model_json;
 use std::path::Path;
 
@@ -28,7 +28,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The key of the identification of `protocol` on `arm` emulated with `cfg` (16 hex digits).
-pub fn key(cfg: &SimConfig<N>, arm: &Arm<N>, protocol: &Protocol) -> String {
+pub fn key<const N: usize>(cfg: &SimConfig<N>, arm: &Arm<N>, protocol: &Protocol) -> String {
     let arm_text = model_json::to_string(&arm.desc).unwrap_or_else(|_| format!("{:?}", arm.desc));
     let text = format!(
         "{} {}\n{cfg:?}\n{protocol:?}\n{arm_text}",
@@ -39,12 +39,12 @@ pub fn key(cfg: &SimConfig<N>, arm: &Arm<N>, protocol: &Protocol) -> String {
 }
 
 /// The name of the model file of `e` (the arm's name, the estimator, the seed, the key).
-pub fn model_name(arm: &Arm<N>, e: Estimator, seed: u64, key: &str) -> String {
+pub fn model_name<const N: usize>(arm: &Arm<N>, e: Estimator, seed: u64, key: &str) -> String {
     format!("{} identified: {}, seed {seed}, key {key}", arm.desc.name, e.name())
 }
 
 /// The model file of `e` in `out` if it exists and carries `key`.
-pub fn cached(out: &Path, e: Estimator, key: &str) -> Option<Loaded> {
+pub fn cached<const N: usize>(out: &Path, e: Estimator, key: &str) -> Option<Loaded<N>> {
     let loaded = files::load(&e.path(out)).ok()?;
     loaded.desc.name.ends_with(&format!(", key {key}")).then_some(loaded)
 }

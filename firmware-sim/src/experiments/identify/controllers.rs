@@ -6,7 +6,7 @@
 //! run stops, see [`crate::runner::run`]).
 use super::outcome::{Estimator, Identification};
 use crate::emulator::arm::Arm;
-use crate::emulator::config::{SimConfig, BUILTIN_N as N};
+use crate::emulator::config::SimConfig;
 use crate::runner::pool::run_all;
 use crate::runner::run::{Record, RunResult, RunSpec};
 use crate::runner::tasks;
@@ -18,7 +18,7 @@ pub const CONTROLLERS: [u8; 5] = [3, 4, 6, 7, 8];
 
 /// The runs of every identified model.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Comparison {
+pub struct Comparison<const N: usize> {
     /// Controllers run.
     pub controllers: Vec<u8>,
     /// Tasks run.
@@ -29,7 +29,7 @@ pub struct Comparison {
     pub results: Vec<(Estimator, Vec<RunResult<N>>, f64)>,
 }
 
-impl Comparison {
+impl<const N: usize> Comparison<N> {
     /// The run of `e`, controller `c`, task `t`.
     pub fn run(&self, e: Estimator, c: u8, t: u8) -> Option<&RunResult<N>> {
         let (_, runs, _) = self.results.iter().find(|r| r.0 == e)?;
@@ -38,13 +38,13 @@ impl Comparison {
 }
 
 /// Runs [`CONTROLLERS`] on all tasks for every model of `ident`.
-pub fn compare(
-    ident: &Identification,
+pub fn compare<const N: usize>(
+    ident: &Identification<N>,
     cfg: &SimConfig<N>,
     arm: &Arm<N>,
     seed: u64,
     jobs: usize,
-) -> Result<Comparison, String> {
+) -> Result<Comparison<N>, String> {
     let tasks: Vec<u8> = tasks::ALL.to_vec();
     let mut results = Vec::new();
     for m in &ident.models {

@@ -21,7 +21,6 @@
 //! the log-Cholesky solution, the lower objective wins: [`VirtualStart`]). Why the prior is
 //! not a tiny regulariser and why the second start is needed: `firmware-sim/DESIGN.md`.
 use super::samples::Sample;
-use crate::emulator::config::BUILTIN_N as N;
 use inertial_ident::chol::Square;
 use inertial_ident::{
     chain_free, entropic_prior, flatten, gradient_descent, levenberg_marquardt, ols, ChainParams,
@@ -30,9 +29,6 @@ use inertial_ident::{
 };
 use rbd_dynamics::regressor::{regressor, Regressor};
 use rbd_dynamics::{Data, Model};
-
-/// Stacked parameters of the arm (`11 N`).
-pub const P: usize = 77;
 
 /// Relative eigenvalue tolerance of the rank.
 pub const RANK_TOL: f64 = 1e-10;
@@ -59,9 +55,9 @@ pub struct Settings {
 }
 
 /// The normal equations of `samples`, and how many samples were refused as non-finite.
-pub fn accumulate(
+pub fn accumulate<const N: usize, const P: usize>(
     model: &Model<f64, N>,
-    samples: &[Sample],
+    samples: &[Sample<N>],
 ) -> Result<(Box<NormalEquations<N, P>>, usize), String> {
     let mut ne = Box::new(NormalEquations::<N, P>::new().map_err(|e| format!("{e:?}"))?);
     let mut data = Data::new();
@@ -87,7 +83,7 @@ pub enum VirtualStart {
 
 /// What the estimators returned.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Estimates {
+pub struct Estimates<const N: usize> {
     /// Regularised least squares.
     pub ols: ChainParams<N>,
     /// Virtual parameters: the better of [`Estimates::virt_nominal`] and the fit started at
@@ -116,7 +112,11 @@ pub struct Estimates {
 
 /// `sigma^2 = |Y theta_ols - tau|^2 / (n N - rank)`: the residual variance of the
 /// least-squares fit, the noise level the MAP prior's weight is set against.
-fn noise_variance(ne: &NormalEquations<N, P>, theta_ols: &[f64; P], rank: usize) -> f64 {
+fn noise_variance<const N: usize, const P: usize>(
+    ne: &NormalEquations<N, P>,
+    theta_ols: &[f64; P],
+    rank: usize,
+) -> f64 {
     let dof = (ne.samples() * N).saturating_sub(rank).max(1);
     ne.residual_sq(theta_ols).max(0.0) / dof as f64
 }
@@ -124,7 +124,7 @@ fn noise_variance(ne: &NormalEquations<N, P>, theta_ols: &[f64; P], rank: usize)
 /// The MAP prior: the entropic divergence with per-link weight
 /// `gamma_j = max(sigma^2 / rho^2, gamma_rel_j)` (module docs; `gamma_rel_j` the
 /// data-relative weight `floor` of `inertial_ident::entropic_prior`), ridge on friction at `floor`.
-fn map_prior<M: LinkMap>(
+fn map_prior<M: LinkMap, const N: usize, const P: usize>(
     ne: &NormalEquations<N, P>,
     v_nom: &ChainParams<N>,
     floor: f64,
@@ -146,7 +146,7 @@ fn map_prior<M: LinkMap>(
 /// `rel`): where the data is weak the MAP weight takes over and the later stages change
 /// nothing; on noise-free data (`sigma ~ 0`) it is the plain path. Returns the fit and the
 /// final prior.
-fn map_fit<M: LinkMap>(
+fn map_fit<M: LinkMap, const N: usize, const P: usize>(
     ne: &NormalEquations<N, P>,
     v_nom: &ChainParams<N>,
     s: &Settings,
@@ -156,11 +156,11 @@ fn map_fit<M: LinkMap>(
 ) -> Result<(Fit<N>, FitPrior<N, P>), (usize, Inconsistent)> {
     let valid = s.path_factor > 0.0 && s.path_factor < 1.0;
     let mut floor = if valid { s.path_start.max(s.rel) } else { s.rel };
-    let mut prior = map_prior::<M>(ne, v_nom, floor, noise_var, rho)?;
+    let mut prior = map_prior::<M, N, P>(ne, v_nom, floor, noise_var, rho)?;
     let mut fit = levenberg_marquardt::<M, N, P>(ne, &prior, v_nom, &s.opts, ws);
     while floor > s.rel {
         floor = (floor * s.path_factor).max(s.rel);
-        prior = map_prior::<M>(ne, v_nom, floor, noise_var, rho)?;
+        prior = map_prior::<M, N, P>(ne, v_nom, floor, noise_var, rho)?;
         let mut next = levenberg_marquardt::<M, N, P>(ne, &prior, &fit.v, &s.opts, ws);
         next.report.iterations += fit.report.iterations;
         next.report.accepted += fit.report.accepted;
@@ -171,18 +171,18 @@ fn map_fit<M: LinkMap>(
 }
 
 /// Torque RMS of `theta` on `val` (over joints and samples).
-fn rms(val: &NormalEquations<N, P>, theta: &ChainParams<N>) -> f64 {
+fn rms<const N: usize, const P: usize>(val: &NormalEquations<N, P>, theta: &ChainParams<N>) -> f64 {
     (val.residual_sq(&flatten(theta)).max(0.0) / (val.samples() * N).max(1) as f64).sqrt()
 }
 
 /// Runs every estimator on `ne` with the prior centred at `nominal`; `val` (validation
 /// samples' normal equations) selects the MAP prior's width.
-pub fn estimate(
+pub fn estimate<const N: usize, const P: usize>(
     ne: &NormalEquations<N, P>,
     val: Option<&NormalEquations<N, P>>,
     nominal: &ChainParams<N>,
     s: &Settings,
-) -> Result<Estimates, String> {
+) -> Result<Estimates<N>, String> {
     let mut work: Box<Square<P>> = Box::new([[0.0; P]; P]);
     let spectrum = ols::spectrum(ne, true, &mut work);
     let rank = spectrum.rank(RANK_TOL);
@@ -203,7 +203,7 @@ pub fn estimate(
     let mut chosen: Option<(f64, Fit<N>)> = None;
     if let Some(val) = val.filter(|v| v.samples() > 0) {
         for (rho, score) in validation.iter_mut() {
-            let (fit, _) = map_fit::<LogCholesky>(ne, &l_nom, s, noise_var, *rho, &mut ws)
+            let (fit, _) = map_fit::<LogCholesky, N, P>(ne, &l_nom, s, noise_var, *rho, &mut ws)
                 .map_err(failed("log-Cholesky"))?;
             *score = rms(val, &fit.theta);
             let best = chosen.as_ref().map_or(f64::INFINITY, |c| rms(val, &c.1.theta));
@@ -213,8 +213,9 @@ pub fn estimate(
         }
     }
     let prior_std = chosen.as_ref().map_or(0.0, |c| c.0);
-    let (mut virt, virt_prior) = map_fit::<Virtual>(ne, &v_nom, s, noise_var, prior_std, &mut ws)
-        .map_err(failed("virtual parameters"))?;
+    let (mut virt, virt_prior) =
+        map_fit::<Virtual, N, P>(ne, &v_nom, s, noise_var, prior_std, &mut ws)
+            .map_err(failed("virtual parameters"))?;
     if s.newton_iterations > 0 {
         let opts = FitOptions { max_iterations: s.newton_iterations, second_order: true, ..s.opts };
         let newton = levenberg_marquardt::<Virtual, N, P>(ne, &virt_prior, &virt.v, &opts, &mut ws);
@@ -229,7 +230,7 @@ pub fn estimate(
     let log_chol = match chosen {
         Some((_, fit)) => fit,
         None => {
-            map_fit::<LogCholesky>(ne, &l_nom, s, noise_var, prior_std, &mut ws)
+            map_fit::<LogCholesky, N, P>(ne, &l_nom, s, noise_var, prior_std, &mut ws)
                 .map_err(failed("log-Cholesky"))?
                 .0
         }

@@ -9,7 +9,6 @@
 //! - `M(q)`: `inertial_ident::check_mass_matrix` over `count` postures drawn uniformly within the
 //!   joint limits from a seeded stream (the same postures for every model).
 use super::samples::Sample;
-use crate::emulator::config::BUILTIN_N as N;
 use crate::emulator::noise::Rng;
 use inertial_ident::{
     check_link, check_mass_matrix, ChainParams, LinkConsistency, MassMatrixCheck,
@@ -20,7 +19,7 @@ use rbd_dynamics::{Data, Model};
 
 /// Held-out prediction error of one model.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HeldOut {
+pub struct HeldOut<const N: usize> {
     /// RMS error per joint (N m).
     pub rms: [f64; N],
     /// RMS of the measured torque per joint (N m), the scale of the errors.
@@ -30,11 +29,11 @@ pub struct HeldOut {
 }
 
 /// The held-out errors of each of `thetas` on `samples` (kinematics of `model`).
-pub fn held_out(
+pub fn held_out<const N: usize>(
     model: &Model<f64, N>,
-    samples: &[Sample],
+    samples: &[Sample<N>],
     thetas: &[ChainParams<N>],
-) -> Vec<HeldOut> {
+) -> Vec<HeldOut<N>> {
     let mut data = Data::new();
     let mut Y = Regressor::<f64, N>::default();
     let mut err2 = vec![[0.0; N]; thetas.len()];
@@ -63,18 +62,22 @@ pub fn held_out(
 }
 
 /// Per-link consistency figures.
-pub fn links(theta: &ChainParams<N>) -> [LinkConsistency; N] {
+pub fn links<const N: usize>(theta: &ChainParams<N>) -> [LinkConsistency; N] {
     theta.map(|t| check_link(&t))
 }
 
 /// Whether every link is fully consistent (`m > 0`, `I_com > 0`, triangle inequalities, up to
 /// `1e-12` of the largest principal moment) with a positive-definite pseudo-inertia.
-pub fn fully_consistent(c: &[LinkConsistency; N]) -> bool {
+pub fn fully_consistent<const N: usize>(c: &[LinkConsistency; N]) -> bool {
     c.iter().all(|l| l.consistent(1e-12) && l.pseudo_inertia_min > 0.0)
 }
 
 /// Seeded postures uniform within the joint limits of `model`.
-pub fn postures(model: &Model<f64, N>, count: usize, seed: u64) -> Vec<SVector<f64, N>> {
+pub fn postures<const N: usize>(
+    model: &Model<f64, N>,
+    count: usize,
+    seed: u64,
+) -> Vec<SVector<f64, N>> {
     let mut rng = Rng::new(seed ^ 0x4D5F_5045_4F53);
     (0..count)
         .map(|_| SVector::from_fn(|i, _| rng.uniform_in(model.q_min[i], model.q_max[i])))
@@ -82,7 +85,10 @@ pub fn postures(model: &Model<f64, N>, count: usize, seed: u64) -> Vec<SVector<f
 }
 
 /// `M(q)` of `model` at every posture.
-pub fn mass_matrix(model: &Model<f64, N>, postures: &[SVector<f64, N>]) -> MassMatrixCheck {
+pub fn mass_matrix<const N: usize>(
+    model: &Model<f64, N>,
+    postures: &[SVector<f64, N>],
+) -> MassMatrixCheck {
     let mut data = Data::new();
     check_mass_matrix(model, &mut data, postures.iter().copied())
 }

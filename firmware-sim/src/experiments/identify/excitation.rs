@@ -28,7 +28,7 @@
 //! and for the tests the plant's true `q, qd`, its acceleration at that instant and the
 //! actuator torque.
 use crate::emulator::arm::Arm;
-use crate::emulator::config::{SimConfig, BUILTIN_N as N};
+use crate::emulator::config::SimConfig;
 use crate::emulator::noise::Rng;
 use crate::emulator::plant::Plant;
 use crate::rig::{Flow, Hook, Rig};
@@ -62,7 +62,10 @@ pub struct ExcitationSpec {
 }
 
 /// The Fourier trajectory of `spec` within the limits of `model`.
-pub fn trajectory(model: &Model<f64, N>, spec: &ExcitationSpec) -> Fourier<f64, N, HARMONICS> {
+pub fn trajectory<const N: usize>(
+    model: &Model<f64, N>,
+    spec: &ExcitationSpec,
+) -> Fourier<f64, N, HARMONICS> {
     let mut rng = Rng::new(spec.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x4558_4349_5445);
     let mut coeff = || -> [[f64; HARMONICS]; N] {
         core::array::from_fn(|_| {
@@ -81,7 +84,7 @@ pub fn trajectory(model: &Model<f64, N>, spec: &ExcitationSpec) -> Fourier<f64, 
 
 /// A joint-space reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JointReference {
+pub struct JointReference<const N: usize> {
     /// Positions (rad).
     pub q: SVector<f64, N>,
     /// Velocities (rad/s).
@@ -91,7 +94,11 @@ pub struct JointReference {
 }
 
 /// The ramped-in reference at time `t` (see the module docs).
-pub fn reference(f: &Fourier<f64, N, HARMONICS>, ramp: f64, t: f64) -> JointReference {
+pub fn reference<const N: usize>(
+    f: &Fourier<f64, N, HARMONICS>,
+    ramp: f64,
+    t: f64,
+) -> JointReference<N> {
     let (q, qd, qdd) = f.eval(t);
     if ramp <= 0.0 || t >= ramp {
         return JointReference { q, qd, qdd };
@@ -119,8 +126,8 @@ pub struct JointPd {
     pub zeta: f64,
 }
 
-impl ControlLaw<f64, N> for JointPd {
-    type Reference = JointReference;
+impl<const N: usize> ControlLaw<f64, N> for JointPd {
+    type Reference = JointReference<N>;
     type Status = ();
 
     fn engage(&mut self, _model: &Model<f64, N>, _data: &mut Data<f64, N>, _q: &SVector<f64, N>) {}
@@ -131,7 +138,7 @@ impl ControlLaw<f64, N> for JointPd {
         data: &mut Data<f64, N>,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
-        r: &JointReference,
+        r: &JointReference<N>,
         _dt: f64,
     ) -> (SVector<f64, N>, ()) {
         let M = *crba::crba(model, data, &r.q);
@@ -147,7 +154,7 @@ impl ControlLaw<f64, N> for JointPd {
 
 /// Everything recorded, one entry per servo tick.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Recording {
+pub struct Recording<const N: usize> {
     /// Servo period (s).
     pub dt: f64,
     /// First tick of the Fourier trajectory proper (after the ramp).
@@ -175,16 +182,20 @@ pub struct Recording {
 }
 
 /// The excitation's hook: the ramped reference, the records.
-struct Excite<'a> {
+struct Excite<'a, const N: usize> {
     f: Fourier<f64, N, HARMONICS>,
     ramp: f64,
     dt: f64,
     limits: (&'a SVector<f64, N>, &'a SVector<f64, N>),
-    rec: Recording,
+    rec: Recording<N>,
 }
 
-impl Hook<N, JointPd> for Excite<'_> {
-    fn reference(&mut self, k: u64, rig: &mut Rig<N, JointPd>) -> Result<JointReference, String> {
+impl<const N: usize> Hook<N, JointPd> for Excite<'_, N> {
+    fn reference(
+        &mut self,
+        k: u64,
+        rig: &mut Rig<N, JointPd>,
+    ) -> Result<JointReference<N>, String> {
         let t = k as f64 * self.dt;
         let r = reference(&self.f, self.ramp, t);
         let plant = &mut rig.plant;
@@ -237,13 +248,13 @@ impl Hook<N, JointPd> for Excite<'_> {
 
 /// Runs the excitation `spec` on the emulated arm (noise seed `noise_seed`) under the
 /// controller with the `nominal` model.
-pub fn record(
+pub fn record<const N: usize>(
     spec: &ExcitationSpec,
     cfg: &SimConfig<N>,
     arm: &Arm<N>,
     nominal: &Model<f64, N>,
     noise_seed: u64,
-) -> Result<Recording, String> {
+) -> Result<Recording<N>, String> {
     let f = trajectory(&arm.truth, spec);
     let law = JointPd { wn: spec.bandwidth, zeta: 1.0 };
     let mut rig = Rig::new(cfg, arm, arm.truth, f.eval(0.0).0, *nominal, law, noise_seed);

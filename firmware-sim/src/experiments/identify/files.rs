@@ -18,7 +18,6 @@
 //! placeholders, the rest (kinematics, limits, names, sizes) is checked strictly, and the
 //! model is built from the original inertias with the refusal reported ([`Loaded::refused`]).
 //! A zero mass cannot be written in this format (`c = h / m`) and is an error.
-use crate::emulator::config::BUILTIN_N as N;
 use inertial_ident::ChainParams;
 use nalgebra::Vector3;
 use rbd_dynamics::io::{json as model_json, RobotDescription};
@@ -32,7 +31,7 @@ const PLACEHOLDER: ([f64; 3], [[f64; 3]; 3]) =
     ([0.0; 3], [[1e-3, 0.0, 0.0], [0.0, 1e-3, 0.0], [0.0, 0.0, 1e-3]]);
 
 /// `base` with the inertial parameters and friction of `theta`.
-pub fn with_theta(
+pub fn with_theta<const N: usize>(
     base: &RobotDescription<N>,
     theta: &ChainParams<N>,
 ) -> Result<RobotDescription<N>, String> {
@@ -54,7 +53,7 @@ pub fn with_theta(
 }
 
 /// `spec` with placeholder inertias and no friction (physical by construction).
-fn placeholder(spec: &ModelSpec<N>) -> ModelSpec<N> {
+fn placeholder<const N: usize>(spec: &ModelSpec<N>) -> ModelSpec<N> {
     let mut s = *spec;
     for js in s.joints.iter_mut() {
         (js.mass, js.com, js.inertia_com, js.viscous) = (1.0, PLACEHOLDER.0, PLACEHOLDER.1, 0.0);
@@ -64,7 +63,7 @@ fn placeholder(spec: &ModelSpec<N>) -> ModelSpec<N> {
 
 /// The model of `desc`: everything but the inertias and friction checked by `Model::new`,
 /// those taken as they are (see the module docs).
-pub fn model_of(desc: &RobotDescription<N>) -> Result<Model<f64, N>, String> {
+pub fn model_of<const N: usize>(desc: &RobotDescription<N>) -> Result<Model<f64, N>, String> {
     let kin = Model::<f64, N>::new(&placeholder(&desc.spec))
         .map_err(|e| format!("model `{}` rejected: {e:?}", desc.name))?;
     let inertias = desc.spec.joints.map(|js| {
@@ -76,7 +75,7 @@ pub fn model_of(desc: &RobotDescription<N>) -> Result<Model<f64, N>, String> {
 }
 
 /// The JSON text of `desc` (see the module docs for models the strict writer refuses).
-pub fn to_json(desc: &RobotDescription<N>) -> Result<String, String> {
+pub fn to_json<const N: usize>(desc: &RobotDescription<N>) -> Result<String, String> {
     if let Ok(text) = model_json::to_string(desc) {
         return Ok(text);
     }
@@ -106,7 +105,7 @@ fn joints_mut(v: &mut Value) -> Result<&mut Vec<Value>, String> {
 
 /// A model read from a file.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Loaded {
+pub struct Loaded<const N: usize> {
     /// The description (with the file's inertias).
     pub desc: RobotDescription<N>,
     /// The controller's model.
@@ -157,7 +156,7 @@ fn take_inertia(jv: &mut Value) -> Option<InertialEntries> {
 }
 
 /// Parses a model file (see the module docs).
-pub fn parse(text: &str) -> Result<Loaded, String> {
+pub fn parse<const N: usize>(text: &str) -> Result<Loaded<N>, String> {
     let strict = match model_json::parse::<N>(text) {
         Ok(desc) => {
             let model = model_of(&desc)?;
@@ -181,14 +180,14 @@ pub fn parse(text: &str) -> Result<Loaded, String> {
 }
 
 /// Reads a model file.
-pub fn load(path: &Path) -> Result<Loaded, String> {
+pub fn load<const N: usize>(path: &Path) -> Result<Loaded<N>, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read model {}: {e}", path.display()))?;
     parse(&text).map_err(|e| format!("model {}: {e}", path.display()))
 }
 
 /// Writes a model file (creating its directory).
-pub fn save(path: &Path, desc: &RobotDescription<N>) -> Result<(), String> {
+pub fn save<const N: usize>(path: &Path, desc: &RobotDescription<N>) -> Result<(), String> {
     let text = to_json(desc)?;
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)

@@ -4,7 +4,6 @@ use super::estimate::Estimates;
 use super::evaluate::HeldOut;
 use super::protocol::Protocol;
 use super::samples::TorqueSource;
-use crate::emulator::config::BUILTIN_N as N;
 use inertial_ident::{ChainParams, LinkConsistency, MassMatrixCheck};
 use rbd_dynamics::io::RobotDescription;
 use rbd_dynamics::Model;
@@ -47,7 +46,7 @@ impl Estimator {
 
 /// One identified model: the file's description and the controller's model.
 #[derive(Clone, Debug, PartialEq)]
-pub struct IdentifiedModel {
+pub struct IdentifiedModel<const N: usize> {
     /// Which estimator.
     pub estimator: Estimator,
     /// What is written to the file.
@@ -58,13 +57,13 @@ pub struct IdentifiedModel {
 
 /// The figures of one model.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Evaluated {
+pub struct Evaluated<const N: usize> {
     /// Row label.
     pub name: String,
     /// Parameters.
     pub theta: ChainParams<N>,
     /// Held-out prediction.
-    pub held_out: HeldOut,
+    pub held_out: HeldOut<N>,
     /// Per-link consistency.
     pub links: [LinkConsistency; N],
     /// `M(q)` over the random postures.
@@ -88,13 +87,17 @@ pub struct RecordSummary {
 
 /// The result of [`super::run::identify`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct Identification {
+pub struct Identification<const N: usize> {
     /// The protocol.
     pub protocol: Protocol,
     /// The torque the regression used.
     pub torque: TorqueSource,
-    /// What the emulator's sensors and friction were (for the report).
-    pub emulator: String,
+    /// The plant: which arm on which drives, and the emulator's figures (for the report).
+    pub plant: String,
+    /// The arm's flags of the command that reproduces the run (empty: the built-in arm).
+    pub robot_flags: String,
+    /// The arm's joint names (the report's columns and rows).
+    pub joint_names: Vec<String>,
     /// Training record.
     pub train: RecordSummary,
     /// Test record.
@@ -104,24 +107,24 @@ pub struct Identification {
     /// Training samples refused as non-finite.
     pub refused: usize,
     /// The estimators' raw results.
-    pub estimates: Estimates,
+    pub estimates: Estimates<N>,
     /// The identified models, in [`Estimator::ALL`] order.
-    pub models: Vec<IdentifiedModel>,
+    pub models: Vec<IdentifiedModel<N>>,
     /// Rows of the report: true, nominal, OLS, virtual, log-Cholesky, virtual from the
     /// nominal, gradient descent.
-    pub rows: Vec<Evaluated>,
+    pub rows: Vec<Evaluated<N>>,
     /// Wall-clock seconds per phase (printed, not written to the report).
     pub timings: Vec<(&'static str, f64)>,
 }
 
-impl Identification {
+impl<const N: usize> Identification<N> {
     /// The identified model of `e`.
-    pub fn model(&self, e: Estimator) -> Option<&IdentifiedModel> {
+    pub fn model(&self, e: Estimator) -> Option<&IdentifiedModel<N>> {
         self.models.iter().find(|m| m.estimator == e)
     }
 
     /// The report row called `name`.
-    pub fn row(&self, name: &str) -> Option<&Evaluated> {
+    pub fn row(&self, name: &str) -> Option<&Evaluated<N>> {
         self.rows.iter().find(|r| r.name == name)
     }
 }

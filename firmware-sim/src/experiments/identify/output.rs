@@ -12,9 +12,9 @@ pub fn prepare_out(out: &Path) -> Result<(), String> {
 }
 
 /// Writes the model files and `identification.md` to `out`; returns the paths.
-pub fn write(
-    ident: &Identification,
-    comparison: Option<&Comparison>,
+pub fn write<const N: usize>(
+    ident: &Identification<N>,
+    comparison: Option<&Comparison<N>>,
     out: &Path,
 ) -> Result<Vec<PathBuf>, String> {
     prepare_out(out)?;

@@ -13,7 +13,6 @@
 use super::estimate::Settings;
 use super::excitation::ExcitationSpec;
 use super::samples::Processing;
-use crate::emulator::config::BUILTIN_N as N;
 use crate::emulator::noise::{Rng, Stream};
 use crate::emulator::perturb::perturb;
 use inertial_ident::FitOptions;
@@ -115,7 +114,11 @@ impl Protocol {
 }
 
 /// The nominal model: [`perturb`] of `truth` by `fraction`, viscous friction scaled too.
-pub fn nominal_model(truth: &Model<f64, N>, fraction: f64, seed: u64) -> Model<f64, N> {
+pub fn nominal_model<const N: usize>(
+    truth: &Model<f64, N>,
+    fraction: f64,
+    seed: u64,
+) -> Model<f64, N> {
     let mut m = perturb(truth, fraction, seed);
     let mut rng = Rng::stream(seed ^ 0x5649_5343, Stream::Model);
     for d in m.viscous.iter_mut() {

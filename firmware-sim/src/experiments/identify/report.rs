@@ -4,9 +4,8 @@ use super::controllers::Comparison;
 use super::outcome::{Estimator, Evaluated, Identification};
 use super::protocol::DataSource;
 use super::samples::TorqueSource;
-use crate::emulator::config::BUILTIN_N as N;
 use inertial_ident::LinkConsistency;
-use rbd_dynamics::robots::SARCOS_MASTER_ARM_JOINT_NAMES;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 use std::fmt::Write as _;
 
 /// Relative tolerance of the consistency verdicts (of the largest principal moment).
@@ -36,9 +35,9 @@ fn verdict(c: &LinkConsistency) -> String {
     }
 }
 
-fn held_out_table(s: &mut String, rows: &[Evaluated]) {
+fn held_out_table<const N: usize>(s: &mut String, rows: &[Evaluated<N>], joints: &[String]) {
     let _ = write!(s, "| model |");
-    for j in SARCOS_MASTER_ARM_JOINT_NAMES {
+    for j in joints {
         let _ = write!(s, " {j} |");
     }
     let _ = writeln!(s, " relative |\n|---|{}---:|", "---:|".repeat(N));
@@ -58,16 +57,17 @@ fn held_out_table(s: &mut String, rows: &[Evaluated]) {
     }
 }
 
-fn consistency_tables(s: &mut String, rows: &[Evaluated]) {
+fn consistency_tables<const N: usize>(s: &mut String, rows: &[Evaluated<N>], joints: &[String]) {
     let _ = write!(s, "| link |");
     for r in rows {
         let _ = write!(s, " {} |", r.name);
     }
     let _ = writeln!(s, "\n|---|{}", "---|".repeat(rows.len()));
-    for (j, name) in SARCOS_MASTER_ARM_JOINT_NAMES.iter().enumerate() {
+    for (j, name) in joints.iter().enumerate() {
         let _ = write!(s, "| {} {name} |", j + 1);
         for r in rows {
-            let _ = write!(s, " {} |", verdict(&r.links[j]));
+            let v = r.links.get(j).map_or_else(|| "-".into(), verdict);
+            let _ = write!(s, " {v} |");
         }
         s.push('\n');
     }
@@ -95,7 +95,7 @@ fn consistency_tables(s: &mut String, rows: &[Evaluated]) {
     }
 }
 
-fn mass_table(s: &mut String, rows: &[Evaluated], postures: usize) {
+fn mass_table<const N: usize>(s: &mut String, rows: &[Evaluated<N>], postures: usize) {
     let _ = writeln!(
         s,
         "| model | min eig M(q) | at posture # | postures with M not positive definite |"
@@ -111,7 +111,7 @@ fn mass_table(s: &mut String, rows: &[Evaluated], postures: usize) {
     }
 }
 
-fn comparison_table(s: &mut String, c: &Comparison) {
+fn comparison_table<const N: usize>(s: &mut String, c: &Comparison<N>) {
     let _ = writeln!(
         s,
         "RMS position error (mm), noise seed {}, one column per controller, each cell \
@@ -179,25 +179,27 @@ fn comparison_table(s: &mut String, c: &Comparison) {
 }
 
 /// The report of `ident` (and `comparison`).
-pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> String {
+pub fn markdown<const N: usize>(
+    ident: &Identification<N>,
+    comparison: Option<&Comparison<N>>,
+) -> String {
     let p = &ident.protocol;
     let mut s = String::new();
     let _ = writeln!(s, "# Identification of the emulated arm's rigid-body parameters\n");
     let _ = writeln!(
         s,
-        "Seed {}, {} protocol. Plant: the built-in arm (`SARCOS_MASTER_ARM`) on the emulator \
-         (ABA, 60 Hz hydraulic torque loops, viscous + Coulomb/Stribeck joint friction: \
-         `firmware-sim/src/emulator/config.rs`; {}). Nominal model (the prior of every estimator and \
+        "Seed {}, {} protocol. Plant: {}. Nominal model (the prior of every estimator and \
          the excitation controller's model): the arm with masses, COM inertias and viscous \
          friction scaled by up to {:.0} % and COMs moved by up to {} radii of gyration (seed \
-         {}). `cargo xtask identify --seed {}` (with `--quick` for the quick protocol) \
+         {}). `cargo xtask identify{} --seed {}` (with `--quick` for the quick protocol) \
          reproduces it; `firmware-sim/src/experiments/identify.rs` documents the method.\n",
         p.seed,
         p.name,
-        ident.emulator,
+        ident.plant,
         100.0 * p.nominal_fraction,
         p.nominal_fraction,
         p.nominal_seed,
+        ident.robot_flags,
         p.seed
     );
     let torque = match ident.torque {
@@ -239,10 +241,13 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
     let e = &ident.estimates;
     let _ = writeln!(
         s,
-        "Identifiable parameter combinations: {} of 77 (numerical rank of the equilibrated \
+        "Identifiable parameter combinations: {} of {} (numerical rank of the equilibrated \
          `Y^T Y`, condition number of that part {:.2e}); OLS pins the other directions to the \
          nominal model by a ridge of relative weight {:.0e}.\n",
-        e.rank, e.condition, p.settings.rel
+        e.rank,
+        PARAMS_PER_LINK * N,
+        e.condition,
+        p.settings.rel
     );
     let scores: Vec<String> =
         e.validation.iter().map(|(rho, rms)| format!("rho = {rho}: {rms:.5}")).collect();
@@ -265,14 +270,14 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
         e.prior_std
     );
     let _ = writeln!(s, "## Held-out torque prediction (N m RMS per joint, test trajectory)\n");
-    held_out_table(&mut s, &ident.rows);
+    held_out_table(&mut s, &ident.rows, &ident.joint_names);
     let _ = writeln!(
         s,
         "\n`relative` = `|tau_pred - tau| / |tau|` over all joints and samples. The true model's \
          row is the floor set by the unmodelled Coulomb friction, the noise and the filtering.\n"
     );
     let _ = writeln!(s, "## Physical consistency per link\n");
-    consistency_tables(&mut s, &ident.rows);
+    consistency_tables(&mut s, &ident.rows, &ident.joint_names);
     let _ = writeln!(s, "\n## M(q) over {} random postures within the joint limits\n", p.postures);
     mass_table(&mut s, &ident.rows, p.postures);
     let _ = writeln!(s, "\n## Fits\n");
@@ -324,7 +329,7 @@ pub fn markdown(ident: &Identification, comparison: Option<&Comparison>) -> Stri
 }
 
 /// The issue's must-hold conditions, one line each, `PASS`/`FAIL` first.
-pub fn checks(ident: &Identification) -> Vec<String> {
+pub fn checks<const N: usize>(ident: &Identification<N>) -> Vec<String> {
     let mut out = Vec::new();
     let mark = |ok: bool| if ok { "PASS" } else { "FAIL" };
     let Some(ols) = ident.row("OLS") else { return out };

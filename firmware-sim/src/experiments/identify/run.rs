@@ -5,15 +5,16 @@ use super::outcome::{Estimator, Evaluated, Identification, IdentifiedModel, Reco
 use super::protocol::nominal_model;
 use super::protocol::{DataSource, Protocol};
 use super::samples::{Sample, TorqueSource};
-use super::{cache, estimate, evaluate, excitation, files, samples};
+use super::{cache, estimate, evaluate, excitation, files, plant, samples};
 use crate::emulator::arm::Arm;
-use crate::emulator::config::{SimConfig, BUILTIN_N as N};
+use crate::emulator::config::SimConfig;
 use inertial_ident::{model_params, ChainParams};
 use rbd_dynamics::io::RobotDescription;
+use rbd_dynamics::params::PARAMS_PER_LINK;
 use rbd_dynamics::Model;
 use std::time::Instant;
 
-fn summary(rec: &Recording, samples: &[Sample]) -> RecordSummary {
+fn summary<const N: usize>(rec: &Recording<N>, samples: &[Sample<N>]) -> RecordSummary {
     RecordSummary {
         samples: samples.len(),
         seconds: rec.q.len().saturating_sub(rec.start) as f64 * rec.dt,
@@ -25,21 +26,25 @@ fn summary(rec: &Recording, samples: &[Sample]) -> RecordSummary {
 
 /// The excitation runs of a protocol.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Recordings {
+pub struct Recordings<const N: usize> {
     /// The nominal model (the excitation controller's model and the prior).
     pub nominal: Model<f64, N>,
     /// Training record.
-    pub train: Recording,
+    pub train: Recording<N>,
     /// Held-out test record.
-    pub test: Recording,
+    pub test: Recording<N>,
     /// Validation record (selects the prior's width).
-    pub validation: Recording,
+    pub validation: Recording<N>,
     /// Wall-clock seconds they took.
     pub seconds: f64,
 }
 
 /// Runs the excitation trajectories of `p` on the emulator `cfg`, `arm`.
-pub fn record(p: &Protocol, cfg: &SimConfig<N>, arm: &Arm<N>) -> Result<Recordings, String> {
+pub fn record<const N: usize>(
+    p: &Protocol,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+) -> Result<Recordings<N>, String> {
     let started = Instant::now();
     let nominal = nominal_model(&arm.truth, p.nominal_fraction, p.nominal_seed);
     let train = excitation::record(&p.train, cfg, arm, &nominal, p.train.seed)?;
@@ -49,17 +54,22 @@ pub fn record(p: &Protocol, cfg: &SimConfig<N>, arm: &Arm<N>) -> Result<Recordin
 }
 
 /// Runs the identification of `p` on the emulator `cfg`, `arm`.
-pub fn identify(p: &Protocol, cfg: &SimConfig<N>, arm: &Arm<N>) -> Result<Identification, String> {
-    identify_recorded(p, cfg, arm, &record(p, cfg, arm)?)
-}
-
-/// The identification of `p` from recordings made with `cfg`, `arm` ([`record`]).
-pub fn identify_recorded(
+pub fn identify<const N: usize, const P: usize>(
     p: &Protocol,
     cfg: &SimConfig<N>,
     arm: &Arm<N>,
-    rec: &Recordings,
-) -> Result<Identification, String> {
+) -> Result<Identification<N>, String> {
+    identify_recorded::<N, P>(p, cfg, arm, &record(p, cfg, arm)?)
+}
+
+/// The identification of `p` from recordings made with `cfg`, `arm` ([`record`]).
+pub fn identify_recorded<const N: usize, const P: usize>(
+    p: &Protocol,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    rec: &Recordings<N>,
+) -> Result<Identification<N>, String> {
+    const { assert!(P == PARAMS_PER_LINK * N, "P must be 11 N") };
     let mut timings = vec![("excitation (emulated arm)", rec.seconds)];
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, timings: &mut Vec<(&'static str, f64)>| {
@@ -81,8 +91,8 @@ pub fn identify_recorded(
             samples::exact(&rec.validation, p.processing.decimate),
         ),
     };
-    let (ne, refused) = estimate::accumulate(&arm.truth, &train)?;
-    let (ne_val, _) = estimate::accumulate(&arm.truth, &validation)?;
+    let (ne, refused) = estimate::accumulate::<N, P>(&arm.truth, &train)?;
+    let (ne_val, _) = estimate::accumulate::<N, P>(&arm.truth, &validation)?;
     lap("filtering, normal equations", &mut timings);
     let est = estimate::estimate(&ne, Some(&ne_val), &model_params(&nominal), &p.settings)?;
     lap("fits (OLS, virtual LM, log-Cholesky LM, GD)", &mut timings);
@@ -130,20 +140,13 @@ pub fn identify_recorded(
         })
         .collect();
     lap("evaluation (held-out, consistency, M(q))", &mut timings);
-    let s = &cfg.sensors;
-    let coulomb = cfg.friction.iter().map(|f| format!("{}", f.coulomb)).collect::<Vec<_>>();
-    let emulator = format!(
-        "encoder resolution {:.3e} rad and noise {:.1e} rad, load-cell noise {} N m, Coulomb \
-         friction {} N m",
-        s.resolution,
-        s.position_noise,
-        if s.load_cells { s.torque_noise.to_string() } else { "- (no load cells)".into() },
-        coulomb.join(" / ")
-    );
+    let plant = plant::describe(arm, cfg);
     Ok(Identification {
         protocol: *p,
         torque,
-        emulator,
+        plant: plant.text,
+        robot_flags: plant.robot_flags,
+        joint_names: plant.joint_names,
         train: summary(train_rec, &train),
         test: summary(test_rec, &test),
         validation_samples: validation.len(),

@@ -17,12 +17,11 @@
 //! `trim_end` seconds (the backward filter pass starts there), every `decimate`-th tick.
 use super::excitation::Recording;
 use super::filter::{column, derivatives, Biquad};
-use crate::emulator::config::BUILTIN_N as N;
 use nalgebra::SVector;
 
 /// One regression sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub struct Sample<const N: usize> {
     /// Joint positions (rad).
     pub q: SVector<f64, N>,
     /// Joint velocities (rad/s).
@@ -54,18 +53,22 @@ pub struct Processing {
 }
 
 /// The ticks used: after the ramp, without the trimmed end.
-fn window(rec: &Recording, trim_end: f64, decimate: usize) -> impl Iterator<Item = usize> {
+fn window<const N: usize>(
+    rec: &Recording<N>,
+    trim_end: f64,
+    decimate: usize,
+) -> impl Iterator<Item = usize> {
     let trim = libm::round(trim_end.max(0.0) / rec.dt) as usize;
     let end = rec.q.len().saturating_sub(trim);
     (rec.start.min(end)..end).step_by(decimate.max(1))
 }
 
 /// Measured samples: filtered encoder positions and their derivatives, filtered torque.
-pub fn measured(
-    rec: &Recording,
+pub fn measured<const N: usize>(
+    rec: &Recording<N>,
     p: &Processing,
     source: TorqueSource,
-) -> Result<Vec<Sample>, String> {
+) -> Result<Vec<Sample<N>>, String> {
     let lp = Biquad::butterworth(p.cutoff_hz, 1.0 / rec.dt)?;
     let tau_rows: Vec<[f64; N]> = match source {
         TorqueSource::LoadCell => rec.tau_meas.clone(),
@@ -96,7 +99,7 @@ pub fn measured(
 }
 
 /// Exact samples: the plant's own state, acceleration and actuator torque.
-pub fn exact(rec: &Recording, decimate: usize) -> Vec<Sample> {
+pub fn exact<const N: usize>(rec: &Recording<N>, decimate: usize) -> Vec<Sample<N>> {
     window(rec, 0.0, decimate)
         .map(|k| Sample {
             q: rec.q[k].into(),
