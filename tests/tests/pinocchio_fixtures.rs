@@ -6,7 +6,9 @@
 //! `qdd` (ABA at `tau_rand`), `ee_translation`, `ee_rotation`, `ee_quat_wxyz` (hamilton-quat),
 //! `J_ee_lwa`, `ee_vel_lwa` (`J v`), `ee_acc_bias_lwa` (classical `Jdot v`), and
 //! `ee_acc_bias_spatial_lwa` through its relation to the classical bias; the one-pass
-//! `state::compute_all` is compared too.
+//! `compute_all` is compared too. Every field goes through the [`Dynamics`] seam twice: the
+//! generic algorithms (`Model`) and the robot-specialised generated code
+//! (`rbd_dynamics::generated`, wrapping the URDF's model).
 //!
 //! Tolerance, per entry: `|x - ref| <= tol * max(1, |ref|)` (absolute below 1, relative
 //! above), `tol = 1e-10` in `f64` and `1e-4` in `f32`. Seen when written: worst `1.3e-13`
@@ -16,9 +18,10 @@
 
 use hamilton_quat::Quat;
 use nalgebra::{SMatrix, SVector};
+use rbd_dynamics::generated::{Iiwa, Panda};
 use rbd_dynamics::io::json::{self, FixtureState};
 use rbd_dynamics::io::{urdf, RobotDescription};
-use rbd_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, Real};
+use rbd_dynamics::{Data, Dynamics, Model, Real};
 use std::path::PathBuf;
 
 fn fixture(name: &str) -> PathBuf {
@@ -60,27 +63,26 @@ fn list<T: Real>(x: impl IntoIterator<Item = T>) -> Vec<f64> {
 }
 
 /// Every field of one state, computed in `T`: (field name, ours, reference).
-fn fields<T: Real>(
-    model: &Model<T, 7>,
+fn fields<T: Real, D: Dynamics<T, 7>>(
+    model: &D,
     s: &FixtureState,
 ) -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
     let (q, v, a) = (vector::<T>(&s.q), vector::<T>(&s.v), vector::<T>(&s.a));
     let mut d = Data::<T, 7>::new();
     let mut out = Vec::new();
-    let tau = list(rnea::rnea(model, &mut d, &q, &v, &a).iter().copied());
+    let tau = list(model.rnea(&mut d, &q, &v, &a).iter().copied());
     out.push(("tau", tau, s.tau.clone()));
-    let nle = list(rnea::nle(model, &mut d, &q, &v).iter().copied());
+    let nle = list(model.nle(&mut d, &q, &v).iter().copied());
     out.push(("nle", nle, s.nle.clone()));
-    let g = list(rnea::gravity(model, &mut d, &q).iter().copied());
+    let g = list(model.gravity(&mut d, &q).iter().copied());
     out.push(("g", g, s.g.clone()));
-    let m = rows(crba::crba(model, &mut d, &q));
+    let m = rows(model.crba(&mut d, &q));
     out.push(("M", m, flat(&s.M)));
-    let qdd = list(aba::aba(model, &mut d, &q, &v, &vector(&s.tau_rand)).iter().copied());
+    let qdd = list(model.aba(&mut d, &q, &v, &vector(&s.tau_rand)).iter().copied());
     out.push(("qdd", qdd, s.qdd.clone()));
 
-    kinematics::forward_kinematics_vel(model, &mut d, &q, &v);
-    jacobian::ee_jacobian(model, &mut d);
-    jacobian::ee_acc_bias(model, &mut d, &v);
+    model.jacobian(&mut d, &q);
+    model.jacobian_bias(&mut d, &q, &v);
     out.push(("ee_translation", list(d.oX_ee.trans.iter().copied()), s.ee_translation.clone()));
     out.push(("ee_rotation", rows(&d.oX_ee.rot), flat(&s.ee_rotation)));
     let quat = Quat::from_rotation_matrix(&d.oX_ee.rot).to_array();
@@ -98,7 +100,7 @@ fn fields<T: Real>(
     out.push(("ee_acc_bias_spatial_lwa", spatial, s.ee_acc_bias_spatial_lwa.clone()));
 
     let mut e = Data::<T, 7>::new();
-    state::compute_all(model, &mut e, &q, &v);
+    model.compute_all(&mut e, &q, &v);
     out.push(("compute_all J", rows(&e.J), flat(&s.J_ee_lwa)));
     out.push(("compute_all ee_bias", list(e.ee_bias.iter().copied()), s.ee_acc_bias_lwa.clone()));
     out.push(("compute_all M", rows(&e.M), flat(&s.M)));
@@ -112,8 +114,13 @@ fn fields<T: Real>(
 }
 
 /// Checks every field of every state; returns the worst error per field for the report.
-fn check<T: Real>(label: &str, robot: &RobotDescription<7>, states: &[FixtureState], tol: f64) {
-    let model = Model::<T, 7>::new(&robot.spec).unwrap();
+fn check<T: Real, D: Dynamics<T, 7> + From<Model<T, 7>>>(
+    label: &str,
+    robot: &RobotDescription<7>,
+    states: &[FixtureState],
+    tol: f64,
+) {
+    let model = D::from(Model::<T, 7>::new(&robot.spec).unwrap());
     let mut failures = Vec::new();
     let mut summary: Vec<(&str, f64)> = Vec::new();
     for (k, s) in states.iter().enumerate() {
@@ -144,21 +151,29 @@ fn robots(json_name: &str, urdf_name: &str, ee: &str) -> [(String, RobotDescript
     [(format!("{json_name} (JSON)"), from_json), (format!("{urdf_name} (URDF)"), from_urdf)]
 }
 
-fn run(json_name: &str, urdf_name: &str, ee: &str) {
+/// The generic algorithms on both models, and the generated code `G` on the URDF's.
+fn run<G64, G32>(json_name: &str, urdf_name: &str, ee: &str)
+where
+    G64: Dynamics<f64, 7> + From<Model<f64, 7>>,
+    G32: Dynamics<f32, 7> + From<Model<f32, 7>>,
+{
     let states = json::load_fixture::<7>(fixture(json_name)).unwrap().states;
     assert_eq!(states.len(), 10);
     for (label, robot) in robots(json_name, urdf_name, ee) {
-        check::<f64>(&format!("{label} f64"), &robot, &states, 1e-10);
-        check::<f32>(&format!("{label} f32"), &robot, &states, 1e-4);
+        check::<f64, Model<f64, 7>>(&format!("{label} f64"), &robot, &states, 1e-10);
+        check::<f32, Model<f32, 7>>(&format!("{label} f32"), &robot, &states, 1e-4);
     }
+    let robot = urdf::load::<7>(fixture(urdf_name), ee).unwrap();
+    check::<f64, G64>(&format!("{urdf_name} generated f64"), &robot, &states, 1e-10);
+    check::<f32, G32>(&format!("{urdf_name} generated f32"), &robot, &states, 1e-4);
 }
 
 #[test]
 fn panda_matches_pinocchio() {
-    run("panda_public.json", "panda.urdf", "panda_hand_tcp");
+    run::<Panda<f64>, Panda<f32>>("panda_public.json", "panda.urdf", "panda_hand_tcp");
 }
 
 #[test]
 fn iiwa_matches_pinocchio() {
-    run("iiwa_public.json", "iiwa_pybullet.urdf", "lbr_iiwa_link_7");
+    run::<Iiwa<f64>, Iiwa<f32>>("iiwa_public.json", "iiwa_pybullet.urdf", "lbr_iiwa_link_7");
 }

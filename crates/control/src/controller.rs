@@ -37,7 +37,7 @@ use crate::task::{
 use crate::velocity::{c1, c2, VelocityState};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{state::compute_all, Cholesky, Data, Model};
+use rbd_dynamics::{Cholesky, Data, Dynamics, Model};
 
 /// What a tick reads besides the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -198,40 +198,43 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     }
 
     /// One control period: torques for the measured state and the desired task state.
-    /// `data` is the workspace of `model`, overwritten: afterwards it holds intermediate
-    /// results (for controller 1 the kinematics of `q_r`), nothing to rely on.
-    pub fn tick(
+    /// `dynamics` gives the kinematics and dynamics at the measured state (a [`Model`]: the
+    /// generic algorithms; or a robot's generated code, see [`Dynamics`]); `data` is its
+    /// workspace, overwritten: afterwards it holds intermediate results (for controller 1
+    /// the kinematics of `q_r`), nothing to rely on.
+    pub fn tick<D: Dynamics<T, N>>(
         &mut self,
-        model: &Model<T, N>,
+        dynamics: &D,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
     ) -> TickOutput<T, N, M> {
-        self.tick_of::<0>(model, data, input, dt)
+        self.tick_of::<0, D>(dynamics, data, input, dt)
     }
 
     /// [`Self::tick`] of controller `C` (SPEC number 1-8) fixed at compile time: firmware
     /// that runs one controller calls this, so the compiler drops the other seven laws.
     /// A controller of another kind gets an input fault (safe torque).
-    pub fn tick_fixed<const C: u8>(
+    pub fn tick_fixed<const C: u8, D: Dynamics<T, N>>(
         &mut self,
-        model: &Model<T, N>,
+        dynamics: &D,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
     ) -> TickOutput<T, N, M> {
         const { assert!(C >= 1 && C <= 8, "controller number C must be 1-8") };
-        self.tick_of::<C>(model, data, input, dt)
+        self.tick_of::<C, D>(dynamics, data, input, dt)
     }
 
     /// The tick of controller `C`, or of [`Self::kind`] for `C = 0`.
-    fn tick_of<const C: u8>(
+    fn tick_of<const C: u8, D: Dynamics<T, N>>(
         &mut self,
-        model: &Model<T, N>,
+        dynamics: &D,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
     ) -> TickOutput<T, N, M> {
+        let model = dynamics.model();
         if C != 0 && C != self.kind.number() {
             return self.fallback(model, data, input, Status::INPUT_FAULT);
         }
@@ -253,7 +256,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             self.reset_state(q, qd);
             status |= Status::RESTARTED;
         }
-        match self.law::<C>(model, data, input, dt) {
+        match self.law::<C, D>(dynamics, data, input, dt) {
             Some(LawOutput { mut tau, error, reference, damped }) if finite(&tau) => {
                 if damped {
                     status |= Status::DAMPED;
@@ -268,15 +271,16 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     }
 
     /// The control law of controller `C` (`C = 0`: [`Self::kind`]); `None` on a model fault.
-    fn law<const C: u8>(
+    fn law<const C: u8, D: Dynamics<T, N>>(
         &mut self,
-        model: &Model<T, N>,
+        dynamics: &D,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
     ) -> Option<LawOutput<T, N, M>> {
         let (q, qd) = (&input.q, &input.qd);
-        compute_all(model, data, q, qd);
+        let model = dynamics.model();
+        dynamics.compute_all(data, q, qd);
         let kind = ControllerKind::from_number(C).unwrap_or(self.kind);
         let ws = &mut self.ws;
         let factor_mass = kind.inverts_mass() || self.config.mass_check == MassCheck::Always;

@@ -32,6 +32,8 @@ pub mod aba;
 pub mod cholesky;
 pub mod crba;
 pub mod data;
+pub mod dynamics;
+pub mod generated;
 #[cfg(feature = "std")]
 pub mod io;
 pub mod jacobian;
@@ -48,5 +50,6 @@ pub mod state;
 
 pub use cholesky::{Cholesky, NotPositiveDefinite};
 pub use data::Data;
+pub use dynamics::Dynamics;
 pub use fpu_real::Real;
 pub use model::{Joint, JointSpec, Model, ModelError, ModelSpec};

@@ -115,3 +115,28 @@ fn default_name_and_external_crate_path() {
     assert!(src.contains("pub const LBR_IIWA_JOINT_NAMES: [&str; 3] = ["));
     assert!(src.contains("use rbd_dynamics::{JointSpec, ModelSpec};"));
 }
+
+const GENERATED: [&str; 3] = [
+    "--builtin sarcos --dynamics --name SARCOS_MASTER_ARM --crate crate \
+     --out crates/dynamics/src/generated/sarcos.rs",
+    "--builtin panda --dynamics --name PANDA --crate crate \
+     --out crates/dynamics/src/generated/panda.rs",
+    "--builtin iiwa --dynamics --name IIWA --crate crate \
+     --out crates/dynamics/src/generated/iiwa.rs",
+];
+
+#[test]
+fn generated_dynamics_are_up_to_date() {
+    for flags in GENERATED {
+        assert_fresh(flags);
+    }
+}
+
+#[test]
+fn builtin_needs_dynamics_and_excludes_urdf() {
+    assert!(Request::from_args(&args("--builtin sarcos")).is_err());
+    assert!(Request::from_args(&args("--builtin nope --dynamics")).is_err());
+    assert!(Request::from_args(&args("--builtin sarcos --dynamics --urdf a.urdf")).is_err());
+    let r = Request::from_args(&args("--dynamics --builtin panda --name PANDA")).unwrap();
+    assert_eq!(r.command(), "cargo xtask codegen-model --builtin panda --dynamics --name PANDA");
+}

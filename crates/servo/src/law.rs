@@ -7,11 +7,12 @@
 //! run a simple joint-space law through the same loop.
 use fpu_real::Real;
 use nalgebra::SVector;
-use rbd_dynamics::{Data, Model};
+use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{Desired, Status, TaskController, TickInput};
 
-/// A control law run once per servo tick.
-pub trait ControlLaw<T: Real, const N: usize> {
+/// A control law run once per servo tick; `D` gives it the kinematics and dynamics (the
+/// generic algorithms on a [`Model`] by default, or a robot's generated code).
+pub trait ControlLaw<T: Real, const N: usize, D: Dynamics<T, N> = Model<T, N>> {
     /// What the law tracks (e.g. a task-space pose with its derivatives).
     type Reference;
     /// What the law reports per tick (e.g. singularity damping active).
@@ -19,12 +20,12 @@ pub trait ControlLaw<T: Real, const N: usize> {
 
     /// Called when the loop starts controlling, with the first measured state; laws with
     /// internal state (integrators, differentiators) initialise it here.
-    fn engage(&mut self, model: &Model<T, N>, data: &mut Data<T, N>, q: &SVector<T, N>);
+    fn engage(&mut self, model: &D, data: &mut Data<T, N>, q: &SVector<T, N>);
 
     /// One tick: joint torques (N m) for the measured state, and the status.
     fn tick(
         &mut self,
-        model: &Model<T, N>,
+        model: &D,
         data: &mut Data<T, N>,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
@@ -57,17 +58,19 @@ pub trait ControlLaw<T: Real, const N: usize> {
 /// The task-space controllers of `taskspace-control` as servo-loop laws: the reference is the
 /// desired task state, the status the controller's flag set; a tick whose torque is the
 /// controller's own fallback (a model or input fault) is unhealthy, so the loop latches.
-impl<T: Real, const N: usize, const M: usize> ControlLaw<T, N> for TaskController<T, N, M> {
+impl<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>> ControlLaw<T, N, D>
+    for TaskController<T, N, M>
+{
     type Reference = Desired<T>;
     type Status = Status;
 
-    fn engage(&mut self, _model: &Model<T, N>, _data: &mut Data<T, N>, q: &SVector<T, N>) {
+    fn engage(&mut self, _model: &D, _data: &mut Data<T, N>, q: &SVector<T, N>) {
         TaskController::engage(self, q, &SVector::zeros());
     }
 
     fn tick(
         &mut self,
-        model: &Model<T, N>,
+        model: &D,
         data: &mut Data<T, N>,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,

@@ -17,7 +17,7 @@ use crate::rate::rate_limit;
 use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
-use rbd_dynamics::{crba, Data, Model};
+use rbd_dynamics::{crba, Data, Dynamics, Model};
 use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
 /// Which torque the loop wrote in a tick.
@@ -58,10 +58,17 @@ impl Clock for NoClock {
     }
 }
 
-/// The servo loop around a control law `L`.
-pub struct ServoLoop<T: Real, const N: usize, L: ControlLaw<T, N>> {
+/// The servo loop around a control law `L`, whose kinematics and dynamics come from `D`: the
+/// generic algorithms on a [`Model`] (the default), or a robot's generated code (see
+/// [`Dynamics`]).
+pub struct ServoLoop<
+    T: Real,
+    const N: usize,
+    L: ControlLaw<T, N, D>,
+    D: Dynamics<T, N> = Model<T, N>,
+> {
     /// The controller's model (identified, perturbed or true).
-    model: Model<T, N>,
+    model: D,
     /// The controller's workspace.
     data: Data<T, N>,
     law: L,
@@ -92,14 +99,14 @@ pub struct ServoLoop<T: Real, const N: usize, L: ControlLaw<T, N>> {
     commanded: bool,
 }
 
-impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
+impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
     /// A loop in [`ServoState::Init`].
-    pub fn new(model: Model<T, N>, law: L, config: ServoConfig<T, N>) -> Self {
+    pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Self {
         let mut data = Data::new();
         // Joint inertias at the posture nearest zero within the limits.
-        let q_mid =
-            SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), model.q_min[i], model.q_max[i]));
-        let m = crba::crba(&model, &mut data, &q_mid).diagonal();
+        let m = model.model();
+        let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min[i], m.q_max[i]));
+        let m = crba::crba(m, &mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
         Self {
             model,
@@ -136,18 +143,23 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
 
     /// The controller's model.
     pub fn model(&self) -> &Model<T, N> {
+        self.model.model()
+    }
+
+    /// The controller's kinematics and dynamics.
+    pub fn dynamics(&self) -> &D {
         &self.model
     }
 
     /// Replaces the controller's model (e.g. a re-identified one, or a fault injection);
     /// the law keeps its state.
-    pub fn set_model(&mut self, model: Model<T, N>) {
+    pub fn set_model(&mut self, model: D) {
         self.model = model;
     }
 
-    /// The model with the loop's dynamics workspace, for computations between ticks that
-    /// should not need a second workspace (firmware RAM); the workspace is overwritten.
-    pub fn model_and_workspace(&mut self) -> (&Model<T, N>, &mut Data<T, N>) {
+    /// The dynamics with the loop's workspace, for computations between ticks that should
+    /// not need a second workspace (firmware RAM); the workspace is overwritten.
+    pub fn model_and_workspace(&mut self) -> (&D, &mut Data<T, N>) {
         (&self.model, &mut self.data)
     }
 
@@ -224,7 +236,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
                 return Err(FrameFault::Stale);
             }
         }
-        let m = &self.model;
+        let m = self.model.model();
         let margin = self.config.limit_margin;
         for i in 0..N {
             let q = frame.q[i];
@@ -477,8 +489,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         let (limit, inside) = soft_limit_torque(
             q,
             qd,
-            &self.model.q_min,
-            &self.model.q_max,
+            &self.model.model().q_min,
+            &self.model.model().q_max,
             f.limit_zone,
             &f.limit_stiffness,
             &f.limit_damping,
@@ -512,7 +524,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ServoLoop<T, N, L> {
         if D.iter().all(|d| *d == T::zero()) {
             return SVector::zeros();
         }
-        let tau = gravity_and_damping(&self.model, &mut self.data, q, qd, &D, gravity);
+        let tau = gravity_and_damping(self.model.model(), &mut self.data, q, qd, &D, gravity);
         report.output = Output::Hold;
         self.saturate(&tau, report)
     }

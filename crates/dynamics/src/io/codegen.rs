@@ -20,11 +20,15 @@ use std::vec::Vec;
 use std::{format, vec};
 
 /// Command-line help of `codegen-model`.
-pub const USAGE: &str = "usage: cargo xtask codegen-model --urdf FILE --ee FRAME [--name NAME] \
-[--out FILE] [--lock JOINT=VALUE]... [--crate PATH]
+pub const USAGE: &str =
+    "usage: cargo xtask codegen-model (--urdf FILE --ee FRAME | --builtin ROBOT) \
+[--dynamics] [--name NAME] [--out FILE] [--lock JOINT=VALUE]... [--crate PATH]
 
   --urdf FILE         URDF to read (relative to the workspace root)
   --ee FRAME          end-effector link; the chain is the root link -> FRAME
+  --builtin ROBOT     a built-in model instead of a URDF (sarcos, panda, iiwa)
+  --dynamics          write robot-specialised kinematics and dynamics (a type implementing
+                      `Dynamics`) instead of the `const` model
   --name NAME         constant name (default: the robot name in upper case)
   --out FILE          write there instead of standard output
   --lock JOINT=VALUE  lock a moving joint off the chain at VALUE (default: all at 0)
@@ -46,6 +50,10 @@ pub struct Request {
     pub locked: Vec<(String, f64)>,
     /// Path of rbd-dynamics in the generated code.
     pub crate_path: String,
+    /// A built-in robot as the source instead of a URDF.
+    pub builtin: Option<String>,
+    /// Write the specialised kinematics and dynamics instead of the `const` model.
+    pub dynamics: bool,
 }
 
 impl Request {
@@ -58,6 +66,8 @@ impl Request {
             out: None,
             locked: vec![],
             crate_path: "rbd_dynamics".to_string(),
+            builtin: None,
+            dynamics: false,
         };
         let mut it = args.iter();
         while let Some(flag) = it.next() {
@@ -68,6 +78,8 @@ impl Request {
                 "--name" => r.name = Some(value()?),
                 "--out" => r.out = Some(value()?),
                 "--crate" => r.crate_path = value()?,
+                "--builtin" => r.builtin = Some(value()?),
+                "--dynamics" => r.dynamics = true,
                 "--lock" => {
                     let v = value()?;
                     let (joint, q) =
@@ -79,8 +91,22 @@ impl Request {
                 other => return Err(format!("unknown flag `{other}`")),
             }
         }
-        if r.urdf.is_empty() || r.ee.is_empty() {
-            return Err("`--urdf FILE` and `--ee FRAME` are required".to_string());
+        match &r.builtin {
+            Some(b) if !r.urdf.is_empty() || !r.ee.is_empty() => {
+                return Err(format!("`--builtin {b}` replaces `--urdf` and `--ee`"));
+            }
+            Some(b) if crate::robots::by_name(b).is_none() => {
+                return Err(format!("`--builtin {b}`: not a built-in robot (sarcos, panda, iiwa)"));
+            }
+            Some(_) if !r.dynamics => {
+                return Err("`--builtin` needs `--dynamics` (the const model exists)".to_string());
+            }
+            Some(_) => {}
+            None if r.urdf.is_empty() || r.ee.is_empty() => {
+                return Err("`--urdf FILE` and `--ee FRAME` (or `--builtin ROBOT`) are required"
+                    .to_string());
+            }
+            None => {}
         }
         if let Some(n) = &r.name {
             if !is_const_name(n) {
@@ -92,7 +118,13 @@ impl Request {
 
     /// The canonical command line that makes this request.
     pub fn command(&self) -> String {
-        let mut c = format!("cargo xtask codegen-model --urdf {} --ee {}", self.urdf, self.ee);
+        let mut c = match &self.builtin {
+            Some(b) => format!("cargo xtask codegen-model --builtin {b}"),
+            None => format!("cargo xtask codegen-model --urdf {} --ee {}", self.urdf, self.ee),
+        };
+        if self.dynamics {
+            c.push_str(" --dynamics");
+        }
         if let Some(n) = &self.name {
             let _ = write!(c, " --name {n}");
         }
@@ -110,10 +142,23 @@ impl Request {
 
     /// Reads the URDF (`urdf` relative to `base`) and returns the generated source.
     pub fn generate(&self, base: &Path) -> Result<String, LoadError> {
-        let text = super::read_text(&base.join(&self.urdf))?;
-        let locked: Vec<(&str, f64)> = self.locked.iter().map(|(j, q)| (j.as_str(), *q)).collect();
-        let desc = urdf::parse_dyn(&text, &self.ee, &locked)?;
+        let desc = match &self.builtin {
+            Some(b) => builtin(b)?,
+            None => {
+                let text = super::read_text(&base.join(&self.urdf))?;
+                let locked: Vec<(&str, f64)> =
+                    self.locked.iter().map(|(j, q)| (j.as_str(), *q)).collect();
+                urdf::parse_dyn(&text, &self.ee, &locked)?
+            }
+        };
         let name = self.name.clone().unwrap_or_else(|| const_name_for(&desc.name));
+        if self.dynamics {
+            let source = match &self.builtin {
+                Some(b) => format!("built-in model `{b}`"),
+                None => self.urdf.clone(),
+            };
+            return dynamics_source(&desc, &name, &source, &self.crate_path, &self.command());
+        }
         let options = Options {
             const_name: &name,
             crate_path: &self.crate_path,
@@ -121,6 +166,74 @@ impl Request {
             command: &self.command(),
         };
         Ok(rust_source(&desc, &options))
+    }
+}
+
+/// A built-in robot as a description.
+fn builtin(name: &str) -> Result<DynDescription, LoadError> {
+    let b = crate::robots::by_name(name)
+        .ok_or_else(|| LoadError::NotFound { path: format!("built-in robot `{name}`") })?;
+    let d = super::RobotDescription {
+        name: b.name.to_string(),
+        joint_names: b.joint_names.iter().map(|s| s.to_string()).collect(),
+        ee_name: b.ee_name.to_string(),
+        spec: *b.spec,
+    };
+    Ok(d.to_dyn())
+}
+
+/// The specialised module of a description with `N` joints (see [`super::gen`]).
+fn dynamics_fixed<const N: usize>(
+    desc: &DynDescription,
+    header: &super::gen::Header<'_>,
+) -> Result<String, LoadError> {
+    let fixed = desc.to_fixed::<N>()?;
+    let model = crate::Model::<f64, N>::new(&fixed.spec).map_err(LoadError::Invalid)?;
+    let robot = super::gen::GenRobot::from_model(&model, &fixed.joint_names);
+    Ok(super::gen::module(&robot, header))
+}
+
+/// `UPPER_SNAKE` to `UpperCamel`.
+fn type_name(const_name: &str) -> String {
+    const_name
+        .split('_')
+        .filter(|w| !w.is_empty())
+        .map(|w| {
+            let mut cs = w.chars();
+            cs.next().map_or(String::new(), |c| {
+                c.to_ascii_uppercase().to_string() + &cs.as_str().to_ascii_lowercase()
+            })
+        })
+        .collect()
+}
+
+fn dynamics_source(
+    desc: &DynDescription,
+    const_name: &str,
+    source: &str,
+    crate_path: &str,
+    command: &str,
+) -> Result<String, LoadError> {
+    let ty = type_name(const_name);
+    let header = super::gen::Header {
+        robot: &desc.name,
+        ee: &desc.ee_name,
+        source,
+        command,
+        type_name: &ty,
+        crate_path,
+    };
+    match desc.joints.len() {
+        1 => dynamics_fixed::<1>(desc, &header),
+        2 => dynamics_fixed::<2>(desc, &header),
+        3 => dynamics_fixed::<3>(desc, &header),
+        4 => dynamics_fixed::<4>(desc, &header),
+        5 => dynamics_fixed::<5>(desc, &header),
+        6 => dynamics_fixed::<6>(desc, &header),
+        7 => dynamics_fixed::<7>(desc, &header),
+        8 => dynamics_fixed::<8>(desc, &header),
+        9 => dynamics_fixed::<9>(desc, &header),
+        found => Err(LoadError::DofMismatch { expected: 7, found }),
     }
 }
 

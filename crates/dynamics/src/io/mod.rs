@@ -25,6 +25,7 @@
 pub mod codegen;
 pub mod evaluate;
 pub mod file;
+mod gen;
 pub mod json;
 pub mod urdf;
 
