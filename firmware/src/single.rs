@@ -54,6 +54,6 @@ impl<const C: u8, const M: usize> ControlLaw<f32, N> for Only<C, M> {
     }
 
     fn joint_damping(&self) -> SVector<f32, N> {
-        ControlLaw::joint_damping(&self.0)
+        ControlLaw::<f32, N>::joint_damping(&self.0)
     }
 }

@@ -9,7 +9,8 @@
 //!   the push experiment, the identification of the arm's parameters and the sensitivity
 //!   sweeps (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers|sweep|plant`: timing harnesses of the `tests` package.
-//! - `codegen-model`: const Rust model from a URDF (`rbd-model` of `rbd-dynamics`).
+//! - `codegen-model`: const Rust model from a URDF, or (`--dynamics`) the robot's generated
+//!   kinematics and dynamics (`rbd-model` of `rbd-dynamics`).
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
@@ -49,8 +50,9 @@ commands:
   bench dynamics|controllers|sweep|plant
                                timing harnesses (median ns per call; plant: per emulator
                                step; sweep: runs/s)
-  codegen-model --urdf FILE --ee FRAME [--name NAME] [--out FILE]
-                               const Rust model for firmware
+  codegen-model (--urdf FILE --ee FRAME | --builtin ROBOT) [--dynamics] [--name NAME]
+      [--out FILE]             const Rust model for firmware; --dynamics: its generated
+                               kinematics and dynamics (a type implementing Dynamics)
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
                                tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
   firmware [--strict] [--robot URDF|JSON --ee FRAME]

@@ -215,15 +215,15 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     /// [`Self::tick`] of controller `C` (SPEC number 1-8) fixed at compile time: firmware
     /// that runs one controller calls this, so the compiler drops the other seven laws.
     /// A controller of another kind gets an input fault (safe torque).
-    pub fn tick_fixed<const C: u8, D: Dynamics<T, N>>(
+    pub fn tick_fixed<const C: u8>(
         &mut self,
-        dynamics: &D,
+        dynamics: &impl Dynamics<T, N>,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         dt: T,
     ) -> TickOutput<T, N, M> {
         const { assert!(C >= 1 && C <= 8, "controller number C must be 1-8") };
-        self.tick_of::<C, D>(dynamics, data, input, dt)
+        self.tick_of::<C, _>(dynamics, data, input, dt)
     }
 
     /// The tick of controller `C`, or of [`Self::kind`] for `C = 0`.

@@ -12,23 +12,27 @@ use fpu_real::Real;
 use nalgebra::{SMatrix, SVector, Vector6};
 
 /// Kinematics and dynamics of one `N`-joint robot (see the module docs). Every method but
-/// [`Dynamics::model`] has the generic algorithm as its default.
+/// [`Dynamics::model`] has the generic algorithm as its default, inlined: through the trait a
+/// [`Model`] costs exactly what the direct call costs.
 pub trait Dynamics<T: Real, const N: usize> {
     /// The model: limits, friction, gravity, and the numbers the generic algorithms use.
     fn model(&self) -> &Model<T, N>;
 
     /// Everything a control tick needs at `(q, qd)`: `oX_ee`, `J`, `ee_bias` (`Jdot qd`),
     /// `nle` (`C + g`) and `M`.
+    #[inline(always)]
     fn compute_all(&self, data: &mut Data<T, N>, q: &SVector<T, N>, qd: &SVector<T, N>) {
         state::compute_all(self.model(), data, q, qd);
     }
 
     /// Body poses `oX_i` and the end-effector pose `oX_ee` at `q`.
+    #[inline(always)]
     fn forward_kinematics(&self, data: &mut Data<T, N>, q: &SVector<T, N>) {
         kinematics::forward_kinematics(self.model(), data, q);
     }
 
     /// The end-effector Jacobian `J` (and `oX_ee`) at `q`.
+    #[inline(always)]
     fn jacobian<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SMatrix<T, 6, N> {
         kinematics::forward_kinematics(self.model(), data, q);
         jacobian::ee_jacobian(self.model(), data);
@@ -36,6 +40,7 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 
     /// The end-effector's classical `Jdot qd` (`ee_bias`) at `(q, qd)`.
+    #[inline(always)]
     fn jacobian_bias<'a>(
         &self,
         data: &'a mut Data<T, N>,
@@ -48,6 +53,7 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 
     /// `tau = M qdd + C + g` (`tau`).
+    #[inline(always)]
     fn rnea<'a>(
         &self,
         data: &'a mut Data<T, N>,
@@ -59,6 +65,7 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 
     /// `C + g` (`nle`).
+    #[inline(always)]
     fn nle<'a>(
         &self,
         data: &'a mut Data<T, N>,
@@ -69,16 +76,19 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 
     /// `g` (`grav`).
+    #[inline(always)]
     fn gravity<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SVector<T, N> {
         crate::rnea::gravity(self.model(), data, q)
     }
 
     /// `M(q)` (`M`).
+    #[inline(always)]
     fn crba<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SMatrix<T, N, N> {
         crate::crba::crba(self.model(), data, q)
     }
 
     /// `qdd = M^-1 (tau - C - g)` (`qdd`).
+    #[inline(always)]
     fn aba<'a>(
         &self,
         data: &'a mut Data<T, N>,
