@@ -1,8 +1,8 @@
 //! `taskspace-sim --robot` (what `cargo xtask sim | paper | compliance | faults --robot`
 //! runs), through the binary:
 //! - in the ideal case (`--model true --noiseless --no-friction`) every controller tracks
-//!   tasks 1 and 7 on the Panda (URDF) and the iiwa (JSON model) without diverging, on a
-//!   pattern cut to its first measured seconds (`--max-time 6`);
+//!   tasks 1 and 7 on the Panda (URDF) and the iiwa (JSON model) without diverging, over the
+//!   whole task;
 //! - the 6-DOF test arm end to end: `sim` (the RMS lines), `paper --tasks 1,7 --seeds 1`
 //!   (16 runs, the tables), `identify --quick` (66 parameters, both consistent models pass
 //!   their checks, the files carry the arm's key) and `sim --model identified` on its cache;
@@ -50,7 +50,7 @@ fn every_controller_tracks(robot: &str, ee: Option<&str>, tag: &str) {
             if let Some(ee) = ee {
                 args.extend(["--ee", ee]);
             }
-            args.extend(["--model", "true", "--noiseless", "--no-friction", "--max-time", "6"]);
+            args.extend(["--model", "true", "--noiseless", "--no-friction"]);
             args.extend(["--no-plots", "--out", &out]);
             let text = ok(&args);
             assert!(!text.contains("diverged"), "{tag} c{c} task {task}: {text}");

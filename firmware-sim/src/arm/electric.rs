@@ -19,9 +19,17 @@
 //! | slew limit | `2 pi f_bw tau_max` | the steepest slope of a full-range sine at the bandwidth |
 //! | gear friction | Coulomb `0.03 tau_max`, breakaway `1.3 x`, viscous `0.05 tau_max / qd_max` | harmonic-drive starting torque of a few per cent of the rated torque; 5% of the torque lost at top speed |
 //! | at the link | `FRICTION_RESIDUAL` (0.1) of that friction | the loop on the output sensor rejects friction inside it, as the hydraulic load cell does |
+//! | servo velocity low-pass | [`VELOCITY_CUTOFF_HZ`] = 120 Hz (hydraulic: 40 Hz) | see below |
 //!
 //! The armature sits behind the torque sensor, inside the loop: it sets the loop's bandwidth
 //! and is not added to the link dynamics (the controller's model, like the URDF, has none).
+//!
+//! The servo's velocity low-pass is part of the preset because its lag adds to the torque
+//! loop's: on the Panda (torque loops of 51-56 Hz) the hydraulic arm's 40 Hz filter leaves the
+//! velocity-based controllers 1 and 2 without phase margin on task 7, so that they diverge
+//! even in the ideal case (`--model true --noiseless --no-friction`). The cut-off is the
+//! lowest of those tried at which neither diverges on the Panda's tasks 1 and 7, ideal or
+//! with noise (seeds 1-3); the figures are in `firmware-sim/DESIGN.md`.
 use crate::emulator::actuator::ActuatorParams;
 use crate::emulator::config::FRICTION_RESIDUAL;
 use crate::emulator::plant::FrictionParams;
@@ -35,6 +43,8 @@ pub const ACCEL_MOTOR: f64 = 5.0e4;
 pub const THETA_FULL: f64 = 0.1 * core::f64::consts::PI / 180.0;
 /// Range of the torque-loop bandwidth (Hz).
 pub const BANDWIDTH_HZ: (f64, f64) = (20.0, 100.0);
+/// Cut-off of the servo's velocity low-pass with electric drives (Hz; module docs).
+pub const VELOCITY_CUTOFF_HZ: f64 = 120.0;
 
 /// The derived numbers of one joint's drive.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,10 +1,11 @@
 //! An arm of one's own made ready for one command: its simulator configuration (drives,
-//! friction, pattern sizes, the ideal-case switches) and the emulated [`Arm`] at its start
+//! friction, the servo's velocity filter, pattern sizes, the ideal-case switches) and the emulated [`Arm`] at its start
 //! posture, the same for `taskspace-sim --robot` and the Python binding.
 //!
 //! In: the fixed-size description (`N` joints), `--start` (degrees) or `None`, the drive
 //! preset, the numbers of the tasks to run, the noiseless and frictionless switches.
 //! Out: a [`Ready`] arm, or one line naming the task, posture or limit that refuses it.
+use super::electric;
 use super::setup::{build, Drives, OwnArm, TaskShape};
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
@@ -59,6 +60,7 @@ pub fn ready<const N: usize>(
     if let (Some(a), Some(f)) = (own.electric_actuators(), own.electric_friction()) {
         cfg.actuators = a;
         cfg.friction = f;
+        cfg.velocity_cutoff_hz = electric::VELOCITY_CUTOFF_HZ;
     }
     let base = cfg;
     let cfg = cfg.ideal(noiseless, frictionless);
