@@ -6,6 +6,9 @@
 //! - the 6-DOF test arm end to end: `sim` (the RMS lines), `paper --tasks 1,7 --seeds 1`
 //!   (16 runs, the tables), `identify --quick` (66 parameters, both consistent models pass
 //!   their checks, the files carry the arm's key) and `sim --model identified` on its cache;
+//! - the Panda's identification (standard protocol): the virtual-parameter and log-Cholesky
+//!   models consistent, `M(q)` positive definite at 10,000 random postures, held-out torques
+//!   no worse than OLS's, no command clipped, no end stop hit;
 //! - bad inputs: one `error:` line and a non-zero exit (a joint type outside the supported
 //!   ones, fewer than 6 joints, a start posture outside the limits, a task out of reach, an
 //!   arm flag without `--robot`, a model the arm cannot have).
@@ -177,6 +180,23 @@ fn six_dof_arm_identify() {
         &out,
     ]);
     assert!(!again.contains("no identified models"), "the cache was not used: {again}");
+}
+
+#[test]
+fn panda_identification_is_consistent() {
+    let out = temp("panda-ident");
+    let (urdf, ee) = (fixture("panda.urdf"), "panda_hand_tcp");
+    let text = ok(&["identify", "--robot", &urdf, "--ee", ee, "--no-controllers", "--out", &out]);
+    assert!(text.contains(" of 77 "), "{text}");
+    assert!(text.contains("0 saturated ticks, 0 ticks in an end stop"), "{text}");
+    for model in ["virtual", "log-Cholesky"] {
+        let line = format!("- PASS {model}: M(q) positive definite at all 10000 postures");
+        assert!(text.contains(&line), "{text}");
+        let links = format!("- PASS {model}: every link ");
+        assert!(text.contains(&links), "{text}");
+        let held = format!("- PASS {model}: held-out relative RMS ");
+        assert!(text.contains(&held), "{text}");
+    }
 }
 
 fn fails(args: &[&str]) -> String {
