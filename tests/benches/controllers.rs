@@ -10,6 +10,9 @@
 //! quaternion feedback, the damped factor of `J J^T` (and `J M^-1 J^T`), the control law,
 //! the final checks. Compare `c5_m6` with the anchor's `controller_tick` (kinematics, `J`,
 //! `Jdot qd` and one RNEA, no `M`). `<robot>.compute_all[_f32]` is the dynamics part alone.
+//! Labels with `_gen` are the same ticks with the robot's generated kinematics and dynamics
+//! (`rbd_dynamics::generated`) in place of the generic algorithms, through the `Dynamics`
+//! seam; the rest of the tick is the same code.
 //!
 //! Inputs: 1024 states, `q` uniform within the joint limits, `qd` uniform in [-1, 1], the
 //! desired pose 5 cm and about 0.2 rad from the current one, desired velocities and
@@ -22,7 +25,10 @@ mod harness;
 
 use harness::{fixture, Rng, Timer};
 use nalgebra::SVector;
-use rbd_dynamics::{robots::SARCOS_MASTER_ARM, state::compute_all, Data, Model, ModelSpec, Real};
+use rbd_dynamics::generated::{Panda, SarcosMasterArm};
+use rbd_dynamics::{
+    robots::SARCOS_MASTER_ARM, state::compute_all, Data, Dynamics, Model, ModelSpec, Real,
+};
 use spatial_algebra::Vec3;
 use std::hint::black_box;
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput};
@@ -62,15 +68,23 @@ fn inputs<T: Real>(spec: &ModelSpec<N>, model: &Model<T, N>) -> Vec<TickInput<T,
         .collect()
 }
 
-fn bench<T: Real, const M: usize>(timer: &Timer, robot: &str, suffix: &str, spec: &ModelSpec<N>) {
+/// The ticks of all eight controllers with the dynamics `D` (`gen`: `_gen` for generated code).
+fn bench<T: Real, const M: usize, D: Dynamics<T, N> + From<Model<T, N>>>(
+    timer: &Timer,
+    robot: &str,
+    gen: &str,
+    suffix: &str,
+    spec: &ModelSpec<N>,
+) {
     let model = Model::<T, N>::new(spec).expect("model");
+    let dynamics = D::from(model);
     let s = inputs(spec, &model);
     let q_rest = SVector::from_fn(|i, _| T::c(0.5 * (spec.joints[i].q_min + spec.joints[i].q_max)));
     let cfg = Config::high(&model, &q_rest);
     let dt = T::c(1e-3);
     let mut data = Data::<T, N>::new();
     for kind in ControllerKind::ALL {
-        let label = format!("{robot}.c{}_m{M}{suffix}", kind.number());
+        let label = format!("{robot}.c{}_m{M}{gen}{suffix}", kind.number());
         if !timer.selects(&label) {
             continue;
         }
@@ -78,38 +92,57 @@ fn bench<T: Real, const M: usize>(timer: &Timer, robot: &str, suffix: &str, spec
         c.engage(&s[0].q, &s[0].qd);
         let damped = s
             .iter()
-            .filter(|x| c.tick(&model, &mut data, x, dt).status.contains(Status::DAMPED))
+            .filter(|x| c.tick(&dynamics, &mut data, x, dt).status.contains(Status::DAMPED))
             .count();
         assert!(
-            s.iter().all(|x| !c.tick(&model, &mut data, x, dt).status.is_safe_torque()),
+            s.iter().all(|x| !c.tick(&dynamics, &mut data, x, dt).status.is_safe_torque()),
             "{label}: fault"
         );
         if kind == ControllerKind::C1 || kind == ControllerKind::C6 {
             println!("# {label}: {damped} of {} states damped", s.len());
         }
         timer.run(&label, &s, |x| {
-            black_box(c.tick(&model, &mut data, x, dt));
+            black_box(c.tick(&dynamics, &mut data, x, dt));
         });
     }
 }
 
 /// The dynamics part of every tick alone, for reference.
-fn compute_all_only<T: Real>(timer: &Timer, robot: &str, suffix: &str, spec: &ModelSpec<N>) {
+fn compute_all_only<T: Real, D: Dynamics<T, N> + From<Model<T, N>>>(
+    timer: &Timer,
+    robot: &str,
+    gen: &str,
+    suffix: &str,
+    spec: &ModelSpec<N>,
+) {
     let model = Model::<T, N>::new(spec).expect("model");
+    let dynamics = D::from(model);
     let s = inputs(spec, &model);
     let mut data = Data::<T, N>::new();
-    timer.run(&format!("{robot}.compute_all{suffix}"), &s, |x| {
-        compute_all(&model, &mut data, &x.q, &x.qd);
+    timer.run(&format!("{robot}.compute_all{gen}{suffix}"), &s, |x| {
+        dynamics.compute_all(&mut data, &x.q, &x.qd);
         black_box(&data);
     });
 }
 
-fn all<T: Real>(timer: &Timer, suffix: &str, robots: &[(&str, ModelSpec<N>)]) {
-    for (robot, spec) in robots {
-        compute_all_only::<T>(timer, robot, suffix, spec);
-        bench::<T, 3>(timer, robot, suffix, spec);
-        bench::<T, 6>(timer, robot, suffix, spec);
-    }
+/// Every label of one arm, generic (`Model`) and generated (`G`).
+fn arm<T: Real, G: Dynamics<T, N> + From<Model<T, N>>>(
+    timer: &Timer,
+    suffix: &str,
+    robot: &str,
+    spec: &ModelSpec<N>,
+) {
+    compute_all_only::<T, Model<T, N>>(timer, robot, "", suffix, spec);
+    bench::<T, 3, Model<T, N>>(timer, robot, "", suffix, spec);
+    bench::<T, 6, Model<T, N>>(timer, robot, "", suffix, spec);
+    compute_all_only::<T, G>(timer, robot, "_gen", suffix, spec);
+    bench::<T, 3, G>(timer, robot, "_gen", suffix, spec);
+    bench::<T, 6, G>(timer, robot, "_gen", suffix, spec);
+}
+
+fn all<T: Real>(timer: &Timer, suffix: &str, panda: &ModelSpec<N>) {
+    arm::<T, Panda<T>>(timer, suffix, "panda", panda);
+    arm::<T, SarcosMasterArm<T>>(timer, suffix, "sarcos", &SARCOS_MASTER_ARM);
 }
 
 fn main() {
@@ -118,7 +151,7 @@ fn main() {
         "# taskspace-control (release, lto), median ns per tick of {} repeats x {} ticks",
         timer.repeats, timer.iters
     );
-    let robots = [("panda", fixture::load("panda").0), ("sarcos", SARCOS_MASTER_ARM)];
-    all::<f64>(&timer, "", &robots);
-    all::<f32>(&timer, "_f32", &robots);
+    let panda = fixture::load("panda").0;
+    all::<f64>(&timer, "", &panda);
+    all::<f32>(&timer, "_f32", &panda);
 }

@@ -10,6 +10,11 @@
 //! Inputs: 1024 random states like the anchor's; timing parameters and `BENCH_FILTER` in
 //! `harness`. Pin to a core from outside (`taskset -c 1`), as the anchor's `run.sh` does.
 //!
+//! Labels with `_gen` time the robot's generated kinematics and dynamics
+//! (`rbd_dynamics::generated`, through the `Dynamics` seam) doing the same work; its
+//! `controller_tick_gen` is three generated functions (Jacobian, `Jdot qd`, RNEA), each with
+//! its own kinematics pass.
+//!
 //! Before timing, every field of the 10 fixture states is checked in f64 and f32; the one
 //! `#` header line reports the worst absolute error, and an f64 error above 1e-9 aborts.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
@@ -19,8 +24,10 @@ mod harness;
 
 use harness::{fixture, Rng, Timer};
 use nalgebra::SVector;
+use rbd_dynamics::generated::{Iiwa, Panda};
 use rbd_dynamics::io::json::FixtureState;
-use rbd_dynamics::{aba, crba, jacobian, kinematics, rnea, state, Data, Model, ModelSpec, Real};
+use rbd_dynamics::{aba, crba, jacobian, kinematics, rnea, state};
+use rbd_dynamics::{Data, Dynamics, Model, ModelSpec, Real};
 use std::hint::black_box;
 
 const N: usize = 7;
@@ -159,6 +166,86 @@ fn bench<T: Real>(
     });
 }
 
+/// The generated variants, through the seam: `{robot}.{alg}_gen{suffix}`.
+fn bench_gen<T: Real, D: Dynamics<T, N>>(
+    timer: &Timer,
+    robot: &str,
+    suffix: &str,
+    dynamics: &D,
+    spec: &ModelSpec<N>,
+) {
+    let s = inputs::<T>(spec);
+    let mut d = Data::<T, N>::new();
+    let name = |alg: &str| format!("{robot}.{alg}_gen{suffix}");
+    timer.run(&name("rnea"), &s, |x| {
+        black_box(dynamics.rnea(&mut d, &x.q, &x.v, &x.a));
+    });
+    timer.run(&name("crba"), &s, |x| {
+        black_box(dynamics.crba(&mut d, &x.q));
+    });
+    timer.run(&name("aba"), &s, |x| {
+        black_box(dynamics.aba(&mut d, &x.q, &x.v, &x.tau));
+    });
+    timer.run(&name("jacobian"), &s, |x| {
+        black_box(dynamics.jacobian(&mut d, &x.q));
+    });
+    timer.run(&name("fk_ee"), &s, |x| {
+        dynamics.forward_kinematics(&mut d, &x.q);
+        black_box(&d.oX_ee);
+    });
+    timer.run(&name("gravity"), &s, |x| {
+        black_box(dynamics.gravity(&mut d, &x.q));
+    });
+    timer.run(&name("controller_tick"), &s, |x| {
+        dynamics.jacobian(&mut d, &x.q);
+        dynamics.jacobian_bias(&mut d, &x.q, &x.v);
+        dynamics.rnea(&mut d, &x.q, &x.v, &x.a);
+        black_box(&d.oX_ee);
+        black_box(&d.J);
+        black_box(&d.ee_bias);
+        black_box(&d.tau);
+    });
+    timer.run(&name("compute_all"), &s, |x| {
+        dynamics.compute_all(&mut d, &x.q, &x.v);
+        black_box(&d.oX_ee);
+        black_box(&d.J);
+        black_box(&d.ee_bias);
+        black_box(&d.M);
+        black_box(&d.nle);
+    });
+}
+
+/// Largest absolute deviation of the generated code from the fixtures (through the seam).
+fn check_gen<T: Real, D: Dynamics<T, N>>(dynamics: &D, states: &[FixtureState]) -> f64 {
+    let mut d = Data::<T, N>::new();
+    let mut e = 0.0f64;
+    let mut upd = |got: T, want: &f64| e = e.max((got.f64() - want).abs());
+    for s in states {
+        let (q, v, a) = (vec::<T>(&s.q), vec::<T>(&s.v), vec::<T>(&s.a));
+        let tau = *dynamics.rnea(&mut d, &q, &v, &a);
+        let g = *dynamics.gravity(&mut d, &q);
+        let qdd = *dynamics.aba(&mut d, &q, &v, &vec(&s.tau_rand));
+        let M = *dynamics.crba(&mut d, &q);
+        let J = *dynamics.jacobian(&mut d, &q);
+        let bias = *dynamics.jacobian_bias(&mut d, &q, &v);
+        for i in 0..N {
+            upd(tau[i], &s.tau[i]);
+            upd(g[i], &s.g[i]);
+            upd(qdd[i], &s.qdd[i]);
+            for k in 0..N {
+                upd(M[(i, k)], &s.M[i][k]);
+            }
+        }
+        for r in 0..6 {
+            upd(bias[r], &s.ee_acc_bias_lwa[r]);
+            for c in 0..N {
+                upd(J[(r, c)], &s.J_ee_lwa[r][c]);
+            }
+        }
+    }
+    e
+}
+
 fn main() {
     let timer = Timer::from_env();
     let robots: Vec<_> = ["panda", "iiwa"].iter().map(|r| (*r, fixture::load(r))).collect();
@@ -168,7 +255,12 @@ fn main() {
         let m32 = Model::<f32, N>::new(spec).expect("fixture model");
         let (e64, e32) = (check(&m64, states), check(&m32, states));
         assert!(states.len() == 10 && e64 < 1e-9, "{robot}: CHECK FAILED (max abs err {e64:e})");
-        checks.push(format!("{robot} {e64:.1e} (f32 {e32:.1e})"));
+        let g64 = match *robot {
+            "panda" => check_gen(&Panda::from(m64), states),
+            _ => check_gen(&Iiwa::from(m64), states),
+        };
+        assert!(g64 < 1e-9, "{robot}: CHECK FAILED, generated (max abs err {g64:e})");
+        checks.push(format!("{robot} {e64:.1e} (f32 {e32:.1e}, generated {g64:.1e})"));
     }
     println!(
         "# rbd-dynamics, median ns per call of {} repeats x {} calls; max abs err vs the 10 \
@@ -182,5 +274,20 @@ fn main() {
     }
     for (robot, (spec, _)) in &robots {
         bench(&timer, robot, "_f32", &Model::<f32, N>::new(spec).expect("fixture model"), spec);
+    }
+    for (robot, (spec, _)) in &robots {
+        gen::<f64>(&timer, robot, "", spec);
+    }
+    for (robot, (spec, _)) in &robots {
+        gen::<f32>(&timer, robot, "_f32", spec);
+    }
+}
+
+/// The generated variants of one fixture arm.
+fn gen<T: Real>(timer: &Timer, robot: &str, suffix: &str, spec: &ModelSpec<N>) {
+    let model = Model::<T, N>::new(spec).expect("fixture model");
+    match robot {
+        "panda" => bench_gen(timer, robot, suffix, &Panda::from(model), spec),
+        _ => bench_gen(timer, robot, suffix, &Iiwa::from(model), spec),
     }
 }

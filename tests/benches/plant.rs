@@ -7,6 +7,8 @@
 //! - `plant_rigid`: the rigid body alone, ABA and semi-implicit Euler at a given joint torque
 //!   (`Plant::step_applied` without friction or stops): the work of MuJoCo's `step_euler` on
 //!   a model without contacts, limits or actuator dynamics.
+//! - `plant_step_gen`, `plant_rigid_gen`: the same with the robot's generated ABA
+//!   (`rbd_dynamics::generated`) in the plant, when its true model is the built-in one.
 //!
 //! Arms: the built-in arm with its hydraulic drives, and the Panda of `tests/fixtures` with
 //! the electric preset at its ready posture (0, -45, 0, -135, 0, 90, 45 deg). The command
@@ -22,7 +24,8 @@ mod harness;
 
 use harness::{Rng, Timer};
 use nalgebra::SVector;
-use rbd_dynamics::{rnea, Data};
+use rbd_dynamics::generated::{Panda, SarcosMasterArm};
+use rbd_dynamics::{Data, Dynamics, Model};
 use std::hint::black_box;
 use std::path::Path;
 use taskspace_sim::arm::file::load_robot;
@@ -61,16 +64,17 @@ fn panda() -> Plant<N> {
 }
 
 /// 1024 commands: the holding torque at the start posture plus a uniform ±2 N m per joint.
-fn commands(plant: &Plant<N>) -> Vec<[f64; N]> {
-    let g = *rnea::gravity(&plant.model, &mut Data::new(), &plant.q);
+fn commands<D: Dynamics<f64, N>>(plant: &Plant<N, D>) -> Vec<[f64; N]> {
+    let g = *plant.model.gravity(&mut Data::new(), &plant.q);
     let mut rng = Rng::new(7);
     (0..1024).map(|_| core::array::from_fn(|i| g[i] + rng.uniform(-2.0, 2.0))).collect()
 }
 
-fn bench(timer: &Timer, robot: &str, start: &Plant<N>) {
+/// `{robot}.plant_step{gen}` and `{robot}.plant_rigid{gen}`.
+fn bench<D: Dynamics<f64, N> + Clone>(timer: &Timer, robot: &str, gen: &str, start: &Plant<N, D>) {
     let cmds = commands(start);
     let (mut plant, mut k) = (start.clone(), 0);
-    timer.run(&format!("{robot}.plant_step"), &cmds, |c| {
+    timer.run(&format!("{robot}.plant_step{gen}"), &cmds, |c| {
         k += 1;
         if k % RESET_EVERY == 0 {
             plant.clone_from(start);
@@ -85,7 +89,7 @@ fn bench(timer: &Timer, robot: &str, start: &Plant<N>) {
     bare.stops = None;
     let (mut rigid, mut k) = (bare.clone(), 0);
     let taus: Vec<SVector<f64, N>> = cmds.iter().map(|c| SVector::from(*c)).collect();
-    timer.run(&format!("{robot}.plant_rigid"), &taus, |t| {
+    timer.run(&format!("{robot}.plant_rigid{gen}"), &taus, |t| {
         k += 1;
         if k % RESET_EVERY == 0 {
             rigid.clone_from(&bare);
@@ -96,6 +100,16 @@ fn bench(timer: &Timer, robot: &str, start: &Plant<N>) {
     assert!(rigid.q.iter().chain(&rigid.qd).all(|x| x.is_finite()), "{robot}: state diverged");
 }
 
+/// Whether two models have the same joints, inertias, gravity and end-effector frame (what
+/// generated code has compiled in; limits and friction may differ).
+fn same_rigid_body(a: &Model<f64, N>, b: &Model<f64, N>) -> bool {
+    a.joints == b.joints
+        && a.inertias == b.inertias
+        && a.gravity == b.gravity
+        && a.ee_parent == b.ee_parent
+        && a.ee_placement == b.ee_placement
+}
+
 fn main() {
     let timer = Timer::from_env();
     let arms = [("sarcos", builtin()), ("panda", panda())];
@@ -104,6 +118,22 @@ fn main() {
         timer.repeats, timer.iters, arms[0].1.dt
     );
     for (robot, plant) in &arms {
-        bench(&timer, robot, plant);
+        bench(&timer, robot, "", plant);
+    }
+    // The same plants with the robots' generated dynamics, where the true model is the
+    // built-in one the code was generated from (no payload or perturbation merged in).
+    for (robot, plant) in &arms {
+        let b = rbd_dynamics::robots::by_name(robot).expect("built-in");
+        let m = plant.model;
+        if !same_rigid_body(&m, &Model::new(b.spec).expect("built-in model")) {
+            println!("# {robot}: true model differs from the built-in one; no generated rows");
+            continue;
+        }
+        match *robot {
+            "sarcos" => {
+                bench(&timer, robot, "_gen", &plant.clone().with_dynamics(SarcosMasterArm::from(m)))
+            }
+            _ => bench(&timer, robot, "_gen", &plant.clone().with_dynamics(Panda::from(m))),
+        }
     }
 }

@@ -31,7 +31,7 @@
 //! sec. VI.3); its cost is one ABA per step.
 use crate::emulator::actuator::{ActuatorParams, Actuators};
 use nalgebra::{Matrix3, SVector, Vector3};
-use rbd_dynamics::{aba, jacobian, kinematics, rnea, Data, Model};
+use rbd_dynamics::{Data, Dynamics, Model};
 
 /// Friction parameters of one joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,11 +94,12 @@ impl StopParams {
     }
 }
 
-/// The emulated arm.
+/// The emulated arm; its rigid-body dynamics come from `D`: the generic algorithms on a
+/// [`Model`] (the default), or a robot's generated code (see [`Dynamics`]).
 #[derive(Clone, Debug)]
-pub struct Plant<const N: usize> {
+pub struct Plant<const N: usize, D: Dynamics<f64, N> = Model<f64, N>> {
     /// The true rigid-body model (with any payload merged in).
-    pub model: Model<f64, N>,
+    pub model: D,
     data: Data<f64, N>,
     /// Joint positions (rad).
     pub q: SVector<f64, N>,
@@ -120,17 +121,17 @@ pub struct Plant<const N: usize> {
     pub t: f64,
 }
 
-impl<const N: usize> Plant<N> {
+impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
     /// The arm at rest at `q0`, its actuators already holding it against gravity.
     pub fn new(
-        model: Model<f64, N>,
+        model: D,
         friction: [FrictionParams; N],
         actuators: [ActuatorParams; N],
         dt: f64,
         q0: SVector<f64, N>,
     ) -> Self {
         let mut data = Data::new();
-        let g = *rnea::gravity(&model, &mut data, &q0);
+        let g = *model.gravity(&mut data, &q0);
         let tau0: [f64; N] = g.into();
         Self {
             model,
@@ -162,12 +163,10 @@ impl<const N: usize> Plant<N> {
             }
         }
         if self.f_ext != Vector3::zeros() {
-            kinematics::forward_kinematics(&self.model, &mut self.data, &self.q);
-            jacobian::ee_jacobian(&self.model, &mut self.data);
-            let Jv = self.data.J.fixed_rows::<3>(0);
+            let Jv = self.model.jacobian(&mut self.data, &self.q).fixed_rows::<3>(0);
             tau += Jv.transpose() * self.f_ext;
         }
-        *aba::aba(&self.model, &mut self.data, &self.q, &self.qd, &tau)
+        *self.model.aba(&mut self.data, &self.q, &self.qd, &tau)
     }
 
     /// Advances one step under the torque command `cmd`.
@@ -187,21 +186,40 @@ impl<const N: usize> Plant<N> {
 
     /// End-effector position and rotation `o_R_ee` of the true model at the current `q`.
     pub fn ee_pose(&mut self) -> (Vector3<f64>, Matrix3<f64>) {
-        kinematics::forward_kinematics(&self.model, &mut self.data, &self.q);
+        self.model.forward_kinematics(&mut self.data, &self.q);
         (self.data.oX_ee.trans, self.data.oX_ee.rot)
     }
 
     /// Mechanical energy `1/2 qd^T M qd - sum m_i g . c_i` (J) of the rigid body.
     pub fn energy(&mut self) -> f64 {
-        let M = *rbd_dynamics::crba::crba(&self.model, &mut self.data, &self.q);
-        kinematics::forward_kinematics(&self.model, &mut self.data, &self.q);
+        let M = *self.model.crba(&mut self.data, &self.q);
+        self.model.forward_kinematics(&mut self.data, &self.q);
         let kinetic = 0.5 * (self.qd.transpose() * M * self.qd)[(0, 0)];
         let mut potential = 0.0;
+        let model = self.model.model();
         for i in 0..N {
-            let I = &self.model.inertias[i];
+            let I = &model.inertias[i];
             let c_world = self.data.oX_i[i].point(&I.com().unwrap_or_default());
-            potential -= I.m * self.model.gravity.dot(&c_world);
+            potential -= I.m * model.gravity.dot(&c_world);
         }
         kinetic + potential
+    }
+
+    /// The same plant, state and all, with its rigid-body dynamics from `dynamics` (e.g. the
+    /// robot's generated code wrapping [`Self::model`]'s model).
+    pub fn with_dynamics<E: Dynamics<f64, N>>(self, dynamics: E) -> Plant<N, E> {
+        Plant {
+            model: dynamics,
+            data: self.data,
+            q: self.q,
+            qd: self.qd,
+            qdd: self.qdd,
+            actuators: self.actuators,
+            friction: self.friction,
+            stops: self.stops,
+            f_ext: self.f_ext,
+            dt: self.dt,
+            t: self.t,
+        }
     }
 }
