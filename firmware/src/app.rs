@@ -34,9 +34,8 @@ pub fn run_single<const C: u8, const M: usize>(
     let init = header(M);
     let model = &frames::MODEL;
     let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1));
-    let law = || replay::controller::<M>(model, Only::<C, M>::KIND).map(Only);
     let case = match host {
-        Some(host) => replay::run_case::<_, M>(slot, model, C, law, host).0,
+        Some(host) => replay::run_case::<_, M>(slot, model, Only::<C, M>::KIND, Only, host).0,
         None => replay::CaseResult { controller: C, m: M as u8, ..Default::default() },
     };
     report(init, &[case])

@@ -120,33 +120,24 @@ fn tick<L: ControlLaw<f32, N, Reference = Desired<f32>>>(
     servo.tick(sensors, act, desired)
 }
 
-/// Controller `kind` at task dimension `M` as the host generator built it: `Config::high`
-/// at the rest posture; `None` if the configuration is refused.
-pub fn controller<const M: usize>(
-    model: &Model<f32, N>,
-    kind: ControllerKind,
-) -> Option<TaskController<f32, N, M>> {
-    let q_rest = SVector::from(frames::Q_REST);
-    TaskController::<f32, N, M>::new(kind, Config::high(model, &q_rest)).ok()
-}
-
-/// Runs the law `make` builds (controller `number` at task dimension `M`) over every frame,
-/// comparing with `host`; returns the result and the loop it built in `slot`. Out of line,
-/// so that the setup temporaries of one case at a time occupy the stack (and the law is
-/// built there, not moved in).
+/// Runs controller `kind` at task dimension `M`, as the law `wrap` makes of it, over every
+/// frame, comparing with `host`; returns the result and the loop it built in `slot`. The
+/// controller is the host generator's: `Config::high` at the rest posture. Out of line, so
+/// that the setup temporaries of one case at a time occupy the stack.
 #[inline(never)]
 pub fn run_case<'a, L, const M: usize>(
     slot: &'a mut MaybeUninit<ServoLoop<f32, N, L>>,
     model: &Model<f32, N>,
-    number: u8,
-    make: impl FnOnce() -> Option<L>,
+    kind: ControllerKind,
+    wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
     host: &[[f32; N]; frames::FRAMES],
 ) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L>>)
 where
     L: ControlLaw<f32, N, Reference = Desired<f32>, Status = Status>,
 {
-    let mut res = CaseResult { controller: number, m: M as u8, ..CaseResult::default() };
-    let Some(law) = make() else {
+    let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
+    let q_rest = SVector::from(frames::Q_REST);
+    let Ok(law) = TaskController::<f32, N, M>::new(kind, Config::high(model, &q_rest)) else {
         return (res, None);
     };
     let config = ServoConfig {
@@ -156,7 +147,7 @@ where
         limit_margin: frames::LIMIT_MARGIN,
         max_missed: frames::MAX_MISSED,
     };
-    let servo = slot.write(ServoLoop::new(*model, law, config));
+    let servo = slot.write(ServoLoop::new(*model, wrap(law), config));
     let (mut sensors, mut act) = (Replay { next: 0 }, Capture([0.0; N]));
     let mut worst = 0.0_f32;
     res.healthy = true;
@@ -244,8 +235,7 @@ pub fn run_all<const M: usize>(
     let (laws, dyn_case) = out.split_at_mut(8);
     let mut last = None;
     for ((r, kind), host) in laws.iter_mut().zip(ControllerKind::ALL).zip(host) {
-        let law = || controller::<M>(model, kind);
-        (*r, last) = run_case::<_, M>(slot, model, kind.number(), law, host);
+        (*r, last) = run_case::<_, M>(slot, model, kind, |law| law, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
         let (model, data) = servo.model_and_workspace();
