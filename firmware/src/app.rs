@@ -12,7 +12,7 @@
 //! stack image=5678 init=1234
 //! result ok
 //! ```
-use crate::replay::{self, Servo, N};
+use crate::replay::{self, Arm, Servo, N};
 use crate::single::Only;
 use crate::{frames, report::Out, stack};
 use core::mem::MaybeUninit;
@@ -29,7 +29,7 @@ pub fn run<const M: usize>(slot: &mut MaybeUninit<Servo<M>>) -> bool {
 /// Runs and reports controller `C` alone at task dimension `M` (the single-controller
 /// image: no other law, no dynamics-only case).
 pub fn run_single<const C: u8, const M: usize>(
-    slot: &mut MaybeUninit<ServoLoop<f32, N, Only<C, M>>>,
+    slot: &mut MaybeUninit<ServoLoop<f32, N, Only<C, M>, Arm>>,
 ) -> bool {
     let init = header(M);
     let model = &frames::MODEL;

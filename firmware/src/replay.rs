@@ -13,7 +13,7 @@
 use crate::{frames, probe, stack};
 use core::mem::MaybeUninit;
 use nalgebra::{SVector, Vector3};
-use rbd_dynamics::{state::compute_all, Data, Model};
+use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
@@ -25,8 +25,17 @@ pub const TOLERANCE: f32 = 1e-4;
 /// Torque scale below which the tolerance is absolute (N m).
 pub const TAU_FLOOR: f32 = 1e-3;
 
+/// The kinematics and dynamics the images run on: the built-in arm's generated code; the
+/// generic algorithms with the feature `generic-model` and with another arm's test vector
+/// (`cargo xtask firmware --robot`). The host torques of [`frames`] are those of the same.
+#[cfg(not(any(feature = "generic-model", robot_frames)))]
+pub type Arm = rbd_dynamics::generated::SarcosMasterArm<f32>;
+/// The kinematics and dynamics the images run on (see the other configuration).
+#[cfg(any(feature = "generic-model", robot_frames))]
+pub type Arm = Model<f32, N>;
+
 /// The servo loop of one case.
-pub type Servo<const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>>;
+pub type Servo<const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>, Arm>;
 
 /// Sensor bus replaying [`frames::Q`].
 pub struct Replay {
@@ -111,8 +120,8 @@ pub fn exact(tau: &[f32; N], host: &[f32; N]) -> bool {
 
 /// One servo tick, kept out of line so that its stack frame is measured.
 #[inline(never)]
-fn tick<L: ControlLaw<f32, N, Reference = Desired<f32>>>(
-    servo: &mut ServoLoop<f32, N, L>,
+fn tick<L: ControlLaw<f32, N, Arm, Reference = Desired<f32>>>(
+    servo: &mut ServoLoop<f32, N, L, Arm>,
     sensors: &mut Replay,
     act: &mut Capture,
     desired: &Desired<f32>,
@@ -126,18 +135,19 @@ fn tick<L: ControlLaw<f32, N, Reference = Desired<f32>>>(
 /// that the setup temporaries of one case at a time occupy the stack.
 #[inline(never)]
 pub fn run_case<'a, L, const M: usize>(
-    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L>>,
+    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L, Arm>>,
     model: &Model<f32, N>,
     kind: ControllerKind,
     wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
     host: &[[f32; N]; frames::FRAMES],
-) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L>>)
+) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L, Arm>>)
 where
-    L: ControlLaw<f32, N, Reference = Desired<f32>, Status = Status>,
+    L: ControlLaw<f32, N, Arm, Reference = Desired<f32>, Status = Status>,
 {
     let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
     let q_rest = SVector::from(frames::Q_REST);
-    let Ok(law) = TaskController::<f32, N, M>::new(kind, Config::high(model, &q_rest)) else {
+    let arm = Arm::from(*model);
+    let Ok(law) = TaskController::<f32, N, M>::new(kind, Config::high(&arm, &q_rest)) else {
         return (res, None);
     };
     let config = ServoConfig {
@@ -147,7 +157,7 @@ where
         limit_margin: frames::LIMIT_MARGIN,
         max_missed: frames::MAX_MISSED,
     };
-    let servo = slot.write(ServoLoop::new(*model, wrap(law), config));
+    let servo = slot.write(ServoLoop::new(arm, wrap(law), config));
     let (mut sensors, mut act) = (Replay { next: 0 }, Capture([0.0; N]));
     let mut worst = 0.0_f32;
     res.healthy = true;
@@ -181,7 +191,7 @@ where
 /// `compute_all` alone (the dynamics share of a tick) over every frame, `qd` by the causal
 /// difference of the frames; no host comparison.
 #[inline(never)]
-pub fn run_dynamics(model: &Model<f32, N>, data: &mut Data<f32, N>) -> CaseResult {
+pub fn run_dynamics(model: &Arm, data: &mut Data<f32, N>) -> CaseResult {
     let mut res = CaseResult { healthy: true, ..CaseResult::default() };
     let mut prev = SVector::from(frames::Q_REST);
     let sp = stack::paint_below_sp();
@@ -202,24 +212,30 @@ pub fn run_dynamics(model: &Model<f32, N>, data: &mut Data<f32, N>) -> CaseResul
 }
 
 #[inline(never)]
-fn dynamics(
-    model: &Model<f32, N>,
-    data: &mut Data<f32, N>,
-    q: &SVector<f32, N>,
-    qd: &SVector<f32, N>,
-) {
-    compute_all(model, data, q, qd);
+fn dynamics(model: &Arm, data: &mut Data<f32, N>, q: &SVector<f32, N>, qd: &SVector<f32, N>) {
+    model.compute_all(data, q, qd);
 }
 
 /// Cases of one image, in the order the probe windows appear: controllers 1-8 at its task
 /// dimension, then the dynamics-only case.
 pub const CASES: usize = 9;
 
-/// The host's torques for task dimension `M` (none for other `M`).
+/// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
+#[cfg(not(any(feature = "generic-model", robot_frames)))]
 pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3),
         6 => Some(&frames::TAU_M6),
+        _ => None,
+    }
+}
+
+/// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
+#[cfg(any(feature = "generic-model", robot_frames))]
+pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
+    match M {
+        3 => Some(&frames::TAU_M3_GENERIC),
+        6 => Some(&frames::TAU_M6_GENERIC),
         _ => None,
     }
 }

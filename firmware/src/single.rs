@@ -5,9 +5,9 @@
 //! arm and the other seven laws are not linked. Everything else (engaging, status, joint
 //! damping) is the wrapped controller's, so its torques are bit for bit those of the
 //! eight-controller images.
-use crate::replay::N;
+use crate::replay::{Arm, N};
 use nalgebra::SVector;
-use rbd_dynamics::{Data, Model};
+use rbd_dynamics::Data;
 use taskspace_control::{ControllerKind, Desired, Status, TaskController};
 use taskspace_servo::ControlLaw;
 
@@ -19,17 +19,17 @@ impl<const C: u8, const M: usize> Only<C, M> {
     pub const KIND: ControllerKind = ControllerKind::ALL[C as usize - 1];
 }
 
-impl<const C: u8, const M: usize> ControlLaw<f32, N> for Only<C, M> {
+impl<const C: u8, const M: usize> ControlLaw<f32, N, Arm> for Only<C, M> {
     type Reference = Desired<f32>;
     type Status = Status;
 
-    fn engage(&mut self, model: &Model<f32, N>, data: &mut Data<f32, N>, q: &SVector<f32, N>) {
+    fn engage(&mut self, model: &Arm, data: &mut Data<f32, N>, q: &SVector<f32, N>) {
         ControlLaw::engage(&mut self.0, model, data, q);
     }
 
     fn tick(
         &mut self,
-        model: &Model<f32, N>,
+        model: &Arm,
         data: &mut Data<f32, N>,
         q: &SVector<f32, N>,
         qd: &SVector<f32, N>,
@@ -42,18 +42,18 @@ impl<const C: u8, const M: usize> ControlLaw<f32, N> for Only<C, M> {
     }
 
     fn healthy(status: &Status) -> bool {
-        <TaskController<f32, N, M> as ControlLaw<f32, N>>::healthy(status)
+        <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::healthy(status)
     }
 
     fn model_fault(status: &Status) -> bool {
-        <TaskController<f32, N, M> as ControlLaw<f32, N>>::model_fault(status)
+        <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::model_fault(status)
     }
 
     fn singular(status: &Status) -> bool {
-        <TaskController<f32, N, M> as ControlLaw<f32, N>>::singular(status)
+        <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::singular(status)
     }
 
     fn joint_damping(&self) -> SVector<f32, N> {
-        ControlLaw::<f32, N>::joint_damping(&self.0)
+        ControlLaw::<f32, N, Arm>::joint_damping(&self.0)
     }
 }

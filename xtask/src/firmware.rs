@@ -266,6 +266,8 @@ pub const ROBOT_ENV: &str = "TASKSPACE_FIRMWARE_ROBOT";
 pub struct Image {
     /// Whether it holds one controller only.
     single: bool,
+    /// Whether it was built with the generic algorithms for comparison (`generic-model`).
+    generic: bool,
     run: Run,
     sizes: Sizes,
     /// Software double-precision routines linked into the image (see [`soft_double`]).
@@ -279,9 +281,10 @@ impl Image {
     }
 
     fn label(&self) -> String {
+        let generic = if self.generic { ", generic model" } else { "" };
         match (self.single, self.run.cases.first()) {
-            (true, Some(c)) => format!("c{}, m = {}", c.controller, self.run.m),
-            _ => format!("m = {}", self.run.m),
+            (true, Some(c)) => format!("c{}, m = {}{generic}", c.controller, self.run.m),
+            _ => format!("m = {}{generic}", self.run.m),
         }
     }
 }
@@ -290,8 +293,17 @@ impl Image {
 fn laws(images: &[Image]) -> impl Iterator<Item = &Case> {
     images
         .iter()
-        .filter(|i| !i.single)
+        .filter(|i| !i.single && !i.generic)
         .flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
+}
+
+/// The case of the comparison images (generic model) with the controller and `m` of `c`.
+fn generic_of<'a>(images: &'a [Image], c: &Case) -> Option<&'a Case> {
+    images
+        .iter()
+        .filter(|i| i.generic)
+        .flat_map(|i| &i.run.cases)
+        .find(|g| g.controller == c.controller && g.m == c.m)
 }
 
 /// The controller cases of every image (the host comparison covers them all).
@@ -299,7 +311,7 @@ fn all_laws(images: &[Image]) -> impl Iterator<Item = &Case> {
     images.iter().flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
 }
 
-/// What the budgets read, from the images' runs and sections.
+/// What the budgets read, from the images' runs and sections (not the comparison images').
 fn measured(images: &[Image]) -> Measured {
     let c5 = laws(images).find(|c| c.controller == 5 && c.m == 6).map_or(0, Case::max_insns);
     let worst = laws(images)
@@ -307,22 +319,26 @@ fn measured(images: &[Image]) -> Measured {
         .map(|c| (c.controller, c.max_insns()))
         .max_by_key(|w| w.1)
         .unwrap_or_default();
-    let stack = images.iter().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
+    let shipped = || images.iter().filter(|i| !i.generic);
+    let stack = shipped().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
     let flash = |i: &Image| (i.label(), i.sizes.flash());
     Measured {
         insns_c5_m6: c5,
         insns_worst_m6: worst,
         tick_stack: stack,
         soft_double: images.iter().map(|i| i.soft_double.len() as u64).sum(),
-        flash_each: images.iter().filter(|i| !i.single).map(flash).collect(),
-        flash_single: images.iter().find(|i| i.single).map(flash),
+        flash_each: shipped().filter(|i| !i.single).map(flash).collect(),
+        flash_single: shipped().find(|i| i.single).map(flash),
     }
 }
 
 fn csv(images: &[Image]) -> String {
-    let mut s = String::from("controller,m,instructions_per_tick,stack_bytes\n");
+    let mut s = String::from(
+        "controller,m,instructions_per_tick,stack_bytes,instructions_per_tick_generic\n",
+    );
     for c in laws(images) {
-        s.push_str(&format!("{},{},{},{}\n", c.controller, c.m, c.max_insns(), c.stack));
+        let generic = generic_of(images, c).map_or(String::new(), |g| g.max_insns().to_string());
+        s.push_str(&format!("{},{},{},{},{generic}\n", c.controller, c.m, c.max_insns(), c.stack));
     }
     s
 }
@@ -365,11 +381,29 @@ pub fn markdown(intro: &str, images: &[Image]) -> String {
     let mut s = String::from(intro);
     let frames = images.first().map_or(0, |i| i.run.frames);
     s.push_str(&format!("Frames per case: {frames}.\n\n"));
-    s.push_str("| controller | name | m | instructions per tick (max) | mean | stack bytes |\n");
-    s.push_str("|---|---|---|---|---|---|\n");
-    let row = |s: &mut String, c: &Case, id: String, m: String| {
+    let compare = images.iter().any(|i| i.generic);
+    if compare {
+        s.push_str(
+            "Instructions with the built-in arm's generated kinematics and dynamics (what the \
+             images run), and with the generic algorithms (feature `generic-model`, the same \
+             images otherwise):\n\n",
+        );
+        s.push_str("| controller | name | m | instructions per tick (max) | mean | generic model (max) | stack bytes |\n");
+        s.push_str("|---|---|---|---|---|---|---|\n");
+    } else {
+        s.push_str(
+            "| controller | name | m | instructions per tick (max) | mean | stack bytes |\n",
+        );
+        s.push_str("|---|---|---|---|---|---|\n");
+    }
+    let row = |s: &mut String, c: &Case, g: Option<&Case>, id: String, m: String| {
+        let generic = match (compare, g) {
+            (true, Some(g)) => format!(" {} |", g.max_insns()),
+            (true, None) => " - |".to_string(),
+            (false, _) => String::new(),
+        };
         s.push_str(&format!(
-            "| {id} | {} | {m} | {} | {} | {} |\n",
+            "| {id} | {} | {m} | {} | {} |{generic} {} |\n",
             controller_name(c.controller),
             c.max_insns(),
             c.mean_insns(),
@@ -377,16 +411,22 @@ pub fn markdown(intro: &str, images: &[Image]) -> String {
         ));
     };
     for c in laws(images) {
-        row(&mut s, c, c.controller.to_string(), c.m.to_string());
+        row(&mut s, c, generic_of(images, c), c.controller.to_string(), c.m.to_string());
     }
     for i in images.iter().filter(|i| i.single) {
         for c in &i.run.cases {
-            row(&mut s, c, c.controller.to_string(), format!("{} (image {})", c.m, i.label()));
+            let (id, m) = (c.controller.to_string(), format!("{} (image {})", c.m, i.label()));
+            row(&mut s, c, None, id, m);
         }
     }
-    for i in images {
+    for i in images.iter().filter(|i| !i.generic && !i.single) {
         for c in i.run.cases.iter().filter(|c| c.controller == 0) {
-            row(&mut s, c, "-".into(), format!("(image m = {})", i.run.m));
+            let g = images
+                .iter()
+                .filter(|g| g.generic && g.run.m == i.run.m)
+                .flat_map(|g| g.run.cases.iter().find(|c| c.controller == 0))
+                .next();
+            row(&mut s, c, g, "-".into(), format!("(image m = {})", i.run.m));
         }
     }
     s.push_str(&format!("\n{}\n\n", host_comparison(images)));
@@ -478,13 +518,24 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
 }
 
-/// The built-in arm's images.
+/// The built-in arm's images: first the comparison images with the generic algorithms, then
+/// those with the generated code.
 fn builtin(strict: bool) -> Result<(), String> {
     let dir = root().join("firmware");
-    build_images(&dir)?;
     let bin = dir.join("target/thumbv7em-none-eabihf/release");
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();
+    firmware_cargo(&dir, &["build", "--release", "--features", "panic-never,generic-model"])?;
+    for (name, m, _) in IMAGES.iter().filter(|i| !i.2) {
+        let elf = bin.join(format!("taskspace-firmware-{name}"));
+        let (mut image, ok) = measure(&dir, &elf)?;
+        image.generic = true;
+        if !ok || image.run.m != *m {
+            failed_runs.push(format!("{name} (generic model)"));
+        }
+        images.push(image);
+    }
+    build_images(&dir)?;
     for (name, m, single) in IMAGES {
         let elf = bin.join(format!("taskspace-firmware-{name}"));
         let (mut image, ok) = measure(&dir, &elf)?;
@@ -547,7 +598,7 @@ pub fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
     let nm = String::from_utf8_lossy(&nm.stdout);
     sizes.test_vector = test_vector_bytes(&nm);
     let ok = counted.status.success() && run.ok;
-    Ok((Image { single: false, run, sizes, soft_double: soft_double(&nm) }, ok))
+    Ok((Image { single: false, generic: false, run, sizes, soft_double: soft_double(&nm) }, ok))
 }
 
 #[cfg(test)]
@@ -575,7 +626,11 @@ insncount: window 2: insns=50 est_m4_cycles=1
         assert_eq!((run.cases[0].max_insns(), run.cases[0].mean_insns()), (120, 110));
         assert_eq!((run.cases[1].controller, run.cases[1].insns.clone()), (0, vec![50]));
         let images = [Image { run, ..Image::default() }];
-        assert_eq!(csv(&images), "controller,m,instructions_per_tick,stack_bytes\n5,6,120,3000\n");
+        assert_eq!(
+            csv(&images),
+            "controller,m,instructions_per_tick,stack_bytes,instructions_per_tick_generic\n\
+             5,6,120,3000,\n"
+        );
     }
 
     #[test]
@@ -615,7 +670,7 @@ insncount: window 2: insns=50 est_m4_cycles=1
     fn budgets_read_the_images() {
         let run = parse(OUT, ERR).unwrap();
         let small = Sizes { text: 100, ..Sizes::default() };
-        let mut images = vec![Image { single: false, run, sizes: small, soft_double: Vec::new() }];
+        let mut images = vec![Image { run, sizes: small, ..Image::default() }];
         let single = Image { single: true, run: parse(OUT, ERR).unwrap(), ..Image::default() };
         images.push(single);
         images[1].sizes.text = 200;
@@ -633,9 +688,19 @@ insncount: window 2: insns=50 est_m4_cycles=1
                 .any(|f| f.starts_with("software double")),
             "software f64 is a failure"
         );
+        let mut generic =
+            Image { generic: true, run: parse(OUT, ERR).unwrap(), ..Image::default() };
+        generic.run.cases[0].insns = vec![900, 950];
+        generic.run.cases[0].stack = 9000;
+        generic.sizes.text = 99_000;
+        images.push(generic);
+        assert_eq!(measured(&images).tick_stack, 3100, "the comparison images have no budget");
+        assert!(csv(&images).ends_with("5,6,120,3000,950\n"));
         images[0].sizes.text = 70_000;
         let md = markdown(INTRO, &images);
+        assert!(md.contains("| 5 | simplified | 6 | 120 | 110 | 950 | 3000 |"), "{md}");
+        assert!(md.contains("| m = 6, generic model | 99000 |"), "{md}");
         assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");
-        assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6) | 120 |"), "{md}");
+        assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6) | 120 | 110 | - |"), "{md}");
     }
 }

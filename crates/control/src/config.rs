@@ -34,7 +34,7 @@
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{crba::crba, Cholesky, Data, Model};
+use rbd_dynamics::{Cholesky, Data, Dynamics};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
 pub const JOINT_KP: f64 = 100.0;
@@ -201,11 +201,11 @@ fn coupling<T: Real, const N: usize>(M: &SMatrix<T, N, N>, d: &SVector<T, N>) ->
 /// `m_i = M_ii(q_rest)` of `model`, floored at `1e-3 max_j M_jj` (and `1` if `M` is
 /// unusable there): the joint-inertia diagonal `D` that scales every joint-space gain.
 pub fn joint_inertia<T: Real, const N: usize>(
-    model: &Model<T, N>,
+    model: &impl Dynamics<T, N>,
     q_rest: &SVector<T, N>,
 ) -> SVector<T, N> {
     let mut data = Data::new();
-    inertia_diagonal(crba(model, &mut data, q_rest))
+    inertia_diagonal(model.crba(&mut data, q_rest))
 }
 
 /// The floored diagonal of [`joint_inertia`] from `M`.
@@ -231,9 +231,9 @@ impl<T: Real, const N: usize> JointGains<T, N> {
     /// The documented rule: `K_qp = JOINT_KP m_i`, `K_qd = JOINT_KD m_i`,
     /// `K_safe = SAFE_KD m_i` with `m_i` from [`joint_inertia`], scaled down where the
     /// coupling exceeds [`JOINT_COUPLING_MAX`].
-    pub fn from_model(model: &Model<T, N>, q_rest: &SVector<T, N>) -> Self {
+    pub fn from_model(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
         let mut data = Data::new();
-        let M = crba(model, &mut data, q_rest);
+        let M = model.crba(&mut data, q_rest);
         let mut m = inertia_diagonal(M);
         let limit = T::c(JOINT_COUPLING_MAX);
         if let Some(lambda) = coupling(M, &m) {
@@ -247,7 +247,7 @@ impl<T: Real, const N: usize> JointGains<T, N> {
 
 impl<T: Real, const N: usize> Config<T, N> {
     fn with_task(
-        model: &Model<T, N>,
+        model: &impl Dynamics<T, N>,
         q_rest: &SVector<T, N>,
         vel: VelocityGains<T>,
         acc: AccelGains<T>,
@@ -277,7 +277,7 @@ impl<T: Real, const N: usize> Config<T, N> {
     /// SPEC sec. 7 "high": `K_p = 10, K_o = 50` (velocity-based); `K_p = 50,
     /// K_d = sqrt(50), K_o = 1000, K_w_o = sqrt(1000)` (acceleration-based); controller 3
     /// with `K_o = 400, K_w_o = 20`. Joint and null-space parameters as in the module docs.
-    pub fn high(model: &Model<T, N>, q_rest: &SVector<T, N>) -> Self {
+    pub fn high(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
         let kd = T::c(50.0).root();
         Self::with_task(
             model,
@@ -290,7 +290,7 @@ impl<T: Real, const N: usize> Config<T, N> {
 
     /// SPEC sec. 7 "low": `K_p = 5, K_o = 25` (velocity-based); `K_p = 25, K_d = 5,
     /// K_o = 500, K_w_o = sqrt(500)` (acceleration-based, controller 3 included).
-    pub fn low(model: &Model<T, N>, q_rest: &SVector<T, N>) -> Self {
+    pub fn low(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
         let acc =
             AccelGains { kp: T::c(25.0), kd: T::c(5.0), ko: T::c(500.0), kwo: T::c(500.0).root() };
         Self::with_task(model, q_rest, VelocityGains { kp: T::c(5.0), ko: T::c(25.0) }, acc, acc)

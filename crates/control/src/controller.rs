@@ -37,7 +37,7 @@ use crate::task::{
 use crate::velocity::{c1, c2, VelocityState};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Cholesky, Data, Dynamics, Model};
+use rbd_dynamics::{Cholesky, Data, Dynamics};
 
 /// What a tick reads besides the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -182,7 +182,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
 
     fn fallback(
         &mut self,
-        model: &Model<T, N>,
+        dynamics: &impl Dynamics<T, N>,
         data: &mut Data<T, N>,
         input: &TickInput<T, N>,
         mut status: Status,
@@ -190,7 +190,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         if !status.contains(Status::NOT_ENGAGED) {
             self.restart = true;
         }
-        let (tau, sat) = safe_torque(model, data, &input.q, &input.qd, &self.config.joint.ksafe);
+        let (tau, sat) = safe_torque(dynamics, data, &input.q, &input.qd, &self.config.joint.ksafe);
         if sat {
             status |= Status::SATURATED;
         }
@@ -236,7 +236,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     ) -> TickOutput<T, N, M> {
         let model = dynamics.model();
         if C != 0 && C != self.kind.number() {
-            return self.fallback(model, data, input, Status::INPUT_FAULT);
+            return self.fallback(dynamics, data, input, Status::INPUT_FAULT);
         }
         let (q, qd) = (&input.q, &input.qd);
         let finite = |v: &SVector<T, N>| v.as_slice().iter().all(|x| x.finite());
@@ -246,10 +246,10 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             && finite(qd)
             && input.desired.is_valid(M == 6))
         {
-            return self.fallback(model, data, input, Status::INPUT_FAULT);
+            return self.fallback(dynamics, data, input, Status::INPUT_FAULT);
         }
         if !self.engaged {
-            return self.fallback(model, data, input, Status::NOT_ENGAGED);
+            return self.fallback(dynamics, data, input, Status::NOT_ENGAGED);
         }
         let mut status = Status::OK;
         if self.restart {
@@ -266,7 +266,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
                 }
                 TickOutput { tau, status, error, reference }
             }
-            _ => self.fallback(model, data, input, status | Status::MODEL_FAULT),
+            _ => self.fallback(dynamics, data, input, status | Status::MODEL_FAULT),
         }
     }
 

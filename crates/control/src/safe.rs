@@ -8,18 +8,19 @@
 //! number gives zero torque on its joint; the output is finite for every input.
 use nalgebra::SVector;
 use rbd_dynamics::safe::gravity_and_damping;
-use rbd_dynamics::{Data, Model, Real};
+use rbd_dynamics::{Data, Dynamics, Real};
 
-/// `sat(g(q) - K_safe qd)`, always finite; the flag says whether a limit was hit.
+/// `sat(g(q) - K_safe qd)`, always finite, `g` from `dynamics`; the flag says whether a limit
+/// was hit.
 pub fn safe_torque<T: Real, const N: usize>(
-    model: &Model<T, N>,
+    dynamics: &impl Dynamics<T, N>,
     data: &mut Data<T, N>,
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
     ksafe: &SVector<T, N>,
 ) -> (SVector<T, N>, bool) {
-    let mut tau = gravity_and_damping(model, data, q, qd, ksafe, true);
-    let sat = saturate(&mut tau, &model.tau_max);
+    let mut tau = gravity_and_damping(dynamics, data, q, qd, ksafe, true);
+    let sat = saturate(&mut tau, &dynamics.model().tau_max);
     (tau, sat)
 }
 

@@ -19,14 +19,15 @@
 use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 
-use crate::{Data, Model};
+use crate::{Data, Dynamics};
 
 /// `g(q) - K qd` (or `-K qd` without `gravity`), term by term as in the module docs, always
-/// finite, not saturated. Out of line, so that firmware carries one copy for the
-/// controllers' safe torque and the servo loop's fault hold.
+/// finite, not saturated; `g` from `dynamics` (the generic algorithms or generated code). Out
+/// of line, so that firmware carries one copy for the controllers' safe torque and the
+/// servo loop's fault hold.
 #[inline(never)]
 pub fn gravity_and_damping<T: Real, const N: usize>(
-    model: &Model<T, N>,
+    dynamics: &impl Dynamics<T, N>,
     data: &mut Data<T, N>,
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
@@ -34,7 +35,7 @@ pub fn gravity_and_damping<T: Real, const N: usize>(
     gravity: bool,
 ) -> SVector<T, N> {
     let g = if gravity && q.iter().all(|x| x.finite()) {
-        *crate::rnea::gravity(model, data, q)
+        *dynamics.gravity(data, q)
     } else {
         SVector::zeros()
     };
@@ -73,7 +74,7 @@ pub fn saturate<T: Real, const N: usize>(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use crate::{rnea::gravity, robots::SARCOS_MASTER_ARM};
+    use crate::{rnea::gravity, robots::SARCOS_MASTER_ARM, Model};
     use nalgebra::Vector4;
 
     #[test]

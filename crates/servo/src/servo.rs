@@ -17,7 +17,7 @@ use crate::rate::rate_limit;
 use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
-use rbd_dynamics::{crba, Data, Dynamics, Model};
+use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
 /// Which torque the loop wrote in a tick.
@@ -106,7 +106,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
         let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min[i], m.q_max[i]));
-        let m = crba::crba(m, &mut data, &q_mid).diagonal();
+        let m = model.crba(&mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
         Self {
             model,
@@ -524,7 +524,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         if D.iter().all(|d| *d == T::zero()) {
             return SVector::zeros();
         }
-        let tau = gravity_and_damping(self.model.model(), &mut self.data, q, qd, &D, gravity);
+        let tau = gravity_and_damping(&self.model, &mut self.data, q, qd, &D, gravity);
         report.output = Output::Hold;
         self.saturate(&tau, report)
     }

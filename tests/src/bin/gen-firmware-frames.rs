@@ -23,7 +23,8 @@
 //! it under `firmware/target/` and builds the images with it). A bad flag or arm: one line
 //! `error: ...` and exit status 2.
 use nalgebra::SVector;
-use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model, ModelSpec};
+use rbd_dynamics::generated::SarcosMasterArm;
+use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Dynamics, Model, ModelSpec};
 use spatial_algebra::{Axis, Inertia, Mat3, Transform, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -58,6 +59,40 @@ struct Source<const N: usize> {
     /// What the file's header says about the arm, and the model's name there.
     about: String,
     name: String,
+    /// The host's torques through the arm's generated dynamics, if the images use them.
+    generated: Option<Host<N>>,
+}
+
+/// The host's torques of controller `kind` at task dimension `m` (3 or 6) on the frames,
+/// through dynamics of one kind for `model`.
+type Host<const N: usize> =
+    fn(&Recording<N>, &Model<f32, N>, ControllerKind, usize) -> Result<Vec<[f32; N]>, String>;
+
+/// Through the generic algorithms ([`Model`]).
+fn generic_host<const N: usize>(
+    rec: &Recording<N>,
+    model: &Model<f32, N>,
+    kind: ControllerKind,
+    m: usize,
+) -> Result<Vec<[f32; N]>, String> {
+    match m {
+        3 => torques::<N, 3, _>(rec, *model, kind),
+        _ => torques::<N, 6, _>(rec, *model, kind),
+    }
+}
+
+/// Through the built-in arm's generated code.
+fn sarcos_host(
+    rec: &Recording<7>,
+    model: &Model<f32, 7>,
+    kind: ControllerKind,
+    m: usize,
+) -> Result<Vec<[f32; 7]>, String> {
+    let arm = SarcosMasterArm::from(*model);
+    match m {
+        3 => torques::<7, 3, _>(rec, arm, kind),
+        _ => torques::<7, 6, _>(rec, arm, kind),
+    }
 }
 
 /// The built-in arm, as the committed `firmware/src/frames.rs` has it.
@@ -65,7 +100,8 @@ fn builtin() -> Result<Source<7>, String> {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg)?;
     let about = "true model".to_string();
-    Ok(Source { cfg, arm, spec: SARCOS_MASTER_ARM, about, name: "SARCOS_MASTER_ARM".into() })
+    let name = "SARCOS_MASTER_ARM".into();
+    Ok(Source { cfg, arm, spec: SARCOS_MASTER_ARM, about, name, generated: Some(sarcos_host) })
 }
 
 /// An arm of one's own, set up as `taskspace-sim --robot PATH --ee FRAME` sets it up for task 7.
@@ -77,7 +113,7 @@ fn own<const N: usize>(
     let spec = robot.spec;
     let r = ready(robot, None, Drives::Electric, &[TASK], false, false)?;
     let about = format!("`{flags}`, electric drives, true model\n//! ({})", r.summary());
-    Ok(Source { cfg: r.cfg, arm: r.arm, spec, about, name: desc.name.clone() })
+    Ok(Source { cfg: r.cfg, arm: r.arm, spec, about, name: desc.name.clone(), generated: None })
 }
 
 /// What the generator records.
@@ -176,15 +212,16 @@ fn desired(d: &[f32; 13]) -> Desired<f32> {
     Desired { p: v(0), p_dot: v(3), p_ddot: v(6), ..Desired::hold(v(0), quat) }
 }
 
-/// The host's `f32` torques of every frame for controller `kind` at task dimension `M`.
-fn torques<const N: usize, const M: usize>(
+/// The host's `f32` torques of every frame for controller `kind` at task dimension `M`, the
+/// servo loop running on `dynamics`.
+fn torques<const N: usize, const M: usize, D: Dynamics<f32, N>>(
     rec: &Recording<N>,
-    spec: &ModelSpec<N>,
+    dynamics: D,
     kind: ControllerKind,
 ) -> Result<Vec<[f32; N]>, String> {
-    let model = Model::<f32, N>::new(spec).map_err(|e| format!("{e:?}"))?;
+    let model = *dynamics.model();
     let q_rest = SVector::from(f32s(&rec.q_rest));
-    let law = TaskController::<f32, N, M>::new(kind, Config::high(&model, &q_rest))
+    let law = TaskController::<f32, N, M>::new(kind, Config::high(&dynamics, &q_rest))
         .map_err(|e| format!("{e:?}"))?;
     let config = ServoConfig {
         dt: rec.dt as f32,
@@ -193,7 +230,7 @@ fn torques<const N: usize, const M: usize>(
         limit_margin: rec.limit_margin as f32,
         max_missed: rec.max_missed,
     };
-    let mut servo = ServoLoop::new(model, law, config);
+    let mut servo = ServoLoop::new(dynamics, law, config);
     let q: Vec<[f32; N]> = rec.q.iter().map(f32s).collect();
     let mut sensors = Replay { q: &q, next: 0 };
     let mut act = Capture([0.0; N]);
@@ -343,23 +380,28 @@ pub const Q_REST: [f32; N] = {};",
         let _ = writeln!(w, "    {},", array(&f32s(d)));
     }
     let _ = writeln!(w, "];");
-    for m in [3, 6] {
-        let _ = writeln!(w, "\n/// Host torques at M = {m}.");
-        let _ = writeln!(w, "pub static TAU_M{m}: [[[f32; N]; FRAMES]; 8] = [");
-        for kind in ControllerKind::ALL {
-            let taus = if m == 3 {
-                torques::<N, 3>(rec, &src.spec, kind)?
-            } else {
-                torques::<N, 6>(rec, &src.spec, kind)?
-            };
-            let _ = writeln!(w, "    // controller {}", kind.number());
-            let _ = writeln!(w, "    [");
-            for t in &taus {
-                let _ = writeln!(w, "        {},", array(t));
+    // The images' dynamics: the generated code (`TAU_M*`) unless built with the generic
+    // algorithms (`TAU_M*_GENERIC`, feature `generic-model`; an arm of one's own has only these).
+    let mut sets: Vec<(&str, &str, Host<N>)> = Vec::new();
+    if let Some(host) = src.generated {
+        sets.push(("", "the arm's generated dynamics", host));
+    }
+    sets.push(("_GENERIC", "the generic algorithms", generic_host::<N>));
+    for (suffix, what, host) in sets {
+        for m in [3, 6] {
+            let _ = writeln!(w, "\n/// Host torques at M = {m}, through {what}.");
+            let _ = writeln!(w, "pub static TAU_M{m}{suffix}: [[[f32; N]; FRAMES]; 8] = [");
+            for kind in ControllerKind::ALL {
+                let taus = host(rec, &model, kind, m)?;
+                let _ = writeln!(w, "    // controller {}", kind.number());
+                let _ = writeln!(w, "    [");
+                for t in &taus {
+                    let _ = writeln!(w, "        {},", array(t));
+                }
+                let _ = writeln!(w, "    ],");
             }
-            let _ = writeln!(w, "    ],");
+            let _ = writeln!(w, "];");
         }
-        let _ = writeln!(w, "];");
     }
     Ok(s)
 }
@@ -467,9 +509,15 @@ mod tests {
         // The arm moves over the frames, and two controllers give different torques.
         let (first, last) = (rec.q[0], rec.q[FRAMES - 1]);
         assert!((0..7).any(|i| first[i] != last[i]));
-        let t4 = torques::<7, 6>(&rec, &src.spec, ControllerKind::C4).unwrap();
-        let t5 = torques::<7, 6>(&rec, &src.spec, ControllerKind::C5).unwrap();
+        let model = Model::<f32, 7>::new(&src.spec).unwrap();
+        let t4 = generic_host(&rec, &model, ControllerKind::C4, 6).unwrap();
+        let t5 = generic_host(&rec, &model, ControllerKind::C5, 6).unwrap();
         assert_ne!(t4, t5);
+        // The generated code agrees with the generic algorithms to rounding.
+        let g5 = sarcos_host(&rec, &model, ControllerKind::C5, 6).unwrap();
+        for (a, b) in g5.iter().flatten().zip(t5.iter().flatten()) {
+            assert!((a - b).abs() <= 1e-3 * (1.0 + b.abs()), "{a} vs {b}");
+        }
         let text = generate(&src, &rec).unwrap();
         let committed = std::fs::read_to_string(target()).unwrap();
         assert!(
