@@ -93,9 +93,12 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a1wy = -v1wx * qd[1];
     let a1vx = s1 * T::c(9.81);
     let a1vy = c1 * T::c(9.81);
-    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))) - v1wz * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)));
-    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)) - v1wx * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))));
-    let f1nz = a1vy * T::c(0.0012) - a1vx * T::c(0.236) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (v1wx * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)) - v1wy * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)));
+    let h1nx = v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5);
+    let h1ny = v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912);
+    let h1nz = v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912));
+    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * h1nz - v1wz * h1ny);
+    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * h1nx - v1wx * h1nz);
+    let f1nz = a1vy * T::c(0.0012) - a1vx * T::c(0.236) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (v1wx * h1ny - v1wy * h1nx);
     // joint 2 `lbr_iiwa_joint_3`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let R2_10 = -(c2 * T::c(2.0682310711021444e-13) + s2 * T::c(4.8965888601467475e-12));
@@ -124,12 +127,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a2vx = R2_10 * a1vy - c2 * a1vx + s2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) + v2vy * qd[2];
     let a2vy = s2 * a1vx + R2_11 * a1vy + c2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) - v2vx * qd[2];
     let a2vz = a1vy - a1vx * T::c(2.0682310711021444e-13) + (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) * T::c(4.8965888601467475e-12);
-    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) - v2wz * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) + (v2vy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2vz * (v2vy * T::c(3.0) - v2wx * T::c(0.39))));
-    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) - v2wx * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) + (v2vz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2vx * (v2vz * T::c(3.0) + v2wx * T::c(0.09))));
-    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) - v2wy * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) + (v2vx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2vy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39)))));
-    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2wz * (v2vy * T::c(3.0) - v2wx * T::c(0.39)));
-    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2wx * (v2vz * T::c(3.0) + v2wx * T::c(0.09)));
-    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2wy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))));
+    let h2nx = v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39));
+    let h2ny = v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39);
+    let h2nz = v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09);
+    let h2fx = v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39));
+    let h2fy = v2vy * T::c(3.0) - v2wx * T::c(0.39);
+    let h2fz = v2vz * T::c(3.0) + v2wx * T::c(0.09);
+    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * h2nz - v2wz * h2ny + (v2vy * h2fz - v2vz * h2fy));
+    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * h2nx - v2wx * h2nz + (v2vz * h2fx - v2vx * h2fz));
+    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * h2ny - v2wy * h2nx + (v2vx * h2fy - v2vy * h2fx));
+    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * h2fz - v2wz * h2fy);
+    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * h2fx - v2wx * h2fz);
+    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * h2fy - v2wy * h2fx);
     // joint 3 `lbr_iiwa_joint_4`: revolute about z, on body 2
     let (s3, c3) = q[3].sincos();
     let R3_10 = s3 * T::c(4.8965888601467475e-12);
@@ -158,12 +167,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a3vx = c3 * (a2vx + a2wy * T::c(0.2155)) + R3_10 * (a2vy - a2wx * T::c(0.2155)) + s3 * a2vz + v3vy * qd[3];
     let a3vy = R3_11 * (a2vy - a2wx * T::c(0.2155)) - s3 * (a2vx + a2wy * T::c(0.2155)) + c3 * a2vz - v3vx * qd[3];
     let a3vz = a2vz * T::c(4.8965888601467475e-12) - (a2vy - a2wx * T::c(0.2155));
-    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) - v3wz * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) + (v3vy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3vz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918))));
-    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) - v3wx * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) + (v3vz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3vx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003))));
-    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) - v3wy * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) + (v3vx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3vy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918)))));
-    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3wz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)));
-    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3wx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)));
-    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3wy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))));
+    let h3nx = v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918));
+    let h3ny = v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918);
+    let h3nz = v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003);
+    let h3fx = v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918));
+    let h3fy = v3vy * T::c(2.7) - v3wx * T::c(0.0918);
+    let h3fz = v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003);
+    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `lbr_iiwa_joint_5`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let R4_00 = s4 * T::c(2.0682310711021444e-13) - c4;
@@ -196,12 +211,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a4vx = R4_00 * (a3vx - a3wz * T::c(0.1845)) + R4_10 * a3vy + R4_20 * (a3vz + a3wx * T::c(0.1845)) + v4vy * qd[4];
     let a4vy = R4_01 * (a3vx - a3wz * T::c(0.1845)) + R4_11 * a3vy + R4_21 * (a3vz + a3wx * T::c(0.1845)) - v4vx * qd[4];
     let a4vz = a3vy - (a3vz + a3wx * T::c(0.1845)) * T::c(4.8965888601467475e-12);
-    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) - v4wz * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) + (v4vy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4vz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017)))));
-    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) - v4wx * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) + (v4vz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4vx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357)))));
-    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) - v4wy * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) + (v4vx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4vy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998)))));
-    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4wz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))));
-    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4wx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))));
-    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4wy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))));
+    let h4nx = v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998));
+    let h4ny = v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017));
+    let h4nz = v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357));
+    let h4fx = v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998));
+    let h4fy = v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017));
+    let h4fz = v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357));
+    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v4vz * h4fy));
+    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * h4nx - v4wx * h4nz + (v4vz * h4fx - v4vx * h4fz));
+    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `lbr_iiwa_joint_6`: revolute about z, on body 4
     let (s5, c5) = q[5].sincos();
     let R5_10 = s5 * T::c(4.8965888601467475e-12);
@@ -230,12 +251,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a5vx = c5 * (a4vx + a4wy * T::c(0.2155)) + R5_10 * (a4vy - a4wx * T::c(0.2155)) + s5 * a4vz + v5vy * qd[5];
     let a5vy = R5_11 * (a4vy - a4wx * T::c(0.2155)) - s5 * (a4vx + a4wy * T::c(0.2155)) + c5 * a4vz - v5vx * qd[5];
     let a5vz = a4vz * T::c(4.8965888601467475e-12) - (a4vy - a4wx * T::c(0.2155));
-    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) - v5wz * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) + (v5vy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5vz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072))));
-    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) - v5wx * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) + (v5vz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5vx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108))));
-    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) - v5wy * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) + (v5vx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5vy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072)))));
-    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5wz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)));
-    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5wx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)));
-    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5wy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))));
+    let h5nx = v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072));
+    let h5ny = v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072);
+    let h5nz = v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108);
+    let h5fx = v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072));
+    let h5fy = v5vy * T::c(1.8) - v5wx * T::c(0.00072);
+    let h5fz = v5vz * T::c(1.8) + v5wx * T::c(0.00108);
+    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * h5nz - v5wz * h5ny + (v5vy * h5fz - v5vz * h5fy));
+    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * h5nx - v5wx * h5nz + (v5vz * h5fx - v5vx * h5fz));
+    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * h5ny - v5wy * h5nx + (v5vx * h5fy - v5vy * h5fx));
+    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * h5fz - v5wz * h5fy);
+    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * h5fx - v5wx * h5fz);
+    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * h5fy - v5wy * h5fx);
     // joint 6 `lbr_iiwa_joint_7`: revolute about z, on body 5
     let (s6, c6) = q[6].sincos();
     let R6_00 = s6 * T::c(2.0682310711021444e-13) - c6;
@@ -268,12 +295,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a6vx = R6_00 * (a5vx - a5wz * T::c(0.081)) + R6_10 * a5vy + R6_20 * (a5vz + a5wx * T::c(0.081)) + v6vy * qd[6];
     let a6vy = R6_01 * (a5vx - a5wz * T::c(0.081)) + R6_11 * a5vy + R6_21 * (a5vz + a5wx * T::c(0.081)) - v6vx * qd[6];
     let a6vz = a5vy - (a5vz + a5wx * T::c(0.081)) * T::c(4.8965888601467475e-12);
-    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * (v6wz * T::c(0.001)) - v6wz * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) + (v6vy * (v6vz * T::c(0.3)) - v6vz * (v6vy * T::c(0.3) - v6wx * T::c(0.006))));
-    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) - v6wx * (v6wz * T::c(0.001)) + (v6vz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6vx * (v6vz * T::c(0.3))));
-    let f6nz = a6wz * T::c(0.001) + (v6wx * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) - v6wy * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) + (v6vx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6vy * (v6vx * T::c(0.3) + v6wy * T::c(0.006))));
-    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * (v6vz * T::c(0.3)) - v6wz * (v6vy * T::c(0.3) - v6wx * T::c(0.006)));
-    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6wx * (v6vz * T::c(0.3)));
-    let f6fz = a6vz * T::c(0.3) + (v6wx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6wy * (v6vx * T::c(0.3) + v6wy * T::c(0.006)));
+    let h6nx = v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006);
+    let h6ny = v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006);
+    let h6nz = v6wz * T::c(0.001);
+    let h6fx = v6vx * T::c(0.3) + v6wy * T::c(0.006);
+    let h6fy = v6vy * T::c(0.3) - v6wx * T::c(0.006);
+    let h6fz = v6vz * T::c(0.3);
+    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * h6nz - v6wz * h6ny + (v6vy * h6fz - v6vz * h6fy));
+    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz));
+    let f6nz = a6wz * T::c(0.001) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy - v6vy * h6fx));
+    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.3) + (v6wx * h6fy - v6wy * h6fx);
     // the end-effector frame: pose, Jacobian, `Jdot qd`
     let ow_eex = oR6_00 * v6wx + oR6_01 * v6wy + oR6_02 * v6wz;
     let ow_eey = oR6_10 * v6wx + oR6_11 * v6wy + oR6_12 * v6wz;
@@ -1092,9 +1125,12 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a1wz = qdd[0] * T::c(4.8965888601467475e-12) + qdd[1];
     let a1vx = s1 * T::c(9.81);
     let a1vy = c1 * T::c(9.81);
-    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) - a1wz * T::c(5.04e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))) - v1wz * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)));
-    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) - a1wz * T::c(0.009912) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)) - v1wx * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))));
-    let f1nz = a1wz * T::c(0.057924359999999994) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (a1vy * T::c(0.0012) - a1vx * T::c(0.236)) + (v1wx * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)) - v1wy * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)));
+    let h1nx = v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5);
+    let h1ny = v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912);
+    let h1nz = v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912));
+    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) - a1wz * T::c(5.04e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * h1nz - v1wz * h1ny);
+    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) - a1wz * T::c(0.009912) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * h1nx - v1wx * h1nz);
+    let f1nz = a1wz * T::c(0.057924359999999994) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (a1vy * T::c(0.0012) - a1vx * T::c(0.236)) + (v1wx * h1ny - v1wy * h1nx);
     // joint 2 `lbr_iiwa_joint_3`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let R2_10 = -(c2 * T::c(2.0682310711021444e-13) + s2 * T::c(4.8965888601467475e-12));
@@ -1111,12 +1147,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a2vx = R2_10 * a1vy - c2 * (a1vx - a1wz * T::c(0.2045)) + s2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) + v2vy * qd[2];
     let a2vy = s2 * (a1vx - a1wz * T::c(0.2045)) + R2_11 * a1vy + c2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) - v2vx * qd[2];
     let a2vz = a1vy - (a1vx - a1wz * T::c(0.2045)) * T::c(2.0682310711021444e-13) + (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) * T::c(4.8965888601467475e-12);
-    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) - v2wz * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) + (v2vy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2vz * (v2vy * T::c(3.0) - v2wx * T::c(0.39))));
-    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) - v2wx * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) + (v2vz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2vx * (v2vz * T::c(3.0) + v2wx * T::c(0.09))));
-    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) - v2wy * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) + (v2vx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2vy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39)))));
-    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2wz * (v2vy * T::c(3.0) - v2wx * T::c(0.39)));
-    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2wx * (v2vz * T::c(3.0) + v2wx * T::c(0.09)));
-    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2wy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))));
+    let h2nx = v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39));
+    let h2ny = v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39);
+    let h2nz = v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09);
+    let h2fx = v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39));
+    let h2fy = v2vy * T::c(3.0) - v2wx * T::c(0.39);
+    let h2fz = v2vz * T::c(3.0) + v2wx * T::c(0.09);
+    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * h2nz - v2wz * h2ny + (v2vy * h2fz - v2vz * h2fy));
+    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * h2nx - v2wx * h2nz + (v2vz * h2fx - v2vx * h2fz));
+    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * h2ny - v2wy * h2nx + (v2vx * h2fy - v2vy * h2fx));
+    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * h2fz - v2wz * h2fy);
+    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * h2fx - v2wx * h2fz);
+    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * h2fy - v2wy * h2fx);
     // joint 3 `lbr_iiwa_joint_4`: revolute about z, on body 2
     let (s3, c3) = q[3].sincos();
     let R3_10 = s3 * T::c(4.8965888601467475e-12);
@@ -1133,12 +1175,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a3vx = c3 * (a2vx + a2wy * T::c(0.2155)) + R3_10 * (a2vy - a2wx * T::c(0.2155)) + s3 * a2vz + v3vy * qd[3];
     let a3vy = R3_11 * (a2vy - a2wx * T::c(0.2155)) - s3 * (a2vx + a2wy * T::c(0.2155)) + c3 * a2vz - v3vx * qd[3];
     let a3vz = a2vz * T::c(4.8965888601467475e-12) - (a2vy - a2wx * T::c(0.2155));
-    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) - v3wz * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) + (v3vy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3vz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918))));
-    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) - v3wx * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) + (v3vz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3vx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003))));
-    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) - v3wy * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) + (v3vx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3vy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918)))));
-    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3wz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)));
-    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3wx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)));
-    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3wy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))));
+    let h3nx = v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918));
+    let h3ny = v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918);
+    let h3nz = v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003);
+    let h3fx = v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918));
+    let h3fy = v3vy * T::c(2.7) - v3wx * T::c(0.0918);
+    let h3fz = v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003);
+    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `lbr_iiwa_joint_5`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let R4_00 = s4 * T::c(2.0682310711021444e-13) - c4;
@@ -1159,12 +1207,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a4vx = R4_00 * (a3vx - a3wz * T::c(0.1845)) + R4_10 * a3vy + R4_20 * (a3vz + a3wx * T::c(0.1845)) + v4vy * qd[4];
     let a4vy = R4_01 * (a3vx - a3wz * T::c(0.1845)) + R4_11 * a3vy + R4_21 * (a3vz + a3wx * T::c(0.1845)) - v4vx * qd[4];
     let a4vz = a3vy - (a3vz + a3wx * T::c(0.1845)) * T::c(4.8965888601467475e-12);
-    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) - v4wz * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) + (v4vy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4vz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017)))));
-    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) - v4wx * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) + (v4vz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4vx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357)))));
-    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) - v4wy * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) + (v4vx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4vy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998)))));
-    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4wz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))));
-    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4wx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))));
-    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4wy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))));
+    let h4nx = v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998));
+    let h4ny = v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017));
+    let h4nz = v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357));
+    let h4fx = v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998));
+    let h4fy = v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017));
+    let h4fz = v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357));
+    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v4vz * h4fy));
+    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * h4nx - v4wx * h4nz + (v4vz * h4fx - v4vx * h4fz));
+    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `lbr_iiwa_joint_6`: revolute about z, on body 4
     let (s5, c5) = q[5].sincos();
     let R5_10 = s5 * T::c(4.8965888601467475e-12);
@@ -1181,12 +1235,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a5vx = c5 * (a4vx + a4wy * T::c(0.2155)) + R5_10 * (a4vy - a4wx * T::c(0.2155)) + s5 * a4vz + v5vy * qd[5];
     let a5vy = R5_11 * (a4vy - a4wx * T::c(0.2155)) - s5 * (a4vx + a4wy * T::c(0.2155)) + c5 * a4vz - v5vx * qd[5];
     let a5vz = a4vz * T::c(4.8965888601467475e-12) - (a4vy - a4wx * T::c(0.2155));
-    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) - v5wz * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) + (v5vy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5vz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072))));
-    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) - v5wx * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) + (v5vz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5vx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108))));
-    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) - v5wy * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) + (v5vx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5vy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072)))));
-    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5wz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)));
-    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5wx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)));
-    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5wy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))));
+    let h5nx = v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072));
+    let h5ny = v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072);
+    let h5nz = v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108);
+    let h5fx = v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072));
+    let h5fy = v5vy * T::c(1.8) - v5wx * T::c(0.00072);
+    let h5fz = v5vz * T::c(1.8) + v5wx * T::c(0.00108);
+    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * h5nz - v5wz * h5ny + (v5vy * h5fz - v5vz * h5fy));
+    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * h5nx - v5wx * h5nz + (v5vz * h5fx - v5vx * h5fz));
+    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * h5ny - v5wy * h5nx + (v5vx * h5fy - v5vy * h5fx));
+    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * h5fz - v5wz * h5fy);
+    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * h5fx - v5wx * h5fz);
+    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * h5fy - v5wy * h5fx);
     // joint 6 `lbr_iiwa_joint_7`: revolute about z, on body 5
     let (s6, c6) = q[6].sincos();
     let R6_00 = s6 * T::c(2.0682310711021444e-13) - c6;
@@ -1207,12 +1267,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a6vx = R6_00 * (a5vx - a5wz * T::c(0.081)) + R6_10 * a5vy + R6_20 * (a5vz + a5wx * T::c(0.081)) + v6vy * qd[6];
     let a6vy = R6_01 * (a5vx - a5wz * T::c(0.081)) + R6_11 * a5vy + R6_21 * (a5vz + a5wx * T::c(0.081)) - v6vx * qd[6];
     let a6vz = a5vy - (a5vz + a5wx * T::c(0.081)) * T::c(4.8965888601467475e-12);
-    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * (v6wz * T::c(0.001)) - v6wz * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) + (v6vy * (v6vz * T::c(0.3)) - v6vz * (v6vy * T::c(0.3) - v6wx * T::c(0.006))));
-    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) - v6wx * (v6wz * T::c(0.001)) + (v6vz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6vx * (v6vz * T::c(0.3))));
-    let f6nz = a6wz * T::c(0.001) + (v6wx * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) - v6wy * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) + (v6vx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6vy * (v6vx * T::c(0.3) + v6wy * T::c(0.006))));
-    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * (v6vz * T::c(0.3)) - v6wz * (v6vy * T::c(0.3) - v6wx * T::c(0.006)));
-    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6wx * (v6vz * T::c(0.3)));
-    let f6fz = a6vz * T::c(0.3) + (v6wx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6wy * (v6vx * T::c(0.3) + v6wy * T::c(0.006)));
+    let h6nx = v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006);
+    let h6ny = v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006);
+    let h6nz = v6wz * T::c(0.001);
+    let h6fx = v6vx * T::c(0.3) + v6wy * T::c(0.006);
+    let h6fy = v6vy * T::c(0.3) - v6wx * T::c(0.006);
+    let h6fz = v6vz * T::c(0.3);
+    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * h6nz - v6wz * h6ny + (v6vy * h6fz - v6vz * h6fy));
+    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz));
+    let f6nz = a6wz * T::c(0.001) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy - v6vy * h6fx));
+    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.3) + (v6wx * h6fy - v6wy * h6fx);
     // body 5: the force of joint 5
     let ft5nx = f5nx + (R6_00 * f6nx + R6_01 * f6ny + (R6_20 * f6fx + R6_21 * f6fy - f6fz * T::c(4.8965888601467475e-12)) * T::c(0.081));
     let ft5ny = f5ny + (R6_10 * f6nx + R6_11 * f6ny + f6nz);
@@ -1260,6 +1326,7 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
 /// `C + g` (RNEA at `qdd = 0`): writes `nle`.
 #[inline(never)]
 pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>) {
+    // joint 0 `lbr_iiwa_joint_1`: revolute about z, on the base: nothing to compute here
     // joint 1 `lbr_iiwa_joint_2`: revolute about z, on body 0
     let (s1, c1) = q[1].sincos();
     let v1wx = s1 * qd[0];
@@ -1269,9 +1336,12 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a1wy = -v1wx * qd[1];
     let a1vx = s1 * T::c(9.81);
     let a1vy = c1 * T::c(9.81);
-    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))) - v1wz * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)));
-    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)) - v1wx * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))));
-    let f1nz = a1vy * T::c(0.0012) - a1vx * T::c(0.236) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (v1wx * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)) - v1wy * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)));
+    let h1nx = v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5);
+    let h1ny = v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912);
+    let h1nz = v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912));
+    let f1nx = a1wx * T::c(0.07098) - a1wy * T::c(7.079999999999999e-5) + (T::c(1.1336386665457344e-11) - a1vy * T::c(0.168)) + (v1wy * h1nz - v1wz * h1ny);
+    let f1ny = a1wy * T::c(0.02505636) - a1wx * T::c(7.079999999999999e-5) + (a1vx * T::c(0.168) - T::c(5.764264406164751e-14)) + (v1wz * h1nx - v1wx * h1nz);
+    let f1nz = a1vy * T::c(0.0012) - a1vx * T::c(0.236) - (a1wx * T::c(5.04e-5) + a1wy * T::c(0.009912)) + (v1wx * h1ny - v1wy * h1nx);
     // joint 2 `lbr_iiwa_joint_3`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let R2_10 = -(c2 * T::c(2.0682310711021444e-13) + s2 * T::c(4.8965888601467475e-12));
@@ -1288,12 +1358,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a2vx = R2_10 * a1vy - c2 * a1vx + s2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) + v2vy * qd[2];
     let a2vy = s2 * a1vx + R2_11 * a1vy + c2 * (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) - v2vx * qd[2];
     let a2vz = a1vy - a1vx * T::c(2.0682310711021444e-13) + (T::c(4.8035536718039596e-11) + a1wx * T::c(0.2045)) * T::c(4.8965888601467475e-12);
-    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) - v2wz * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) + (v2vy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2vz * (v2vy * T::c(3.0) - v2wx * T::c(0.39))));
-    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) - v2wx * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) + (v2vz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2vx * (v2vz * T::c(3.0) + v2wx * T::c(0.09))));
-    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) - v2wy * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) + (v2vx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2vy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39)))));
-    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2wz * (v2vy * T::c(3.0) - v2wx * T::c(0.39)));
-    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2wx * (v2vz * T::c(3.0) + v2wx * T::c(0.09)));
-    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2wy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))));
+    let h2nx = v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39));
+    let h2ny = v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39);
+    let h2nz = v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09);
+    let h2fx = v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39));
+    let h2fy = v2vy * T::c(3.0) - v2wx * T::c(0.39);
+    let h2fz = v2vz * T::c(3.0) + v2wx * T::c(0.09);
+    let f2nx = a2wx * T::c(0.13340000000000002) + (a2vz * T::c(0.09) - a2vy * T::c(0.39)) + (v2wy * h2nz - v2wz * h2ny + (v2vy * h2fz - v2vz * h2fy));
+    let f2ny = a2wy * T::c(0.1257) - a2wz * T::c(0.011699999999999999) + a2vx * T::c(0.39) + (v2wz * h2nx - v2wx * h2nz + (v2vz * h2fx - v2vx * h2fz));
+    let f2nz = a2wz * T::c(0.0127) - a2wy * T::c(0.011699999999999999) - a2vx * T::c(0.09) + (v2wx * h2ny - v2wy * h2nx + (v2vx * h2fy - v2vy * h2fx));
+    let f2fx = a2vx * T::c(3.0) - (a2wz * T::c(0.09) - a2wy * T::c(0.39)) + (v2wy * h2fz - v2wz * h2fy);
+    let f2fy = a2vy * T::c(3.0) - a2wx * T::c(0.39) + (v2wz * h2fx - v2wx * h2fz);
+    let f2fz = a2vz * T::c(3.0) + a2wx * T::c(0.09) + (v2wx * h2fy - v2wy * h2fx);
     // joint 3 `lbr_iiwa_joint_4`: revolute about z, on body 2
     let (s3, c3) = q[3].sincos();
     let R3_10 = s3 * T::c(4.8965888601467475e-12);
@@ -1310,12 +1386,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a3vx = c3 * (a2vx + a2wy * T::c(0.2155)) + R3_10 * (a2vy - a2wx * T::c(0.2155)) + s3 * a2vz + v3vy * qd[3];
     let a3vy = R3_11 * (a2vy - a2wx * T::c(0.2155)) - s3 * (a2vx + a2wy * T::c(0.2155)) + c3 * a2vz - v3vx * qd[3];
     let a3vz = a2vz * T::c(4.8965888601467475e-12) - (a2vy - a2wx * T::c(0.2155));
-    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) - v3wz * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) + (v3vy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3vz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918))));
-    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) - v3wx * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) + (v3vz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3vx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003))));
-    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) - v3wy * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) + (v3vx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3vy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918)))));
-    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3wz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)));
-    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3wx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)));
-    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3wy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))));
+    let h3nx = v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918));
+    let h3ny = v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918);
+    let h3nz = v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003);
+    let h3fx = v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918));
+    let h3fy = v3vy * T::c(2.7) - v3wx * T::c(0.0918);
+    let h3fz = v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003);
+    let f3nx = a3wx * T::c(0.045241500000000004) + (a3vz * T::c(0.18090000000000003) - a3vy * T::c(0.0918)) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a3wy * T::c(0.013121200000000001) - a3wz * T::c(0.006150600000000002) + a3vx * T::c(0.0918) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.041120300000000005) - a3wy * T::c(0.006150600000000002) - a3vx * T::c(0.18090000000000003) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(2.7) - (a3wz * T::c(0.18090000000000003) - a3wy * T::c(0.0918)) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(2.7) - a3wx * T::c(0.0918) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(2.7) + a3wx * T::c(0.18090000000000003) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `lbr_iiwa_joint_5`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let R4_00 = s4 * T::c(2.0682310711021444e-13) - c4;
@@ -1336,12 +1418,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a4vx = R4_00 * (a3vx - a3wz * T::c(0.1845)) + R4_10 * a3vy + R4_20 * (a3vz + a3wx * T::c(0.1845)) + v4vy * qd[4];
     let a4vy = R4_01 * (a3vx - a3wz * T::c(0.1845)) + R4_11 * a3vy + R4_21 * (a3vz + a3wx * T::c(0.1845)) - v4vx * qd[4];
     let a4vz = a3vy - (a3vz + a3wx * T::c(0.1845)) * T::c(4.8965888601467475e-12);
-    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) - v4wz * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) + (v4vy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4vz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017)))));
-    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) - v4wx * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) + (v4vz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4vx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357)))));
-    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) - v4wy * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) + (v4vx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4vy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998)))));
-    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4wz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))));
-    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4wx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))));
-    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4wy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))));
+    let h4nx = v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998));
+    let h4ny = v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017));
+    let h4nz = v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357));
+    let h4fx = v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998));
+    let h4fy = v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017));
+    let h4fz = v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357));
+    let f4nx = a4wx * T::c(0.030568900000000003) - a4wy * T::c(3.57e-6) - a4wz * T::c(1.292e-5) + (a4vz * T::c(0.0357) - a4vy * T::c(0.12919999999999998)) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v4vz * h4fy));
+    let f4ny = a4wy * T::c(0.027819217) - a4wx * T::c(3.57e-6) - a4wz * T::c(0.0027132) + (a4vx * T::c(0.12919999999999998) - a4vz * T::c(0.00017)) + (v4wz * h4nx - v4wx * h4nz + (v4vz * h4fx - v4vx * h4fz));
+    let f4nz = a4wz * T::c(0.005749717) - (a4wx * T::c(1.292e-5) + a4wy * T::c(0.0027132)) + (a4vy * T::c(0.00017) - a4vx * T::c(0.0357)) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(1.7) - (a4wz * T::c(0.0357) - a4wy * T::c(0.12919999999999998)) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(1.7) - (a4wx * T::c(0.12919999999999998) - a4wz * T::c(0.00017)) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a4vz * T::c(1.7) - (a4wy * T::c(0.00017) - a4wx * T::c(0.0357)) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `lbr_iiwa_joint_6`: revolute about z, on body 4
     let (s5, c5) = q[5].sincos();
     let R5_10 = s5 * T::c(4.8965888601467475e-12);
@@ -1358,12 +1446,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a5vx = c5 * (a4vx + a4wy * T::c(0.2155)) + R5_10 * (a4vy - a4wx * T::c(0.2155)) + s5 * a4vz + v5vy * qd[5];
     let a5vy = R5_11 * (a4vy - a4wx * T::c(0.2155)) - s5 * (a4vx + a4wy * T::c(0.2155)) + c5 * a4vz - v5vx * qd[5];
     let a5vz = a4vz * T::c(4.8965888601467475e-12) - (a4vy - a4wx * T::c(0.2155));
-    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) - v5wz * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) + (v5vy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5vz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072))));
-    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) - v5wx * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) + (v5vz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5vx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108))));
-    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) - v5wy * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) + (v5vx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5vy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072)))));
-    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5wz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)));
-    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5wx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)));
-    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5wy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))));
+    let h5nx = v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072));
+    let h5ny = v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072);
+    let h5nz = v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108);
+    let h5fx = v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072));
+    let h5fy = v5vy * T::c(1.8) - v5wx * T::c(0.00072);
+    let h5fz = v5vz * T::c(1.8) + v5wx * T::c(0.00108);
+    let f5nx = a5wx * T::c(0.005000936) + (a5vz * T::c(0.00108) - a5vy * T::c(0.00072)) + (v5wy * h5nz - v5wz * h5ny + (v5vy * h5fz - v5vz * h5fy));
+    let f5ny = a5wy * T::c(0.003600288) - a5wz * T::c(4.3199999999999995e-7) + a5vx * T::c(0.00072) + (v5wz * h5nx - v5wx * h5nz + (v5vz * h5fx - v5vx * h5fz));
+    let f5nz = a5wz * T::c(0.004700648) - a5wy * T::c(4.3199999999999995e-7) - a5vx * T::c(0.00108) + (v5wx * h5ny - v5wy * h5nx + (v5vx * h5fy - v5vy * h5fx));
+    let f5fx = a5vx * T::c(1.8) - (a5wz * T::c(0.00108) - a5wy * T::c(0.00072)) + (v5wy * h5fz - v5wz * h5fy);
+    let f5fy = a5vy * T::c(1.8) - a5wx * T::c(0.00072) + (v5wz * h5fx - v5wx * h5fz);
+    let f5fz = a5vz * T::c(1.8) + a5wx * T::c(0.00108) + (v5wx * h5fy - v5wy * h5fx);
     // joint 6 `lbr_iiwa_joint_7`: revolute about z, on body 5
     let (s6, c6) = q[6].sincos();
     let R6_00 = s6 * T::c(2.0682310711021444e-13) - c6;
@@ -1384,12 +1478,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a6vx = R6_00 * (a5vx - a5wz * T::c(0.081)) + R6_10 * a5vy + R6_20 * (a5vz + a5wx * T::c(0.081)) + v6vy * qd[6];
     let a6vy = R6_01 * (a5vx - a5wz * T::c(0.081)) + R6_11 * a5vy + R6_21 * (a5vz + a5wx * T::c(0.081)) - v6vx * qd[6];
     let a6vz = a5vy - (a5vz + a5wx * T::c(0.081)) * T::c(4.8965888601467475e-12);
-    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * (v6wz * T::c(0.001)) - v6wz * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) + (v6vy * (v6vz * T::c(0.3)) - v6vz * (v6vy * T::c(0.3) - v6wx * T::c(0.006))));
-    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) - v6wx * (v6wz * T::c(0.001)) + (v6vz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6vx * (v6vz * T::c(0.3))));
-    let f6nz = a6wz * T::c(0.001) + (v6wx * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) - v6wy * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) + (v6vx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6vy * (v6vx * T::c(0.3) + v6wy * T::c(0.006))));
-    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * (v6vz * T::c(0.3)) - v6wz * (v6vy * T::c(0.3) - v6wx * T::c(0.006)));
-    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6wx * (v6vz * T::c(0.3)));
-    let f6fz = a6vz * T::c(0.3) + (v6wx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6wy * (v6vx * T::c(0.3) + v6wy * T::c(0.006)));
+    let h6nx = v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006);
+    let h6ny = v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006);
+    let h6nz = v6wz * T::c(0.001);
+    let h6fx = v6vx * T::c(0.3) + v6wy * T::c(0.006);
+    let h6fy = v6vy * T::c(0.3) - v6wx * T::c(0.006);
+    let h6fz = v6vz * T::c(0.3);
+    let f6nx = a6wx * T::c(0.0011200000000000001) - a6vy * T::c(0.006) + (v6wy * h6nz - v6wz * h6ny + (v6vy * h6fz - v6vz * h6fy));
+    let f6ny = a6wy * T::c(0.0011200000000000001) + a6vx * T::c(0.006) + (v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz));
+    let f6nz = a6wz * T::c(0.001) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy - v6vy * h6fx));
+    let f6fx = a6vx * T::c(0.3) + a6wy * T::c(0.006) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6vy * T::c(0.3) - a6wx * T::c(0.006) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.3) + (v6wx * h6fy - v6wy * h6fx);
     // body 5: the force of joint 5
     let ft5nx = f5nx + (R6_00 * f6nx + R6_01 * f6ny + (R6_20 * f6fx + R6_21 * f6fy - f6fz * T::c(4.8965888601467475e-12)) * T::c(0.081));
     let ft5ny = f5ny + (R6_10 * f6nx + R6_11 * f6ny + f6nz);
@@ -1437,6 +1537,7 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
 /// `g` (RNEA at `qd = qdd = 0`): writes `grav`.
 #[inline(never)]
 pub fn gravity<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
+    // joint 0 `lbr_iiwa_joint_1`: revolute about z, on the base: nothing to compute here
     // joint 1 `lbr_iiwa_joint_2`: revolute about z, on body 0
     let (s1, c1) = q[1].sincos();
     let a1vx = s1 * T::c(9.81);
@@ -1563,6 +1664,7 @@ pub fn gravity<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
 /// `M(q)` (CRBA): writes `M`.
 #[inline(never)]
 pub fn crba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
+    // joint 0 `lbr_iiwa_joint_1`: revolute about z, on the base: nothing to compute here
     // joint 1 `lbr_iiwa_joint_2`: revolute about z, on body 0
     let (s1, c1) = q[1].sincos();
     // joint 2 `lbr_iiwa_joint_3`: revolute about z, on body 1
@@ -1843,6 +1945,7 @@ pub fn crba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
 /// `qdd = M^-1 (tau - C - g)` (ABA): writes `qdd`.
 #[inline(never)]
 pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>, tau: &SVector<T, 7>) {
+    // joint 0 `lbr_iiwa_joint_1`: revolute about z, on the base: nothing to compute here
     // joint 1 `lbr_iiwa_joint_2`: revolute about z, on body 0
     let (s1, c1) = q[1].sincos();
     let v1wx = s1 * qd[0];
@@ -1850,6 +1953,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let v1wz = qd[0] * T::c(4.8965888601467475e-12) + qd[1];
     let c1wx = v1wy * qd[1];
     let c1wy = -v1wx * qd[1];
+    let h1nx = v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5);
+    let h1ny = v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912);
+    let h1nz = v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912));
     // joint 2 `lbr_iiwa_joint_3`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let R2_10 = -(c2 * T::c(2.0682310711021444e-13) + s2 * T::c(4.8965888601467475e-12));
@@ -1864,6 +1970,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c2wy = -v2wx * qd[2];
     let c2vx = v2vy * qd[2];
     let c2vy = -v2vx * qd[2];
+    let h2nx = v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39));
+    let h2ny = v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39);
+    let h2nz = v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09);
+    let h2fx = v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39));
+    let h2fy = v2vy * T::c(3.0) - v2wx * T::c(0.39);
+    let h2fz = v2vz * T::c(3.0) + v2wx * T::c(0.09);
     // joint 3 `lbr_iiwa_joint_4`: revolute about z, on body 2
     let (s3, c3) = q[3].sincos();
     let R3_10 = s3 * T::c(4.8965888601467475e-12);
@@ -1878,6 +1990,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c3wy = -v3wx * qd[3];
     let c3vx = v3vy * qd[3];
     let c3vy = -v3vx * qd[3];
+    let h3nx = v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918));
+    let h3ny = v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918);
+    let h3nz = v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003);
+    let h3fx = v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918));
+    let h3fy = v3vy * T::c(2.7) - v3wx * T::c(0.0918);
+    let h3fz = v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003);
     // joint 4 `lbr_iiwa_joint_5`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let R4_00 = s4 * T::c(2.0682310711021444e-13) - c4;
@@ -1896,6 +2014,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c4wy = -v4wx * qd[4];
     let c4vx = v4vy * qd[4];
     let c4vy = -v4vx * qd[4];
+    let h4nx = v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998));
+    let h4ny = v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017));
+    let h4nz = v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357));
+    let h4fx = v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998));
+    let h4fy = v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017));
+    let h4fz = v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357));
     // joint 5 `lbr_iiwa_joint_6`: revolute about z, on body 4
     let (s5, c5) = q[5].sincos();
     let R5_10 = s5 * T::c(4.8965888601467475e-12);
@@ -1910,6 +2034,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c5wy = -v5wx * qd[5];
     let c5vx = v5vy * qd[5];
     let c5vy = -v5vx * qd[5];
+    let h5nx = v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072));
+    let h5ny = v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072);
+    let h5nz = v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108);
+    let h5fx = v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072));
+    let h5fy = v5vy * T::c(1.8) - v5wx * T::c(0.00072);
+    let h5fz = v5vz * T::c(1.8) + v5wx * T::c(0.00108);
     // joint 6 `lbr_iiwa_joint_7`: revolute about z, on body 5
     let (s6, c6) = q[6].sincos();
     let R6_00 = s6 * T::c(2.0682310711021444e-13) - c6;
@@ -1928,13 +2058,19 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c6wy = -v6wx * qd[6];
     let c6vx = v6vy * qd[6];
     let c6vy = -v6vx * qd[6];
+    let h6nx = v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006);
+    let h6ny = v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006);
+    let h6nz = v6wz * T::c(0.001);
+    let h6fx = v6vx * T::c(0.3) + v6wy * T::c(0.006);
+    let h6fy = v6vy * T::c(0.3) - v6wx * T::c(0.006);
+    let h6fz = v6vz * T::c(0.3);
     // body 6: articulated inertia and bias force
-    let pA6_0 = v6wy * (v6wz * T::c(0.001)) - v6wz * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) + (v6vy * (v6vz * T::c(0.3)) - v6vz * (v6vy * T::c(0.3) - v6wx * T::c(0.006)));
-    let pA6_1 = v6wz * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) - v6wx * (v6wz * T::c(0.001)) + (v6vz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6vx * (v6vz * T::c(0.3)));
-    let pA6_2 = v6wx * (v6wy * T::c(0.0011200000000000001) + v6vx * T::c(0.006)) - v6wy * (v6wx * T::c(0.0011200000000000001) - v6vy * T::c(0.006)) + (v6vx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6vy * (v6vx * T::c(0.3) + v6wy * T::c(0.006)));
-    let pA6_3 = v6wy * (v6vz * T::c(0.3)) - v6wz * (v6vy * T::c(0.3) - v6wx * T::c(0.006));
-    let pA6_4 = v6wz * (v6vx * T::c(0.3) + v6wy * T::c(0.006)) - v6wx * (v6vz * T::c(0.3));
-    let pA6_5 = v6wx * (v6vy * T::c(0.3) - v6wx * T::c(0.006)) - v6wy * (v6vx * T::c(0.3) + v6wy * T::c(0.006));
+    let pA6_0 = v6wy * h6nz - v6wz * h6ny + (v6vy * h6fz - v6vz * h6fy);
+    let pA6_1 = v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz);
+    let pA6_2 = v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy - v6vy * h6fx);
+    let pA6_3 = v6wy * h6fz - v6wz * h6fy;
+    let pA6_4 = v6wz * h6fx - v6wx * h6fz;
+    let pA6_5 = v6wx * h6fy - v6wy * h6fx;
     let u6 = tau[6] - pA6_2;
     let pb6_0 = pA6_0 + (c6wx * T::c(0.0011200000000000001) - c6vy * T::c(0.006));
     let pb6_1 = pA6_1 + (c6wy * T::c(0.0011200000000000001) + c6vx * T::c(0.006));
@@ -2005,12 +2141,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA5_33 = T::c(1.8) + Cr6_00;
     let IA5_44 = T::c(1.8) + Cr6_11;
     let IA5_55 = T::c(1.8) + Cr6_22;
-    let pA5_0 = v5wy * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) - v5wz * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) + (v5vy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5vz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072))) + (R6_00 * pb6_0 + R6_01 * pb6_1 + (R6_20 * pb6_3 + R6_21 * pb6_4 - pA6_5 * T::c(4.8965888601467475e-12)) * T::c(0.081));
-    let pA5_1 = v5wz * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) - v5wx * (v5wz * T::c(0.004700648) - v5wy * T::c(4.3199999999999995e-7) - v5vx * T::c(0.00108)) + (v5vz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5vx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108))) + (R6_10 * pb6_0 + R6_11 * pb6_1 + pb6_2);
-    let pA5_2 = v5wx * (v5wy * T::c(0.003600288) - v5wz * T::c(4.3199999999999995e-7) + v5vx * T::c(0.00072)) - v5wy * (v5wx * T::c(0.005000936) + (v5vz * T::c(0.00108) - v5vy * T::c(0.00072))) + (v5vx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5vy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072)))) + (R6_20 * pb6_0 + R6_21 * pb6_1 - pb6_2 * T::c(4.8965888601467475e-12) - (R6_00 * pb6_3 + R6_01 * pb6_4) * T::c(0.081));
-    let pA5_3 = v5wy * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) - v5wz * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) + (R6_00 * pb6_3 + R6_01 * pb6_4);
-    let pA5_4 = v5wz * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) - v5wx * (v5vz * T::c(1.8) + v5wx * T::c(0.00108)) + (R6_10 * pb6_3 + R6_11 * pb6_4 + pA6_5);
-    let pA5_5 = v5wx * (v5vy * T::c(1.8) - v5wx * T::c(0.00072)) - v5wy * (v5vx * T::c(1.8) - (v5wz * T::c(0.00108) - v5wy * T::c(0.00072))) + (R6_20 * pb6_3 + R6_21 * pb6_4 - pA6_5 * T::c(4.8965888601467475e-12));
+    let pA5_0 = v5wy * h5nz - v5wz * h5ny + (v5vy * h5fz - v5vz * h5fy) + (R6_00 * pb6_0 + R6_01 * pb6_1 + (R6_20 * pb6_3 + R6_21 * pb6_4 - pA6_5 * T::c(4.8965888601467475e-12)) * T::c(0.081));
+    let pA5_1 = v5wz * h5nx - v5wx * h5nz + (v5vz * h5fx - v5vx * h5fz) + (R6_10 * pb6_0 + R6_11 * pb6_1 + pb6_2);
+    let pA5_2 = v5wx * h5ny - v5wy * h5nx + (v5vx * h5fy - v5vy * h5fx) + (R6_20 * pb6_0 + R6_21 * pb6_1 - pb6_2 * T::c(4.8965888601467475e-12) - (R6_00 * pb6_3 + R6_01 * pb6_4) * T::c(0.081));
+    let pA5_3 = v5wy * h5fz - v5wz * h5fy + (R6_00 * pb6_3 + R6_01 * pb6_4);
+    let pA5_4 = v5wz * h5fx - v5wx * h5fz + (R6_10 * pb6_3 + R6_11 * pb6_4 + pA6_5);
+    let pA5_5 = v5wx * h5fy - v5wy * h5fx + (R6_20 * pb6_3 + R6_21 * pb6_4 - pA6_5 * T::c(4.8965888601467475e-12));
     let u5 = tau[5] - pA5_2;
     let UD5_0 = IA5_02 / IA5_22;
     let UD5_1 = IA5_12 / IA5_22;
@@ -2113,12 +2249,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA4_33 = T::c(1.7) + Cr5_00;
     let IA4_44 = T::c(1.7) + Cr5_11;
     let IA4_55 = T::c(1.7) + Cr5_22;
-    let pA4_0 = v4wy * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) - v4wz * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) + (v4vy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4vz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017)))) + (c5 * pb5_0 - s5 * pb5_1 - (R5_10 * pb5_3 + R5_11 * pb5_4 - pb5_5) * T::c(0.2155));
-    let pA4_1 = v4wz * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) - v4wx * (v4wz * T::c(0.005749717) - (v4wx * T::c(1.292e-5) + v4wy * T::c(0.0027132)) + (v4vy * T::c(0.00017) - v4vx * T::c(0.0357))) + (v4vz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4vx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357)))) + (R5_10 * pb5_0 + R5_11 * pb5_1 - pb5_2 + (c5 * pb5_3 - s5 * pb5_4) * T::c(0.2155));
-    let pA4_2 = v4wx * (v4wy * T::c(0.027819217) - v4wx * T::c(3.57e-6) - v4wz * T::c(0.0027132) + (v4vx * T::c(0.12919999999999998) - v4vz * T::c(0.00017))) - v4wy * (v4wx * T::c(0.030568900000000003) - v4wy * T::c(3.57e-6) - v4wz * T::c(1.292e-5) + (v4vz * T::c(0.0357) - v4vy * T::c(0.12919999999999998))) + (v4vx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4vy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998)))) + (s5 * pb5_0 + c5 * pb5_1 + pb5_2 * T::c(4.8965888601467475e-12));
-    let pA4_3 = v4wy * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) - v4wz * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) + (c5 * pb5_3 - s5 * pb5_4);
-    let pA4_4 = v4wz * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) - v4wx * (v4vz * T::c(1.7) - (v4wy * T::c(0.00017) - v4wx * T::c(0.0357))) + (R5_10 * pb5_3 + R5_11 * pb5_4 - pb5_5);
-    let pA4_5 = v4wx * (v4vy * T::c(1.7) - (v4wx * T::c(0.12919999999999998) - v4wz * T::c(0.00017))) - v4wy * (v4vx * T::c(1.7) - (v4wz * T::c(0.0357) - v4wy * T::c(0.12919999999999998))) + (s5 * pb5_3 + c5 * pb5_4 + pb5_5 * T::c(4.8965888601467475e-12));
+    let pA4_0 = v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v4vz * h4fy) + (c5 * pb5_0 - s5 * pb5_1 - (R5_10 * pb5_3 + R5_11 * pb5_4 - pb5_5) * T::c(0.2155));
+    let pA4_1 = v4wz * h4nx - v4wx * h4nz + (v4vz * h4fx - v4vx * h4fz) + (R5_10 * pb5_0 + R5_11 * pb5_1 - pb5_2 + (c5 * pb5_3 - s5 * pb5_4) * T::c(0.2155));
+    let pA4_2 = v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx) + (s5 * pb5_0 + c5 * pb5_1 + pb5_2 * T::c(4.8965888601467475e-12));
+    let pA4_3 = v4wy * h4fz - v4wz * h4fy + (c5 * pb5_3 - s5 * pb5_4);
+    let pA4_4 = v4wz * h4fx - v4wx * h4fz + (R5_10 * pb5_3 + R5_11 * pb5_4 - pb5_5);
+    let pA4_5 = v4wx * h4fy - v4wy * h4fx + (s5 * pb5_3 + c5 * pb5_4 + pb5_5 * T::c(4.8965888601467475e-12));
     let u4 = tau[4] - pA4_2;
     let UD4_0 = IA4_02 / IA4_22;
     let UD4_1 = IA4_12 / IA4_22;
@@ -2221,12 +2357,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA3_33 = T::c(2.7) + Cr4_00;
     let IA3_44 = T::c(2.7) + Cr4_11;
     let IA3_55 = T::c(2.7) + Cr4_22;
-    let pA3_0 = v3wy * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) - v3wz * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) + (v3vy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3vz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918))) + (R4_00 * pb4_0 + R4_01 * pb4_1 + (R4_20 * pb4_3 + R4_21 * pb4_4 - pb4_5 * T::c(4.8965888601467475e-12)) * T::c(0.1845));
-    let pA3_1 = v3wz * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) - v3wx * (v3wz * T::c(0.041120300000000005) - v3wy * T::c(0.006150600000000002) - v3vx * T::c(0.18090000000000003)) + (v3vz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3vx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003))) + (R4_10 * pb4_0 + R4_11 * pb4_1 + pb4_2);
-    let pA3_2 = v3wx * (v3wy * T::c(0.013121200000000001) - v3wz * T::c(0.006150600000000002) + v3vx * T::c(0.0918)) - v3wy * (v3wx * T::c(0.045241500000000004) + (v3vz * T::c(0.18090000000000003) - v3vy * T::c(0.0918))) + (v3vx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3vy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918)))) + (R4_20 * pb4_0 + R4_21 * pb4_1 - pb4_2 * T::c(4.8965888601467475e-12) - (R4_00 * pb4_3 + R4_01 * pb4_4) * T::c(0.1845));
-    let pA3_3 = v3wy * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) - v3wz * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) + (R4_00 * pb4_3 + R4_01 * pb4_4);
-    let pA3_4 = v3wz * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) - v3wx * (v3vz * T::c(2.7) + v3wx * T::c(0.18090000000000003)) + (R4_10 * pb4_3 + R4_11 * pb4_4 + pb4_5);
-    let pA3_5 = v3wx * (v3vy * T::c(2.7) - v3wx * T::c(0.0918)) - v3wy * (v3vx * T::c(2.7) - (v3wz * T::c(0.18090000000000003) - v3wy * T::c(0.0918))) + (R4_20 * pb4_3 + R4_21 * pb4_4 - pb4_5 * T::c(4.8965888601467475e-12));
+    let pA3_0 = v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy) + (R4_00 * pb4_0 + R4_01 * pb4_1 + (R4_20 * pb4_3 + R4_21 * pb4_4 - pb4_5 * T::c(4.8965888601467475e-12)) * T::c(0.1845));
+    let pA3_1 = v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz) + (R4_10 * pb4_0 + R4_11 * pb4_1 + pb4_2);
+    let pA3_2 = v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx) + (R4_20 * pb4_0 + R4_21 * pb4_1 - pb4_2 * T::c(4.8965888601467475e-12) - (R4_00 * pb4_3 + R4_01 * pb4_4) * T::c(0.1845));
+    let pA3_3 = v3wy * h3fz - v3wz * h3fy + (R4_00 * pb4_3 + R4_01 * pb4_4);
+    let pA3_4 = v3wz * h3fx - v3wx * h3fz + (R4_10 * pb4_3 + R4_11 * pb4_4 + pb4_5);
+    let pA3_5 = v3wx * h3fy - v3wy * h3fx + (R4_20 * pb4_3 + R4_21 * pb4_4 - pb4_5 * T::c(4.8965888601467475e-12));
     let u3 = tau[3] - pA3_2;
     let UD3_0 = IA3_02 / IA3_22;
     let UD3_1 = IA3_12 / IA3_22;
@@ -2328,12 +2464,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA2_33 = T::c(3.0) + Cr3_00;
     let IA2_44 = T::c(3.0) + Cr3_11;
     let IA2_55 = T::c(3.0) + Cr3_22;
-    let pA2_0 = v2wy * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) - v2wz * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) + (v2vy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2vz * (v2vy * T::c(3.0) - v2wx * T::c(0.39))) + (c3 * pb3_0 - s3 * pb3_1 - (R3_10 * pb3_3 + R3_11 * pb3_4 - pb3_5) * T::c(0.2155));
-    let pA2_1 = v2wz * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) - v2wx * (v2wz * T::c(0.0127) - v2wy * T::c(0.011699999999999999) - v2vx * T::c(0.09)) + (v2vz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2vx * (v2vz * T::c(3.0) + v2wx * T::c(0.09))) + (R3_10 * pb3_0 + R3_11 * pb3_1 - pb3_2 + (c3 * pb3_3 - s3 * pb3_4) * T::c(0.2155));
-    let pA2_2 = v2wx * (v2wy * T::c(0.1257) - v2wz * T::c(0.011699999999999999) + v2vx * T::c(0.39)) - v2wy * (v2wx * T::c(0.13340000000000002) + (v2vz * T::c(0.09) - v2vy * T::c(0.39))) + (v2vx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2vy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39)))) + (s3 * pb3_0 + c3 * pb3_1 + pb3_2 * T::c(4.8965888601467475e-12));
-    let pA2_3 = v2wy * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) - v2wz * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) + (c3 * pb3_3 - s3 * pb3_4);
-    let pA2_4 = v2wz * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) - v2wx * (v2vz * T::c(3.0) + v2wx * T::c(0.09)) + (R3_10 * pb3_3 + R3_11 * pb3_4 - pb3_5);
-    let pA2_5 = v2wx * (v2vy * T::c(3.0) - v2wx * T::c(0.39)) - v2wy * (v2vx * T::c(3.0) - (v2wz * T::c(0.09) - v2wy * T::c(0.39))) + (s3 * pb3_3 + c3 * pb3_4 + pb3_5 * T::c(4.8965888601467475e-12));
+    let pA2_0 = v2wy * h2nz - v2wz * h2ny + (v2vy * h2fz - v2vz * h2fy) + (c3 * pb3_0 - s3 * pb3_1 - (R3_10 * pb3_3 + R3_11 * pb3_4 - pb3_5) * T::c(0.2155));
+    let pA2_1 = v2wz * h2nx - v2wx * h2nz + (v2vz * h2fx - v2vx * h2fz) + (R3_10 * pb3_0 + R3_11 * pb3_1 - pb3_2 + (c3 * pb3_3 - s3 * pb3_4) * T::c(0.2155));
+    let pA2_2 = v2wx * h2ny - v2wy * h2nx + (v2vx * h2fy - v2vy * h2fx) + (s3 * pb3_0 + c3 * pb3_1 + pb3_2 * T::c(4.8965888601467475e-12));
+    let pA2_3 = v2wy * h2fz - v2wz * h2fy + (c3 * pb3_3 - s3 * pb3_4);
+    let pA2_4 = v2wz * h2fx - v2wx * h2fz + (R3_10 * pb3_3 + R3_11 * pb3_4 - pb3_5);
+    let pA2_5 = v2wx * h2fy - v2wy * h2fx + (s3 * pb3_3 + c3 * pb3_4 + pb3_5 * T::c(4.8965888601467475e-12));
     let u2 = tau[2] - pA2_2;
     let UD2_0 = IA2_02 / IA2_22;
     let UD2_1 = IA2_12 / IA2_22;
@@ -2429,9 +2565,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA1_23 = Br2_20 + PC2_20 - T::c(0.236);
     let IA1_24 = T::c(0.0012) + (Br2_21 + PC2_21);
     let IA1_25 = Br2_22 + PC2_22;
-    let pA1_0 = v1wy * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))) - v1wz * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)) + (s2 * pb2_1 - c2 * pb2_0 - pb2_2 * T::c(2.0682310711021444e-13) + (s2 * pb2_3 + c2 * pb2_4 + pb2_5 * T::c(4.8965888601467475e-12)) * T::c(0.2045));
-    let pA1_1 = v1wz * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)) - v1wx * (v1wz * T::c(0.057924359999999994) - (v1wx * T::c(5.04e-5) + v1wy * T::c(0.009912))) + (R2_10 * pb2_0 + R2_11 * pb2_1 + pb2_2);
-    let pA1_2 = v1wx * (v1wy * T::c(0.02505636) - v1wx * T::c(7.079999999999999e-5) - v1wz * T::c(0.009912)) - v1wy * (v1wx * T::c(0.07098) - v1wy * T::c(7.079999999999999e-5) - v1wz * T::c(5.04e-5)) + (s2 * pb2_0 + c2 * pb2_1 + pb2_2 * T::c(4.8965888601467475e-12) - (s2 * pb2_4 - c2 * pb2_3 - pb2_5 * T::c(2.0682310711021444e-13)) * T::c(0.2045));
+    let pA1_0 = v1wy * h1nz - v1wz * h1ny + (s2 * pb2_1 - c2 * pb2_0 - pb2_2 * T::c(2.0682310711021444e-13) + (s2 * pb2_3 + c2 * pb2_4 + pb2_5 * T::c(4.8965888601467475e-12)) * T::c(0.2045));
+    let pA1_1 = v1wz * h1nx - v1wx * h1nz + (R2_10 * pb2_0 + R2_11 * pb2_1 + pb2_2);
+    let pA1_2 = v1wx * h1ny - v1wy * h1nx + (s2 * pb2_0 + c2 * pb2_1 + pb2_2 * T::c(4.8965888601467475e-12) - (s2 * pb2_4 - c2 * pb2_3 - pb2_5 * T::c(2.0682310711021444e-13)) * T::c(0.2045));
     let u1 = tau[1] - pA1_2;
     let UD1_0 = IA1_02 / IA1_22;
     let UD1_1 = IA1_12 / IA1_22;

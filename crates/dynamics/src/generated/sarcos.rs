@@ -90,9 +90,12 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a1wz = -v1wy * qd[1];
     let a1vy = s1 * a0vz;
     let a1vz = c1 * a0vz;
-    let f1nx = v1wy * (v1wz * T::c(0.00625)) - v1wz * (v1wy * T::c(0.006250000000000001));
-    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * (qd[1] * T::c(0.006250000000000001)) - qd[1] * (v1wz * T::c(0.00625)));
-    let f1nz = a1wz * T::c(0.00625) + (qd[1] * (v1wy * T::c(0.006250000000000001)) - v1wy * (qd[1] * T::c(0.006250000000000001)));
+    let h1nx = qd[1] * T::c(0.006250000000000001);
+    let h1ny = v1wy * T::c(0.006250000000000001);
+    let h1nz = v1wz * T::c(0.00625);
+    let f1nx = v1wy * h1nz - v1wz * h1ny;
+    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * h1nx - qd[1] * h1nz);
+    let f1nz = a1wz * T::c(0.00625) + (qd[1] * h1ny - v1wy * h1nx);
     // joint 2 `HR`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let oR2_00 = oR1_01 * s2 - c0 * c2;
@@ -108,9 +111,12 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a2wy = c2 * a1wy - v2wx * qd[2];
     let a2vx = c2 * a0vx + s2 * a1vy;
     let a2vy = c2 * a1vy - s2 * a0vx;
-    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * (v2wz * T::c(0.0072264139508237)) - v2wz * (v2wy * T::c(0.22731575530546969)));
-    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * (v2wx * T::c(0.22874541935210088)) - v2wx * (v2wz * T::c(0.0072264139508237)));
-    let f2nz = a1wz * T::c(0.0072264139508237) + (v2wx * (v2wy * T::c(0.22731575530546969)) - v2wy * (v2wx * T::c(0.22874541935210088)));
+    let h2nx = v2wx * T::c(0.22874541935210088);
+    let h2ny = v2wy * T::c(0.22731575530546969);
+    let h2nz = v2wz * T::c(0.0072264139508237);
+    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * h2nz - v2wz * h2ny);
+    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * h2nx - v2wx * h2nz);
+    let f2nz = a1wz * T::c(0.0072264139508237) + (v2wx * h2ny - v2wy * h2nx);
     // joint 3 `EB`: revolute about y, on body 2
     let (s3, c3) = q[3].sincos();
     let oR3_00 = oR2_00 * c3 - oR1_02 * s3;
@@ -133,12 +139,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a3vx = c3 * (a2vx - a2wy * T::c(0.2817)) - s3 * a1vz - v3vz * qd[3];
     let a3vy = a2vy + a2wx * T::c(0.2817);
     let a3vz = s3 * (a2vx - a2wy * T::c(0.2817)) + c3 * a1vz + v3vx * qd[3];
-    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * (v3wz * T::c(0.0024)) - v3wz * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) + (v3vy * (v3vz * T::c(1.5)) - v3vz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375))));
-    let f3ny = a2wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) - v3wx * (v3wz * T::c(0.0024)) + (v3vz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3vx * (v3vz * T::c(1.5))));
-    let f3nz = a3wz * T::c(0.0024) + (v3wx * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) - v3wy * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) + (v3vx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3vy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375))));
-    let f3fx = a3vx * T::c(1.5) - a2wy * T::c(0.1008375) + (v3wy * (v3vz * T::c(1.5)) - v3wz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)));
-    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3wx * (v3vz * T::c(1.5)));
-    let f3fz = a3vz * T::c(1.5) + (v3wx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3wy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)));
+    let h3nx = v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375);
+    let h3ny = v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375);
+    let h3nz = v3wz * T::c(0.0024);
+    let h3fx = v3vx * T::c(1.5) - v3wy * T::c(0.1008375);
+    let h3fy = v3vy * T::c(1.5) + v3wx * T::c(0.1008375);
+    let h3fz = v3vz * T::c(1.5);
+    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a2wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.0024) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(1.5) - a2wy * T::c(0.1008375) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(1.5) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `WR`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let oR4_00 = oR3_00 * c4 + oR2_01 * s4;
@@ -156,12 +168,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a4wy = c4 * a2wy - s4 * a3wx - v4wx * qd[4];
     let a4vx = c4 * a3vx + s4 * a3vy + v4vy * qd[4];
     let a4vy = c4 * a3vy - s4 * a3vx - v4vx * qd[4];
-    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * (v4wz * T::c(0.0021862595818561495)) - v4wz * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) + (v4vy * (v3vz * T::c(2.215)) - v3vz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994))));
-    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) - v4wx * (v4wz * T::c(0.0021862595818561495)) + (v3vz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4vx * (v3vz * T::c(2.215))));
-    let f4nz = a3wz * T::c(0.0021862595818561495) + (v4wx * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) - v4wy * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) + (v4vx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4vy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994))));
-    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * (v3vz * T::c(2.215)) - v4wz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)));
-    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4wx * (v3vz * T::c(2.215)));
-    let f4fz = a3vz * T::c(2.215) + (v4wx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4wy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)));
+    let h4nx = v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994);
+    let h4ny = v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994);
+    let h4nz = v4wz * T::c(0.0021862595818561495);
+    let h4fx = v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994);
+    let h4fy = v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994);
+    let h4fz = v3vz * T::c(2.215);
+    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v3vz * h4fy));
+    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * h4nx - v4wx * h4nz + (v3vz * h4fx - v4vx * h4fz));
+    let f4nz = a3wz * T::c(0.0021862595818561495) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a3vz * T::c(2.215) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `WFE`: revolute about x, on body 4
     let (s5, c5) = q[5].sincos();
     let oR5_01 = oR3_02 * s5 - oR4_01 * c5;
@@ -184,9 +202,12 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a5vx = -(a4vx - a4wy * T::c(0.2689));
     let a5vy = s5 * a3vz - c5 * (a4vy + a4wx * T::c(0.2689)) + v5vz * qd[5];
     let a5vz = s5 * (a4vy + a4wx * T::c(0.2689)) + c5 * a3vz - v5vy * qd[5];
-    let f5nx = v5wy * (v5wz * T::c(0.0009)) - v5wz * (v5wy * T::c(0.0009)) + (v5vy * v5vz - v5vz * v5vy) - a4wx * T::c(0.0009);
-    let f5ny = a5wy * T::c(0.0009) + (v5wz * (v5wx * T::c(0.0009)) - v5wx * (v5wz * T::c(0.0009)) + (v5vz * v5vx - v5vx * v5vz));
-    let f5nz = a5wz * T::c(0.0009) + (v5wx * (v5wy * T::c(0.0009)) - v5wy * (v5wx * T::c(0.0009)) + (v5vx * v5vy - v5vy * v5vx));
+    let h5nx = v5wx * T::c(0.0009);
+    let h5ny = v5wy * T::c(0.0009);
+    let h5nz = v5wz * T::c(0.0009);
+    let f5nx = v5wy * h5nz - v5wz * h5ny + (v5vy * v5vz - v5vz * v5vy) - a4wx * T::c(0.0009);
+    let f5ny = a5wy * T::c(0.0009) + (v5wz * h5nx - v5wx * h5nz + (v5vz * v5vx - v5vx * v5vz));
+    let f5nz = a5wz * T::c(0.0009) + (v5wx * h5ny - v5wy * h5nx + (v5vx * v5vy - v5vy * v5vx));
     let f5fx = a5vx + (v5wy * v5vz - v5wz * v5vy);
     let f5fy = a5vy + (v5wz * v5vx - v5wx * v5vz);
     let f5fz = a5vz + (v5wx * v5vy - v5wy * v5vx);
@@ -207,12 +228,18 @@ pub fn compute_all<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVect
     let a6wz = s6 * a4wx + c6 * a5wz + v6wx * qd[6];
     let a6vx = -(c6 * a5vx + s6 * a5vz + v6vz * qd[6]);
     let a6vz = c6 * a5vz - s6 * a5vx + v6vx * qd[6];
-    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * (v6wz * T::c(0.0005466311484662999)) - v6wz * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - (v5vy * (v6vz * T::c(0.4575)) + v6vz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575))));
-    let f6ny = v6wz * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) - v6wx * (v6wz * T::c(0.0005466311484662999)) + (v6vz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6vx * (v6vz * T::c(0.4575))) - (a5wy * T::c(0.0030162055737747006) + a6vx * T::c(0.031154835000000002));
-    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - v6wy * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) + (v6vx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) + v5vy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002))));
-    let f6fx = a6vx * T::c(0.4575) + a5wy * T::c(0.031154835000000002) + (v6wy * (v6vz * T::c(0.4575)) - v6wz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)));
-    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6wx * (v6vz * T::c(0.4575)));
-    let f6fz = a6vz * T::c(0.4575) + (v6wx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) - v6wy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)));
+    let h6nx = v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002);
+    let h6ny = v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002);
+    let h6nz = v6wz * T::c(0.0005466311484662999);
+    let h6fx = v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002);
+    let h6fy = v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575);
+    let h6fz = v6vz * T::c(0.4575);
+    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * h6nz - v6wz * h6ny - (v5vy * h6fz + v6vz * h6fy));
+    let f6ny = v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz) - (a5wy * T::c(0.0030162055737747006) + a6vx * T::c(0.031154835000000002));
+    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy + v5vy * h6fx));
+    let f6fx = a6vx * T::c(0.4575) + a5wy * T::c(0.031154835000000002) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.4575) + (v6wx * h6fy - v6wy * h6fx);
     // the end-effector frame: pose, Jacobian, `Jdot qd`
     let op_eex = op5x - oR6_02 * T::c(0.0862);
     let op_eey = op5y - oR6_12 * T::c(0.0862);
@@ -845,9 +872,12 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a1wz = -(s1 * qdd[0] + v1wy * qd[1]);
     let a1vy = s1 * a0vz;
     let a1vz = c1 * a0vz;
-    let f1nx = qdd[1] * T::c(0.006250000000000001) + (v1wy * (v1wz * T::c(0.00625)) - v1wz * (v1wy * T::c(0.006250000000000001)));
-    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * (qd[1] * T::c(0.006250000000000001)) - qd[1] * (v1wz * T::c(0.00625)));
-    let f1nz = a1wz * T::c(0.00625) + (qd[1] * (v1wy * T::c(0.006250000000000001)) - v1wy * (qd[1] * T::c(0.006250000000000001)));
+    let h1nx = qd[1] * T::c(0.006250000000000001);
+    let h1ny = v1wy * T::c(0.006250000000000001);
+    let h1nz = v1wz * T::c(0.00625);
+    let f1nx = qdd[1] * T::c(0.006250000000000001) + (v1wy * h1nz - v1wz * h1ny);
+    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * h1nx - qd[1] * h1nz);
+    let f1nz = a1wz * T::c(0.00625) + (qd[1] * h1ny - v1wy * h1nx);
     // joint 2 `HR`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let v2wx = c2 * qd[1] + s2 * v1wy;
@@ -858,9 +888,12 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a2wz = a1wz + qdd[2];
     let a2vx = c2 * a0vx + s2 * a1vy;
     let a2vy = c2 * a1vy - s2 * a0vx;
-    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * (v2wz * T::c(0.0072264139508237)) - v2wz * (v2wy * T::c(0.22731575530546969)));
-    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * (v2wx * T::c(0.22874541935210088)) - v2wx * (v2wz * T::c(0.0072264139508237)));
-    let f2nz = a2wz * T::c(0.0072264139508237) + (v2wx * (v2wy * T::c(0.22731575530546969)) - v2wy * (v2wx * T::c(0.22874541935210088)));
+    let h2nx = v2wx * T::c(0.22874541935210088);
+    let h2ny = v2wy * T::c(0.22731575530546969);
+    let h2nz = v2wz * T::c(0.0072264139508237);
+    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * h2nz - v2wz * h2ny);
+    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * h2nx - v2wx * h2nz);
+    let f2nz = a2wz * T::c(0.0072264139508237) + (v2wx * h2ny - v2wy * h2nx);
     // joint 3 `EB`: revolute about y, on body 2
     let (s3, c3) = q[3].sincos();
     let v3wx = c3 * v2wx - s3 * v2wz;
@@ -875,12 +908,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a3vx = c3 * (a2vx - a2wy * T::c(0.2817)) - s3 * a1vz - v3vz * qd[3];
     let a3vy = a2vy + a2wx * T::c(0.2817);
     let a3vz = s3 * (a2vx - a2wy * T::c(0.2817)) + c3 * a1vz + v3vx * qd[3];
-    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * (v3wz * T::c(0.0024)) - v3wz * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) + (v3vy * (v3vz * T::c(1.5)) - v3vz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375))));
-    let f3ny = a3wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) - v3wx * (v3wz * T::c(0.0024)) + (v3vz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3vx * (v3vz * T::c(1.5))));
-    let f3nz = a3wz * T::c(0.0024) + (v3wx * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) - v3wy * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) + (v3vx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3vy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375))));
-    let f3fx = a3vx * T::c(1.5) - a3wy * T::c(0.1008375) + (v3wy * (v3vz * T::c(1.5)) - v3wz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)));
-    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3wx * (v3vz * T::c(1.5)));
-    let f3fz = a3vz * T::c(1.5) + (v3wx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3wy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)));
+    let h3nx = v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375);
+    let h3ny = v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375);
+    let h3nz = v3wz * T::c(0.0024);
+    let h3fx = v3vx * T::c(1.5) - v3wy * T::c(0.1008375);
+    let h3fy = v3vy * T::c(1.5) + v3wx * T::c(0.1008375);
+    let h3fz = v3vz * T::c(1.5);
+    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a3wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.0024) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(1.5) - a3wy * T::c(0.1008375) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(1.5) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `WR`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let v4wx = c4 * v3wx + s4 * v3wy;
@@ -893,12 +932,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a4wz = a3wz + qdd[4];
     let a4vx = c4 * a3vx + s4 * a3vy + v4vy * qd[4];
     let a4vy = c4 * a3vy - s4 * a3vx - v4vx * qd[4];
-    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * (v4wz * T::c(0.0021862595818561495)) - v4wz * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) + (v4vy * (v3vz * T::c(2.215)) - v3vz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994))));
-    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) - v4wx * (v4wz * T::c(0.0021862595818561495)) + (v3vz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4vx * (v3vz * T::c(2.215))));
-    let f4nz = a4wz * T::c(0.0021862595818561495) + (v4wx * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) - v4wy * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) + (v4vx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4vy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994))));
-    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * (v3vz * T::c(2.215)) - v4wz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)));
-    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4wx * (v3vz * T::c(2.215)));
-    let f4fz = a3vz * T::c(2.215) + (v4wx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4wy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)));
+    let h4nx = v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994);
+    let h4ny = v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994);
+    let h4nz = v4wz * T::c(0.0021862595818561495);
+    let h4fx = v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994);
+    let h4fy = v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994);
+    let h4fz = v3vz * T::c(2.215);
+    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v3vz * h4fy));
+    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * h4nx - v4wx * h4nz + (v3vz * h4fx - v4vx * h4fz));
+    let f4nz = a4wz * T::c(0.0021862595818561495) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a3vz * T::c(2.215) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `WFE`: revolute about x, on body 4
     let (s5, c5) = q[5].sincos();
     let v5wx = qd[5] - v4wx;
@@ -913,9 +958,12 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a5vx = -(a4vx - a4wy * T::c(0.2689));
     let a5vy = s5 * a3vz - c5 * (a4vy + a4wx * T::c(0.2689)) + v5vz * qd[5];
     let a5vz = s5 * (a4vy + a4wx * T::c(0.2689)) + c5 * a3vz - v5vy * qd[5];
-    let f5nx = a5wx * T::c(0.0009) + (v5wy * (v5wz * T::c(0.0009)) - v5wz * (v5wy * T::c(0.0009)) + (v5vy * v5vz - v5vz * v5vy));
-    let f5ny = a5wy * T::c(0.0009) + (v5wz * (v5wx * T::c(0.0009)) - v5wx * (v5wz * T::c(0.0009)) + (v5vz * v5vx - v5vx * v5vz));
-    let f5nz = a5wz * T::c(0.0009) + (v5wx * (v5wy * T::c(0.0009)) - v5wy * (v5wx * T::c(0.0009)) + (v5vx * v5vy - v5vy * v5vx));
+    let h5nx = v5wx * T::c(0.0009);
+    let h5ny = v5wy * T::c(0.0009);
+    let h5nz = v5wz * T::c(0.0009);
+    let f5nx = a5wx * T::c(0.0009) + (v5wy * h5nz - v5wz * h5ny + (v5vy * v5vz - v5vz * v5vy));
+    let f5ny = a5wy * T::c(0.0009) + (v5wz * h5nx - v5wx * h5nz + (v5vz * v5vx - v5vx * v5vz));
+    let f5nz = a5wz * T::c(0.0009) + (v5wx * h5ny - v5wy * h5nx + (v5vx * v5vy - v5vy * v5vx));
     let f5fx = a5vx + (v5wy * v5vz - v5wz * v5vy);
     let f5fy = a5vy + (v5wz * v5vx - v5wx * v5vz);
     let f5fz = a5vz + (v5wx * v5vy - v5wy * v5vx);
@@ -931,12 +979,18 @@ pub fn rnea<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7
     let a6wz = c6 * a5wz - s6 * a5wx + v6wx * qd[6];
     let a6vx = -(c6 * a5vx + s6 * a5vz + v6vz * qd[6]);
     let a6vz = c6 * a5vz - s6 * a5vx + v6vx * qd[6];
-    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * (v6wz * T::c(0.0005466311484662999)) - v6wz * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - (v5vy * (v6vz * T::c(0.4575)) + v6vz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575))));
-    let f6ny = a6wy * T::c(0.0030162055737747006) - a6vx * T::c(0.031154835000000002) + (v6wz * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) - v6wx * (v6wz * T::c(0.0005466311484662999)) + (v6vz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6vx * (v6vz * T::c(0.4575))));
-    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - v6wy * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) + (v6vx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) + v5vy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002))));
-    let f6fx = a6vx * T::c(0.4575) - a6wy * T::c(0.031154835000000002) + (v6wy * (v6vz * T::c(0.4575)) - v6wz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)));
-    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6wx * (v6vz * T::c(0.4575)));
-    let f6fz = a6vz * T::c(0.4575) + (v6wx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) - v6wy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)));
+    let h6nx = v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002);
+    let h6ny = v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002);
+    let h6nz = v6wz * T::c(0.0005466311484662999);
+    let h6fx = v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002);
+    let h6fy = v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575);
+    let h6fz = v6vz * T::c(0.4575);
+    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * h6nz - v6wz * h6ny - (v5vy * h6fz + v6vz * h6fy));
+    let f6ny = a6wy * T::c(0.0030162055737747006) - a6vx * T::c(0.031154835000000002) + (v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz));
+    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy + v5vy * h6fx));
+    let f6fx = a6vx * T::c(0.4575) - a6wy * T::c(0.031154835000000002) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.4575) + (v6wx * h6fy - v6wy * h6fx);
     // body 5: the force of joint 5
     let ft5nx = f5nx - (c6 * f6nx + s6 * f6nz);
     let ft5ny = f5ny - f6ny;
@@ -993,9 +1047,12 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a1wz = -v1wy * qd[1];
     let a1vy = s1 * a0vz;
     let a1vz = c1 * a0vz;
-    let f1nx = v1wy * (v1wz * T::c(0.00625)) - v1wz * (v1wy * T::c(0.006250000000000001));
-    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * (qd[1] * T::c(0.006250000000000001)) - qd[1] * (v1wz * T::c(0.00625)));
-    let f1nz = a1wz * T::c(0.00625) + (qd[1] * (v1wy * T::c(0.006250000000000001)) - v1wy * (qd[1] * T::c(0.006250000000000001)));
+    let h1nx = qd[1] * T::c(0.006250000000000001);
+    let h1ny = v1wy * T::c(0.006250000000000001);
+    let h1nz = v1wz * T::c(0.00625);
+    let f1nx = v1wy * h1nz - v1wz * h1ny;
+    let f1ny = a1wy * T::c(0.006250000000000001) + (v1wz * h1nx - qd[1] * h1nz);
+    let f1nz = a1wz * T::c(0.00625) + (qd[1] * h1ny - v1wy * h1nx);
     // joint 2 `HR`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let v2wx = c2 * qd[1] + s2 * v1wy;
@@ -1005,9 +1062,12 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a2wy = c2 * a1wy - v2wx * qd[2];
     let a2vx = c2 * a0vx + s2 * a1vy;
     let a2vy = c2 * a1vy - s2 * a0vx;
-    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * (v2wz * T::c(0.0072264139508237)) - v2wz * (v2wy * T::c(0.22731575530546969)));
-    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * (v2wx * T::c(0.22874541935210088)) - v2wx * (v2wz * T::c(0.0072264139508237)));
-    let f2nz = a1wz * T::c(0.0072264139508237) + (v2wx * (v2wy * T::c(0.22731575530546969)) - v2wy * (v2wx * T::c(0.22874541935210088)));
+    let h2nx = v2wx * T::c(0.22874541935210088);
+    let h2ny = v2wy * T::c(0.22731575530546969);
+    let h2nz = v2wz * T::c(0.0072264139508237);
+    let f2nx = a2wx * T::c(0.22874541935210088) + a2vy * T::c(0.8938788903) + (v2wy * h2nz - v2wz * h2ny);
+    let f2ny = a2wy * T::c(0.22731575530546969) - a2vx * T::c(0.8938788903) + (v2wz * h2nx - v2wx * h2nz);
+    let f2nz = a1wz * T::c(0.0072264139508237) + (v2wx * h2ny - v2wy * h2nx);
     // joint 3 `EB`: revolute about y, on body 2
     let (s3, c3) = q[3].sincos();
     let v3wx = c3 * v2wx - s3 * v2wz;
@@ -1021,12 +1081,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a3vx = c3 * (a2vx - a2wy * T::c(0.2817)) - s3 * a1vz - v3vz * qd[3];
     let a3vy = a2vy + a2wx * T::c(0.2817);
     let a3vz = s3 * (a2vx - a2wy * T::c(0.2817)) + c3 * a1vz + v3vx * qd[3];
-    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * (v3wz * T::c(0.0024)) - v3wz * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) + (v3vy * (v3vz * T::c(1.5)) - v3vz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375))));
-    let f3ny = a2wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) - v3wx * (v3wz * T::c(0.0024)) + (v3vz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3vx * (v3vz * T::c(1.5))));
-    let f3nz = a3wz * T::c(0.0024) + (v3wx * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) - v3wy * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) + (v3vx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3vy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375))));
-    let f3fx = a3vx * T::c(1.5) - a2wy * T::c(0.1008375) + (v3wy * (v3vz * T::c(1.5)) - v3wz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)));
-    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3wx * (v3vz * T::c(1.5)));
-    let f3fz = a3vz * T::c(1.5) + (v3wx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3wy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)));
+    let h3nx = v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375);
+    let h3ny = v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375);
+    let h3nz = v3wz * T::c(0.0024);
+    let h3fx = v3vx * T::c(1.5) - v3wy * T::c(0.1008375);
+    let h3fy = v3vy * T::c(1.5) + v3wx * T::c(0.1008375);
+    let h3fz = v3vz * T::c(1.5);
+    let f3nx = a3wx * T::c(0.009178800937499999) + a3vy * T::c(0.1008375) + (v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy));
+    let f3ny = a2wy * T::c(0.009178800937499999) - a3vx * T::c(0.1008375) + (v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz));
+    let f3nz = a3wz * T::c(0.0024) + (v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx));
+    let f3fx = a3vx * T::c(1.5) - a2wy * T::c(0.1008375) + (v3wy * h3fz - v3wz * h3fy);
+    let f3fy = a3vy * T::c(1.5) + a3wx * T::c(0.1008375) + (v3wz * h3fx - v3wx * h3fz);
+    let f3fz = a3vz * T::c(1.5) + (v3wx * h3fy - v3wy * h3fx);
     // joint 4 `WR`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let v4wx = c4 * v3wx + s4 * v3wy;
@@ -1038,12 +1104,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a4wy = c4 * a2wy - s4 * a3wx - v4wx * qd[4];
     let a4vx = c4 * a3vx + s4 * a3vy + v4vy * qd[4];
     let a4vy = c4 * a3vy - s4 * a3vx - v4vx * qd[4];
-    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * (v4wz * T::c(0.0021862595818561495)) - v4wz * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) + (v4vy * (v3vz * T::c(2.215)) - v3vz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994))));
-    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) - v4wx * (v4wz * T::c(0.0021862595818561495)) + (v3vz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4vx * (v3vz * T::c(2.215))));
-    let f4nz = a3wz * T::c(0.0021862595818561495) + (v4wx * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) - v4wy * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) + (v4vx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4vy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994))));
-    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * (v3vz * T::c(2.215)) - v4wz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)));
-    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4wx * (v3vz * T::c(2.215)));
-    let f4fz = a3vz * T::c(2.215) + (v4wx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4wy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)));
+    let h4nx = v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994);
+    let h4ny = v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994);
+    let h4nz = v4wz * T::c(0.0021862595818561495);
+    let h4fx = v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994);
+    let h4fy = v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994);
+    let h4fz = v3vz * T::c(2.215);
+    let f4nx = a4wx * T::c(0.0982797186826862) + a4vy * T::c(0.41833875489999994) + (v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v3vz * h4fy));
+    let f4ny = a4wy * T::c(0.09775690393153355) - a4vx * T::c(0.41833875489999994) + (v4wz * h4nx - v4wx * h4nz + (v3vz * h4fx - v4vx * h4fz));
+    let f4nz = a3wz * T::c(0.0021862595818561495) + (v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx));
+    let f4fx = a4vx * T::c(2.215) - a4wy * T::c(0.41833875489999994) + (v4wy * h4fz - v4wz * h4fy);
+    let f4fy = a4vy * T::c(2.215) + a4wx * T::c(0.41833875489999994) + (v4wz * h4fx - v4wx * h4fz);
+    let f4fz = a3vz * T::c(2.215) + (v4wx * h4fy - v4wy * h4fx);
     // joint 5 `WFE`: revolute about x, on body 4
     let (s5, c5) = q[5].sincos();
     let v5wx = qd[5] - v4wx;
@@ -1057,9 +1129,12 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a5vx = -(a4vx - a4wy * T::c(0.2689));
     let a5vy = s5 * a3vz - c5 * (a4vy + a4wx * T::c(0.2689)) + v5vz * qd[5];
     let a5vz = s5 * (a4vy + a4wx * T::c(0.2689)) + c5 * a3vz - v5vy * qd[5];
-    let f5nx = v5wy * (v5wz * T::c(0.0009)) - v5wz * (v5wy * T::c(0.0009)) + (v5vy * v5vz - v5vz * v5vy) - a4wx * T::c(0.0009);
-    let f5ny = a5wy * T::c(0.0009) + (v5wz * (v5wx * T::c(0.0009)) - v5wx * (v5wz * T::c(0.0009)) + (v5vz * v5vx - v5vx * v5vz));
-    let f5nz = a5wz * T::c(0.0009) + (v5wx * (v5wy * T::c(0.0009)) - v5wy * (v5wx * T::c(0.0009)) + (v5vx * v5vy - v5vy * v5vx));
+    let h5nx = v5wx * T::c(0.0009);
+    let h5ny = v5wy * T::c(0.0009);
+    let h5nz = v5wz * T::c(0.0009);
+    let f5nx = v5wy * h5nz - v5wz * h5ny + (v5vy * v5vz - v5vz * v5vy) - a4wx * T::c(0.0009);
+    let f5ny = a5wy * T::c(0.0009) + (v5wz * h5nx - v5wx * h5nz + (v5vz * v5vx - v5vx * v5vz));
+    let f5nz = a5wz * T::c(0.0009) + (v5wx * h5ny - v5wy * h5nx + (v5vx * v5vy - v5vy * v5vx));
     let f5fx = a5vx + (v5wy * v5vz - v5wz * v5vy);
     let f5fy = a5vy + (v5wz * v5vx - v5wx * v5vz);
     let f5fz = a5vz + (v5wx * v5vy - v5wy * v5vx);
@@ -1074,12 +1149,18 @@ pub fn nle<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let a6wz = s6 * a4wx + c6 * a5wz + v6wx * qd[6];
     let a6vx = -(c6 * a5vx + s6 * a5vz + v6vz * qd[6]);
     let a6vz = c6 * a5vz - s6 * a5vx + v6vx * qd[6];
-    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * (v6wz * T::c(0.0005466311484662999)) - v6wz * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - (v5vy * (v6vz * T::c(0.4575)) + v6vz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575))));
-    let f6ny = v6wz * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) - v6wx * (v6wz * T::c(0.0005466311484662999)) + (v6vz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6vx * (v6vz * T::c(0.4575))) - (a5wy * T::c(0.0030162055737747006) + a6vx * T::c(0.031154835000000002));
-    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - v6wy * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) + (v6vx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) + v5vy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002))));
-    let f6fx = a6vx * T::c(0.4575) + a5wy * T::c(0.031154835000000002) + (v6wy * (v6vz * T::c(0.4575)) - v6wz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)));
-    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6wx * (v6vz * T::c(0.4575)));
-    let f6fz = a6vz * T::c(0.4575) + (v6wx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) - v6wy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)));
+    let h6nx = v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002);
+    let h6ny = v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002);
+    let h6nz = v6wz * T::c(0.0005466311484662999);
+    let h6fx = v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002);
+    let h6fy = v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575);
+    let h6fz = v6vz * T::c(0.4575);
+    let f6nx = a6wx * T::c(0.0034622612957292006) - a5vy * T::c(0.031154835000000002) + (v6wy * h6nz - v6wz * h6ny - (v5vy * h6fz + v6vz * h6fy));
+    let f6ny = v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz) - (a5wy * T::c(0.0030162055737747006) + a6vx * T::c(0.031154835000000002));
+    let f6nz = a6wz * T::c(0.0005466311484662999) + (v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy + v5vy * h6fx));
+    let f6fx = a6vx * T::c(0.4575) + a5wy * T::c(0.031154835000000002) + (v6wy * h6fz - v6wz * h6fy);
+    let f6fy = a6wx * T::c(0.031154835000000002) - a5vy * T::c(0.4575) + (v6wz * h6fx - v6wx * h6fz);
+    let f6fz = a6vz * T::c(0.4575) + (v6wx * h6fy - v6wy * h6fx);
     // body 5: the force of joint 5
     let ft5nx = f5nx - (c6 * f6nx + s6 * f6nz);
     let ft5ny = f5ny - f6ny;
@@ -1210,6 +1291,7 @@ pub fn gravity<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
 /// `M(q)` (CRBA): writes `M`.
 #[inline(never)]
 pub fn crba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>) {
+    // joint 0 `SFE`: revolute about y, on the base: nothing to compute here
     // joint 1 `SAA`: revolute about x, on body 0
     let (s1, c1) = q[1].sincos();
     // joint 2 `HR`: revolute about z, on body 1
@@ -1419,6 +1501,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let v1wz = -s1 * qd[0];
     let c1wy = v1wz * qd[1];
     let c1wz = -v1wy * qd[1];
+    let h1nx = qd[1] * T::c(0.006250000000000001);
+    let h1ny = v1wy * T::c(0.006250000000000001);
+    let h1nz = v1wz * T::c(0.00625);
     // joint 2 `HR`: revolute about z, on body 1
     let (s2, c2) = q[2].sincos();
     let v2wx = c2 * qd[1] + s2 * v1wy;
@@ -1426,6 +1511,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let v2wz = v1wz + qd[2];
     let c2wx = v2wy * qd[2];
     let c2wy = -v2wx * qd[2];
+    let h2nx = v2wx * T::c(0.22874541935210088);
+    let h2ny = v2wy * T::c(0.22731575530546969);
+    let h2nz = v2wz * T::c(0.0072264139508237);
     // joint 3 `EB`: revolute about y, on body 2
     let (s3, c3) = q[3].sincos();
     let v3wx = c3 * v2wx - s3 * v2wz;
@@ -1438,6 +1526,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c3wz = v3wx * qd[3];
     let c3vx = -v3vz * qd[3];
     let c3vz = v3vx * qd[3];
+    let h3nx = v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375);
+    let h3ny = v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375);
+    let h3nz = v3wz * T::c(0.0024);
+    let h3fx = v3vx * T::c(1.5) - v3wy * T::c(0.1008375);
+    let h3fy = v3vy * T::c(1.5) + v3wx * T::c(0.1008375);
+    let h3fz = v3vz * T::c(1.5);
     // joint 4 `WR`: revolute about z, on body 3
     let (s4, c4) = q[4].sincos();
     let v4wx = c4 * v3wx + s4 * v3wy;
@@ -1449,6 +1543,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c4wy = -v4wx * qd[4];
     let c4vx = v4vy * qd[4];
     let c4vy = -v4vx * qd[4];
+    let h4nx = v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994);
+    let h4ny = v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994);
+    let h4nz = v4wz * T::c(0.0021862595818561495);
+    let h4fx = v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994);
+    let h4fy = v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994);
+    let h4fz = v3vz * T::c(2.215);
     // joint 5 `WFE`: revolute about x, on body 4
     let (s5, c5) = q[5].sincos();
     let v5wx = qd[5] - v4wx;
@@ -1461,6 +1561,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c5wz = -v5wy * qd[5];
     let c5vy = v5vz * qd[5];
     let c5vz = -v5vy * qd[5];
+    let h5nx = v5wx * T::c(0.0009);
+    let h5ny = v5wy * T::c(0.0009);
+    let h5nz = v5wz * T::c(0.0009);
     // joint 6 `WAA`: revolute about y, on body 5
     let (s6, c6) = q[6].sincos();
     let v6wx = -(c6 * v5wx + s6 * v5wz);
@@ -1472,13 +1575,19 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let c6wz = v6wx * qd[6];
     let c6vx = -v6vz * qd[6];
     let c6vz = v6vx * qd[6];
+    let h6nx = v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002);
+    let h6ny = v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002);
+    let h6nz = v6wz * T::c(0.0005466311484662999);
+    let h6fx = v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002);
+    let h6fy = v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575);
+    let h6fz = v6vz * T::c(0.4575);
     // body 6: articulated inertia and bias force
-    let pA6_0 = v6wy * (v6wz * T::c(0.0005466311484662999)) - v6wz * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - (v5vy * (v6vz * T::c(0.4575)) + v6vz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)));
-    let pA6_1 = v6wz * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) - v6wx * (v6wz * T::c(0.0005466311484662999)) + (v6vz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6vx * (v6vz * T::c(0.4575)));
-    let pA6_2 = v6wx * (v6wy * T::c(0.0030162055737747006) - v6vx * T::c(0.031154835000000002)) - v6wy * (v6wx * T::c(0.0034622612957292006) - v5vy * T::c(0.031154835000000002)) + (v6vx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) + v5vy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)));
-    let pA6_3 = v6wy * (v6vz * T::c(0.4575)) - v6wz * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575));
-    let pA6_4 = v6wz * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002)) - v6wx * (v6vz * T::c(0.4575));
-    let pA6_5 = v6wx * (v6wx * T::c(0.031154835000000002) - v5vy * T::c(0.4575)) - v6wy * (v6vx * T::c(0.4575) - v6wy * T::c(0.031154835000000002));
+    let pA6_0 = v6wy * h6nz - v6wz * h6ny - (v5vy * h6fz + v6vz * h6fy);
+    let pA6_1 = v6wz * h6nx - v6wx * h6nz + (v6vz * h6fx - v6vx * h6fz);
+    let pA6_2 = v6wx * h6ny - v6wy * h6nx + (v6vx * h6fy + v5vy * h6fx);
+    let pA6_3 = v6wy * h6fz - v6wz * h6fy;
+    let pA6_4 = v6wz * h6fx - v6wx * h6fz;
+    let pA6_5 = v6wx * h6fy - v6wy * h6fx;
     let u6 = tau[6] - pA6_1;
     let pb6_0 = pA6_0 + c6wx * T::c(0.0034622612957292006);
     let pb6_1 = pA6_1 + u6;
@@ -1507,9 +1616,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA5_22 = T::c(0.0009) + Ar6_22;
     let IA5_33 = T::one() + Cr6_00;
     let IA5_55 = T::one() + Cr6_22;
-    let pA5_0 = v5wy * (v5wz * T::c(0.0009)) - v5wz * (v5wy * T::c(0.0009)) + (v5vy * v5vz - v5vz * v5vy) - (c6 * pb6_0 + s6 * pb6_2);
-    let pA5_1 = v5wz * (v5wx * T::c(0.0009)) - v5wx * (v5wz * T::c(0.0009)) + (v5vz * v5vx - v5vx * v5vz) - pb6_1;
-    let pA5_2 = v5wx * (v5wy * T::c(0.0009)) - v5wy * (v5wx * T::c(0.0009)) + (v5vx * v5vy - v5vy * v5vx) + (c6 * pb6_2 - s6 * pb6_0);
+    let pA5_0 = v5wy * h5nz - v5wz * h5ny + (v5vy * v5vz - v5vz * v5vy) - (c6 * pb6_0 + s6 * pb6_2);
+    let pA5_1 = v5wz * h5nx - v5wx * h5nz + (v5vz * v5vx - v5vx * v5vz) - pb6_1;
+    let pA5_2 = v5wx * h5ny - v5wy * h5nx + (v5vx * v5vy - v5vy * v5vx) + (c6 * pb6_2 - s6 * pb6_0);
     let pA5_3 = v5wy * v5vz - v5wz * v5vy - (c6 * pb6_3 + s6 * pb6_5);
     let pA5_4 = v5wz * v5vx - v5wx * v5vz - pb6_4;
     let pA5_5 = v5wx * v5vy - v5wy * v5vx + (c6 * pb6_5 - s6 * pb6_3);
@@ -1567,12 +1676,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA4_33 = T::c(2.215) + IA5_33;
     let IA4_44 = T::c(2.215) + Cr5_11;
     let IA4_55 = T::c(2.215) + Cr5_22;
-    let pA4_0 = v4wy * (v4wz * T::c(0.0021862595818561495)) - v4wz * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) + (v4vy * (v3vz * T::c(2.215)) - v3vz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994))) + ((s5 * pb5_5 - c5 * pb5_4) * T::c(0.2689) - pb5_0);
-    let pA4_1 = v4wz * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) - v4wx * (v4wz * T::c(0.0021862595818561495)) + (v3vz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4vx * (v3vz * T::c(2.215))) + (s5 * pb5_2 - c5 * pb5_1 + pb5_3 * T::c(0.2689));
-    let pA4_2 = v4wx * (v4wy * T::c(0.09775690393153355) - v4vx * T::c(0.41833875489999994)) - v4wy * (v4wx * T::c(0.0982797186826862) + v4vy * T::c(0.41833875489999994)) + (v4vx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4vy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994))) + (s5 * pb5_1 + c5 * pb5_2);
-    let pA4_3 = v4wy * (v3vz * T::c(2.215)) - v4wz * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - pb5_3;
-    let pA4_4 = v4wz * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) - v4wx * (v3vz * T::c(2.215)) + (s5 * pb5_5 - c5 * pb5_4);
-    let pA4_5 = v4wx * (v4vy * T::c(2.215) + v4wx * T::c(0.41833875489999994)) - v4wy * (v4vx * T::c(2.215) - v4wy * T::c(0.41833875489999994)) + (s5 * pb5_4 + c5 * pb5_5);
+    let pA4_0 = v4wy * h4nz - v4wz * h4ny + (v4vy * h4fz - v3vz * h4fy) + ((s5 * pb5_5 - c5 * pb5_4) * T::c(0.2689) - pb5_0);
+    let pA4_1 = v4wz * h4nx - v4wx * h4nz + (v3vz * h4fx - v4vx * h4fz) + (s5 * pb5_2 - c5 * pb5_1 + pb5_3 * T::c(0.2689));
+    let pA4_2 = v4wx * h4ny - v4wy * h4nx + (v4vx * h4fy - v4vy * h4fx) + (s5 * pb5_1 + c5 * pb5_2);
+    let pA4_3 = v4wy * h4fz - v4wz * h4fy - pb5_3;
+    let pA4_4 = v4wz * h4fx - v4wx * h4fz + (s5 * pb5_5 - c5 * pb5_4);
+    let pA4_5 = v4wx * h4fy - v4wy * h4fx + (s5 * pb5_4 + c5 * pb5_5);
     let u4 = tau[4] - pA4_2;
     let UD4_0 = IA4_02 / IA4_22;
     let UD4_1 = Ar5_12 / IA4_22;
@@ -1632,12 +1741,12 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA3_33 = T::c(1.5) + Cr4_00;
     let IA3_44 = T::c(1.5) + Cr4_11;
     let IA3_55 = T::c(1.5) + Ib4_55;
-    let pA3_0 = v3wy * (v3wz * T::c(0.0024)) - v3wz * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) + (v3vy * (v3vz * T::c(1.5)) - v3vz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375))) + (c4 * pb4_0 - s4 * pb4_1);
-    let pA3_1 = v3wz * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) - v3wx * (v3wz * T::c(0.0024)) + (v3vz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3vx * (v3vz * T::c(1.5))) + (s4 * pb4_0 + c4 * pb4_1);
-    let pA3_2 = v3wx * (v3wy * T::c(0.009178800937499999) - v3vx * T::c(0.1008375)) - v3wy * (v3wx * T::c(0.009178800937499999) + v3vy * T::c(0.1008375)) + (v3vx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3vy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375))) + pb4_2;
-    let pA3_3 = v3wy * (v3vz * T::c(1.5)) - v3wz * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) + (c4 * pb4_3 - s4 * pb4_4);
-    let pA3_4 = v3wz * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) - v3wx * (v3vz * T::c(1.5)) + (s4 * pb4_3 + c4 * pb4_4);
-    let pA3_5 = v3wx * (v3vy * T::c(1.5) + v3wx * T::c(0.1008375)) - v3wy * (v3vx * T::c(1.5) - v3wy * T::c(0.1008375)) + pb4_5;
+    let pA3_0 = v3wy * h3nz - v3wz * h3ny + (v3vy * h3fz - v3vz * h3fy) + (c4 * pb4_0 - s4 * pb4_1);
+    let pA3_1 = v3wz * h3nx - v3wx * h3nz + (v3vz * h3fx - v3vx * h3fz) + (s4 * pb4_0 + c4 * pb4_1);
+    let pA3_2 = v3wx * h3ny - v3wy * h3nx + (v3vx * h3fy - v3vy * h3fx) + pb4_2;
+    let pA3_3 = v3wy * h3fz - v3wz * h3fy + (c4 * pb4_3 - s4 * pb4_4);
+    let pA3_4 = v3wz * h3fx - v3wx * h3fz + (s4 * pb4_3 + c4 * pb4_4);
+    let pA3_5 = v3wx * h3fy - v3wy * h3fx + pb4_5;
     let u3 = tau[3] - pA3_1;
     let UD3_0 = Ar4_01 / IA3_11;
     let UD3_2 = RA4_12 / IA3_11;
@@ -1709,9 +1818,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     let IA2_12 = Ar3_12 - Br3_20 * T::c(0.2817);
     let IA2_13 = PC3_10 - T::c(0.8938788903);
     let IA2_22 = T::c(0.0072264139508237) + Ar3_22;
-    let pA2_0 = v2wy * (v2wz * T::c(0.0072264139508237)) - v2wz * (v2wy * T::c(0.22731575530546969)) + (c3 * pb3_0 + s3 * pb3_2 + pb3_4 * T::c(0.2817));
-    let pA2_1 = v2wz * (v2wx * T::c(0.22874541935210088)) - v2wx * (v2wz * T::c(0.0072264139508237)) + (pb3_1 - (c3 * pb3_3 + s3 * pb3_5) * T::c(0.2817));
-    let pA2_2 = v2wx * (v2wy * T::c(0.22731575530546969)) - v2wy * (v2wx * T::c(0.22874541935210088)) + (c3 * pb3_2 - s3 * pb3_0);
+    let pA2_0 = v2wy * h2nz - v2wz * h2ny + (c3 * pb3_0 + s3 * pb3_2 + pb3_4 * T::c(0.2817));
+    let pA2_1 = v2wz * h2nx - v2wx * h2nz + (pb3_1 - (c3 * pb3_3 + s3 * pb3_5) * T::c(0.2817));
+    let pA2_2 = v2wx * h2ny - v2wy * h2nx + (c3 * pb3_2 - s3 * pb3_0);
     let u2 = tau[2] - pA2_2;
     let UD2_0 = IA2_02 / IA2_22;
     let UD2_1 = IA2_12 / IA2_22;
@@ -1751,9 +1860,9 @@ pub fn aba<T: Real>(data: &mut Data<T, 7>, q: &SVector<T, 7>, qd: &SVector<T, 7>
     // body 1: articulated inertia and bias force
     let IA1_00 = T::c(0.006250000000000001) + Ar2_00;
     let IA1_11 = T::c(0.006250000000000001) + Ar2_11;
-    let pA1_0 = v1wy * (v1wz * T::c(0.00625)) - v1wz * (v1wy * T::c(0.006250000000000001)) + (c2 * pb2_0 - s2 * pb2_1);
-    let pA1_1 = v1wz * (qd[1] * T::c(0.006250000000000001)) - qd[1] * (v1wz * T::c(0.00625)) + (s2 * pb2_0 + c2 * pb2_1);
-    let pA1_2 = qd[1] * (v1wy * T::c(0.006250000000000001)) - v1wy * (qd[1] * T::c(0.006250000000000001)) + pb2_2;
+    let pA1_0 = v1wy * h1nz - v1wz * h1ny + (c2 * pb2_0 - s2 * pb2_1);
+    let pA1_1 = v1wz * h1nx - qd[1] * h1nz + (s2 * pb2_0 + c2 * pb2_1);
+    let pA1_2 = qd[1] * h1ny - v1wy * h1nx + pb2_2;
     let u1 = tau[1] - pA1_0;
     let UD1_1 = Ar2_01 / IA1_00;
     let UD1_2 = RA2_02 / IA1_00;

@@ -9,7 +9,7 @@
 use super::emit::Emitter;
 use super::joint::{joint_pose, GenRobot};
 use super::kinematics::velocity;
-use super::rnea::base_acceleration;
+use super::rnea::{base_acceleration, momentum};
 use super::spatial::{mm, mm_t, skew, Fo, Mo, Xf, M3};
 use super::sym::{dot, Sym};
 use spatial_algebra::JointType;
@@ -99,14 +99,14 @@ pub(crate) fn aba(em: &mut Emitter, r: &GenRobot) -> Vec<Sym> {
     let (mut X, mut v, mut c, mut IA, mut pA) =
         (Vec::new(), Vec::<Mo>::new(), Vec::new(), Vec::new(), Vec::new());
     for (i, j) in r.joints.iter().enumerate() {
-        em.comment(&j.describe(i));
+        em.heading(&j.describe(i));
         let Xi = joint_pose(em, i, j);
         let qd = Sym::var(&format!("qd[{i}]"), None);
         let vi = velocity(em, i, j, &Xi, j.parent.map(|p| &v[p]), &qd);
         let ci = vi.cross_motion(&j.S_times(&qd));
         c.push(Mo { w: em.bind3(&format!("c{i}w"), ci.w), v: em.bind3(&format!("c{i}v"), ci.v) });
         let I = j.inertia();
-        let p = vi.cross_force(&I.mul_motion(&vi));
+        let p = vi.cross_force(&momentum(em, &I, i, &vi));
         pA.push(six_f(&p));
         IA.push(rigid(r, i));
         X.push(Xi);

@@ -13,19 +13,12 @@ use std::vec::Vec;
 use std::{format, vec};
 
 enum Stmt {
-    Comment(String),
+    /// A comment; `always`: shown even when no code follows (a joint's heading).
+    Comment(String, bool),
     /// `let PATTERN = CODE;` binding the ids (one, or several for a tuple pattern).
-    Let {
-        ids: Vec<usize>,
-        names: Vec<String>,
-        code: String,
-        deps: Vec<usize>,
-    },
+    Let { ids: Vec<usize>, names: Vec<String>, code: String, deps: Vec<usize> },
     /// `TARGET = CODE;`, always kept.
-    Store {
-        text: String,
-        deps: Vec<usize>,
-    },
+    Store { text: String, deps: Vec<usize> },
 }
 
 /// The statements of one function body (see the module docs).
@@ -36,9 +29,14 @@ pub(crate) struct Emitter {
 }
 
 impl Emitter {
-    /// A `// ...` line before the statements that follow.
+    /// A `// ...` line before the statements that follow (dropped when none is kept).
     pub(crate) fn comment(&mut self, text: &str) {
-        self.stmts.push(Stmt::Comment(String::from(text)));
+        self.stmts.push(Stmt::Comment(String::from(text), false));
+    }
+
+    /// A heading comment that stays when nothing under it does (then saying so).
+    pub(crate) fn heading(&mut self, text: &str) {
+        self.stmts.push(Stmt::Comment(String::from(text), true));
     }
 
     /// `let name = x;` unless `x` is a constant or already a plain name; the value to use.
@@ -136,14 +134,16 @@ impl Emitter {
         let mut out = String::new();
         for (k, s) in self.stmts.iter().enumerate() {
             match s {
-                Stmt::Comment(c) => {
+                Stmt::Comment(c, always) => {
                     let next = self.stmts[k + 1..]
                         .iter()
                         .zip(&keep[k + 1..])
-                        .take_while(|(s, _)| !matches!(s, Stmt::Comment(_)))
+                        .take_while(|(s, _)| !matches!(s, Stmt::Comment(..)))
                         .any(|(_, kept)| *kept);
                     if next {
                         out.push_str(&format!("{indent}// {c}\n"));
+                    } else if *always {
+                        out.push_str(&format!("{indent}// {c}: nothing to compute here\n"));
                     }
                 }
                 Stmt::Let { ids, names, code, .. } if keep[k] => {

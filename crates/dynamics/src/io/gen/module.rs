@@ -50,7 +50,7 @@ fn sweep(
     let mut k = Kin { X: vec![], oX: vec![], v: vec![], a: vec![] };
     let mut f = vec![];
     for (i, j) in r.joints.iter().enumerate() {
-        em.comment(&j.describe(i));
+        em.heading(&j.describe(i));
         let X = joint_pose(em, i, j);
         let oX = world_pose(em, i, j.parent.map(|p| &k.oX[p]), &X);
         if vel {
@@ -174,7 +174,7 @@ fn body_crba(r: &GenRobot) -> Emitter {
         .iter()
         .enumerate()
         .map(|(i, j)| {
-            em.comment(&j.describe(i));
+            em.heading(&j.describe(i));
             joint_pose(&mut em, i, j)
         })
         .collect();

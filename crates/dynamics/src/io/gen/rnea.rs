@@ -1,12 +1,12 @@
 //! Generated recursive Newton-Euler algorithm (RBDA sec. 5.3): `tau = M qdd + C + g`, and
 //! with `qdd = 0` (`C + g`) or also `qd = 0` (`g`), where the zero inputs fold away.
 //!
-//! Bindings: `f{i}n*`, `f{i}f*` (the force body i needs, body frame), `ft{i}n*`, `ft{i}f*`
+//! Bindings: `h{i}n*`, `h{i}f*` (body momentum), `f{i}n*`, `f{i}f*` (the force body i needs, body frame), `ft{i}n*`, `ft{i}f*`
 //! (the force its joint transmits: its own plus its children's), `tau{i}`.
 use super::emit::Emitter;
 use super::joint::{joint_pose, GenRobot};
 use super::kinematics::{acceleration, velocity};
-use super::spatial::{k3, Fo, Mo, Xf};
+use super::spatial::{k3, Fo, In, Mo, Xf};
 use super::sym::Sym;
 use std::format;
 use std::vec::Vec;
@@ -22,11 +22,19 @@ pub(crate) enum Inputs {
     Gravity,
 }
 
-/// `f_i = I_i a_i + v_i x* I_i v_i`, bound as `f{i}n`, `f{i}f`.
+/// `f_i = I_i a_i + v_i x* h_i` with the momentum `h_i = I_i v_i` (bound as `h{i}n`,
+/// `h{i}f`), bound as `f{i}n`, `f{i}f`.
 pub(crate) fn body_force(em: &mut Emitter, r: &GenRobot, i: usize, v: &Mo, a: &Mo) -> Fo {
     let I = r.joints[i].inertia();
-    let f = I.mul_motion(a).add(&v.cross_force(&I.mul_motion(v)));
+    let h = momentum(em, &I, i, v);
+    let f = I.mul_motion(a).add(&v.cross_force(&h));
     Fo { n: em.bind3(&format!("f{i}n"), f.n), f: em.bind3(&format!("f{i}f"), f.f) }
+}
+
+/// The momentum `h_i = I_i v_i`, bound as `h{i}n`, `h{i}f`.
+pub(crate) fn momentum(em: &mut Emitter, I: &In, i: usize, v: &Mo) -> Fo {
+    let h = I.mul_motion(v);
+    Fo { n: em.bind3(&format!("h{i}n"), h.n), f: em.bind3(&format!("h{i}f"), h.f) }
 }
 
 /// The base acceleration `(0, -g)` of the recursions (gravity as a fictitious acceleration).
@@ -58,7 +66,7 @@ pub(crate) fn forward(em: &mut Emitter, r: &GenRobot, inputs: Inputs) -> (Vec<Xf
     let (mut X, mut v, mut a, mut f): (Vec<Xf>, Vec<Mo>, Vec<Mo>, Vec<Fo>) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (i, j) in r.joints.iter().enumerate() {
-        em.comment(&j.describe(i));
+        em.heading(&j.describe(i));
         let Xi = joint_pose(em, i, j);
         let qd = match inputs {
             Inputs::Gravity => Sym::K(0.0),
