@@ -20,6 +20,8 @@
 //! | [`regressor`] | `Y(q, qd, qdd)` with `tau = Y theta` | Atkeson, An, Hollerbach 1986 |
 //! | [`state`] | everything a control tick needs, in one pass | |
 //! | [`safe`] | the fallback torque `g - K qd`; torque saturation (one meaning of a limit) | |
+//! | [`dynamics`] | the [`Dynamics`] trait: these quantities from `Model` or from generated code | |
+//! | [`generated`] | the built-in robots' generated, robot-specialised kinematics and dynamics | RobCoGen (Frigerio et al., 2016) |
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
