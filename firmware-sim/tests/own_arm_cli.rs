@@ -109,6 +109,8 @@ fn six_dof_arm_sim_and_paper() {
         &out,
     ]);
     assert!(text.contains("| 7 figure 8 + orientation, slow |"), "{text}");
+    let title = "# Task-space controllers on the emulated arm `testarm6` (electric drives)";
+    assert!(text.contains(title), "{text}");
     let csv = std::fs::read_to_string(PathBuf::from(&out).join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 16, "{csv}");
 }

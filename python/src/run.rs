@@ -240,7 +240,8 @@ impl OnArm for Paper {
             run_all(&grid(&opts, &s.model), &s.cfg, &s.arm, opts.jobs, false)
                 .into_iter()
                 .collect::<Result<_, _>>()?;
-        let (tables, csv) = (tables_md(&results, &opts, &s.model, &s.cfg), runs_csv(&results));
+        let (tables, csv) =
+            (tables_md(&results, &opts, &s.model, &s.cfg, &s.arm), runs_csv(&results));
         Ok(Box::new(move |py| {
             let d = PyDict::new(py);
             d.set_item("tables", tables)?;

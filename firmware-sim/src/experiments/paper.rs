@@ -11,6 +11,7 @@
 //! under the tables (`tables.md`) and in `runs_notes.csv`.
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
+use crate::experiments::identify::plant;
 use crate::experiments::models::{ControllerModel, ModelChoice};
 use crate::experiments::plot::{write_panels, Panel};
 use crate::runner::pool::run_all;
@@ -166,16 +167,27 @@ fn table<const N: usize>(
     }
 }
 
-/// The Markdown tables of the means.
+/// The tables' title: the built-in arm is "the emulated hydraulic arm"; another arm is named,
+/// with its drive preset.
+fn title<const N: usize>(arm: &Arm<N>, cfg: &SimConfig<N>) -> String {
+    if plant::is_builtin(arm) {
+        return "Task-space controllers on the emulated hydraulic arm".into();
+    }
+    let drives = if plant::hydraulic(arm, cfg) { "hydraulic" } else { "electric" };
+    format!("Task-space controllers on the emulated arm `{}` ({drives} drives)", arm.desc.name)
+}
+
+/// The Markdown tables of the means on `arm`.
 pub fn tables_md<const N: usize>(
     results: &[RunResult<N>],
     opts: &PaperOptions,
     model: &ControllerModel<N>,
     cfg: &SimConfig<N>,
+    arm: &Arm<N>,
 ) -> String {
     let mut s = String::new();
     let seeds: Vec<String> = opts.seeds.iter().map(u64::to_string).collect();
-    let _ = writeln!(s, "# Task-space controllers on the emulated hydraulic arm\n");
+    let _ = writeln!(s, "# {}\n", title(arm, cfg));
     let _ = writeln!(
         s,
         "Controller model `{}`; noise seeds {}; servo {} Hz, plant {} Hz{}. Each cell: mean \
@@ -270,7 +282,7 @@ pub fn paper<const N: usize>(
     std::fs::create_dir_all(&opts.out)
         .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
     let mut files = Vec::new();
-    let tables = tables_md(&results, opts, model, cfg);
+    let tables = tables_md(&results, opts, model, cfg, arm);
     for (name, text) in [
         ("runs.csv", runs_csv(&results)),
         ("runs_notes.csv", notes_csv(&results)),

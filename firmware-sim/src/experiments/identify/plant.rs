@@ -34,12 +34,21 @@ fn emulator<const N: usize>(cfg: &SimConfig<N>) -> String {
     )
 }
 
+/// Whether `arm` is the built-in arm (its name and joint names).
+pub fn is_builtin<const N: usize>(arm: &Arm<N>) -> bool {
+    let builtin = builtin_description();
+    arm.desc.name == builtin.name && arm.desc.joint_names == builtin.joint_names
+}
+
+/// Whether `cfg` drives `arm` with the hydraulic preset (module docs).
+pub fn hydraulic<const N: usize>(arm: &Arm<N>, cfg: &SimConfig<N>) -> bool {
+    cfg.actuators == SimConfig::for_arm(&arm.desc.spec, cfg.start_posture).actuators
+}
+
 /// The plant of `arm` on `cfg` (module docs); `FILE` stands for the arm's file in the flags.
 pub fn describe<const N: usize>(arm: &Arm<N>, cfg: &SimConfig<N>) -> Plant {
     let joint_names = arm.desc.joint_names.clone();
-    let builtin = builtin_description();
-    let is_builtin = arm.desc.name == builtin.name && arm.desc.joint_names == builtin.joint_names;
-    if is_builtin {
+    if is_builtin(arm) {
         let text = format!(
             "the built-in arm (`SARCOS_MASTER_ARM`) on the emulator (ABA, 60 Hz hydraulic torque \
              loops, viscous + Coulomb/Stribeck joint friction: \
@@ -48,10 +57,9 @@ pub fn describe<const N: usize>(arm: &Arm<N>, cfg: &SimConfig<N>) -> Plant {
         );
         return Plant { text, robot_flags: String::new(), joint_names };
     }
-    let hydraulic = SimConfig::for_arm(&arm.desc.spec, cfg.start_posture).actuators;
     let bw = cfg.actuators.iter().map(|a| a.bandwidth_hz);
     let (lo, hi) = bw.fold((f64::INFINITY, 0.0_f64), |(l, h), b| (l.min(b), h.max(b)));
-    let drives = if cfg.actuators == hydraulic {
+    let drives = if hydraulic(arm, cfg) {
         "the hydraulic preset's 60 Hz torque loops (`--actuators hydraulic`)".to_string()
     } else {
         format!(
