@@ -143,7 +143,7 @@ impl Request {
     /// Reads the URDF (`urdf` relative to `base`) and returns the generated source.
     pub fn generate(&self, base: &Path) -> Result<String, LoadError> {
         let desc = match &self.builtin {
-            Some(b) => builtin(b)?,
+            Some(b) => super::gen::builtin(b)?,
             None => {
                 let text = super::read_text(&base.join(&self.urdf))?;
                 let locked: Vec<(&str, f64)> =
@@ -157,7 +157,13 @@ impl Request {
                 Some(b) => format!("built-in model `{b}`"),
                 None => self.urdf.clone(),
             };
-            return dynamics_source(&desc, &name, &source, &self.crate_path, &self.command());
+            return super::gen::dynamics_source(
+                &desc,
+                &name,
+                &source,
+                &self.crate_path,
+                &self.command(),
+            );
         }
         let options = Options {
             const_name: &name,
@@ -166,74 +172,6 @@ impl Request {
             command: &self.command(),
         };
         Ok(rust_source(&desc, &options))
-    }
-}
-
-/// A built-in robot as a description.
-fn builtin(name: &str) -> Result<DynDescription, LoadError> {
-    let b = crate::robots::by_name(name)
-        .ok_or_else(|| LoadError::NotFound { path: format!("built-in robot `{name}`") })?;
-    let d = super::RobotDescription {
-        name: b.name.to_string(),
-        joint_names: b.joint_names.iter().map(|s| s.to_string()).collect(),
-        ee_name: b.ee_name.to_string(),
-        spec: *b.spec,
-    };
-    Ok(d.to_dyn())
-}
-
-/// The specialised module of a description with `N` joints (see [`super::gen`]).
-fn dynamics_fixed<const N: usize>(
-    desc: &DynDescription,
-    header: &super::gen::Header<'_>,
-) -> Result<String, LoadError> {
-    let fixed = desc.to_fixed::<N>()?;
-    let model = crate::Model::<f64, N>::new(&fixed.spec).map_err(LoadError::Invalid)?;
-    let robot = super::gen::GenRobot::from_model(&model, &fixed.joint_names);
-    Ok(super::gen::module(&robot, header))
-}
-
-/// `UPPER_SNAKE` to `UpperCamel`.
-fn type_name(const_name: &str) -> String {
-    const_name
-        .split('_')
-        .filter(|w| !w.is_empty())
-        .map(|w| {
-            let mut cs = w.chars();
-            cs.next().map_or(String::new(), |c| {
-                c.to_ascii_uppercase().to_string() + &cs.as_str().to_ascii_lowercase()
-            })
-        })
-        .collect()
-}
-
-fn dynamics_source(
-    desc: &DynDescription,
-    const_name: &str,
-    source: &str,
-    crate_path: &str,
-    command: &str,
-) -> Result<String, LoadError> {
-    let ty = type_name(const_name);
-    let header = super::gen::Header {
-        robot: &desc.name,
-        ee: &desc.ee_name,
-        source,
-        command,
-        type_name: &ty,
-        crate_path,
-    };
-    match desc.joints.len() {
-        1 => dynamics_fixed::<1>(desc, &header),
-        2 => dynamics_fixed::<2>(desc, &header),
-        3 => dynamics_fixed::<3>(desc, &header),
-        4 => dynamics_fixed::<4>(desc, &header),
-        5 => dynamics_fixed::<5>(desc, &header),
-        6 => dynamics_fixed::<6>(desc, &header),
-        7 => dynamics_fixed::<7>(desc, &header),
-        8 => dynamics_fixed::<8>(desc, &header),
-        9 => dynamics_fixed::<9>(desc, &header),
-        found => Err(LoadError::DofMismatch { expected: 7, found }),
     }
 }
 
