@@ -198,7 +198,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     }
 
     /// One control period: torques for the measured state and the desired task state.
-    /// `dynamics` gives the kinematics and dynamics at the measured state (a [`Model`]: the
+    /// `dynamics` gives the kinematics and dynamics at the measured state (a [`rbd_dynamics::Model`]: the
     /// generic algorithms; or a robot's generated code, see [`Dynamics`]); `data` is its
     /// workspace, overwritten: afterwards it holds intermediate results (for controller 1
     /// the kinematics of `q_r`), nothing to rely on.
