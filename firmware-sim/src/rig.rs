@@ -136,7 +136,7 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
-        let servo_cfg = servo_config(cfg, controller_model.tau_max);
+        let servo_cfg = servo_config(cfg, *controller_model.tau_max());
         Self {
             applied: plant.actuators.tau,
             plant,

@@ -258,9 +258,11 @@ fn model_choices_and_their_resolution() {
     assert_eq!(m.label, format!("file:{}", path.display()));
     let m = m.model;
     assert_eq!(m, files::model_of(&desc).unwrap());
-    let (mass, h) =
-        (m.inertias[3].m - truth.inertias[3].m, (m.inertias[3].h - truth.inertias[3].h).norm());
-    assert!(mass.abs() < 1e-12 && h < 1e-12 && (m.viscous - truth.viscous).norm() < 1e-15);
+    let (mass, h) = (
+        m.inertias()[3].m - truth.inertias()[3].m,
+        (m.inertias()[3].h - truth.inertias()[3].h).norm(),
+    );
+    assert!(mass.abs() < 1e-12 && h < 1e-12 && (m.viscous() - truth.viscous()).norm() < 1e-15);
     let (m, _) = resolve(&ModelChoice::True, &a, &dir).unwrap();
     assert_eq!((m.label.as_str(), m.model), ("true", truth));
     let (m, _) = resolve(&parse("perturbed:0.2:3"), &a, &dir).unwrap();

@@ -19,7 +19,7 @@ fn perturbation_is_physical_bounded_and_seeded() {
     let p = perturb(&truth, 0.2, 1);
     assert_eq!(p, perturb(&truth, 0.2, 1));
     assert_ne!(p, perturb(&truth, 0.2, 2));
-    for (a, b) in truth.inertias.iter().zip(&p.inertias) {
+    for (a, b) in truth.inertias().iter().zip(p.inertias()) {
         let r = b.m / a.m;
         assert!((0.8..=1.2).contains(&r), "mass ratio {r}");
         let I = b.inertia_about_com();
@@ -34,14 +34,14 @@ fn perturbation_is_physical_bounded_and_seeded() {
         assert!((0.8 - 1e-9..=1.2 + 1e-9).contains(&ri), "inertia ratio {ri}");
     }
     let same = perturb(&truth, 0.0, 5);
-    for (a, b) in truth.inertias.iter().zip(&same.inertias) {
+    for (a, b) in truth.inertias().iter().zip(same.inertias()) {
         assert!(
             (a.m - b.m).abs() < 1e-12 && (a.h - b.h).norm() < 1e-12 && (a.I - b.I).norm() < 1e-12
         );
     }
     let heavy = with_payload(&truth, 0.5);
-    assert!((heavy.inertias[6].m - truth.inertias[6].m - 0.5).abs() < 1e-12);
-    assert_eq!(heavy.inertias[5], truth.inertias[5]);
+    assert!((heavy.inertias()[6].m - truth.inertias()[6].m - 0.5).abs() < 1e-12);
+    assert_eq!(heavy.inertias()[5], truth.inertias()[5]);
 }
 
 #[test]

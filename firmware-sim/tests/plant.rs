@@ -21,8 +21,9 @@ fn plant_acceleration_agrees_with_crba_and_rnea() {
     let mut rng = Rng::new(99);
     let mut data = Data::new();
     for _ in 0..20 {
-        let q =
-            SVector::<f64, 7>::from_fn(|i, _| rng.uniform_in(a.truth.q_min[i], a.truth.q_max[i]));
+        let q = SVector::<f64, 7>::from_fn(|i, _| {
+            rng.uniform_in(a.truth.q_min()[i], a.truth.q_max()[i])
+        });
         let qd = SVector::<f64, 7>::from_fn(|_, _| rng.uniform_in(-2.0, 2.0));
         let tau = SVector::<f64, 7>::from_fn(|_, _| rng.uniform_in(-10.0, 10.0));
         let f = Vector3::new(rng.uniform_in(-20.0, 20.0), 0.0, rng.uniform_in(-20.0, 20.0));

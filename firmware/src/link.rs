@@ -46,7 +46,7 @@ pub fn config() -> NodeConfig<N> {
         servo: ServoConfig {
             dt: frames::DT,
             velocity_cutoff_hz: frames::VELOCITY_CUTOFF_HZ,
-            tau_max: frames::MODEL.tau_max,
+            tau_max: *frames::MODEL.tau_max(),
             limit_margin: frames::LIMIT_MARGIN,
             max_missed: frames::MAX_MISSED,
         },

@@ -153,7 +153,7 @@ where
     let config = ServoConfig {
         dt: frames::DT,
         velocity_cutoff_hz: frames::VELOCITY_CUTOFF_HZ,
-        tau_max: model.tau_max,
+        tau_max: *model.tau_max(),
         limit_margin: frames::LIMIT_MARGIN,
         max_missed: frames::MAX_MISSED,
     };

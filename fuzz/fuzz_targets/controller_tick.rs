@@ -49,7 +49,7 @@ fn run<T: Real, const M: usize>(kind: ControllerKind, low: bool, data: &[u8]) {
         for i in 0..N {
             let t = out.tau[i];
             assert!(t.finite(), "{kind:?} M={M}: tau[{i}] = {t:?} for {inp:?}, dt {dt:?}");
-            assert!(t.abs() <= model.tau_max[i], "{kind:?}: |tau[{i}]| = {t:?} > limit");
+            assert!(t.abs() <= model.tau_max()[i], "{kind:?}: |tau[{i}]| = {t:?} > limit");
         }
     }
 }

@@ -87,12 +87,12 @@ fuzz_target!(|data: &[u8]| {
     let cfg = ServoConfig {
         dt: 0.002,
         velocity_cutoff_hz: 40.0,
-        tau_max: model.tau_max,
+        tau_max: *model.tau_max(),
         limit_margin: 0.2,
         max_missed: u32::from(head >> 4),
     };
     let mut servo = ServoLoop::new(model, law, cfg);
-    let mut drive = Drive { fail: false, limit: model.tau_max };
+    let mut drive = Drive { fail: false, limit: *model.tau_max() };
     let mut clock = Time(0);
     let mut frame = SensorFrame::<f64, N>::default();
     frame.valid = [true; N];

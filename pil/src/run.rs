@@ -135,7 +135,8 @@ pub fn run(
     }
     let arm = Arm::builtin(cfg)?;
     let plane = plane(&arm);
-    let tau_max = Model::<f64, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?.tau_max;
+    let tau_max =
+        *Model::<f64, N>::new(&SARCOS_MASTER_ARM).map_err(|e| format!("{e:?}"))?.tau_max();
     let dt = cfg.servo_dt();
     let res = cfg.sensors.resolution;
     if !(res > 0.0) {

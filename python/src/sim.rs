@@ -83,7 +83,7 @@ impl Task {
             kinematics::forward_kinematics(&a.m64, &mut d, &q);
             (d.oX_ee.trans, d.oX_ee.rot, d.oX_i[0].trans)
         });
-        let up = -dispatch!(&model.arm, a => a.m64.gravity);
+        let up = -dispatch!(&model.arm, a => a.m64.gravity());
         Ok(TaskPath {
             task: self.task,
             plane: Plane::facing(p0, p0 - base, up),

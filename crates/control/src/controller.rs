@@ -261,7 +261,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
                 if damped {
                     status |= Status::DAMPED;
                 }
-                if saturate(&mut tau, &model.tau_max) {
+                if saturate(&mut tau, model.tau_max()) {
                     status |= Status::SATURATED;
                 }
                 TickOutput { tau, status, error, reference }

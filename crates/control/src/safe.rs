@@ -20,7 +20,7 @@ pub fn safe_torque<T: Real, const N: usize>(
     ksafe: &SVector<T, N>,
 ) -> (SVector<T, N>, bool) {
     let mut tau = gravity_and_damping(dynamics, data, q, qd, ksafe, true);
-    let sat = saturate(&mut tau, &dynamics.model().tau_max);
+    let sat = saturate(&mut tau, dynamics.model().tau_max());
     (tau, sat)
 }
 

@@ -29,7 +29,7 @@ fn estimated<T: Real>(e: Estimate) -> Model<T, 7> {
     let m = Model::<T, 7>::new(&SARCOS_MASTER_ARM).unwrap();
     let neg =
         |i: &Inertia<T>| Inertia { m: -i.m * T::c(3.0), h: -i.h * T::c(3.0), I: -i.I * T::c(3.0) };
-    let mut inertias = m.inertias;
+    let mut inertias = *m.inertias();
     match e {
         Estimate::True => {}
         Estimate::OneNegative(k) => inertias[k] = neg(&inertias[k]),
@@ -123,7 +123,7 @@ fn all_finite<T: Real, const M: usize>(
                 for i in 0..7 {
                     let t = out.tau[i];
                     prop_assert!(
-                        t.finite() && t.abs() <= model.tau_max[i],
+                        t.finite() && t.abs() <= model.tau_max()[i],
                         "{kind:?} {e:?} {:?}",
                         out
                     );
@@ -290,8 +290,8 @@ fn saturation_is_reported() {
     c.engage(&input.q, &input.qd);
     let out = c.tick(&model, &mut Data::new(), &input, 1e-3);
     assert!(out.status.contains(Status::SATURATED));
-    assert!((0..7).all(|i| out.tau[i].abs() <= model.tau_max[i]));
-    assert!((0..7).any(|i| out.tau[i].abs() == model.tau_max[i]));
+    assert!((0..7).all(|i| out.tau[i].abs() <= model.tau_max()[i]));
+    assert!((0..7).any(|i| out.tau[i].abs() == model.tau_max()[i]));
 }
 
 #[test]

@@ -91,7 +91,7 @@ fn soak<T: Real, const M: usize>(seed: u64, ticks: usize) -> (usize, usize) {
             for i in 0..7 {
                 let t = out.tau[i];
                 assert!(t.finite(), "{kind:?} M={M} tick {k}: tau[{i}] = {t:?} for {inp:?}");
-                assert!(t.abs() <= model.tau_max[i], "{kind:?} tick {k}: |tau[{i}]| = {t:?}");
+                assert!(t.abs() <= model.tau_max()[i], "{kind:?} tick {k}: |tau[{i}]| = {t:?}");
             }
             if out.status.is_safe_torque() {
                 fallbacks += 1;

@@ -88,13 +88,13 @@ pub fn aba<'a, T: Real, const N: usize>(
 ) -> &'a SVector<T, N> {
     // Pass 1.
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let X = X_p_i(j, q[i]);
         let v = match model.parent(i) {
             Some(p) => add_S(&X.inv_apply_motion(&data.v[p]), j, qd[i]),
             None => S_times(j, qd[i]),
         };
-        let I = &model.inertias[i];
+        let I = &model.inertias()[i];
         data.c[i] = cross_S(&v, j, qd[i]);
         data.I_A[i] = I.matrix();
         data.pA[i] = v.cross_force(&I.mul_motion(&v));
@@ -103,7 +103,7 @@ pub fn aba<'a, T: Real, const N: usize>(
     }
     // Pass 2.
     for i in (0..N).rev() {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let U = mul_S6(&data.I_A[i], j);
         let D = S_dot6(j, &U);
         let u = tau[i] - S_dot(j, &data.pA[i]);
@@ -120,9 +120,9 @@ pub fn aba<'a, T: Real, const N: usize>(
         }
     }
     // Pass 3.
-    let a_0 = Motion { w: Vec3::zeros(), v: -model.gravity };
+    let a_0 = Motion { w: Vec3::zeros(), v: -model.gravity() };
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let X = &data.X_p_i[i];
         let a_p = match model.parent(i) {
             Some(p) => X.inv_apply_motion(&data.a[p]),

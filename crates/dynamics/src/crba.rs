@@ -25,7 +25,7 @@ pub fn crba<'a, T: Real, const N: usize>(
     q: &SVector<T, N>,
 ) -> &'a SMatrix<T, N, N> {
     for i in 0..N {
-        data.X_p_i[i] = X_p_i(&model.joints[i], q[i]);
+        data.X_p_i[i] = X_p_i(&model.joints()[i], q[i]);
     }
     crba_from_kinematics(model, data)
 }
@@ -49,9 +49,9 @@ pub fn crba_from_kinematics<'a, T: Real, const N: usize>(
 fn chain<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
     let mut F = [Force::zero(); N];
     for i in (0..N).rev() {
-        let ji = &model.joints[i];
+        let ji = &model.joints()[i];
         if i + 1 == N {
-            data.Ic[i] = model.inertias[i];
+            data.Ic[i] = model.inertias()[i];
         }
         F[i] = I_S(&data.Ic[i], ji);
         for c in i..N {
@@ -60,7 +60,7 @@ fn chain<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
             data.M[(c, i)] = m;
         }
         let Some(p) = i.checked_sub(1) else { break };
-        let (jp, X) = (&model.joints[p], &data.X_p_i[i]);
+        let (jp, X) = (&model.joints()[p], &data.X_p_i[i]);
         if p == 0 {
             // The base's row needs one component of each moved column, and its composite
             // inertia only `S_0^T Ic[0] S_0`.
@@ -69,7 +69,7 @@ fn chain<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
                 data.M[(p, c)] = m;
                 data.M[(c, p)] = m;
             }
-            let I = &model.inertias[p];
+            let I = &model.inertias()[p];
             data.M[(p, p)] = S_dot(jp, &I_S(I, jp)) + S_I_S_moved(jp, X, &data.Ic[i]);
             data.Ic[p] = *I;
             break;
@@ -77,7 +77,7 @@ fn chain<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
         for Fc in &mut F[i..] {
             *Fc = X.apply_force(Fc);
         }
-        data.Ic[p] = model.inertias[p] + data.Ic[i].transformed(X);
+        data.Ic[p] = model.inertias()[p] + data.Ic[i].transformed(X);
     }
 }
 
@@ -88,16 +88,16 @@ fn tree<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
     // `Ic[i]` is seeded with `I[i]` by its first child (or here, for a leaf).
     let mut seeded = [false; N];
     for i in (0..N).rev() {
-        let ji = &model.joints[i];
+        let ji = &model.joints()[i];
         if !seeded[i] {
-            data.Ic[i] = model.inertias[i];
+            data.Ic[i] = model.inertias()[i];
         }
         let mut F = I_S(&data.Ic[i], ji);
         data.M[(i, i)] = S_dot(ji, &F);
         let mut k = i;
         // `parent(k) < k`: the walk ends.
         while let Some(p) = model.parent(k) {
-            let jp = &model.joints[p];
+            let jp = &model.joints()[p];
             let m = match model.parent(p) {
                 Some(_) => {
                     F = data.X_p_i[k].apply_force(&F);
@@ -111,7 +111,7 @@ fn tree<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
         }
         if let Some(p) = model.parent(i) {
             let Ic_p = data.Ic[i].transformed(&data.X_p_i[i]);
-            data.Ic[p] = if seeded[p] { data.Ic[p] + Ic_p } else { model.inertias[p] + Ic_p };
+            data.Ic[p] = if seeded[p] { data.Ic[p] + Ic_p } else { model.inertias()[p] + Ic_p };
             seeded[p] = true;
         }
     }

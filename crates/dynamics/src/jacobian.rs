@@ -16,7 +16,7 @@ use spatial_algebra::{JointType, Motion, Transform, Vec3};
 /// end-effector Jacobian that are not zero).
 pub fn support<T: Real, const N: usize>(model: &Model<T, N>) -> [bool; N] {
     let mut on = [false; N];
-    let mut k = Some(model.ee_parent);
+    let mut k = Some(model.ee_parent());
     // Parents are earlier joints, so the walk ends after at most N steps.
     while let Some(i) = k.filter(|&i| i < N) {
         on[i] = true;
@@ -32,8 +32,8 @@ pub fn ee_jacobian<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data
     for i in 0..N {
         let (lin, ang) = if on[i] {
             let oX = &data.oX_i[i];
-            let o_axis = mul_axis(&oX.rot, &model.joints[i].axis);
-            match model.joints[i].kind {
+            let o_axis = mul_axis(&oX.rot, model.joints()[i].axis());
+            match model.joints()[i].kind() {
                 JointType::Revolute => (o_axis.cross(&(o_p_ee - oX.trans)), o_axis),
                 JointType::Prismatic => (o_axis, Vec3::zeros()),
             }
@@ -53,7 +53,7 @@ pub(crate) fn bias_accelerations<T: Real, const N: usize>(
     qd: &nalgebra::SVector<T, N>,
 ) {
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let c = cross_S(&data.v[i], j, qd[i]);
         data.a[i] = match model.parent(i) {
             Some(p) => data.X_p_i[i].inv_apply_motion(&data.a[p]) + c,
@@ -71,7 +71,7 @@ pub(crate) fn classical_ee_bias<T: Real, const N: usize>(
     data: &mut Data<T, N>,
     a_0: &Vec3<T>,
 ) {
-    let b = model.ee_parent;
+    let b = model.ee_parent();
     let (Some(v_b), Some(a_b), Some(oX_b)) = (data.v.get(b), data.a.get(b), data.oX_i.get(b))
     else {
         return;

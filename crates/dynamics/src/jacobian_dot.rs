@@ -32,11 +32,11 @@ pub fn ee_jacobian_dot<T: Real, const N: usize>(
             continue;
         }
         let oX = &data.oX_i[i];
-        let z = oX.rot * model.joints[i].axis.vector();
+        let z = oX.rot * model.joints()[i].axis().vector();
         let w_i = oX.rot * data.v[i].w;
         let v_i = oX.rot * data.v[i].v;
         let z_dot = w_i.cross(&z);
-        let (lin, ang) = match model.joints[i].kind {
+        let (lin, ang) = match model.joints()[i].kind() {
             JointType::Revolute => (z_dot.cross(&(p_e - oX.trans)) + z.cross(&(v_e - v_i)), z_dot),
             JointType::Prismatic => (z_dot, Vec3::zeros()),
         };

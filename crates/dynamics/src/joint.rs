@@ -13,11 +13,11 @@ use spatial_algebra::{Axis, Force, Inertia, JointType, Mat3, Motion, Transform, 
 /// `placement * X_J(q)`: body i's pose in its parent at joint position `q`.
 #[inline]
 pub(crate) fn X_p_i<T: Real>(j: &Joint<T>, q: T) -> Transform<T> {
-    let P = &j.placement;
-    match j.kind {
-        JointType::Revolute => Transform { rot: rotate(&P.rot, &j.axis, q), trans: P.trans },
+    let P = j.placement();
+    match j.kind() {
+        JointType::Revolute => Transform { rot: rotate(&P.rot, j.axis(), q), trans: P.trans },
         JointType::Prismatic => {
-            Transform { rot: P.rot, trans: P.trans + P.rot * (j.axis.vector() * q) }
+            Transform { rot: P.rot, trans: P.trans + P.rot * (j.axis().vector() * q) }
         }
     }
 }
@@ -72,8 +72,8 @@ fn dot_axis<T: Real>(u: &Vec3<T>, axis: &Axis<T>) -> T {
 /// `S x`: the motion of joint `j` moving at rate `x`.
 #[inline]
 pub(crate) fn S_times<T: Real>(j: &Joint<T>, x: T) -> Motion<T> {
-    let a = j.axis.vector() * x;
-    match j.kind {
+    let a = j.axis().vector() * x;
+    match j.kind() {
         JointType::Revolute => Motion { w: a, v: Vec3::zeros() },
         JointType::Prismatic => Motion { w: Vec3::zeros(), v: a },
     }
@@ -83,11 +83,11 @@ pub(crate) fn S_times<T: Real>(j: &Joint<T>, x: T) -> Motion<T> {
 #[inline]
 pub(crate) fn add_S<T: Real>(m: &Motion<T>, j: &Joint<T>, x: T) -> Motion<T> {
     let mut out = *m;
-    let half = match j.kind {
+    let half = match j.kind() {
         JointType::Revolute => &mut out.w,
         JointType::Prismatic => &mut out.v,
     };
-    match &j.axis {
+    match &j.axis() {
         Axis::X => half.x += x,
         Axis::Y => half.y += x,
         Axis::Z => half.z += x,
@@ -100,52 +100,54 @@ pub(crate) fn add_S<T: Real>(m: &Motion<T>, j: &Joint<T>, x: T) -> Motion<T> {
 /// body moving with `v` (RBDA eq. 2.31 with the zero half of `S` dropped).
 #[inline]
 pub(crate) fn cross_S<T: Real>(v: &Motion<T>, j: &Joint<T>, x: T) -> Motion<T> {
-    match j.kind {
+    match j.kind() {
         JointType::Revolute => {
-            Motion { w: cross_axis(&v.w, &j.axis) * x, v: cross_axis(&v.v, &j.axis) * x }
+            Motion { w: cross_axis(&v.w, j.axis()) * x, v: cross_axis(&v.v, j.axis()) * x }
         }
-        JointType::Prismatic => Motion { w: Vec3::zeros(), v: cross_axis(&v.w, &j.axis) * x },
+        JointType::Prismatic => Motion { w: Vec3::zeros(), v: cross_axis(&v.w, j.axis()) * x },
     }
 }
 
 /// `I S`: the momentum of body inertia `I` moving with joint `j` at unit rate.
 #[inline]
 pub(crate) fn I_S<T: Real>(I: &Inertia<T>, j: &Joint<T>) -> Force<T> {
-    match j.kind {
+    match j.kind() {
         // (I a, -h x a)
-        JointType::Revolute => Force { n: mul_axis(&I.I, &j.axis), f: -cross_axis(&I.h, &j.axis) },
+        JointType::Revolute => {
+            Force { n: mul_axis(&I.I, j.axis()), f: -cross_axis(&I.h, j.axis()) }
+        }
         // (h x a, m a)
-        JointType::Prismatic => Force { n: cross_axis(&I.h, &j.axis), f: j.axis.vector() * I.m },
+        JointType::Prismatic => Force { n: cross_axis(&I.h, j.axis()), f: j.axis().vector() * I.m },
     }
 }
 
 /// `S^T f`: the generalised force of joint `j` transmitted by spatial force `f`.
 #[inline]
 pub(crate) fn S_dot<T: Real>(j: &Joint<T>, f: &Force<T>) -> T {
-    match j.kind {
-        JointType::Revolute => dot_axis(&f.n, &j.axis),
-        JointType::Prismatic => dot_axis(&f.f, &j.axis),
+    match j.kind() {
+        JointType::Revolute => dot_axis(&f.n, j.axis()),
+        JointType::Prismatic => dot_axis(&f.f, j.axis()),
     }
 }
 
 /// `S^T u` for an angular-first 6-vector `u` (ABA: `D = S^T U`).
 #[inline]
 pub(crate) fn S_dot6<T: Real>(j: &Joint<T>, u: &Vector6<T>) -> T {
-    let o = match j.kind {
+    let o = match j.kind() {
         JointType::Revolute => 0,
         JointType::Prismatic => 3,
     };
-    dot_axis(&Vec3::new(u[o], u[o + 1], u[o + 2]), &j.axis)
+    dot_axis(&Vec3::new(u[o], u[o + 1], u[o + 2]), j.axis())
 }
 
 /// `A S` for an angular-first 6x6 `A`: a column of `A` for a coordinate axis (ABA's `U`).
 #[inline]
 pub(crate) fn mul_S6<T: Real>(A: &Matrix6<T>, j: &Joint<T>) -> Vector6<T> {
-    let o = match j.kind {
+    let o = match j.kind() {
         JointType::Revolute => 0,
         JointType::Prismatic => 3,
     };
-    match &j.axis {
+    match &j.axis() {
         Axis::X => A.column(o).into(),
         Axis::Y => A.column(o + 1).into(),
         Axis::Z => A.column(o + 2).into(),
@@ -158,7 +160,7 @@ pub(crate) fn mul_S6<T: Real>(A: &Matrix6<T>, j: &Joint<T>) -> Vector6<T> {
 /// walk's last step into the base).
 #[inline]
 pub(crate) fn S_dot_moved<T: Real>(j: &Joint<T>, X: &Transform<T>, f: &Force<T>) -> T {
-    match (j.kind, &j.axis) {
+    match (j.kind(), &j.axis()) {
         (JointType::Revolute, Axis::X) => moment_moved(X, f, 0, 1, 2),
         (JointType::Revolute, Axis::Y) => moment_moved(X, f, 1, 2, 0),
         (JointType::Revolute, Axis::Z) => moment_moved(X, f, 2, 0, 1),
@@ -188,14 +190,14 @@ fn moment_moved<T: Real>(X: &Transform<T>, f: &Force<T>, k: usize, k1: usize, k2
 #[inline]
 pub(crate) fn S_I_S_moved<T: Real>(j: &Joint<T>, X: &Transform<T>, I: &Inertia<T>) -> T {
     let (R, p) = (&X.rot, &X.trans);
-    let Ra = match &j.axis {
+    let Ra = match &j.axis() {
         Axis::X => Vec3::new(R[(0, 0)], R[(0, 1)], R[(0, 2)]),
         Axis::Y => Vec3::new(R[(1, 0)], R[(1, 1)], R[(1, 2)]),
         Axis::Z => Vec3::new(R[(2, 0)], R[(2, 1)], R[(2, 2)]),
         Axis::General(a) => R.tr_mul(a),
     };
-    let s = match j.kind {
-        JointType::Revolute => Motion { w: Ra, v: -R.tr_mul(&cross_axis(p, &j.axis)) },
+    let s = match j.kind() {
+        JointType::Revolute => Motion { w: Ra, v: -R.tr_mul(&cross_axis(p, j.axis())) },
         JointType::Prismatic => Motion { w: Vec3::zeros(), v: Ra },
     };
     I.kinetic_energy(&s) * T::c(2.0)

@@ -16,7 +16,7 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     q: &SVector<T, N>,
 ) {
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
         data.oX_i[i] = match model.parent(i) {
             Some(p) => data.oX_i[p] * data.X_p_i[i],
@@ -34,7 +34,7 @@ pub fn forward_kinematics_vel<T: Real, const N: usize>(
     qd: &SVector<T, N>,
 ) {
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
         match model.parent(i) {
             Some(p) => {
@@ -52,19 +52,19 @@ pub fn forward_kinematics_vel<T: Real, const N: usize>(
 
 /// `oX_ee` from `oX_i` of the end-effector body.
 pub(crate) fn update_ee<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
-    if let Some(oX_b) = data.oX_i.get(model.ee_parent) {
-        data.oX_ee = oX_b * &model.ee_placement;
+    if let Some(oX_b) = data.oX_i.get(model.ee_parent()) {
+        data.oX_ee = oX_b * model.ee_placement();
     }
 }
 
 /// The world-frame velocity `[linear; angular]` of the end-effector frame origin, from `v`
 /// after [`forward_kinematics_vel`].
 pub fn ee_velocity<T: Real, const N: usize>(model: &Model<T, N>, data: &Data<T, N>) -> Motion<T> {
-    match data.v.get(model.ee_parent) {
+    match data.v.get(model.ee_parent()) {
         Some(v_b) => {
-            let oR_b = data.oX_i[model.ee_parent].rot;
+            let oR_b = data.oX_i[model.ee_parent()].rot;
             let w = oR_b * v_b.w;
-            let r = data.oX_ee.trans - data.oX_i[model.ee_parent].trans;
+            let r = data.oX_ee.trans - data.oX_i[model.ee_parent()].trans;
             Motion { w, v: oR_b * v_b.v + w.cross(&r) }
         }
         None => Motion::zero(),

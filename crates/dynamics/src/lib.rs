@@ -54,4 +54,4 @@ pub use cholesky::{Cholesky, NotPositiveDefinite};
 pub use data::Data;
 pub use dynamics::Dynamics;
 pub use fpu_real::Real;
-pub use model::{Joint, JointSpec, Model, ModelError, ModelSpec};
+pub use model::{Joint, JointSpec, Model, ModelError, ModelParts, ModelSpec};

@@ -11,6 +11,9 @@ use fpu_real::Real;
 use nalgebra::SVector;
 use spatial_algebra::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
 
+mod parts;
+pub use parts::ModelParts;
+
 /// One joint as plain `f64` data (`const`-constructible).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointSpec {
@@ -83,39 +86,66 @@ pub enum ModelError {
 /// One validated joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Joint<T: Real> {
+    kind: JointType,
+    axis: Axis<T>,
+    parent: Option<usize>,
+    placement: Transform<T>,
+}
+
+impl<T: Real> Joint<T> {
+    /// A joint from its parts; checked when the model is assembled ([`Model::from_parts`]).
+    #[inline]
+    pub const fn new(
+        kind: JointType,
+        axis: Axis<T>,
+        parent: Option<usize>,
+        placement: Transform<T>,
+    ) -> Self {
+        Self { kind, axis, parent, placement }
+    }
+
     /// Revolute or prismatic.
-    pub kind: JointType,
-    /// Axis in the joint frame, coordinate axes singled out.
-    pub axis: Axis<T>,
-    /// Parent joint, `None` for the base.
-    pub parent: Option<usize>,
+    #[inline]
+    pub fn kind(&self) -> JointType {
+        self.kind
+    }
+
+    /// Unit axis in the joint frame, coordinate axes singled out.
+    #[inline]
+    pub fn axis(&self) -> &Axis<T> {
+        &self.axis
+    }
+
+    /// Parent joint, `None` for the base; in a [`Model`] always an earlier joint.
+    #[inline]
+    pub fn parent(&self) -> Option<usize> {
+        self.parent
+    }
+
     /// `X_parent_i` at `q_i = 0`.
-    pub placement: Transform<T>,
+    #[inline]
+    pub fn placement(&self) -> &Transform<T> {
+        &self.placement
+    }
 }
 
 /// The validated, immutable model of an `N`-joint chain.
+///
+/// Built by [`Model::new`] (from a [`ModelSpec`]) or, in `const` context for firmware,
+/// [`Model::from_parts`]; both refuse what is not a chain of physical bodies, so the
+/// algorithms rely on `parent(i) < i` and `ee_parent < N`. Read through the accessors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model<T: Real, const N: usize> {
-    /// Joints, parents first.
-    pub joints: [Joint<T>; N],
-    /// Spatial inertia of body i about joint frame i's origin, in that frame.
-    pub inertias: [Inertia<T>; N],
-    /// Viscous friction coefficients.
-    pub viscous: SVector<T, N>,
-    /// Lower position limits.
-    pub q_min: SVector<T, N>,
-    /// Upper position limits.
-    pub q_max: SVector<T, N>,
-    /// Velocity limits.
-    pub qd_max: SVector<T, N>,
-    /// Torque limits (magnitudes; 0: not driven, see [`crate::safe`]).
-    pub tau_max: SVector<T, N>,
-    /// Gravity in the world frame.
-    pub gravity: Vec3<T>,
-    /// Body carrying the end-effector frame.
-    pub ee_parent: usize,
-    /// `X_parent_ee`: the end-effector frame in its body's frame.
-    pub ee_placement: Transform<T>,
+    joints: [Joint<T>; N],
+    inertias: [Inertia<T>; N],
+    viscous: SVector<T, N>,
+    q_min: SVector<T, N>,
+    q_max: SVector<T, N>,
+    qd_max: SVector<T, N>,
+    tau_max: SVector<T, N>,
+    gravity: Vec3<T>,
+    ee_parent: usize,
+    ee_placement: Transform<T>,
 }
 
 fn mat3<T: Real>(r: &[[f64; 3]; 3]) -> Mat3<T> {
@@ -243,16 +273,100 @@ impl<T: Real, const N: usize> Model<T, N> {
         })
     }
 
-    /// The parent joint of joint `i`: always an earlier joint (`< i`), `None` for a base
-    /// joint or an `i` out of range. [`Model::new`] refuses any other parent; this one check
-    /// keeps the sweeps in bounds for a model assembled field by field, too.
+    /// The parent joint of joint `i`: an earlier joint (`< i`, guaranteed by construction),
+    /// `None` for a base joint or an `i` out of range. The filter restates the invariant
+    /// for the optimiser: with it, the sweeps' `data[p]` is provably in bounds and no panic
+    /// path is linked (the firmware links against `panic-never`).
     #[inline]
     pub fn parent(&self, i: usize) -> Option<usize> {
         self.joints.get(i).and_then(|j| j.parent).filter(|&p| p < i)
     }
 
-    /// The same model with the body inertias replaced (identification, perturbation).
+    /// Joints, parents first.
+    #[inline]
+    pub fn joints(&self) -> &[Joint<T>; N] {
+        &self.joints
+    }
+
+    /// Spatial inertia of body i about joint frame i's origin, in that frame.
+    #[inline]
+    pub fn inertias(&self) -> &[Inertia<T>; N] {
+        &self.inertias
+    }
+
+    /// Viscous friction coefficients (N m s / rad).
+    #[inline]
+    pub fn viscous(&self) -> &SVector<T, N> {
+        &self.viscous
+    }
+
+    /// Lower position limits.
+    #[inline]
+    pub fn q_min(&self) -> &SVector<T, N> {
+        &self.q_min
+    }
+
+    /// Upper position limits.
+    #[inline]
+    pub fn q_max(&self) -> &SVector<T, N> {
+        &self.q_max
+    }
+
+    /// Velocity limits (magnitudes).
+    #[inline]
+    pub fn qd_max(&self) -> &SVector<T, N> {
+        &self.qd_max
+    }
+
+    /// Torque limits (magnitudes; 0: not driven, see [`crate::safe`]).
+    #[inline]
+    pub fn tau_max(&self) -> &SVector<T, N> {
+        &self.tau_max
+    }
+
+    /// Gravity in the world frame (m/s^2).
+    #[inline]
+    pub fn gravity(&self) -> &Vec3<T> {
+        &self.gravity
+    }
+
+    /// Body carrying the end-effector frame (`< N`).
+    #[inline]
+    pub fn ee_parent(&self) -> usize {
+        self.ee_parent
+    }
+
+    /// `X_parent_ee`: the end-effector frame in its body's frame.
+    #[inline]
+    pub fn ee_placement(&self) -> &Transform<T> {
+        &self.ee_placement
+    }
+
+    /// The model's parts (to print a generated model, or to change one and re-validate it
+    /// with [`Model::from_parts`]).
+    pub fn parts(&self) -> ModelParts<T, N> {
+        ModelParts {
+            joints: self.joints,
+            inertias: self.inertias,
+            viscous: self.viscous,
+            q_min: self.q_min,
+            q_max: self.q_max,
+            qd_max: self.qd_max,
+            tau_max: self.tau_max,
+            gravity: self.gravity,
+            ee_parent: self.ee_parent,
+            ee_placement: self.ee_placement,
+        }
+    }
+
+    /// The same model with the body inertias replaced (identification, perturbation). Not
+    /// checked for physical consistency: an identified set may not be, on purpose.
     pub fn with_inertias(&self, inertias: [Inertia<T>; N]) -> Self {
         Self { inertias, ..*self }
+    }
+
+    /// The same model with other viscous friction coefficients (identification).
+    pub fn with_viscous(&self, viscous: SVector<T, N>) -> Self {
+        Self { viscous, ..*self }
     }
 }

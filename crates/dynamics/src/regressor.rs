@@ -93,7 +93,7 @@ pub fn regressor<T: Real, const N: usize>(
         let mut l = Some(j);
         // Parents are earlier joints: the walk to the base ends.
         while let Some(i) = l.filter(|&i| i < N) {
-            let ji = &model.joints[i];
+            let ji = &model.joints()[i];
             for (k, f) in F.iter_mut().enumerate() {
                 out.Y[i][j][k] = S_dot(ji, f);
                 *f = data.X_p_i[i].apply_force(f);

@@ -23,9 +23,9 @@ pub(crate) fn forward_pass<T: Real, const N: usize>(
     qd: &SVector<T, N>,
     qdd: Option<&SVector<T, N>>,
 ) {
-    let a_0 = Motion { w: Vec3::zeros(), v: -model.gravity };
+    let a_0 = Motion { w: Vec3::zeros(), v: -model.gravity() };
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let X = X_p_i(j, q[i]);
         let (v_p, a_p) = match model.parent(i) {
             Some(p) => (X.inv_apply_motion(&data.v[p]), X.inv_apply_motion(&data.a[p])),
@@ -36,7 +36,7 @@ pub(crate) fn forward_pass<T: Real, const N: usize>(
         if let Some(qdd) = qdd {
             a = add_S(&a, j, qdd[i]);
         }
-        let I = &model.inertias[i];
+        let I = &model.inertias()[i];
         data.f[i] = I.mul_motion(&a) + v.cross_force(&I.mul_motion(&v));
         data.X_p_i[i] = X;
         data.v[i] = v;
@@ -52,7 +52,7 @@ pub(crate) fn backward_pass<T: Real, const N: usize>(
     out: &mut SVector<T, N>,
 ) {
     for i in (0..N).rev() {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         out[i] = S_dot(j, &f[i]);
         if let Some(p) = model.parent(i) {
             let f_p = X_p_i[i].apply_force(&f[i]);
@@ -94,15 +94,15 @@ pub fn gravity<'a, T: Real, const N: usize>(
     q: &SVector<T, N>,
 ) -> &'a SVector<T, N> {
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         let X = X_p_i(j, q[i]);
         let a_p = match model.parent(i) {
             Some(p) => data.a[p].v,
-            None => -model.gravity,
+            None => -model.gravity(),
         };
         // a[i] = X_i_p (0, a_p): no angular part, so no translation term either.
         let a = X.rot.tr_mul(&a_p);
-        let I = &model.inertias[i];
+        let I = &model.inertias()[i];
         data.f[i] = Force { n: I.h.cross(&a), f: a * I.m };
         data.a[i] = Motion { w: Vec3::zeros(), v: a };
         data.X_p_i[i] = X;

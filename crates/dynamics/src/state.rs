@@ -27,9 +27,9 @@ pub fn compute_all<T: Real, const N: usize>(
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
 ) {
-    let a_0 = -model.gravity;
+    let a_0 = -model.gravity();
     for i in 0..N {
-        let j = &model.joints[i];
+        let j = &model.joints()[i];
         data.X_p_i[i] = X_p_i(j, q[i]);
         let X = &data.X_p_i[i];
         let (oX, v, a) = match model.parent(i) {
@@ -41,7 +41,7 @@ pub fn compute_all<T: Real, const N: usize>(
             // A base body moves with `S qd` alone, and `S qd x S qd = 0`.
             None => (*X, S_times(j, qd[i]), Motion { w: Vec3::zeros(), v: X.rot.tr_mul(&a_0) }),
         };
-        let I = &model.inertias[i];
+        let I = &model.inertias()[i];
         data.f[i] = I.mul_motion(&a) + v.cross_force(&I.mul_motion(&v));
         data.oX_i[i] = oX;
         data.v[i] = v;

@@ -374,7 +374,7 @@ fn inertial_parameter_order() {
     // SPEC eq. 44: [m, m c, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz, d], I about the joint
     // origin, I_xy the matrix entry. URDF's ixy is the matrix entry too.
     let m = Model::<f64, 7>::new(&panda_urdf().spec).unwrap();
-    let theta = params_from_inertia(&m.inertias[0], 0.003);
+    let theta = params_from_inertia(&m.inertias()[0], 0.003);
     let (mass, c) = (4.970684, [0.003875, 0.002081, -0.04762]);
     let want = [
         mass,

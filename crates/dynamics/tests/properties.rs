@@ -202,10 +202,10 @@ fn regressor_reproduces_rnea<const N: usize>(
     let m = Model::<f64, N>::new(spec).unwrap();
     let mut d = Data::new();
     let theta: [LinkParams<f64>; N] =
-        core::array::from_fn(|i| params_from_inertia(&m.inertias[i], m.viscous[i]));
+        core::array::from_fn(|i| params_from_inertia(&m.inertias()[i], m.viscous()[i]));
     let mut Y = Regressor::default();
     regressor(&m, &mut d, q, qd, qdd, &mut Y);
-    let want = *rnea::rnea(&m, &mut d, q, qd, qdd) + m.viscous.component_mul(qd);
+    let want = *rnea::rnea(&m, &mut d, q, qd, qdd) + m.viscous().component_mul(qd);
     let err = max_abs(&(Y.times(&theta) - want));
     assert!(err < 1e-10 * (1.0 + max_abs(&want)), "Y theta - tau = {err:e}");
 }
@@ -280,7 +280,7 @@ fn kinetic_energy_matches<const N: usize>(spec: &ModelSpec<N>, [q, qd, _]: &[SVe
     let mut d = Data::new();
     let M = *crba::crba(&m, &mut d, q);
     kinematics::forward_kinematics_vel(&m, &mut d, q, qd);
-    let bodies: f64 = (0..N).map(|i| m.inertias[i].kinetic_energy(&d.v[i])).sum();
+    let bodies: f64 = (0..N).map(|i| m.inertias()[i].kinetic_energy(&d.v[i])).sum();
     let joint = 0.5 * (qd.transpose() * M * qd)[0];
     assert!((bodies - joint).abs() < 1e-11 * (1.0 + joint), "{bodies} vs {joint}");
 }

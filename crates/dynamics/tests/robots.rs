@@ -38,7 +38,7 @@ fn world_axes(q: &SVector<f64, 7>) -> (Vec<Vector3<f64>>, Vector3<f64>) {
     let model = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
     let mut d = Data::new();
     kinematics::forward_kinematics(&model, &mut d, q);
-    let axes = (0..7).map(|i| d.oX_i[i].rot * model.joints[i].axis.vector()).collect();
+    let axes = (0..7).map(|i| d.oX_i[i].rot * model.joints()[i].axis().vector()).collect();
     (axes, d.oX_ee.trans)
 }
 

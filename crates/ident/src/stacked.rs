@@ -33,7 +33,7 @@ pub fn unflatten<const N: usize, const P: usize>(x: &[f64; P]) -> ChainParams<N>
 /// `theta` of every link of a model (inertias about the joint origins, viscous friction).
 pub fn model_params<T: Real, const N: usize>(model: &Model<T, N>) -> ChainParams<N> {
     let mut out = [[0.0; 11]; N];
-    for (o, (I, d)) in out.iter_mut().zip(model.inertias.iter().zip(model.viscous.iter())) {
+    for (o, (I, d)) in out.iter_mut().zip(model.inertias().iter().zip(model.viscous().iter())) {
         *o = params_from_inertia(I, *d).map(|x| x.f64());
     }
     out
@@ -45,12 +45,12 @@ pub fn with_params<T: Real, const N: usize>(
     model: &Model<T, N>,
     theta: &ChainParams<N>,
 ) -> Model<T, N> {
-    let mut inertias = model.inertias;
+    let mut inertias = *model.inertias();
     let mut viscous = SVector::<T, N>::zeros();
     for (j, th) in theta.iter().enumerate() {
         let (I, d) = inertia_from_params(&th.map(T::c));
         inertias[j] = I;
         viscous[j] = d;
     }
-    Model { viscous, ..model.with_inertias(inertias) }
+    model.with_inertias(inertias).with_viscous(viscous)
 }

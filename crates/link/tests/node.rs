@@ -20,7 +20,7 @@ fn config() -> NodeConfig<N> {
         servo: ServoConfig {
             dt: 0.002,
             velocity_cutoff_hz: 40.0,
-            tau_max: model.tau_max,
+            tau_max: *model.tau_max(),
             limit_margin: 0.2,
             max_missed: 5,
         },

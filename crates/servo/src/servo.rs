@@ -105,7 +105,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let mut data = Data::new();
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
-        let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min[i], m.q_max[i]));
+        let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min()[i], m.q_max()[i]));
         let m = model.crba(&mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
         Self {
@@ -246,7 +246,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             if !q.finite() {
                 return Err(FrameFault::NonFinite(i));
             }
-            if !(q >= m.q_min[i] - margin && q <= m.q_max[i] + margin) {
+            if !(q >= m.q_min()[i] - margin && q <= m.q_max()[i] + margin) {
                 return Err(FrameFault::OutOfRange(i));
             }
         }
@@ -489,8 +489,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let (limit, inside) = soft_limit_torque(
             q,
             qd,
-            &self.model.model().q_min,
-            &self.model.model().q_max,
+            self.model.model().q_min(),
+            self.model.model().q_max(),
             f.limit_zone,
             &f.limit_stiffness,
             &f.limit_damping,

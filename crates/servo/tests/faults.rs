@@ -77,7 +77,7 @@ impl Rig {
         let cfg = ServoConfig {
             dt: 0.002,
             velocity_cutoff_hz: 0.0,
-            tau_max: model.tau_max,
+            tau_max: *model.tau_max(),
             limit_margin: 0.2,
             max_missed: 3,
         };
@@ -219,7 +219,7 @@ fn an_indefinite_model_latches_pure_damping_then_torque_off() {
     r.bus.frame.q[1] += 0.002;
     r.tick();
     // The wrist link with a negative rotational inertia: M is not positive definite.
-    let mut inertias = r.servo.model().inertias;
+    let mut inertias = *r.servo.model().inertias();
     inertias[6] = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
     r.servo.set_model(r.servo.model().with_inertias(inertias));
     r.fresh();
@@ -246,7 +246,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     // spring adds k (w - d) = 0.03 k, k = (2 pi 5 Hz)^2 M_77.
     let m = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let mut q = Q0;
-    q[6] = m.q_min[6] + 0.02;
+    q[6] = m.q_min()[6] + 0.02;
     let mut plain = Rig::at(q);
     let mut f = *plain.servo.faults();
     f.limit_stiffness = SVector::zeros();
@@ -272,7 +272,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     let rep = r.tick();
     assert!(rep.flags.contains(Flags::SATURATED), "{:?}", rep.flags);
     for i in 0..7 {
-        assert!(r.drive.last()[i].abs() <= m.tau_max[i]);
+        assert!(r.drive.last()[i].abs() <= m.tau_max()[i]);
     }
     // The straight arm (elbow at 0): the position Jacobian loses rank; damped, flagged.
     let mut r = Rig::at([0.0; 7]);

@@ -75,7 +75,7 @@ fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7
     let cfg = ServoConfig {
         dt: 0.002,
         velocity_cutoff_hz: 0.0,
-        tau_max: model.tau_max,
+        tau_max: *model.tau_max(),
         limit_margin: 0.1,
         max_missed: 2,
     };
@@ -180,7 +180,7 @@ fn saturation_controller_and_actuator_faults() {
     let r = s.tick(&mut sen, &mut act, &far);
     assert!(r.saturated.iter().all(|&x| x), "{:?}", act.last);
     for i in 0..7 {
-        assert_eq!(act.last[i].abs(), s.model().tau_max[i]);
+        assert_eq!(act.last[i].abs(), s.model().tau_max()[i]);
     }
     s.law_mut().fail = true;
     sen.frame.sequence = 2;
@@ -204,7 +204,7 @@ fn task_controller_runs_in_the_loop() {
     let cfg = ServoConfig {
         dt: 0.002,
         velocity_cutoff_hz: 40.0,
-        tau_max: model.tau_max,
+        tau_max: *model.tau_max(),
         limit_margin: 0.1,
         max_missed: 2,
     };

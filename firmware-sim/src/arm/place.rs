@@ -24,7 +24,7 @@ pub fn plane<const N: usize>(model: &Model<f64, N>, q0: &SVector<f64, N>) -> Pla
     let mut d = Data::new();
     kinematics::forward_kinematics(model, &mut d, q0);
     let p0 = d.oX_ee.trans;
-    Plane::facing(p0, p0 - d.oX_i[0].trans, -model.gravity)
+    Plane::facing(p0, p0 - d.oX_i[0].trans, -model.gravity())
 }
 
 /// The shoulder: the second joint's origin (the first one's for a one-joint chain), world.
@@ -37,7 +37,7 @@ pub fn shoulder<const N: usize>(model: &Model<f64, N>, q: &SVector<f64, N>) -> V
 /// The range of joint `i` used for sampling: its limits, or `-pi..pi` where unlimited.
 pub fn range<const N: usize>(model: &Model<f64, N>, i: usize) -> (f64, f64) {
     let pi = core::f64::consts::PI;
-    (model.q_min[i].max(-pi), model.q_max[i].min(pi))
+    (model.q_min()[i].max(-pi), model.q_max()[i].min(pi))
 }
 
 /// Largest shoulder-to-hand distance over deterministic samples of the joint ranges (m).

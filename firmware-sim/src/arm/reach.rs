@@ -114,7 +114,7 @@ fn solve<const N: usize>(
         }
         *q += dq;
         for i in 0..N {
-            q[i] = q[i].clamp(model.q_min[i], model.q_max[i]);
+            q[i] = q[i].clamp(model.q_min()[i], model.q_max()[i]);
         }
     }
     res
@@ -142,9 +142,9 @@ pub fn check<const N: usize>(
         if !(residual_m < TOL_P && residual_o < TOL_O) {
             let at = |i: usize| {
                 let name = joint_names.get(i).cloned().unwrap_or_else(|| format!("{}", i + 1));
-                if q[i] <= model.q_min[i] {
+                if q[i] <= model.q_min()[i] {
                     Some((name, "lower"))
-                } else if q[i] >= model.q_max[i] {
+                } else if q[i] >= model.q_max()[i] {
                     Some((name, "upper"))
                 } else {
                     None

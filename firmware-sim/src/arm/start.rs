@@ -38,14 +38,14 @@ pub fn parse_deg<const N: usize>(
             return Err(format!("--start {text}: `{p}` is not finite"));
         }
         q[i] = deg.to_radians();
-        if q[i] < model.q_min[i] || q[i] > model.q_max[i] {
+        if q[i] < model.q_min()[i] || q[i] > model.q_max()[i] {
             let name = names.get(i).map_or("?", String::as_str);
             return Err(format!(
                 "--start {text}: joint {} (`{name}`) at {deg} deg is outside its limits {:.1} .. \
                  {:.1} deg",
                 i + 1,
-                model.q_min[i].to_degrees(),
-                model.q_max[i].to_degrees()
+                model.q_min()[i].to_degrees(),
+                model.q_max()[i].to_degrees()
             ));
         }
     }

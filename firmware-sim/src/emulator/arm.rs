@@ -67,10 +67,10 @@ impl<const N: usize> Arm<N> {
         let o_shoulder = data.oX_i.first().map_or_else(Vector3::zeros, |x| x.trans);
         let M = *crba::crba(&truth, &mut data, &q0);
         let stops = core::array::from_fn(|i| {
-            let k = truth.tau_max[i] / cfg.stop_penetration;
+            let k = truth.tau_max()[i] / cfg.stop_penetration;
             StopParams {
-                q_min: truth.q_min[i],
-                q_max: truth.q_max[i],
+                q_min: truth.q_min()[i],
+                q_max: truth.q_max()[i],
                 stiffness: k,
                 damping: 2.0 * cfg.stop_damping_ratio * (k * M[(i, i)]).sqrt(),
             }

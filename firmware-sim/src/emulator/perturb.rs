@@ -21,7 +21,7 @@ use spatial_algebra::{Inertia, Mat3, Vec3};
 /// its COM by up to `f` radii of gyration per axis (see the module docs).
 pub fn perturb<const N: usize>(truth: &Model<f64, N>, f: f64, seed: u64) -> Model<f64, N> {
     let mut rng = Rng::stream(seed, Stream::Model);
-    let mut inertias = truth.inertias;
+    let mut inertias = *truth.inertias();
     for body in inertias.iter_mut() {
         let a = rng.uniform_in(1.0 - f, 1.0 + f);
         let b = rng.uniform_in(1.0 - f, 1.0 + f);
@@ -37,10 +37,10 @@ pub fn perturb<const N: usize>(truth: &Model<f64, N>, f: f64, seed: u64) -> Mode
 
 /// The plant model with a point mass `kg` at the end-effector origin.
 pub fn with_payload<const N: usize>(truth: &Model<f64, N>, kg: f64) -> Model<f64, N> {
-    let mut inertias = truth.inertias;
+    let mut inertias = *truth.inertias();
     if kg > 0.0 {
-        if let Some(body) = inertias.get_mut(truth.ee_parent) {
-            *body += Inertia::from_com(kg, truth.ee_placement.trans, Mat3::zeros());
+        if let Some(body) = inertias.get_mut(truth.ee_parent()) {
+            *body += Inertia::from_com(kg, truth.ee_placement().trans, Mat3::zeros());
         }
     }
     truth.with_inertias(inertias)

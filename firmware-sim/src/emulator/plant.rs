@@ -198,9 +198,9 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
         let mut potential = 0.0;
         let model = self.model.model();
         for i in 0..N {
-            let I = &model.inertias[i];
+            let I = &model.inertias()[i];
             let c_world = self.data.oX_i[i].point(&I.com().unwrap_or_default());
-            potential -= I.m * model.gravity.dot(&c_world);
+            potential -= I.m * model.gravity().dot(&c_world);
         }
         kinetic + potential
     }

@@ -328,7 +328,7 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
                 let last = N - 1;
                 let mut c = *rig.servo.law().law.config();
                 let q_rest =
-                    if at == k0 { self.arm.truth.q_max[last] + 0.3 } else { self.arm.q0[last] };
+                    if at == k0 { self.arm.truth.q_max()[last] + 0.3 } else { self.arm.q0[last] };
                 if let Some(q) = c.null.q_rest.get_mut(last) {
                     *q = q_rest;
                 }
@@ -375,7 +375,7 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
         report: &TickReport<Status, N>,
     ) -> Result<Flow, String> {
         self.seen.insert(report.flags);
-        for (x, limit) in rig.actuators.command.iter().zip(self.arm.truth.tau_max.iter()) {
+        for (x, limit) in rig.actuators.command.iter().zip(self.arm.truth.tau_max().iter()) {
             self.non_finite |= !x.is_finite();
             self.peak_torque = self.peak_torque.max(x.abs());
             self.peak_ratio = self.peak_ratio.max(x.abs() / limit);
@@ -511,7 +511,7 @@ fn run_m<const N: usize, const M: usize>(
 /// The model with a negative rotational inertia in the last link: `M(q)` is not positive
 /// definite anywhere (its last diagonal entry is negative).
 pub fn indefinite<const N: usize>(model: &Model<f64, N>) -> Model<f64, N> {
-    let mut inertias = model.inertias;
+    let mut inertias = *model.inertias();
     if let Some(last) = inertias.last_mut() {
         *last = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
     }

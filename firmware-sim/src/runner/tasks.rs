@@ -67,5 +67,5 @@ pub fn task<const N: usize>(number: u8, cfg: &SimConfig<N>) -> Option<Task> {
 /// The task plane of `arm`: vertical, through the start hand position `p0`, its normal the
 /// horizontal direction from the shoulder (the first joint's origin) to `p0`.
 pub fn plane<const N: usize>(arm: &Arm<N>) -> Plane {
-    Plane::facing(arm.o_p0, arm.o_p0 - arm.o_shoulder, -arm.truth.gravity)
+    Plane::facing(arm.o_p0, arm.o_p0 - arm.o_shoulder, -arm.truth.gravity())
 }

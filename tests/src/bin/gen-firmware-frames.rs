@@ -7,7 +7,8 @@
 //!    ticks (figure-8 point, its velocity and acceleration, the start orientation) the
 //!    references.
 //! 2. The built-in arm, validated and converted here (`Model::<f32, 7>::new(&SARCOS_MASTER_ARM)`),
-//!    becomes a `static` of the image: the firmware needs no `f64` validation code.
+//!    becomes a `static` of the image, its `f32` parts checked again by `Model::from_parts` in
+//!    const evaluation: an invalid model fails to compile, and the firmware needs no `f64` code.
 //! 3. The host runs the same frames through the firmware's servo loop in `f32`: that model,
 //!    `Config::high` at the start posture,
 //!    every controller 1-8 at `M = 3` and `M = 6`, each in a fresh `ServoLoop` engaged on the
@@ -226,7 +227,7 @@ fn torques<const N: usize, const M: usize, D: Dynamics<f32, N>>(
     let config = ServoConfig {
         dt: rec.dt as f32,
         velocity_cutoff_hz: rec.cutoff_hz as f32,
-        tau_max: model.tau_max,
+        tau_max: *model.tau_max(),
         limit_margin: rec.limit_margin as f32,
         max_missed: rec.max_missed,
     };
@@ -276,48 +277,52 @@ fn inertia(i: &Inertia<f32>) -> String {
     format!("Inertia {{ m: {:?}, h: {}, I: {} }}", i.m, vec3(&i.h), mat3(&i.I))
 }
 
-/// `model` as a Rust expression.
-fn model_literal<const N: usize>(model: &Model<f32, N>) -> String {
-    let mut s = String::from("Model {\n    joints: [\n");
-    for j in &model.joints {
-        let axis = match j.axis {
+/// `model` as a Rust expression: its parts, validated by `Model::from_parts` in const
+/// evaluation, so an invalid model fails to compile the firmware.
+fn model_expr<const N: usize>(model: &Model<f32, N>) -> String {
+    let mut s = String::from("match Model::<f32, N>::from_parts(ModelParts {\n    joints: [\n");
+    for j in model.joints() {
+        let axis = match j.axis() {
             Axis::X => "Axis::X".to_string(),
             Axis::Y => "Axis::Y".to_string(),
             Axis::Z => "Axis::Z".to_string(),
-            Axis::General(v) => format!("Axis::General({})", vec3(&v)),
+            Axis::General(v) => format!("Axis::General({})", vec3(v)),
         };
         let _ = writeln!(
             s,
-            "        Joint {{\n            kind: JointType::{:?},\n            axis: {axis},\n            \
-             parent: {:?},\n            placement: {},\n        }},",
-            j.kind,
-            j.parent,
-            transform(&j.placement)
+            "        Joint::new(\n            JointType::{:?},\n            {axis},\n            \
+             {:?},\n            {},\n        ),",
+            j.kind(),
+            j.parent(),
+            transform(j.placement())
         );
     }
     s.push_str("    ],\n    inertias: [\n");
-    for i in &model.inertias {
+    for i in model.inertias() {
         let _ = writeln!(s, "        {},", inertia(i));
     }
     s.push_str("    ],\n");
     for (name, v) in [
-        ("viscous", &model.viscous),
-        ("q_min", &model.q_min),
-        ("q_max", &model.q_max),
-        ("qd_max", &model.qd_max),
-        ("tau_max", &model.tau_max),
+        ("viscous", model.viscous()),
+        ("q_min", model.q_min()),
+        ("q_max", model.q_max()),
+        ("qd_max", model.qd_max()),
+        ("tau_max", model.tau_max()),
     ] {
         let _ = writeln!(s, "    {name}: {},", svec(v));
     }
-    let _ = writeln!(s, "    gravity: {},", vec3(&model.gravity));
-    let _ = writeln!(s, "    ee_parent: {},", model.ee_parent);
-    let _ = writeln!(s, "    ee_placement: {},", transform(&model.ee_placement));
-    s.push('}');
+    let _ = writeln!(s, "    gravity: {},", vec3(model.gravity()));
+    let _ = writeln!(s, "    ee_parent: {},", model.ee_parent());
+    let _ = writeln!(s, "    ee_placement: {},", transform(model.ee_placement()));
+    s.push_str(
+        "}) {\n    Ok(m) => m,\n    Err(_) => panic!(\"the generated model is invalid\"),\n}",
+    );
     s
 }
 
 /// The imports of `frames.rs`.
-const USES: &str = "use nalgebra::{ArrayStorage, Matrix};\nuse rbd_dynamics::{Joint, Model};\n\
+const USES: &str =
+    "use nalgebra::{ArrayStorage, Matrix};\nuse rbd_dynamics::{Joint, Model, ModelParts};\n\
                     use spatial_algebra::{Axis, Inertia, JointType, Transform};";
 
 /// The text of `frames.rs` for a recording on `src`.
@@ -360,10 +365,11 @@ pub const Q_REST: [f32; N] = {};",
     let model = Model::<f32, N>::new(&src.spec).map_err(|e| format!("{e:?}"))?;
     let _ = writeln!(
         w,
-        "\n/// The arm (`{}`), validated and converted to `f32` on the host.",
+        "\n/// The arm (`{}`), converted to `f32` on the host and validated again at compile\n\
+         /// time (`Model::from_parts` in const evaluation).",
         src.name
     );
-    let _ = writeln!(w, "pub static MODEL: Model<f32, N> = {};", model_literal(&model));
+    let _ = writeln!(w, "pub static MODEL: Model<f32, N> = {};", model_expr(&model));
     let _ = writeln!(w, "\n/// Measured joint positions (rad), one sensor frame per tick.");
     let _ = writeln!(w, "pub static Q: [[f32; N]; FRAMES] = [");
     for q in &rec.q {

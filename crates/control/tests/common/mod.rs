@@ -31,11 +31,13 @@ pub fn sarcos_limited() -> Model<f64, 7> {
     Model::new(&SARCOS_MASTER_ARM).unwrap()
 }
 
-/// The built-in arm without torque limits (identities must not be clipped).
+/// The built-in arm with torque limits no command reaches (identities must not be clipped).
 pub fn sarcos() -> Model<f64, 7> {
-    let mut m = sarcos_limited();
-    m.tau_max = SVector::repeat(f64::INFINITY);
-    m
+    let mut spec = SARCOS_MASTER_ARM;
+    for j in spec.joints.iter_mut() {
+        j.tau_max = f64::MAX;
+    }
+    Model::new(&spec).unwrap()
 }
 
 /// Start posture: upper arm 0.6 rad forward and 0.3 rad out, elbow bent 1.6 rad, wrist

@@ -169,7 +169,7 @@ pub fn samples(count: usize, seed: u64) -> Vec<Sample> {
             let qdd = rng.vector(5.0);
             let mut Y = Regressor::default();
             regressor(&model, &mut data, &q, &qd, &qdd, &mut Y);
-            let tau = rnea(&model, &mut data, &q, &qd, &qdd) + model.viscous.component_mul(&qd);
+            let tau = rnea(&model, &mut data, &q, &qd, &qdd) + model.viscous().component_mul(&qd);
             Sample { q, Y, tau }
         })
         .collect()
@@ -187,14 +187,14 @@ pub fn fourier_samples(count: usize, seed: u64) -> Vec<Sample> {
         b: core::array::from_fn(|_| core::array::from_fn(|_| rng.range(-1.0, 1.0))),
     };
     let qdd_max = SVector::repeat(10.0);
-    f.scale_into(&model.q_min, &model.q_max, &model.qd_max, &qdd_max, 0.05);
+    f.scale_into(model.q_min(), model.q_max(), model.qd_max(), &qdd_max, 0.05);
     let mut data = Data::<f64, N>::default();
     (0..count)
         .map(|k| {
             let (q, qd, qdd) = f.eval(10.0 * k as f64 / count as f64);
             let mut Y = Regressor::default();
             regressor(&model, &mut data, &q, &qd, &qdd, &mut Y);
-            let tau = rnea(&model, &mut data, &q, &qd, &qdd) + model.viscous.component_mul(&qd);
+            let tau = rnea(&model, &mut data, &q, &qd, &qdd) + model.viscous().component_mul(&qd);
             Sample { q, Y, tau }
         })
         .collect()

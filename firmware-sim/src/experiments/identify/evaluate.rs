@@ -80,7 +80,7 @@ pub fn postures<const N: usize>(
 ) -> Vec<SVector<f64, N>> {
     let mut rng = Rng::new(seed ^ 0x4D5F_5045_4F53);
     (0..count)
-        .map(|_| SVector::from_fn(|i, _| rng.uniform_in(model.q_min[i], model.q_max[i])))
+        .map(|_| SVector::from_fn(|i, _| rng.uniform_in(model.q_min()[i], model.q_max()[i])))
         .collect()
 }
 

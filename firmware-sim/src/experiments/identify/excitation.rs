@@ -74,11 +74,11 @@ pub fn trajectory<const N: usize>(
     };
     let (a, b) = (coeff(), coeff());
     let omega = 2.0 * core::f64::consts::PI / spec.period;
-    let q0 = (model.q_min + model.q_max) * 0.5;
+    let q0 = (model.q_min() + model.q_max()) * 0.5;
     let mut f = Fourier { omega, q0, a, b };
-    let qd_max = model.qd_max * spec.velocity_fraction;
+    let qd_max = model.qd_max() * spec.velocity_fraction;
     let qdd_max = SVector::repeat(spec.acceleration_max);
-    f.scale_into(&model.q_min, &model.q_max, &qd_max, &qdd_max, spec.margin);
+    f.scale_into(model.q_min(), model.q_max(), &qd_max, &qdd_max, spec.margin);
     f
 }
 
@@ -142,7 +142,8 @@ impl<const N: usize> ControlLaw<f64, N> for JointPd {
         _dt: f64,
     ) -> (SVector<f64, N>, ()) {
         let M = *crba::crba(model, data, &r.q);
-        let ff = *rnea::rnea(model, data, &r.q, &r.qd, &r.qdd) + model.viscous.component_mul(&r.qd);
+        let ff =
+            *rnea::rnea(model, data, &r.q, &r.qd, &r.qdd) + model.viscous().component_mul(&r.qd);
         let a = (r.q - q) * (self.wn * self.wn) + (r.qd - qd) * (2.0 * self.zeta * self.wn);
         (ff + M * a, ())
     }
@@ -263,7 +264,7 @@ pub fn record<const N: usize>(
     let total = start + ticks_of(spec.period * f64::from(spec.periods));
     let dt = cfg.servo_dt();
     let rec = Recording { dt, start, ..Recording::default() };
-    let limits = (&arm.truth.q_min, &arm.truth.q_max);
+    let limits = (arm.truth.q_min(), arm.truth.q_max());
     let mut hook = Excite { f, ramp: spec.ramp, dt, limits, rec };
     rig.run(total as u64, &mut hook)?;
     Ok(hook.rec)

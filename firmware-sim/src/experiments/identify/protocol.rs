@@ -119,10 +119,11 @@ pub fn nominal_model<const N: usize>(
     fraction: f64,
     seed: u64,
 ) -> Model<f64, N> {
-    let mut m = perturb(truth, fraction, seed);
+    let m = perturb(truth, fraction, seed);
     let mut rng = Rng::stream(seed ^ 0x5649_5343, Stream::Model);
-    for d in m.viscous.iter_mut() {
+    let mut viscous = *m.viscous();
+    for d in viscous.iter_mut() {
         *d *= rng.uniform_in(1.0 - fraction, 1.0 + fraction);
     }
-    m
+    m.with_viscous(viscous)
 }
