@@ -6,7 +6,7 @@
 //! the host's `ServoLoop<f32, N, TaskController<f32, N, M>>` on these frames.
 #![allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
 use nalgebra::{ArrayStorage, Matrix};
-use rbd_dynamics::{Joint, Model};
+use rbd_dynamics::{Joint, Model, ModelParts};
 use spatial_algebra::{Axis, Inertia, JointType, Transform};
 
 /// Joints of the arm.
@@ -24,51 +24,52 @@ pub const MAX_MISSED: u32 = 5;
 /// Null-space rest posture = start posture (rad).
 pub const Q_REST: [f32; N] = [0.5235988, 0.17453292, 0.0, 1.5707964, 0.0, 0.0, 0.0];
 
-/// The arm (`SARCOS_MASTER_ARM`), validated and converted to `f32` on the host.
-pub static MODEL: Model<f32, N> = Model {
+/// The arm (`SARCOS_MASTER_ARM`), converted to `f32` on the host and validated again at compile
+/// time (`Model::from_parts` in const evaluation).
+pub static MODEL: Model<f32, N> = match Model::<f32, N>::from_parts(ModelParts {
     joints: [
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::Y,
-            parent: None,
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::X,
-            parent: Some(0),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::Z,
-            parent: Some(1),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::Y,
-            parent: Some(2),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -0.2817]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::Z,
-            parent: Some(3),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::X,
-            parent: Some(4),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -0.2689]])) },
-        },
-        Joint {
-            kind: JointType::Revolute,
-            axis: Axis::Y,
-            parent: Some(5),
-            placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
-        },
+        Joint::new(
+            JointType::Revolute,
+            Axis::Y,
+            None,
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::X,
+            Some(0),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::Z,
+            Some(1),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::Y,
+            Some(2),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -0.2817]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::Z,
+            Some(3),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::X,
+            Some(4),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -0.2689]])) },
+        ),
+        Joint::new(
+            JointType::Revolute,
+            Axis::Y,
+            Some(5),
+            Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])) },
+        ),
     ],
     inertias: [
         Inertia { m: 2.5, h: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, 0.0]])), I: Matrix::from_array_storage(ArrayStorage([[0.00625, 0.0, 0.0], [0.0, 0.00625, 0.0], [0.0, 0.0, 0.00625]])) },
@@ -87,6 +88,9 @@ pub static MODEL: Model<f32, N> = Model {
     gravity: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -9.81]])),
     ee_parent: 6,
     ee_placement: Transform { rot: Matrix::from_array_storage(ArrayStorage([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])), trans: Matrix::from_array_storage(ArrayStorage([[0.0, 0.0, -0.0862]])) },
+}) {
+    Ok(m) => m,
+    Err(_) => panic!("the generated model is invalid"),
 };
 
 /// Measured joint positions (rad), one sensor frame per tick.

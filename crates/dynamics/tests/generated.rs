@@ -89,7 +89,7 @@ fn compare<G: Dynamics<f64, 7> + From<Model<f64, 7>>>(label: &str, spec: &ModelS
     let mut rng = Rng(seed);
     let mut worst: Vec<(&str, f64)> = Vec::new();
     for _ in 0..STATES {
-        let q = SVector::from_fn(|i, _| rng.uniform(model.q_min[i], model.q_max[i]));
+        let q = SVector::from_fn(|i, _| rng.uniform(model.q_min()[i], model.q_max()[i]));
         let qd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
         let qdd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
         let tau = SVector::from_fn(|_, _| rng.uniform(-50.0, 50.0));

@@ -43,14 +43,14 @@ impl GenRobot {
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let joints = (0..N)
             .map(|i| {
-                let (j, I) = (&m.joints[i], &m.inertias[i]);
+                let (j, I) = (&m.joints()[i], &m.inertias()[i]);
                 GenJoint {
                     name: names.get(i).cloned().unwrap_or_default(),
-                    kind: j.kind,
-                    axis: v3(&j.axis.vector()),
+                    kind: j.kind(),
+                    axis: v3(&j.axis().vector()),
                     parent: m.parent(i),
-                    rot: r3(&j.placement.rot),
-                    trans: v3(&j.placement.trans),
+                    rot: r3(&j.placement().rot),
+                    trans: v3(&j.placement().trans),
                     mass: I.m,
                     h: v3(&I.h),
                     I: r3(&I.I),
@@ -59,10 +59,10 @@ impl GenRobot {
             .collect();
         GenRobot {
             joints,
-            gravity: v3(&m.gravity),
-            ee_parent: m.ee_parent,
-            ee_rot: r3(&m.ee_placement.rot),
-            ee_trans: v3(&m.ee_placement.trans),
+            gravity: v3(m.gravity()),
+            ee_parent: m.ee_parent(),
+            ee_rot: r3(&m.ee_placement().rot),
+            ee_trans: v3(&m.ee_placement().trans),
         }
     }
 
