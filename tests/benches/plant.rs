@@ -103,11 +103,11 @@ fn bench<D: Dynamics<f64, N> + Clone>(timer: &Timer, robot: &str, gen: &str, sta
 /// Whether two models have the same joints, inertias, gravity and end-effector frame (what
 /// generated code has compiled in; limits and friction may differ).
 fn same_rigid_body(a: &Model<f64, N>, b: &Model<f64, N>) -> bool {
-    a.joints == b.joints
-        && a.inertias == b.inertias
-        && a.gravity == b.gravity
-        && a.ee_parent == b.ee_parent
-        && a.ee_placement == b.ee_placement
+    a.joints() == b.joints()
+        && a.inertias() == b.inertias()
+        && a.gravity() == b.gravity()
+        && a.ee_parent() == b.ee_parent()
+        && a.ee_placement() == b.ee_placement()
 }
 
 fn main() {
