@@ -1,9 +1,12 @@
 //! The immutable robot model (Pinocchio's `Model`): joints, placements, inertias, limits.
 //!
-//! A model is built once from a [`ModelSpec`] (plain `f64` arrays, `const`-constructible, so
-//! firmware can embed one in flash) and validated; the algorithms then only read it. Bodies
-//! are numbered like their joints, parents before children (`parent[i] < i`), so every
-//! recursion is a forward or backward sweep over `0..N`.
+//! A model is built once and validated: from a [`ModelSpec`] (plain `f64` arrays,
+//! `const`-constructible) by [`Model::new`], or from parts already converted to `f32`/`f64`
+//! by [`Model::from_parts`], a `const fn`, so that a model generated into firmware is checked
+//! at compile time. Its fields are private: nothing builds a model around the checks, and the
+//! algorithms only read it through the accessors. Bodies are numbered like their joints,
+//! parents before children (`parent(i) < i`), so every recursion is a forward or backward
+//! sweep over `0..N`.
 //!
 //! Frames: joint i's frame is body i's frame. `placement` is `X_parent_i` at `q_i = 0`, and
 //! `X_parent_i(q) = placement * X_J(q_i)` (the same convention as Pinocchio and URDF).
