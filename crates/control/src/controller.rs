@@ -279,7 +279,6 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         dt: T,
     ) -> Option<LawOutput<T, N, M>> {
         let (q, qd) = (&input.q, &input.qd);
-        let model = dynamics.model();
         dynamics.compute_all(data, q, qd);
         let kind = ControllerKind::from_number(C).unwrap_or(self.kind);
         let ws = &mut self.ws;
@@ -322,12 +321,11 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         let y = reference - top_rows::<T, 6, M, 1>(&data.ee_bias);
         let ws = &self.ws;
         let damped = if kind.inverts_mass() { ws.W.B.is_damped() } else { ws.A.is_damped() };
-        let mut x =
-            LawInput { cfg, model, data, J: &ws.J, A: &ws.A, mass: &ws.mass, W: &ws.W, q, qd, dt };
+        let mut x = LawInput { cfg, data, J: &ws.J, A: &ws.A, mass: &ws.mass, W: &ws.W, q, qd, dt };
         let tau = match kind {
-            K::C1 => c1(&mut x, &reference, &mut self.vel),
+            K::C1 => c1(&mut x, &reference, &mut self.vel, dynamics),
             K::C2 => c2(&x, &reference, &mut self.vel),
-            K::C3 => c3(&x, &y, &mut self.hhs),
+            K::C3 => c3(&mut x, &y, &mut self.hhs, dynamics),
             K::C4 => c4(&x, &y),
             K::C5 => c5(&x, &y),
             K::C6 => c6(&x, &y),

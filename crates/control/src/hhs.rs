@@ -33,7 +33,7 @@ use crate::pinv::pinv_mul;
 use crate::task::top_rows;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::jacobian_dot::ee_jacobian_dot;
+use rbd_dynamics::Dynamics;
 
 /// The state of controller 3 (used with numerical derivatives only; empty without them).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,9 +62,10 @@ impl<T: Real, const N: usize, const M: usize> HhsState<T, N, M> {
 /// Controller 3.
 #[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
 pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
-    x: &LawInput<T, N, M>,
+    x: &mut LawInput<T, N, M>,
     y: &SVector<T, M>,
     s: &mut HhsState<T, N, M>,
+    dynamics: &impl Dynamics<T, N>,
 ) -> SVector<T, N> {
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     let ns = &cfg.null;
@@ -73,7 +74,7 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
     let e_N = project(J, A, &r);
     let (Jdot, dJpinv_u) = match cfg.hhs_derivatives {
         Derivatives::Analytic => {
-            let Jdot: SMatrix<T, M, N> = top_rows(&ee_jacobian_dot(x.model, x.data));
+            let Jdot: SMatrix<T, M, N> = top_rows(&dynamics.jacobian_dot(x.data, q, qd));
             let a = A.solve(&u);
             let Jdot_T_a = Jdot.tr_mul(&a);
             let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;

@@ -2,26 +2,24 @@
 //! laws of SPEC sec. 3.
 //!
 //! [`LawInput`] is built once per tick by [`crate::TaskController::tick`] after the model
-//! output has been checked: the configuration, the model and its workspace (`M`, `C + g`,
+//! output has been checked: the configuration, the model's workspace (`M`, `C + g`,
 //! poses, `J`, `Jdot qd` at the measured state), the task rows of `J` (M x N), the damped
 //! factor of `J J^T`, the factor of `M` and, for controllers 6-8, `M^-1 J^T` with the
 //! factor of `J M^-1 J^T`, the measured `q, qd` (N) and the period `dt`. A law reads it
 //! with the task reference (`xd_r` for 1-2, `y = xdd_r - Jdot qd` for 3-8, M rows, world
-//! frame) and its own state, and returns joint torques (N); the tick wraps them into a
-//! [`LawOutput`].
+//! frame) and its own state (controllers 1 and 3 also the model's dynamics, for `RNEA` at
+//! `q_r` and `Jdot`), and returns joint torques (N); the tick wraps them into a [`LawOutput`].
 use crate::config::Config;
 use crate::pinv::{DampedCholesky, WeightedInverse};
 use crate::task::TaskError;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Cholesky, Data, Model};
+use rbd_dynamics::{Cholesky, Data};
 
 /// The per-tick inputs every law reads (module docs).
 pub(crate) struct LawInput<'a, T: Real, const N: usize, const M: usize> {
     /// Gains and options.
     pub cfg: &'a Config<T, N>,
-    /// The controller's model.
-    pub model: &'a Model<T, N>,
     /// Its workspace at the measured state; controller 1 overwrites it with the dynamics
     /// at `q_r`.
     pub data: &'a mut Data<T, N>,

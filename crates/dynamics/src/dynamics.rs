@@ -7,7 +7,7 @@
 //! is unspecified (the generic algorithms leave their intermediates, generated code writes
 //! only the outputs). The generated functions compute the same quantities as the generic
 //! ones, to rounding (tests: 1e-12 relative in `f64`).
-use crate::{jacobian, kinematics, state, Data, Model};
+use crate::{jacobian, jacobian_dot, kinematics, state, Data, Model};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector, Vector6};
 
@@ -64,6 +64,21 @@ pub trait Dynamics<T: Real, const N: usize> {
         crate::rnea::rnea(self.model(), data, q, qd, qdd)
     }
 
+    /// The end-effector's `Jdot` (6 x N, the layout of `J`) at `(q, qd)`, with `data` after
+    /// [`Dynamics::compute_all`] at the same state. The default refreshes the body poses and
+    /// velocities the generic `Jdot` reads (generated code leaves them unset) with the generic
+    /// kinematics first; [`Model`], whose `compute_all` leaves them, reads them directly.
+    #[inline(always)]
+    fn jacobian_dot(
+        &self,
+        data: &mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> SMatrix<T, 6, N> {
+        kinematics::forward_kinematics_vel(self.model(), data, q, qd);
+        jacobian_dot::ee_jacobian_dot(self.model(), data)
+    }
+
     /// `C + g` (`nle`).
     #[inline(always)]
     fn nle<'a>(
@@ -105,5 +120,15 @@ impl<T: Real, const N: usize> Dynamics<T, N> for Model<T, N> {
     #[inline(always)]
     fn model(&self) -> &Model<T, N> {
         self
+    }
+
+    #[inline(always)]
+    fn jacobian_dot(
+        &self,
+        data: &mut Data<T, N>,
+        _q: &SVector<T, N>,
+        _qd: &SVector<T, N>,
+    ) -> SMatrix<T, 6, N> {
+        jacobian_dot::ee_jacobian_dot(self, data)
     }
 }

@@ -41,7 +41,7 @@ use taskspace_sim::runner::run::{run, Record, RunSpec};
 use taskspace_sim::runner::tasks::{plane, task};
 
 /// Frames in the image.
-const FRAMES: usize = 12;
+const FRAMES: usize = 8;
 /// First recorded tick: 1 s settling + 2 s into the 4 s-period figure 8 (its ramp cycle, the
 /// arm well in motion) at 500 Hz.
 const FIRST_TICK: usize = 1500;
@@ -519,10 +519,19 @@ mod tests {
         let t4 = generic_host(&rec, &model, ControllerKind::C4, 6).unwrap();
         let t5 = generic_host(&rec, &model, ControllerKind::C5, 6).unwrap();
         assert_ne!(t4, t5);
-        // The generated code agrees with the generic algorithms to rounding.
-        let g5 = sarcos_host(&rec, &model, ControllerKind::C5, 6).unwrap();
-        for (a, b) in g5.iter().flatten().zip(t5.iter().flatten()) {
-            assert!((a - b).abs() <= 1e-3 * (1.0 + b.abs()), "{a} vs {b}");
+        // Every controller through the generated code agrees with the generic algorithms to
+        // `f32` rounding (a law reading what the generated code leaves unset would not).
+        for kind in ControllerKind::ALL {
+            for m in [3, 6] {
+                let g = sarcos_host(&rec, &model, kind, m).unwrap();
+                let t = generic_host(&rec, &model, kind, m).unwrap();
+                for (a, b) in g.iter().flatten().zip(t.iter().flatten()) {
+                    assert!(
+                        (a - b).abs() <= 1e-4 * (1.0 + b.abs()),
+                        "{kind:?} m = {m}: {a} vs {b}"
+                    );
+                }
+            }
         }
         let text = generate(&src, &rec).unwrap();
         let committed = std::fs::read_to_string(target()).unwrap();
