@@ -142,7 +142,7 @@ fn six_dof_arm_identify() {
     assert!(name.contains("testarm6 identified: virtual, seed 1, key "), "{name}");
     // The quick protocol's key is not the standard one the experiments use: `--model
     // identified` identifies on the standard protocol first and replaces the files.
-    let text = ok(&[
+    let sim = [
         "sim",
         "--robot",
         &arm,
@@ -159,28 +159,12 @@ fn six_dof_arm_identify() {
         "--no-plots",
         "--out",
         &out,
-    ]);
+    ];
+    let text = ok(&sim);
     assert!(text.contains("no identified models with key "), "{text}");
     assert!(text.contains("model identified:virtual"), "{text}");
     assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
-    let again = ok(&[
-        "sim",
-        "--robot",
-        &arm,
-        "--ee",
-        "tool",
-        "--controller",
-        "5",
-        "--task",
-        "1",
-        "--model",
-        "identified",
-        "--max-time",
-        "2",
-        "--no-plots",
-        "--out",
-        &out,
-    ]);
+    let again = ok(&sim);
     assert!(!again.contains("no identified models"), "the cache was not used: {again}");
 }
 
