@@ -118,15 +118,24 @@ pub fn exact(tau: &[f32; N], host: &[f32; N]) -> bool {
     tau.iter().zip(host).all(|(t, h)| t.to_bits() == h.to_bits())
 }
 
+/// What a tick reads and writes besides the loop: one argument, so that setting up the call
+/// inside the measured window costs as few instructions as possible.
+pub struct Bench {
+    /// The reference of the tick.
+    pub desired: Desired<f32>,
+    /// The sensor bus.
+    pub sensors: Replay,
+    /// The actuator bus.
+    pub act: Capture,
+}
+
 /// One servo tick, kept out of line so that its stack frame is measured.
 #[inline(never)]
 fn tick<L: ControlLaw<f32, N, Arm, Reference = Desired<f32>>>(
     servo: &mut ServoLoop<f32, N, L, Arm>,
-    sensors: &mut Replay,
-    act: &mut Capture,
-    desired: &Desired<f32>,
+    bench: &mut Bench,
 ) -> TickReport<L::Status, N> {
-    servo.tick(sensors, act, desired)
+    servo.tick(&mut bench.sensors, &mut bench.act, &bench.desired)
 }
 
 /// Runs controller `kind` at task dimension `M`, as the law `wrap` makes of it, over every
@@ -158,15 +167,20 @@ where
         max_missed: frames::MAX_MISSED,
     };
     let servo = slot.write(ServoLoop::new(arm, wrap(law), config));
-    let (mut sensors, mut act) = (Replay { next: 0 }, Capture([0.0; N]));
+    let mut bench = Bench {
+        sensors: Replay { next: 0 },
+        act: Capture([0.0; N]),
+        desired: Desired::hold(Vector3::zeros(), Quat::identity()),
+    };
     let mut worst = 0.0_f32;
     res.healthy = true;
     let sp = stack::paint_below_sp();
     for (d, expected) in frames::DESIRED.iter().zip(host) {
-        let d = desired(d);
+        bench.desired = desired(d);
         probe::probe_start();
-        let report = tick(servo, &mut sensors, &mut act, &d);
+        let report = tick(servo, &mut bench);
         probe::probe_stop();
+        let act = &bench.act;
         let status: Status = report.law.unwrap_or(Status::MODEL_FAULT);
         res.status |= status.bits();
         res.healthy &= !status.is_safe_torque();

@@ -198,6 +198,18 @@ fn coupling<T: Real, const N: usize>(M: &SMatrix<T, N, N>, d: &SVector<T, N>) ->
     Some(lambda)
 }
 
+/// `M(q)` for setup code: [`Dynamics::compute_all`] at `qd = 0`, whose `M` is
+/// [`Dynamics::crba`]'s bit for bit (tested for the built-in robots), so that firmware links
+/// no CRBA besides the tick's `compute_all` (2.9 KB of flash on a Cortex-M4F).
+pub fn mass_matrix<'a, T: Real, const N: usize>(
+    model: &impl Dynamics<T, N>,
+    data: &'a mut Data<T, N>,
+    q: &SVector<T, N>,
+) -> &'a SMatrix<T, N, N> {
+    model.compute_all(data, q, &SVector::zeros());
+    &data.M
+}
+
 /// `m_i = M_ii(q_rest)` of `model`, floored at `1e-3 max_j M_jj` (and `1` if `M` is
 /// unusable there): the joint-inertia diagonal `D` that scales every joint-space gain.
 pub fn joint_inertia<T: Real, const N: usize>(
@@ -205,7 +217,7 @@ pub fn joint_inertia<T: Real, const N: usize>(
     q_rest: &SVector<T, N>,
 ) -> SVector<T, N> {
     let mut data = Data::new();
-    inertia_diagonal(model.crba(&mut data, q_rest))
+    inertia_diagonal(mass_matrix(model, &mut data, q_rest))
 }
 
 /// The floored diagonal of [`joint_inertia`] from `M`.
@@ -233,7 +245,7 @@ impl<T: Real, const N: usize> JointGains<T, N> {
     /// coupling exceeds [`JOINT_COUPLING_MAX`].
     pub fn from_model(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
         let mut data = Data::new();
-        let M = model.crba(&mut data, q_rest);
+        let M = mass_matrix(model, &mut data, q_rest);
         let mut m = inertia_diagonal(M);
         let limit = T::c(JOINT_COUPLING_MAX);
         if let Some(lambda) = coupling(M, &m) {

@@ -54,8 +54,8 @@ pub mod task;
 mod velocity;
 
 pub use config::{
-    joint_inertia, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains, MassCheck,
-    NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
+    joint_inertia, mass_matrix, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains,
+    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
     NULL_TORQUE_INERTIA, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};

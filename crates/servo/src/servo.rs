@@ -18,6 +18,7 @@ use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
 use rbd_dynamics::{Data, Dynamics, Model};
+use taskspace_control::mass_matrix;
 use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
 /// Which torque the loop wrote in a tick.
@@ -106,7 +107,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
         let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min()[i], m.q_max()[i]));
-        let m = model.crba(&mut data, &q_mid).diagonal();
+        let m = mass_matrix(&model, &mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
         Self {
             model,
