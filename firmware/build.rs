@@ -16,6 +16,12 @@ fn main() {
         println!("cargo::error=copying memory.x to OUT_DIR: {e}");
         return;
     }
+    // cortex-m-rt's `device` feature includes `device.x`, a device crate's aliases of its
+    // interrupt handlers; the images define none but the table of `src/vectors.rs`.
+    if let Err(e) = std::fs::write(out.join("device.x"), "") {
+        println!("cargo::error=writing device.x to OUT_DIR: {e}");
+        return;
+    }
     println!("cargo::rustc-link-search={}", out.display());
     println!("cargo::rustc-link-arg-bins=-Tlink.x");
     println!("cargo::rerun-if-changed=memory.x");

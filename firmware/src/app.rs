@@ -33,7 +33,7 @@ pub fn run_single<const C: u8, const M: usize>(
 ) -> bool {
     let init = header(M);
     let model = &frames::MODEL;
-    let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1));
+    let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1).copied());
     let case = match host {
         Some(host) => replay::run_case::<_, M>(slot, model, Only::<C, M>::KIND, Only, host).0,
         None => replay::CaseResult { controller: C, m: M as u8, ..Default::default() },

@@ -13,6 +13,7 @@
 //! | [`report`] | integer-only text output over semihosting |
 //! | [`link`] | the link-driven image: bus cycles on the UART through a `taskspace-link` node |
 //! | [`uart`] | polled driver of the board's CMSDK APB UART0 |
+//! | [`vectors`] | the board's 32 interrupt vectors |
 //!
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
@@ -37,6 +38,7 @@ pub mod report;
 pub mod single;
 pub mod stack;
 pub mod uart;
+pub mod vectors;
 
 #[cfg(feature = "panic-never")]
 use panic_never as _;

@@ -236,7 +236,7 @@ pub const CASES: usize = 9;
 
 /// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
 #[cfg(not(any(feature = "generic-model", robot_frames)))]
-pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
+pub fn host_torques<const M: usize>() -> Option<&'static [&'static [[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3),
         6 => Some(&frames::TAU_M6),
@@ -246,7 +246,7 @@ pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRA
 
 /// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
 #[cfg(any(feature = "generic-model", robot_frames))]
-pub fn host_torques<const M: usize>() -> Option<&'static [[[f32; N]; frames::FRAMES]; 8]> {
+pub fn host_torques<const M: usize>() -> Option<&'static [&'static [[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3_GENERIC),
         6 => Some(&frames::TAU_M6_GENERIC),
