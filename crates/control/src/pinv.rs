@@ -27,19 +27,26 @@ pub fn gram<T: Real, const M: usize, const N: usize>(J: &SMatrix<T, M, N>) -> SM
     A
 }
 
-/// `A = J J^T` written in place (every entry).
+/// `A = J J^T` written in place (every entry). Accumulated column by column of `J`, one
+/// rank-one update `J_k J_k^T` of the lower triangle at a time: each entry sums its products
+/// in the order `k = 0..N` (the bits of a row-times-row dot product), while the columns are
+/// read contiguously and the triangle can stay in registers.
 pub fn gram_into<T: Real, const M: usize, const N: usize>(
     J: &SMatrix<T, M, N>,
     A: &mut SMatrix<T, M, M>,
 ) {
-    for i in 0..M {
-        for j in 0..=i {
-            let mut s = T::zero();
-            for k in 0..N {
-                s += J[(i, k)] * J[(j, k)];
+    *A = SMatrix::zeros();
+    for k in 0..N {
+        let c = J.fixed_view::<M, 1>(0, k);
+        for i in 0..M {
+            for j in 0..=i {
+                A[(i, j)] += c[i] * c[j];
             }
-            A[(i, j)] = s;
-            A[(j, i)] = s;
+        }
+    }
+    for i in 0..M {
+        for j in 0..i {
+            A[(j, i)] = A[(i, j)];
         }
     }
 }

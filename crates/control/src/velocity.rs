@@ -22,7 +22,7 @@ use crate::nullspace::grad_G;
 use crate::pinv::{pinv_mul, DampedCholesky};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{rnea::rnea, Dynamics};
+use rbd_dynamics::Dynamics;
 
 /// The state of controllers 1 and 2.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,9 +61,7 @@ pub(crate) fn c1<T: Real, const N: usize, const M: usize>(
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     s.q_r += s.qd_r * dt;
-    // The generic RNEA: on the Cortex-M4F the generated one is 4.8 KB more flash, which the
-    // eight-controller image does not have.
-    let tau_ff = *rnea(dynamics.model(), x.data, &s.q_r, &s.qd_r, &qdd_r);
+    let tau_ff = *dynamics.rnea(x.data, &s.q_r, &s.qd_r, &qdd_r);
     tau_ff + cfg.joint.kqd.component_mul(&(s.qd_r - qd)) + cfg.joint.kqp.component_mul(&(s.q_r - q))
 }
 

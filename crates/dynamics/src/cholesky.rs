@@ -48,8 +48,12 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
         let L = &mut self.L;
         for j in 0..K {
             let mut d = a[(j, j)];
-            for k in 0..j {
-                d -= L[(j, k)] * L[(j, k)];
+            // Loops over `0..K` with a mask rather than `0..j`: constant trip counts, which the
+            // compiler unrolls completely (same operations in the same order).
+            for k in 0..K {
+                if k < j {
+                    d -= L[(j, k)] * L[(j, k)];
+                }
             }
             // A NaN pivot fails the comparison too.
             let positive = d > T::zero() && d.finite();
@@ -60,12 +64,16 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
             let inv = T::one() / l_jj;
             L[(j, j)] = l_jj;
             self.inv_diag[j] = inv;
-            for i in (j + 1)..K {
-                let mut s = a[(i, j)];
-                for k in 0..j {
-                    s -= L[(i, k)] * L[(j, k)];
+            for i in 0..K {
+                if i > j {
+                    let mut s = a[(i, j)];
+                    for k in 0..K {
+                        if k < j {
+                            s -= L[(i, k)] * L[(j, k)];
+                        }
+                    }
+                    L[(i, j)] = s * inv;
                 }
-                L[(i, j)] = s * inv;
             }
         }
         Ok(())

@@ -65,18 +65,18 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 
     /// The end-effector's `Jdot` (6 x N, the layout of `J`) at `(q, qd)`, with `data` after
-    /// [`Dynamics::compute_all`] at the same state. The default refreshes the body poses and
-    /// velocities the generic `Jdot` reads (generated code leaves them unset) with the generic
-    /// kinematics first; [`Model`], whose `compute_all` leaves them, reads them directly.
+    /// [`Dynamics::compute_all`] at the same state. The default computes it from `data.J`
+    /// and `qd` alone ([`jacobian_dot::from_jacobian`]: generated code keeps no body poses
+    /// or velocities); [`Model`] uses the spatial algorithm on the body poses and velocities
+    /// its `compute_all` leaves.
     #[inline(always)]
     fn jacobian_dot(
         &self,
         data: &mut Data<T, N>,
-        q: &SVector<T, N>,
+        _q: &SVector<T, N>,
         qd: &SVector<T, N>,
     ) -> SMatrix<T, 6, N> {
-        kinematics::forward_kinematics_vel(self.model(), data, q, qd);
-        jacobian_dot::ee_jacobian_dot(self.model(), data)
+        jacobian_dot::from_jacobian(&data.J, qd)
     }
 
     /// `C + g` (`nle`).

@@ -60,6 +60,7 @@ fn quantities<D: Dynamics<f64, 7>>(
     out.push(("compute_all ee_bias", v(data.ee_bias.as_slice())));
     out.push(("compute_all nle", v(data.nle.as_slice())));
     out.push(("compute_all M", v(data.M.as_slice())));
+    out.push(("jacobian_dot", v(d.jacobian_dot(&mut data, q, qd).as_slice())));
     let mut data = Data::new();
     d.forward_kinematics(&mut data, q);
     let poses: Vec<f64> = data

@@ -16,7 +16,7 @@ use proptest::test_runner::{Config, RngSeed};
 use rbd_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
 use rbd_dynamics::regressor::{regressor, Regressor};
 use rbd_dynamics::{
-    aba, crba, jacobian, kinematics, rnea, state, Cholesky, Data, JointSpec, Model, ModelSpec,
+    aba, crba, jacobian, jacobian_dot, kinematics, rnea, state, Cholesky, Data, JointSpec, Model, ModelSpec,
     NotPositiveDefinite, Real,
 };
 use spatial_algebra::{Inertia, JointType, Mat3, Vec3};
@@ -275,6 +275,20 @@ fn bias_matches_finite_difference<const N: usize>(
     assert!(err < 1e-6 * (1.0 + max_abs(&bias)), "Jdot qd vs finite difference: {err:e}");
 }
 
+fn jdot_from_jacobian_matches_spatial<const N: usize>(
+    spec: &ModelSpec<N>,
+    [q, qd, _]: &[SVector<f64, N>; 3],
+) {
+    let m = Model::<f64, N>::new(spec).unwrap();
+    let mut d = Data::new();
+    state::compute_all(&m, &mut d, q, qd);
+    let spatial = jacobian_dot::ee_jacobian_dot(&m, &d);
+    let hessian = jacobian_dot::from_jacobian(&d.J, qd);
+    let err = max_abs(&(hessian - spatial));
+    assert!(err < 1e-12 * (1.0 + max_abs(&spatial)), "Jdot from J vs spatial: {err:e}");
+    assert!(max_abs(&(hessian * qd - d.ee_bias)) < 1e-12 * (1.0 + max_abs(&d.ee_bias)), "Jdot qd");
+}
+
 fn kinetic_energy_matches<const N: usize>(spec: &ModelSpec<N>, [q, qd, _]: &[SVector<f64, N>; 3]) {
     let m = Model::<f64, N>::new(spec).unwrap();
     let mut d = Data::new();
@@ -308,6 +322,10 @@ proptest! {
     fn bias_matches_finite_difference_7(spec in model::<7>(), s in state::<7>()) { bias_matches_finite_difference(&spec, &s) }
     #[test]
     fn bias_matches_finite_difference_3(spec in model::<3>(), s in state::<3>()) { bias_matches_finite_difference(&spec, &s) }
+    #[test]
+    fn jdot_from_jacobian_matches_spatial_7(spec in model::<7>(), s in state::<7>()) { jdot_from_jacobian_matches_spatial(&spec, &s) }
+    #[test]
+    fn jdot_from_jacobian_matches_spatial_3(spec in model::<3>(), s in state::<3>()) { jdot_from_jacobian_matches_spatial(&spec, &s) }
     #[test]
     fn kinetic_energy_matches_7(spec in model::<7>(), s in state::<7>()) { kinetic_energy_matches(&spec, &s) }
 
