@@ -1,14 +1,14 @@
 //! The firmware's budgets, as data: what is measured, its limit, and whether
 //! `cargo xtask firmware --strict` fails on it.
 //!
-//! Two sets. The limits ([`Gate::Limit`]) hold today and `--strict` enforces them. The
-//! targets ([`Gate::Target`]) are where the robot-specialised model is to take the images:
-//! controller 5 at `M = 6` at most 8,000 instructions per tick, every controller at `M = 6`
-//! at most 10,000, the tick's stack at most 2 KiB, the single-controller image at most
-//! 32 KiB of flash. They are reported with PASS/FAIL and become errors under `--strict`
-//! when [`TARGETS_ENFORCED`] is switched on, once they all hold. The stretch goal is only
-//! reported. In: the measured values ([`Measured`]); out: one [`Check`] per row of the
-//! table in `results/firmware.md`.
+//! The limits ([`Gate::Limit`]) hold and `--strict` enforces them: controller 5 at `M = 6`
+//! at most 8,000 instructions per tick, every controller at `M = 6` at most 10,000, the
+//! tick's stack at most 2 KiB, no software double precision, each eight-controller image
+//! within 64 KiB of flash. A target ([`Gate::Target`]) is a budget the images are still to
+//! reach (the single-controller image at most 32 KiB): reported with PASS/FAIL, an error
+//! under `--strict` once [`TARGETS_ENFORCED`] is switched on. The stretch goal (6,000
+//! instructions) is only reported. In: the measured values ([`Measured`]); out: one
+//! [`Check`] per row of the table in `results/firmware.md`.
 
 /// Whether `--strict` fails on the targets too: switched on when every one of them holds.
 pub const TARGETS_ENFORCED: bool = false;
@@ -72,13 +72,11 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 10] = [
-    Budget { metric: Metric::InsnsC5M6, limit: 15_000, gate: Gate::Limit },
-    Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Target },
+pub const BUDGETS: [Budget; 8] = [
+    Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
-    Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Target },
-    Budget { metric: Metric::TickStack, limit: 4096, gate: Gate::Limit },
-    Budget { metric: Metric::TickStack, limit: 2048, gate: Gate::Target },
+    Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
+    Budget { metric: Metric::TickStack, limit: 2048, gate: Gate::Limit },
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::FlashSingle, limit: 65_536, gate: Gate::Limit },
@@ -201,6 +199,7 @@ mod tests {
         let c = checks(&within());
         assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
+        assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
         assert!(failures(&c).is_empty());
         assert!(table(&c).contains("| flash, m = 6 with all eight controllers (bytes) | 61000 |"));
     }
@@ -211,13 +210,22 @@ mod tests {
         m.flash_each[1].1 = 70_000;
         assert_eq!(failures(&checks(&m)).len(), 1, "flash is checked per image");
         let mut m = within();
-        m.insns_c5_m6 = 9_000;
-        m.tick_stack = 3_000;
+        m.insns_c5_m6 = 8_001;
+        m.insns_worst_m6 = (3, 10_001);
+        m.tick_stack = 2_049;
+        let f = failures(&checks(&m));
+        assert_eq!(f.len(), 3, "{f:?}");
+        assert!(f.iter().any(|f| f.starts_with("tick stack")));
+        let mut m = within();
+        m.insns_c5_m6 = 6_500;
         m.flash_single = Some(("c5, m = 6".into(), 40_000));
         let c = checks(&m);
-        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Target).count(), 3);
-        assert_eq!(failures(&c).len(), if TARGETS_ENFORCED { 3 } else { 0 });
-        m.tick_stack = 5_000;
-        assert!(failures(&checks(&m)).iter().any(|f| f.starts_with("tick stack")));
+        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Target).count(), 1);
+        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Stretch).count(), 1);
+        assert_eq!(
+            failures(&c).len(),
+            usize::from(TARGETS_ENFORCED),
+            "the stretch goal never fails"
+        );
     }
 }

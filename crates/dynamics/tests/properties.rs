@@ -16,8 +16,8 @@ use proptest::test_runner::{Config, RngSeed};
 use rbd_dynamics::params::{inertia_from_params, params_from_inertia, LinkParams};
 use rbd_dynamics::regressor::{regressor, Regressor};
 use rbd_dynamics::{
-    aba, crba, jacobian, jacobian_dot, kinematics, rnea, state, Cholesky, Data, JointSpec, Model, ModelSpec,
-    NotPositiveDefinite, Real,
+    aba, crba, jacobian, jacobian_dot, kinematics, rnea, state, Cholesky, Data, JointSpec, Model,
+    ModelSpec, NotPositiveDefinite, Real,
 };
 use spatial_algebra::{Inertia, JointType, Mat3, Vec3};
 
