@@ -13,8 +13,14 @@ impl Out {
 
     /// Writes `s`.
     pub fn str(&mut self, s: &str) -> &mut Self {
+        self.bytes(s.as_bytes())
+    }
+
+    /// Writes `b`. Out of line: one semihosting call site for every piece of the output.
+    #[inline(never)]
+    fn bytes(&mut self, b: &[u8]) -> &mut Self {
         if let Some(h) = self.0.as_mut() {
-            let _ = h.write_all(s.as_bytes());
+            let _ = h.write_all(b);
         }
         self
     }
@@ -31,10 +37,7 @@ impl Out {
                 break;
             }
         }
-        if let (Some(h), Some(digits)) = (self.0.as_mut(), buf.get(buf.len() - len..)) {
-            let _ = h.write_all(digits);
-        }
-        self
+        self.bytes(buf.get(buf.len() - len..).unwrap_or(&[]))
     }
 
     /// Writes `key=n` preceded by a space.

@@ -62,12 +62,16 @@ impl<T: Real, const N: usize> Default for Data<T, N> {
 }
 
 impl<T: Real, const N: usize> Data<T, N> {
-    /// A zeroed workspace.
+    /// A zeroed workspace, the poses the identity.
     pub fn new() -> Self {
-        Self {
-            X_p_i: [Transform::identity(); N],
-            oX_i: [Transform::identity(); N],
-            oX_ee: Transform::identity(),
+        // Every field zero (one `memset`), then the identity rotations in one loop: written
+        // field by field, with the identities in the initialiser, it is 1.1 KB of stores on
+        // a Cortex-M4F.
+        let none = Transform { rot: SMatrix::zeros(), trans: SVector::zeros() };
+        let mut data = Self {
+            X_p_i: [none; N],
+            oX_i: [none; N],
+            oX_ee: none,
             v: [Motion::zero(); N],
             a: [Motion::zero(); N],
             f: [Force::zero(); N],
@@ -85,6 +89,10 @@ impl<T: Real, const N: usize> Data<T, N> {
             M: SMatrix::zeros(),
             J: SMatrix::zeros(),
             ee_bias: Vector6::zeros(),
+        };
+        for X in data.X_p_i.iter_mut().chain(&mut data.oX_i).chain([&mut data.oX_ee]) {
+            X.rot.fill_diagonal(T::one());
         }
+        data
     }
 }
