@@ -55,9 +55,7 @@ impl<T: Real, const K: usize> Cholesky<T, K> {
                     d -= L[(j, k)] * L[(j, k)];
                 }
             }
-            // A NaN pivot fails the comparison too.
-            let positive = d > T::zero() && d.finite();
-            if !positive {
+            if !d.positive_finite() {
                 return Err(NotPositiveDefinite { pivot: j });
             }
             let l_jj = d.root();

@@ -39,6 +39,9 @@ pub trait Real: nalgebra::RealField + Copy + Default + core::fmt::Debug + 'stati
     const EPS: Self;
     /// Whether the value is neither infinite nor NaN.
     fn finite(self) -> bool;
+    /// Whether the value is a positive finite number (false for NaN): two floating-point
+    /// comparisons, where `x > 0 && x.finite()` tests the bits in integer registers.
+    fn positive_finite(self) -> bool;
 }
 
 impl Real for f64 {
@@ -66,6 +69,10 @@ impl Real for f64 {
     #[inline(always)]
     fn finite(self) -> bool {
         self.is_finite()
+    }
+    #[inline(always)]
+    fn positive_finite(self) -> bool {
+        self > 0.0 && self <= f64::MAX
     }
 }
 
@@ -95,6 +102,10 @@ impl Real for f32 {
     fn finite(self) -> bool {
         self.is_finite()
     }
+    #[inline(always)]
+    fn positive_finite(self) -> bool {
+        self > 0.0 && self <= f32::MAX
+    }
 }
 
 /// `x` clamped to `[lo, hi]`; NaN maps to `lo` so a bad value can never pass through.
@@ -120,6 +131,39 @@ mod tests {
         assert_eq!(clamp(f64::NAN, -1.0, 1.0), -1.0);
         assert_eq!(clamp(2.0_f32, -1.0, 1.0), 1.0);
         assert_eq!(clamp(0.5_f64, -1.0, 1.0), 0.5);
+    }
+
+    #[test]
+    fn positive_finite_is_the_bit_test() {
+        fn each<T: Real>(xs: &[T]) {
+            for &x in xs {
+                assert_eq!(x.positive_finite(), x > T::zero() && x.finite(), "{x:?}");
+            }
+        }
+        each(&[
+            0.0,
+            -0.0,
+            1e-45,
+            -1.0,
+            3.0,
+            f32::MAX,
+            f32::MIN_POSITIVE,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ]);
+        each(&[
+            0.0,
+            -0.0,
+            5e-324,
+            -1.0,
+            3.0,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ]);
     }
 
     #[test]

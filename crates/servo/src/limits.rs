@@ -31,8 +31,7 @@ pub fn soft_limit_torque<T: Real, const N: usize>(
 ) -> (SVector<T, N>, bool) {
     let mut inside = false;
     let mut tau = SVector::<T, N>::zeros();
-    // `zone > 0` is false for NaN as well.
-    if !(zone > T::zero() && zone.finite()) {
+    if !zone.positive_finite() {
         return (tau, false);
     }
     for i in 0..N {
