@@ -79,10 +79,17 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
     pub fn new(dt: T, m: &SVector<T, N>, damping: &SVector<T, N>) -> Self {
         let zone = T::c(0.05);
         let wl = T::two_pi() * T::c(5.0);
-        let on = |i: usize| damping[i] > T::zero() && m[i].finite() && m[i] > T::zero();
-        let gain = |scale: T| {
-            SVector::<T, N>::from_fn(|i, _| if on(i) { scale * m[i] } else { T::zero() })
-        };
+        // The inertias of the joints with a soft limit, zero elsewhere: one selection for
+        // both gains (`m_i scale` has the bits of `scale m_i`).
+        let m_on = SVector::<T, N>::from_fn(|i, _| {
+            let on = damping[i] > T::zero() && m[i].finite() && m[i] > T::zero();
+            if on {
+                m[i]
+            } else {
+                T::zero()
+            }
+        });
+        let gain = |scale: T| m_on * scale;
         Self {
             overrun_tolerance: dt * T::c(0.25),
             budget: dt,
