@@ -25,11 +25,13 @@ pub const TOLERANCE: f32 = 1e-4;
 /// Torque scale below which the tolerance is absolute (N m).
 pub const TAU_FLOOR: f32 = 1e-3;
 
-/// The kinematics and dynamics the images run on: the built-in arm's generated code; the
-/// generic algorithms with the feature `generic-model` and with another arm's test vector
-/// (`cargo xtask firmware --robot`). The host torques of [`frames`] are those of the same.
+/// The kinematics and dynamics the images run on: the built-in arm's generated code, its
+/// safe-torque gravity and setup `M` from the tick's `compute_all` ([`rbd_dynamics::OnePass`],
+/// bit for bit the generated gravity and CRBA); the generic algorithms with the feature
+/// `generic-model` and with another arm's test vector (`cargo xtask firmware --robot`). The
+/// host torques of [`frames`] are those of the same.
 #[cfg(not(any(feature = "generic-model", robot_frames)))]
-pub type Arm = rbd_dynamics::generated::SarcosMasterArm<f32>;
+pub type Arm = rbd_dynamics::OnePass<rbd_dynamics::generated::SarcosMasterArm<f32>>;
 /// The kinematics and dynamics the images run on (see the other configuration).
 #[cfg(any(feature = "generic-model", robot_frames))]
 pub type Arm = Model<f32, N>;

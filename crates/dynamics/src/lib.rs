@@ -12,7 +12,7 @@
 //! |---|---|---|
 //! | [`kinematics`] | body and end-effector poses, body velocities | RBDA sec. 4.3 |
 //! | [`jacobian`] | end-effector Jacobian and classical bias `Jdot qd` | RBDA sec. 4.4 |
-//! | [`jacobian_dot`] | the full `Jdot` of the end-effector Jacobian | Siciliano et al. 2009, sec. 3.1 |
+//! | [`jacobian_dot`] | the full `Jdot` of the end-effector Jacobian, spatially or from `J` and `qd` | Siciliano et al. 2009, sec. 3.1; Haviland and Corke 2023 |
 //! | [`rnea`] | `tau = M qdd + C + g`, `C + g`, `g` | RBDA sec. 5.3 |
 //! | [`crba`] | `M(q)` | RBDA sec. 6.2 |
 //! | [`aba`] | `qdd = M^-1 (tau - C - g)` | RBDA sec. 7.3 |
@@ -22,6 +22,7 @@
 //! | [`safe`] | the fallback torque `g - K qd`; torque saturation (one meaning of a limit) | |
 //! | [`dynamics`] | the [`Dynamics`] trait: these quantities from `Model` or from generated code | |
 //! | [`generated`] | the built-in robots' generated, robot-specialised kinematics and dynamics | RobCoGen (Frigerio et al., 2016) |
+//! | [`one_pass`] | [`OnePass`]: `g` and `M` from `compute_all` at rest (one generated pass in firmware) | |
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
@@ -43,6 +44,7 @@ pub mod jacobian_dot;
 mod joint;
 pub mod kinematics;
 pub mod model;
+pub mod one_pass;
 pub mod params;
 pub mod regressor;
 pub mod rnea;
@@ -55,3 +57,4 @@ pub use data::Data;
 pub use dynamics::Dynamics;
 pub use fpu_real::Real;
 pub use model::{Joint, JointSpec, Model, ModelError, ModelParts, ModelSpec};
+pub use one_pass::OnePass;

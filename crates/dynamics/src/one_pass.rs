@@ -1,0 +1,111 @@
+//! [`OnePass`]: a [`Dynamics`] whose quantities at rest come from its `compute_all`, so that
+//! firmware carries one generated pass instead of three.
+//!
+//! A control tick needs `compute_all` (poses, `J`, `Jdot qd`, `C + g`, `M`) every period;
+//! the safe torque needs `g(q)` and the setup `M(q)` only now and then. Through `OnePass`
+//! both are `compute_all` at `qd = 0`: `gravity` is its `nle`, `crba` its `M`. For the
+//! generated code of the built-in robots these are the dedicated functions' values bit for
+//! bit (`tests/at_rest.rs`, `f32` and `f64`: a zero velocity only adds exact zeros), so
+//! nothing changes but the flash (on a Cortex-M4F, the generated gravity pass and CRBA are
+//! 2.3 and 2.9 KB) and the time of those two calls (a `compute_all` each). Everything else
+//! is the wrapped `D`'s. Not for the generic [`crate::Model`]: its `compute_all` sums in
+//! another order than its RNEA, so its `nle` at rest differs from `gravity` in the last bits.
+use crate::{Data, Dynamics, Model};
+use fpu_real::Real;
+use nalgebra::{SMatrix, SVector, Vector6};
+
+/// `D` with `gravity` and `crba` taken from `D::compute_all` at `qd = 0` (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OnePass<D>(pub D);
+
+impl<T: Real, const N: usize, D: From<Model<T, N>>> From<Model<T, N>> for OnePass<D> {
+    fn from(model: Model<T, N>) -> Self {
+        Self(D::from(model))
+    }
+}
+
+impl<T: Real, const N: usize, D: Dynamics<T, N>> Dynamics<T, N> for OnePass<D> {
+    fn model(&self) -> &Model<T, N> {
+        self.0.model()
+    }
+
+    #[inline(always)]
+    fn compute_all(&self, data: &mut Data<T, N>, q: &SVector<T, N>, qd: &SVector<T, N>) {
+        self.0.compute_all(data, q, qd);
+    }
+
+    #[inline(always)]
+    fn forward_kinematics(&self, data: &mut Data<T, N>, q: &SVector<T, N>) {
+        self.0.forward_kinematics(data, q);
+    }
+
+    #[inline(always)]
+    fn jacobian<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SMatrix<T, 6, N> {
+        self.0.jacobian(data, q)
+    }
+
+    #[inline(always)]
+    fn jacobian_bias<'a>(
+        &self,
+        data: &'a mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> &'a Vector6<T> {
+        self.0.jacobian_bias(data, q, qd)
+    }
+
+    #[inline(always)]
+    fn rnea<'a>(
+        &self,
+        data: &'a mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        qdd: &SVector<T, N>,
+    ) -> &'a SVector<T, N> {
+        self.0.rnea(data, q, qd, qdd)
+    }
+
+    #[inline(always)]
+    fn jacobian_dot(
+        &self,
+        data: &mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> SMatrix<T, 6, N> {
+        self.0.jacobian_dot(data, q, qd)
+    }
+
+    #[inline(always)]
+    fn nle<'a>(
+        &self,
+        data: &'a mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+    ) -> &'a SVector<T, N> {
+        self.0.nle(data, q, qd)
+    }
+
+    /// `nle` of `compute_all(q, 0)`, copied to `grav`.
+    fn gravity<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SVector<T, N> {
+        self.0.compute_all(data, q, &SVector::zeros());
+        data.grav = data.nle;
+        &data.grav
+    }
+
+    /// `M` of `compute_all(q, 0)`.
+    fn crba<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SMatrix<T, N, N> {
+        self.0.compute_all(data, q, &SVector::zeros());
+        &data.M
+    }
+
+    #[inline(always)]
+    fn aba<'a>(
+        &self,
+        data: &'a mut Data<T, N>,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> &'a SVector<T, N> {
+        self.0.aba(data, q, qd, tau)
+    }
+}
