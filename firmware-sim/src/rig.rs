@@ -123,7 +123,8 @@ pub struct Rig<const N: usize, L: ControlLaw<f64, N>> {
 impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
     /// The plant `plant_model` with the stops of `arm`, at rest at `q_start` with its
     /// actuators holding it against gravity; the servo with `controller_model` and `law`;
-    /// sensor noise from `seed`.
+    /// sensor noise from `seed`. Errors if [`ServoConfig::validate`] refuses the servo's
+    /// settings.
     pub fn new(
         cfg: &SimConfig<N>,
         arm: &Arm<N>,
@@ -132,12 +133,13 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
         controller_model: Model<f64, N>,
         law: L,
         seed: u64,
-    ) -> Self {
+    ) -> Result<Self, String> {
+        let servo_cfg = servo_config(cfg, *controller_model.tau_max());
+        servo_cfg.validate().map_err(|e| format!("servo configuration rejected: {e}"))?;
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
-        let servo_cfg = servo_config(cfg, *controller_model.tau_max());
-        Self {
+        Ok(Self {
             applied: plant.actuators.tau,
             plant,
             sensors: SimSensors::new(cfg.sensors, seed),
@@ -146,7 +148,7 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
             substeps: cfg.substeps.max(1),
             dt_us: cfg.servo_dt_us(),
             compute_us: None,
-        }
+        })
     }
 
     /// The same rig with its servo ticked by a clock: each tick starts on time and computes

@@ -107,7 +107,7 @@ fn the_probe_sees_the_non_finite_torque_that_the_servo_never_writes() {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).unwrap();
     let law = Probe::new(NanLaw);
-    let mut rig = Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, law, 1);
+    let mut rig = Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, law, 1).unwrap();
     let mut hook = Finite(0);
     rig.run(20, &mut hook).unwrap();
     assert_eq!(hook.0, 20, "the servo writes only finite torques");

@@ -58,7 +58,7 @@ impl Hook<7, Zero> for Ticks {
 fn the_plant_runs_one_tick_behind_the_command_and_a_stop_skips_the_step() {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).unwrap();
-    let rig = || Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, Zero, 1);
+    let rig = || Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, Zero, 1).unwrap();
     // The same plant stepped by hand under the initial holding torque, then under zero.
     let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);

@@ -86,7 +86,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let cfg = ServoConfig {
         dt: 0.002,
-        velocity_cutoff_hz: 40.0,
+        velocity_cutoff_hz: Some(40.0),
         tau_max: *model.tau_max(),
         limit_margin: 0.2,
         max_missed: u32::from(head >> 4),

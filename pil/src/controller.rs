@@ -32,7 +32,7 @@ pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
         q_rest: cfg.start_posture.map(|x| x as f32),
         servo: ServoConfig {
             dt: cfg.servo_dt() as f32,
-            velocity_cutoff_hz: cfg.velocity_cutoff_hz as f32,
+            velocity_cutoff_hz: cfg.velocity_cutoff_hz.map(|f| f as f32),
             tau_max: *model.tau_max(),
             limit_margin: cfg.limit_margin as f32,
             max_missed: cfg.max_missed,

@@ -59,6 +59,7 @@ pub use config::{
     NULL_TORQUE_INERTIA, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
+pub use deriv::Differentiator;
 pub use hamilton_quat::Quat;
 pub use kind::ControllerKind;
 pub use status::Status;

@@ -43,7 +43,8 @@ pub struct Node<const N: usize, const M: usize> {
     pub setpoints: LinkStats,
     /// What arrived in sensor slots.
     pub sensors: LinkStats,
-    /// Valid setpoints whose content was refused (unknown mode, non-finite values).
+    /// Valid setpoints whose content was refused (unknown mode, non-finite values), and
+    /// every setpoint while the servo settings fail [`ServoConfig::validate`].
     pub refused_setpoints: u32,
     finished: bool,
 }
@@ -210,8 +211,13 @@ impl<const N: usize, const M: usize> Node<N, M> {
         } else {
             Config::high(&c.model, &q_rest)
         };
-        self.servo = match TaskController::<f32, N, M>::new(kind, gains) {
-            Ok(law) => {
+        let law = c
+            .servo
+            .validate()
+            .ok()
+            .and_then(|()| TaskController::<f32, N, M>::new(kind, gains).ok());
+        self.servo = match law {
+            Some(law) => {
                 let mut servo = ServoLoop::new(c.model, law, c.servo);
                 let mut faults = *servo.faults();
                 faults.watchdog = Some(c.watchdog);
@@ -219,7 +225,7 @@ impl<const N: usize, const M: usize> Node<N, M> {
                 servo.set_faults(faults);
                 Some((s.mode, servo))
             }
-            Err(_) => {
+            None => {
                 self.refused_setpoints = self.refused_setpoints.saturating_add(1);
                 None
             }

@@ -19,7 +19,7 @@ fn config() -> NodeConfig<N> {
         q_rest: [0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0],
         servo: ServoConfig {
             dt: 0.002,
-            velocity_cutoff_hz: 40.0,
+            velocity_cutoff_hz: Some(40.0),
             tau_max: *model.tau_max(),
             limit_margin: 0.2,
             max_missed: 5,

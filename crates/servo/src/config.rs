@@ -8,8 +8,10 @@ use nalgebra::SVector;
 pub struct ServoConfig<T: Real, const N: usize> {
     /// Servo period (s).
     pub dt: T,
-    /// Cut-off of the velocity low-pass (Hz); `<= 0` (or not finite) disables it.
-    pub velocity_cutoff_hz: T,
+    /// Cut-off of the low-pass of the velocity estimate (Hz,
+    /// [`taskspace_control::Differentiator`]); `None`: the raw difference. A `Some` must be
+    /// a positive finite number ([`ServoConfig::validate`]).
+    pub velocity_cutoff_hz: Option<T>,
     /// Torque saturation per joint (N m), applied after the law; a limit that is not a
     /// positive number gives zero torque on that joint (the meaning of
     /// [`rbd_dynamics::safe`]).
@@ -19,6 +21,34 @@ pub struct ServoConfig<T: Real, const N: usize> {
     pub limit_margin: T,
     /// Bad frames tolerated in a row before the loop faults.
     pub max_missed: u32,
+}
+
+/// What [`ServoConfig::validate`] refuses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServoConfigError {
+    /// `velocity_cutoff_hz` is `Some` of a number that is not positive and finite.
+    VelocityCutoff,
+}
+
+impl core::fmt::Display for ServoConfigError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::VelocityCutoff => f.write_str(
+                "velocity_cutoff_hz must be a positive finite frequency (None: no low-pass)",
+            ),
+        }
+    }
+}
+
+impl<T: Real, const N: usize> ServoConfig<T, N> {
+    /// Checks the velocity filter's cut-off: `None` or a positive finite frequency (zero or a
+    /// negative number does not mean "no filter"; that is `None`).
+    pub fn validate(&self) -> Result<(), ServoConfigError> {
+        match self.velocity_cutoff_hz {
+            Some(f) if !(f > T::zero() && f.finite()) => Err(ServoConfigError::VelocityCutoff),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Parameters of the fault model (see the module table); [`FaultConfig::new`] gives the
@@ -103,6 +133,27 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             stuck_frames: 0,
             watchdog: None,
             torque_rate: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_refuses_a_cutoff_that_is_not_a_positive_frequency() {
+        let cfg = |f| ServoConfig::<f32, 2> {
+            dt: 2e-3,
+            velocity_cutoff_hz: f,
+            tau_max: SVector::repeat(1.0),
+            limit_margin: 0.1,
+            max_missed: 3,
+        };
+        assert_eq!(cfg(None).validate(), Ok(()));
+        assert_eq!(cfg(Some(40.0)).validate(), Ok(()));
+        for f in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert_eq!(cfg(Some(f)).validate(), Err(ServoConfigError::VelocityCutoff), "{f}");
         }
     }
 }

@@ -7,7 +7,6 @@
 //! | module | what |
 //! |---|---|
 //! | [`config`] | the loop's and the fault model's parameters |
-//! | [`estimator`] | velocity by differentiation and low-pass (SPEC section 6) |
 //! | [`fault`] | the fault model: detections, safe behaviours, the state machine `next` |
 //! | [`flags`] | what a tick detected |
 //! | [`limits`] | soft joint limits |
@@ -20,7 +19,6 @@
 #![allow(non_snake_case)]
 
 pub mod config;
-pub mod estimator;
 pub mod fault;
 pub mod flags;
 pub mod law;
@@ -28,8 +26,7 @@ pub mod limits;
 pub mod rate;
 pub mod servo;
 
-pub use config::{FaultConfig, ServoConfig, Watchdog};
-pub use estimator::VelocityEstimator;
+pub use config::{FaultConfig, ServoConfig, ServoConfigError, Watchdog};
 pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, TRANSITIONS};
 pub use flags::Flags;
 pub use law::ControlLaw;

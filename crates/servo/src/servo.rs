@@ -5,10 +5,9 @@
 //! In: a [`Sensors`] frame (`q`, N), the law's reference, optionally a [`Clock`]
 //! ([`ServoLoop::tick_timed`]: overrun and frame-age checks). Out: torques (N, N m) written
 //! to [`Actuators`], always finite and within `+-tau_max`, and a [`TickReport`]. The loop
-//! owns the controller's model and workspace, the law and the estimator; it owns no
-//! hardware and allocates nothing.
+//! owns the controller's model and workspace, the law and the velocity filter
+//! ([`taskspace_control::Differentiator`]); it owns no hardware and allocates nothing.
 use crate::config::{FaultConfig, ServoConfig};
-use crate::estimator::VelocityEstimator;
 use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
 use crate::flags::Flags;
 use crate::law::ControlLaw;
@@ -18,7 +17,7 @@ use fpu_real::{clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
 use rbd_dynamics::{Data, Dynamics, Model};
-use taskspace_control::mass_matrix;
+use taskspace_control::{mass_matrix, Differentiator};
 use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
 
 /// Which torque the loop wrote in a tick.
@@ -76,7 +75,8 @@ pub struct ServoLoop<
     config: ServoConfig<T, N>,
     /// Fault-model parameters (defaults from [`FaultConfig::new`] with the law's damping).
     faults: FaultConfig<T, N>,
-    estimator: VelocityEstimator<T, N>,
+    /// The joint velocity estimate (SPEC sec. 6), at [`ServoConfig::velocity_cutoff_hz`].
+    estimator: Differentiator<T, N, 1>,
     state: ServoState,
     last_tau: SVector<T, N>,
     last_sequence: Option<u32>,
@@ -113,7 +113,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             model,
             data,
             law,
-            estimator: VelocityEstimator::new(config.velocity_cutoff_hz),
+            estimator: Differentiator::new(),
             config,
             faults,
             state: ServoState::Init,
@@ -139,7 +139,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
 
     /// The current velocity estimate.
     pub fn velocity(&self) -> SVector<T, N> {
-        self.estimator.velocity()
+        *self.estimator.value()
     }
 
     /// The controller's model.
@@ -359,21 +359,21 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let tau = match (self.on(event), accepted) {
             (action @ (Action::Engage | Action::Control), Ok((q, h))) => {
                 if action == Action::Engage {
-                    self.estimator.reset(&q);
+                    self.estimator.reset_at_rest(&q);
                     self.law.engage(&self.model, &mut self.data, &q);
                     if let (false, Some(m)) = (self.commanded, measured) {
                         self.last_tau = finite_or_zero(m);
                     }
                 }
                 self.last_good_q = Some(q);
-                let qd = self.estimator.update(&q, h);
+                let qd = self.estimator.update(&q, h, self.config.velocity_cutoff_hz);
                 self.control(&q, &qd, reference, &mut report)
             }
             (Action::Hold, good) => {
                 let state = match good {
                     Ok((q, h)) => {
                         self.last_good_q = Some(q);
-                        Some((q, self.estimator.update(&q, h)))
+                        Some((q, self.estimator.update(&q, h, self.config.velocity_cutoff_hz)))
                     }
                     // The watchdog's hold without a frame: the last posture, no velocity.
                     Err(_) => self.last_good_q.map(|q| (q, SVector::zeros())),

@@ -76,7 +76,7 @@ impl Rig {
         let law = Law::new(ControllerKind::C5, Config::high(&model, &q0)).unwrap();
         let cfg = ServoConfig {
             dt: 0.002,
-            velocity_cutoff_hz: 0.0,
+            velocity_cutoff_hz: None,
             tau_max: *model.tau_max(),
             limit_margin: 0.2,
             max_missed: 3,

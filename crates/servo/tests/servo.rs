@@ -74,7 +74,7 @@ fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let cfg = ServoConfig {
         dt: 0.002,
-        velocity_cutoff_hz: 0.0,
+        velocity_cutoff_hz: None,
         tau_max: *model.tau_max(),
         limit_margin: 0.1,
         max_missed: 2,
@@ -203,7 +203,7 @@ fn task_controller_runs_in_the_loop() {
         TaskController::<f64, 7, 3>::new(ControllerKind::C7, Config::high(&model, &q0)).unwrap();
     let cfg = ServoConfig {
         dt: 0.002,
-        velocity_cutoff_hz: 40.0,
+        velocity_cutoff_hz: Some(40.0),
         tau_max: *model.tau_max(),
         limit_margin: 0.1,
         max_missed: 2,

@@ -70,7 +70,7 @@ fn rig() -> (ServoLoop<f64, 7, Pd>, Bus, SVector<f64, 7>) {
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let config = ServoConfig {
         dt: DT,
-        velocity_cutoff_hz: 40.0,
+        velocity_cutoff_hz: Some(40.0),
         tau_max: *model.tau_max(),
         limit_margin: 0.2,
         max_missed: 5,

@@ -60,7 +60,7 @@ pub fn ready<const N: usize>(
     if let (Some(a), Some(f)) = (own.electric_actuators(), own.electric_friction()) {
         cfg.actuators = a;
         cfg.friction = f;
-        cfg.velocity_cutoff_hz = electric::VELOCITY_CUTOFF_HZ;
+        cfg.velocity_cutoff_hz = Some(electric::VELOCITY_CUTOFF_HZ);
     }
     let base = cfg;
     let cfg = cfg.ideal(noiseless, frictionless);

@@ -33,8 +33,9 @@ pub struct SimConfig<const N: usize> {
     pub servo_rate_hz: f64,
     /// Plant integration steps per servo tick.
     pub substeps: u32,
-    /// Cut-off of the servo's velocity low-pass (Hz).
-    pub velocity_cutoff_hz: f64,
+    /// Cut-off of the servo's velocity low-pass (Hz); `None`: the raw difference
+    /// ([`taskspace_servo::ServoConfig::velocity_cutoff_hz`]).
+    pub velocity_cutoff_hz: Option<f64>,
     /// How far (rad) a measured joint may lie outside its limits before the servo refuses
     /// the frame as out of range.
     pub limit_margin: f64,
@@ -99,7 +100,7 @@ impl<const N: usize> SimConfig<N> {
         Self {
             servo_rate_hz: 500.0,
             substeps: 8,
-            velocity_cutoff_hz: 40.0,
+            velocity_cutoff_hz: Some(40.0),
             limit_margin: 0.2,
             max_missed: 5,
             actuators,

@@ -433,7 +433,7 @@ fn run_m<const N: usize, const M: usize>(
     let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };
     let plant = with_payload(&arm.truth, payload);
     let law = Probe::new(law);
-    let mut rig = Rig::new(cfg, arm, plant, arm.q0, model, law, o.seed).timed(NOMINAL_COMPUTE_US);
+    let mut rig = Rig::new(cfg, arm, plant, arm.q0, model, law, o.seed)?.timed(NOMINAL_COMPUTE_US);
     let mut faults = *rig.servo.faults();
     // The stuck-encoder check is sound when the noise dithers the last count.
     let dithered = cfg.sensors.position_noise > 0.3 * cfg.sensors.resolution;

@@ -302,7 +302,7 @@ fn run_m<const N: usize, const M: usize>(
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
     let truth = with_payload(&arm.truth, spec.payload_kg);
-    let mut rig = Rig::new(cfg, arm, truth, arm.q0, spec.model, law, spec.seed);
+    let mut rig = Rig::new(cfg, arm, truth, arm.q0, spec.model, law, spec.seed)?;
     let plane = plane(arm);
 
     let settle = cfg.ticks(cfg.settle_time);

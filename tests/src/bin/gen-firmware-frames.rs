@@ -120,7 +120,7 @@ fn own<const N: usize>(
 /// What the generator records.
 struct Recording<const N: usize> {
     dt: f64,
-    cutoff_hz: f64,
+    cutoff_hz: Option<f64>,
     /// The servo's frame checks, as in the simulator.
     limit_margin: f64,
     max_missed: u32,
@@ -226,7 +226,7 @@ fn torques<const N: usize, const M: usize, D: Dynamics<f32, N>>(
         .map_err(|e| format!("{e:?}"))?;
     let config = ServoConfig {
         dt: rec.dt as f32,
-        velocity_cutoff_hz: rec.cutoff_hz as f32,
+        velocity_cutoff_hz: rec.cutoff_hz.map(|f| f as f32),
         tau_max: *model.tau_max(),
         limit_margin: rec.limit_margin as f32,
         max_missed: rec.max_missed,
@@ -347,7 +347,7 @@ pub const FRAMES: usize = {FRAMES};
 /// Servo period (s).
 pub const DT: f32 = {:?};
 /// Cut-off of the servo's velocity low-pass (Hz).
-pub const VELOCITY_CUTOFF_HZ: f32 = {:?};
+pub const VELOCITY_CUTOFF_HZ: Option<f32> = {:?};
 /// Position margin past the joint limits before a frame is rejected (rad).
 pub const LIMIT_MARGIN: f32 = {:?};
 /// Bad frames tolerated in a row.
@@ -357,7 +357,7 @@ pub const Q_REST: [f32; N] = {};",
         src.about,
         FIRST_TICK + FRAMES,
         rec.dt as f32,
-        rec.cutoff_hz as f32,
+        rec.cutoff_hz.map(|f| f as f32),
         rec.limit_margin as f32,
         rec.max_missed,
         array(&f32s(&rec.q_rest)),

@@ -258,7 +258,7 @@ pub fn record<const N: usize>(
 ) -> Result<Recording<N>, String> {
     let f = trajectory(&arm.truth, spec);
     let law = JointPd { wn: spec.bandwidth, zeta: 1.0 };
-    let mut rig = Rig::new(cfg, arm, arm.truth, f.eval(0.0).0, *nominal, law, noise_seed);
+    let mut rig = Rig::new(cfg, arm, arm.truth, f.eval(0.0).0, *nominal, law, noise_seed)?;
     let ticks_of = |s: f64| cfg.ticks(s).max(0) as usize;
     let start = ticks_of(spec.ramp);
     let total = start + ticks_of(spec.period * f64::from(spec.periods));
