@@ -74,14 +74,13 @@ impl<T: Real, const R: usize, const C: usize> Differentiator<T, R, C> {
             self.reset_at_rest(x);
             return self.out;
         }
-        // `h > 0` is false for NaN too.
-        if !(h > T::zero() && h.finite()) {
+        if !h.positive_finite() {
             return self.out;
         }
         let inv_h = T::one() / h;
         // Element by element, no temporaries (the servo tick's budget).
         match cutoff_hz {
-            Some(f) if f > T::zero() && f.finite() => {
+            Some(f) if f.positive_finite() => {
                 let wh = T::two_pi() * f * h;
                 let a = wh / (T::one() + wh);
                 for i in 0..R * C {

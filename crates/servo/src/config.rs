@@ -45,7 +45,7 @@ impl<T: Real, const N: usize> ServoConfig<T, N> {
     /// negative number does not mean "no filter"; that is `None`).
     pub fn validate(&self) -> Result<(), ServoConfigError> {
         match self.velocity_cutoff_hz {
-            Some(f) if !(f > T::zero() && f.finite()) => Err(ServoConfigError::VelocityCutoff),
+            Some(f) if !f.positive_finite() => Err(ServoConfigError::VelocityCutoff),
             _ => Ok(()),
         }
     }
