@@ -26,8 +26,8 @@ pub const TOLERANCE: f32 = 1e-4;
 pub const TAU_FLOOR: f32 = 1e-3;
 
 /// The kinematics and dynamics the images run on: the built-in arm's generated code, its
-/// safe-torque gravity and setup `M` from the tick's `compute_all` ([`rbd_dynamics::OnePass`],
-/// bit for bit the generated gravity and CRBA); the generic algorithms with the feature
+/// safe-torque gravity from the tick's `compute_all` ([`rbd_dynamics::OnePass`], bit for bit
+/// the generated gravity); the generic algorithms with the feature
 /// `generic-model` and with another arm's test vector (`cargo xtask firmware --robot`). The
 /// host torques of [`frames`] are those of the same.
 #[cfg(not(any(feature = "generic-model", robot_frames)))]

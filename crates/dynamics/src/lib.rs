@@ -22,7 +22,7 @@
 //! | [`safe`] | the fallback torque `g - K qd`; torque saturation (one meaning of a limit) | |
 //! | [`dynamics`] | the [`Dynamics`] trait: these quantities from `Model` or from generated code | |
 //! | [`generated`] | the built-in robots' generated, robot-specialised kinematics and dynamics | RobCoGen (Frigerio et al., 2016) |
-//! | [`one_pass`] | [`OnePass`]: `g` and `M` from `compute_all` at rest (one generated pass in firmware) | |
+//! | [`one_pass`] | [`OnePass`]: `g` from `compute_all` at rest (one generated pass in firmware) | |
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]

@@ -1,20 +1,21 @@
-//! [`OnePass`]: a [`Dynamics`] whose quantities at rest come from its `compute_all`, so that
-//! firmware carries one generated pass instead of three.
+//! [`OnePass`]: a [`Dynamics`] whose gravity comes from its `compute_all`, so that firmware
+//! carries one generated pass for the tick and the safe torque.
 //!
 //! A control tick needs `compute_all` (poses, `J`, `Jdot qd`, `C + g`, `M`) every period;
-//! the safe torque needs `g(q)` and the setup `M(q)` only now and then. Through `OnePass`
-//! both are `compute_all` at `qd = 0`: `gravity` is its `nle`, `crba` its `M`. For the
-//! generated code of the built-in robots these are the dedicated functions' values bit for
-//! bit (`tests/at_rest.rs`, `f32` and `f64`: a zero velocity only adds exact zeros), so
-//! nothing changes but the flash (on a Cortex-M4F, the generated gravity pass and CRBA are
-//! 2.3 and 2.9 KB) and the time of those two calls (a `compute_all` each). Everything else
-//! is the wrapped `D`'s. Not for the generic [`crate::Model`]: its `compute_all` sums in
-//! another order than its RNEA, so its `nle` at rest differs from `gravity` in the last bits.
+//! the safe torque needs `g(q)` only on a fault. Through `OnePass`, `gravity` is the `nle`
+//! of `compute_all` at `qd = 0`. For the generated code of the built-in robots that is the
+//! generated gravity pass bit for bit (`tests/at_rest.rs`, `f32` and `f64`: a zero velocity
+//! only adds exact zeros), so nothing changes but the flash (on a Cortex-M4F the generated
+//! gravity pass is 2.3 KB) and the time of that call (a `compute_all`). Everything else is
+//! the wrapped `D`'s; the setup's `M` comes from `compute_all` for every model already
+//! (`taskspace_control::mass_matrix`). Not for the generic [`crate::Model`]: its
+//! `compute_all` sums in another order than its RNEA, so its `nle` at rest differs from
+//! `gravity` in the last bits.
 use crate::{Data, Dynamics, Model};
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector, Vector6};
 
-/// `D` with `gravity` and `crba` taken from `D::compute_all` at `qd = 0` (module docs).
+/// `D` with `gravity` taken from `D::compute_all` at `qd = 0` (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OnePass<D>(pub D);
 
@@ -92,10 +93,9 @@ impl<T: Real, const N: usize, D: Dynamics<T, N>> Dynamics<T, N> for OnePass<D> {
         &data.grav
     }
 
-    /// `M` of `compute_all(q, 0)`.
+    #[inline(always)]
     fn crba<'a>(&self, data: &'a mut Data<T, N>, q: &SVector<T, N>) -> &'a SMatrix<T, N, N> {
-        self.0.compute_all(data, q, &SVector::zeros());
-        &data.M
+        self.0.crba(data, q)
     }
 
     #[inline(always)]

@@ -40,7 +40,7 @@ fn differing<T: fpu_real::Real>(d: &impl Dynamics<T, 7>, gravity: bool) -> usize
         .count()
 }
 
-/// `OnePass`'s `g` and `M` are `G`'s bit for bit at the same postures.
+/// `OnePass`'s `g` is `G`'s bit for bit at the same postures.
 fn one_pass_is_the_generated_code<T: fpu_real::Real, G: Dynamics<T, 7> + Copy>(g: G) {
     let one = OnePass(g);
     let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
@@ -57,7 +57,6 @@ fn one_pass_is_the_generated_code<T: fpu_real::Real, G: Dynamics<T, 7> + Copy>(g
             bits(g.gravity(&mut a, &q).as_slice()),
             bits(one.gravity(&mut b, &q).as_slice())
         );
-        assert_eq!(bits(g.crba(&mut a, &q).as_slice()), bits(one.crba(&mut b, &q).as_slice()));
     }
 }
 
