@@ -8,6 +8,9 @@
 use nalgebra::{ArrayStorage, Matrix};
 use rbd_dynamics::{Joint, Model, ModelParts};
 use spatial_algebra::{Axis, Inertia, JointType, Transform};
+use taskspace_control::config::{
+    AccelGains, Config, Damping, Derivatives, JointGains, MassCheck, NullSpace, VelocityGains,
+};
 
 /// Joints of the arm.
 pub const N: usize = 7;
@@ -117,6 +120,32 @@ pub static DESIRED: [[f32; 13]; FRAMES] = [
     [0.45655596, 0.045227557, -0.008732978, 0.010509702, 0.09587332, 0.078398064, -0.016297588, -0.1486725, 0.0386306, 0.49809736, -0.07547909, -0.8627299, 0.043577872],
     [0.45657694, 0.045419004, -0.008576105, 0.010476909, 0.09557416, 0.078475036, -0.01649601, -0.15048258, 0.038339764, 0.49809736, -0.07547909, -0.8627299, 0.043577872],
 ];
+
+/// The controllers' configuration, `Config::high` at `Q_REST` through the arm's generated dynamics: data,
+/// so that an image needs no setup code to reproduce the host's gains bit for bit.
+pub static CONFIG: Config<f32, N> = Config {
+    vel: VelocityGains { kp: 10.0, ko: 50.0 },
+    acc: AccelGains { kp: 50.0, kd: 7.071068, ko: 1000.0, kwo: 31.622776 },
+    hhs: AccelGains { kp: 50.0, kd: 7.071068, ko: 400.0, kwo: 20.0 },
+    joint: JointGains {
+        kqp: Matrix::from_array_storage(ArrayStorage([[86.42895, 65.14915, 24.119003, 23.299475, 0.36328906, 0.43622613, 0.30162054]])),
+        kqd: Matrix::from_array_storage(ArrayStorage([[17.28579, 13.029829, 4.8238006, 4.659895, 0.07265781, 0.087245226, 0.06032411]])),
+        ksafe: Matrix::from_array_storage(ArrayStorage([[8.642895, 6.5149145, 2.4119003, 2.3299475, 0.036328904, 0.043622613, 0.030162055]])),
+    },
+    null: NullSpace {
+        alpha: 50.0,
+        kw: Matrix::from_array_storage(ArrayStorage([[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]])),
+        q_rest: Matrix::from_array_storage(ArrayStorage([[0.5235988, 0.17453292, 0.0, 1.5707964, 0.0, 0.0, 0.0]])),
+        kn: 10.0,
+        kqd: Matrix::from_array_storage(ArrayStorage([[7.0, 7.0, 7.0, 7.0, 7.0, 7.0, 7.0]])),
+        inertia: Matrix::from_array_storage(ArrayStorage([[0.03, 0.03, 0.03, 0.03, 0.03, 0.03, 0.03]])),
+    },
+    damping: Damping { eps: 0.02, lambda_max: 0.05 },
+    cutoff_hz: None,
+    hhs_derivatives: Derivatives::Analytic,
+    mass_check: MassCheck::Always,
+    shortest_path: true,
+};
 
 /// Host torques of controller 1 at M = 3, through the arm's generated dynamics.
 pub static TAU_M3_C1: [[f32; N]; FRAMES] = [
@@ -319,6 +348,32 @@ pub static TAU_M6_C8: [[f32; N]; FRAMES] = [
 pub static TAU_M6: [&[[f32; N]; FRAMES]; 8] = [
     &TAU_M6_C1, &TAU_M6_C2, &TAU_M6_C3, &TAU_M6_C4, &TAU_M6_C5, &TAU_M6_C6, &TAU_M6_C7, &TAU_M6_C8,
 ];
+
+/// The controllers' configuration, `Config::high` at `Q_REST` through the generic algorithms: data,
+/// so that an image needs no setup code to reproduce the host's gains bit for bit.
+pub static CONFIG_GENERIC: Config<f32, N> = Config {
+    vel: VelocityGains { kp: 10.0, ko: 50.0 },
+    acc: AccelGains { kp: 50.0, kd: 7.071068, ko: 1000.0, kwo: 31.622776 },
+    hhs: AccelGains { kp: 50.0, kd: 7.071068, ko: 400.0, kwo: 20.0 },
+    joint: JointGains {
+        kqp: Matrix::from_array_storage(ArrayStorage([[86.42893, 65.14914, 24.119, 23.299475, 0.36328867, 0.43622613, 0.30162057]])),
+        kqd: Matrix::from_array_storage(ArrayStorage([[17.285788, 13.029828, 4.8237996, 4.659895, 0.072657734, 0.087245226, 0.060324114]])),
+        ksafe: Matrix::from_array_storage(ArrayStorage([[8.642894, 6.514914, 2.4118998, 2.3299475, 0.036328867, 0.043622613, 0.030162057]])),
+    },
+    null: NullSpace {
+        alpha: 50.0,
+        kw: Matrix::from_array_storage(ArrayStorage([[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]])),
+        q_rest: Matrix::from_array_storage(ArrayStorage([[0.5235988, 0.17453292, 0.0, 1.5707964, 0.0, 0.0, 0.0]])),
+        kn: 10.0,
+        kqd: Matrix::from_array_storage(ArrayStorage([[7.0, 7.0, 7.0, 7.0, 7.0, 7.0, 7.0]])),
+        inertia: Matrix::from_array_storage(ArrayStorage([[0.03, 0.03, 0.03, 0.03, 0.03, 0.03, 0.03]])),
+    },
+    damping: Damping { eps: 0.02, lambda_max: 0.05 },
+    cutoff_hz: None,
+    hhs_derivatives: Derivatives::Analytic,
+    mass_check: MassCheck::Always,
+    shortest_path: true,
+};
 
 /// Host torques of controller 1 at M = 3, through the generic algorithms.
 pub static TAU_M3_GENERIC_C1: [[f32; N]; FRAMES] = [

@@ -2,10 +2,10 @@
 //! at a time, checked against the host's `f32` torques.
 //!
 //! Per case: a fresh `ServoLoop<f32, N, TaskController<f32, N, M>>` with the arm of the test
-//! vector (the built-in one, or that of `cargo xtask firmware --robot`),
-//! `Config::high` at the rest posture and the servo settings of [`frames`] (what the host
-//! generator used); a [`Replay`] sensor bus delivering [`frames::Q`] with increasing
-//! sequence numbers; a [`Capture`] actuator keeping the last command. Each tick runs between
+//! vector (the built-in one, or that of `cargo xtask firmware --robot`), the controller
+//! configuration and servo settings of [`frames`] (what the host generator used: its
+//! `Config::high` at the rest posture); a [`Replay`] sensor bus delivering [`frames::Q`]
+//! with increasing sequence numbers; a [`Capture`] actuator keeping the last command. Each tick runs between
 //! the probe markers, with the stack below it freshly painted. A tick's torques match when
 //! `max_i |tau_i - tau_host_i| <= TOLERANCE * max(max_i |tau_host_i|, TAU_FLOOR)` (relative
 //! to the tick's largest torque); a tick is exact when every torque has the host's bits
@@ -102,16 +102,24 @@ pub fn desired(d: &[f32; 13]) -> Desired<f32> {
 /// Relative difference of two torque vectors (see the module docs); NaN-safe: non-finite
 /// input gives infinity.
 pub fn rel_diff(tau: &[f32; N], host: &[f32; N]) -> f32 {
-    let scale = host.iter().fold(TAU_FLOOR, |a, x| a.max(x.abs()));
-    let diff = tau.iter().zip(host).fold(0.0_f32, |a, (t, h)| {
-        let d = (t - h).abs();
-        if d.is_finite() && a.is_finite() {
-            a.max(d)
-        } else {
-            f32::INFINITY
-        }
-    });
+    let (mut scale, mut diff) = (TAU_FLOOR, 0.0_f32);
+    for (t, h) in tau.iter().zip(host) {
+        scale = scale.max(h.abs());
+        diff = worse(diff, t - h);
+    }
     diff / scale
+}
+
+/// The larger of `worst` and `|d|`, infinity once either is not finite. Out of line: one
+/// copy for all joints (flash).
+#[inline(never)]
+fn worse(worst: f32, d: f32) -> f32 {
+    let d = d.abs();
+    if d.is_finite() && worst.is_finite() {
+        worst.max(d)
+    } else {
+        f32::INFINITY
+    }
 }
 
 /// Whether every torque has the host's bits. Out of line: one copy for all the cases.
@@ -142,7 +150,8 @@ fn tick<L: ControlLaw<f32, N, Arm, Reference = Desired<f32>>>(
 
 /// Runs controller `kind` at task dimension `M`, as the law `wrap` makes of it, over every
 /// frame, comparing with `host`; returns the result and the loop it built in `slot`. The
-/// controller is the host generator's: `Config::high` at the rest posture. Out of line, so
+/// controller is the host generator's: its `Config::high` at the rest posture, taken from
+/// the test vector ([`config`]) as a firmware takes its gains from flash. Out of line, so
 /// that the setup temporaries of one case at a time occupy the stack.
 #[inline(never)]
 pub fn run_case<'a, L, const M: usize>(
@@ -156,9 +165,8 @@ where
     L: ControlLaw<f32, N, Arm, Reference = Desired<f32>, Status = Status>,
 {
     let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
-    let q_rest = SVector::from(frames::Q_REST);
     let arm = Arm::from(*model);
-    let Ok(law) = TaskController::<f32, N, M>::new(kind, Config::high(&arm, &q_rest)) else {
+    let Ok(law) = TaskController::<f32, N, M>::new(kind, *config()) else {
         return (res, None);
     };
     let config = ServoConfig {
@@ -168,7 +176,10 @@ where
         limit_margin: frames::LIMIT_MARGIN,
         max_missed: frames::MAX_MISSED,
     };
-    let servo = slot.write(ServoLoop::new(arm, wrap(law), config));
+    // The slot's address hidden from the optimiser: known (a static's), every access to the
+    // loop's fields becomes a 32-bit absolute address (`movw` + `movt`), which costs the
+    // single-controller image 1.3 KB of flash and its tick some 190 instructions.
+    let servo = core::hint::black_box(slot).write(ServoLoop::new(arm, wrap(law), config));
     let mut bench = Bench {
         sensors: Replay { next: 0 },
         act: Capture([0.0; N]),
@@ -235,6 +246,18 @@ fn dynamics(model: &Arm, data: &mut Data<f32, N>, q: &SVector<f32, N>, qd: &SVec
 /// Cases of one image, in the order the probe windows appear: controllers 1-8 at its task
 /// dimension, then the dynamics-only case.
 pub const CASES: usize = 9;
+
+/// The controllers' configuration the host computed through [`Arm`].
+#[cfg(not(any(feature = "generic-model", robot_frames)))]
+pub fn config() -> &'static Config<f32, N> {
+    &frames::CONFIG
+}
+
+/// The controllers' configuration the host computed through [`Arm`].
+#[cfg(any(feature = "generic-model", robot_frames))]
+pub fn config() -> &'static Config<f32, N> {
+    &frames::CONFIG_GENERIC
+}
 
 /// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
 #[cfg(not(any(feature = "generic-model", robot_frames)))]

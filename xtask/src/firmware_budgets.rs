@@ -4,14 +4,9 @@
 //! The limits ([`Gate::Limit`]) hold and `--strict` enforces them: controller 5 at `M = 6`
 //! at most 8,000 instructions per tick, every controller at `M = 6` at most 10,000, the
 //! tick's stack at most 2 KiB, no software double precision, each eight-controller image
-//! within 64 KiB of flash. A target ([`Gate::Target`]) is a budget the images are still to
-//! reach (the single-controller image at most 32 KiB): reported with PASS/FAIL, an error
-//! under `--strict` once [`TARGETS_ENFORCED`] is switched on. The stretch goal (6,000
-//! instructions) is only reported. In: the measured values ([`Measured`]); out: one
+//! within 64 KiB of flash, the single-controller image within 32 KiB. The stretch goal
+//! (6,000 instructions) is only reported. In: the measured values ([`Measured`]); out: one
 //! [`Check`] per row of the table in `results/firmware.md`.
-
-/// Whether `--strict` fails on the targets too: switched on when every one of them holds.
-pub const TARGETS_ENFORCED: bool = false;
 
 /// What a budget bounds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,8 +30,6 @@ pub enum Metric {
 pub enum Gate {
     /// An error under `--strict`.
     Limit,
-    /// An error under `--strict` once [`TARGETS_ENFORCED`] is on.
-    Target,
     /// Reported only.
     Stretch,
 }
@@ -44,18 +37,13 @@ pub enum Gate {
 impl Gate {
     /// Whether `--strict` fails on a missed budget of this gate.
     pub fn enforced(self) -> bool {
-        match self {
-            Gate::Limit => true,
-            Gate::Target => TARGETS_ENFORCED,
-            Gate::Stretch => false,
-        }
+        self == Gate::Limit
     }
 
     fn label(self) -> &'static str {
-        match (self, TARGETS_ENFORCED) {
-            (Gate::Limit, _) | (Gate::Target, true) => "limit, enforced",
-            (Gate::Target, false) => "target, reported",
-            (Gate::Stretch, _) => "stretch goal, reported",
+        match self {
+            Gate::Limit => "limit, enforced",
+            Gate::Stretch => "stretch goal, reported",
         }
     }
 }
@@ -72,15 +60,14 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 8] = [
+pub const BUDGETS: [Budget; 7] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
     Budget { metric: Metric::TickStack, limit: 2048, gate: Gate::Limit },
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
-    Budget { metric: Metric::FlashSingle, limit: 65_536, gate: Gate::Limit },
-    Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Target },
+    Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Limit },
 ];
 
 /// The measured values the budgets read.
@@ -205,7 +192,7 @@ mod tests {
     }
 
     #[test]
-    fn limits_fail_and_targets_fail_only_when_enforced() {
+    fn limits_fail_and_the_stretch_goal_never_does() {
         let mut m = within();
         m.flash_each[1].1 = 70_000;
         assert_eq!(failures(&checks(&m)).len(), 1, "flash is checked per image");
@@ -213,19 +200,15 @@ mod tests {
         m.insns_c5_m6 = 8_001;
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
+        m.flash_single = Some(("c5, m = 6".into(), 32_769));
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 3, "{f:?}");
+        assert_eq!(f.len(), 4, "{f:?}");
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
+        assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));
         let mut m = within();
         m.insns_c5_m6 = 6_500;
-        m.flash_single = Some(("c5, m = 6".into(), 40_000));
         let c = checks(&m);
-        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Target).count(), 1);
         assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Stretch).count(), 1);
-        assert_eq!(
-            failures(&c).len(),
-            usize::from(TARGETS_ENFORCED),
-            "the stretch goal never fails"
-        );
+        assert!(failures(&c).is_empty(), "the stretch goal never fails");
     }
 }

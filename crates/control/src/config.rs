@@ -165,11 +165,18 @@ pub struct Config<T: Real, const N: usize> {
     pub shortest_path: bool,
 }
 
-/// Whether every entry is finite and non-negative; out of line, so that the six vector
-/// checks of [`Config::validate`] share one loop in firmware instead of six unrolled ones.
+/// Whether every entry is finite and non-negative; this and [`non_negative`] out of line,
+/// so that the vector checks of [`Config::validate`] share one copy of the test in firmware
+/// (flash) instead of one per entry.
 #[inline(never)]
 fn all_non_negative<T: Real>(v: &[T]) -> bool {
-    v.iter().all(|&x| x.finite() && x >= T::zero())
+    v.iter().all(|&x| non_negative(x))
+}
+
+/// Whether `x` is finite and non-negative.
+#[inline(never)]
+fn non_negative<T: Real>(x: T) -> bool {
+    x.finite() && x >= T::zero()
 }
 
 /// A configuration value is not finite, or a gain is negative.

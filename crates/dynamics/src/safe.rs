@@ -39,11 +39,16 @@ pub fn gravity_and_damping<T: Real, const N: usize>(
     } else {
         SVector::zeros()
     };
-    SVector::<T, N>::from_fn(|i, _| {
-        let g_i = if g[i].finite() { g[i] } else { T::zero() };
-        let d_i = k[i] * qd[i];
-        g_i - if d_i.finite() { d_i } else { T::zero() }
-    })
+    SVector::<T, N>::from_fn(|i, _| joint_hold(g[i], k[i], qd[i]))
+}
+
+/// One joint of [`gravity_and_damping`]. Out of line: one copy for all joints in firmware
+/// (flash), a call per joint on the fallback path.
+#[inline(never)]
+fn joint_hold<T: Real>(g: T, k: T, qd: T) -> T {
+    let g = if g.finite() { g } else { T::zero() };
+    let d = k * qd;
+    g - if d.finite() { d } else { T::zero() }
 }
 
 /// Clamps `tau` to `+-tau_max` in place (module docs); entry `i` of the result says whether
@@ -54,20 +59,26 @@ pub fn saturate<T: Real, const N: usize>(
     tau_max: &SVector<T, N>,
 ) -> [bool; N] {
     let mut at = [false; N];
-    for i in 0..N {
-        let (t, lim) = (tau[i], tau_max[i]);
-        // False for a NaN limit too.
-        let limited = lim > T::zero();
-        // NaN becomes 0; the clamp takes +-inf to +-lim; what is still not finite (an
-        // infinite command under an infinite limit) and an undriven joint give 0.
-        #[allow(clippy::eq_op)]
-        let t0 = if t == t { t } else { T::zero() };
-        let c = clamp(t0, -lim, lim);
-        let out = if limited && c.finite() { c } else { T::zero() };
-        at[i] = !limited || out != t || out.abs() >= lim;
-        tau[i] = out;
+    for ((t, lim), at) in tau.iter_mut().zip(tau_max.iter()).zip(at.iter_mut()) {
+        (*t, *at) = saturate_joint(*t, *lim);
     }
     at
+}
+
+/// One joint of [`saturate`]: the clamped torque and whether it is at its limit. Out of
+/// line: firmware carries one copy of it instead of one per joint (some 800 bytes of flash
+/// on a Cortex-M4F for a call per joint).
+#[inline(never)]
+fn saturate_joint<T: Real>(t: T, lim: T) -> (T, bool) {
+    // False for a NaN limit too.
+    let limited = lim > T::zero();
+    // NaN becomes 0; the clamp takes +-inf to +-lim; what is still not finite (an
+    // infinite command under an infinite limit) and an undriven joint give 0.
+    #[allow(clippy::eq_op)]
+    let t0 = if t == t { t } else { T::zero() };
+    let c = clamp(t0, -lim, lim);
+    let out = if limited && c.finite() { c } else { T::zero() };
+    (out, !limited || out != t || out.abs() >= lim)
 }
 
 #[cfg(test)]

@@ -98,6 +98,27 @@ pub struct Watchdog<T> {
     pub recovery_frames: u32,
 }
 
+/// The inertia `m` of a joint whose law declares a positive damping `d`, else zero. This and
+/// [`positive_or_zero`] out of line: one copy for all joints in firmware (flash).
+#[inline(never)]
+fn limited_inertia<T: Real>(m: T, d: T) -> T {
+    if d > T::zero() && m.finite() && m > T::zero() {
+        m
+    } else {
+        T::zero()
+    }
+}
+
+/// `x` if it is positive and finite, else zero.
+#[inline(never)]
+fn positive_or_zero<T: Real>(x: T) -> T {
+    if x.finite() && x > T::zero() {
+        x
+    } else {
+        T::zero()
+    }
+}
+
 impl<T: Real, const N: usize> FaultConfig<T, N> {
     /// Defaults for period `dt`, the joint inertias `m` (diagonal of `M`) and the law's
     /// joint damping `D`: tolerance `dt / 4`, budget `dt`, 5 overruns, age `2 dt`, zone
@@ -111,14 +132,7 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
         let wl = T::two_pi() * T::c(5.0);
         // The inertias of the joints with a soft limit, zero elsewhere: one selection for
         // both gains (`m_i scale` has the bits of `scale m_i`).
-        let m_on = SVector::<T, N>::from_fn(|i, _| {
-            let on = damping[i] > T::zero() && m[i].finite() && m[i] > T::zero();
-            if on {
-                m[i]
-            } else {
-                T::zero()
-            }
-        });
+        let m_on = SVector::<T, N>::from_fn(|i, _| limited_inertia(m[i], damping[i]));
         let gain = |scale: T| m_on * scale;
         Self {
             overrun_tolerance: dt * T::c(0.25),
@@ -128,7 +142,7 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             limit_zone: zone,
             limit_stiffness: gain(wl * wl),
             limit_damping: gain(wl + wl),
-            damping: damping.map(|d| if d.finite() && d > T::zero() { d } else { T::zero() }),
+            damping: damping.map(positive_or_zero),
             hold_time: T::one(),
             stuck_frames: 0,
             watchdog: None,

@@ -20,17 +20,23 @@ pub fn rate_limit<T: Real, const N: usize>(
     let mut out = *prev;
     let mut limited = false;
     for i in 0..N {
-        let step = max_step[i];
-        let want = tau[i] - prev[i];
-        if !(step > T::zero()) || !want.finite() {
-            limited |= want != T::zero();
-            continue;
-        }
-        let d = clamp(want, -step, step);
-        limited |= d != want;
-        out[i] = prev[i] + d;
+        let (t, any) = limit_joint(tau[i], prev[i], max_step[i]);
+        out[i] = t;
+        limited |= any;
     }
     (out, limited)
+}
+
+/// One joint of [`rate_limit`]: its command and whether it was limited. Out of line: one
+/// copy of the body instead of one per joint in firmware (flash), a call per joint.
+#[inline(never)]
+fn limit_joint<T: Real>(tau: T, prev: T, step: T) -> (T, bool) {
+    let want = tau - prev;
+    if !(step > T::zero()) || !want.finite() {
+        return (prev, want != T::zero());
+    }
+    let d = clamp(want, -step, step);
+    (prev + d, d != want)
 }
 
 #[cfg(test)]

@@ -254,10 +254,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let q = SVector::from(frame.q);
         if self.faults.stuck_frames > 0 {
             let mut stuck = None;
+            let limit = self.faults.stuck_frames - 1;
             for i in 0..N {
-                let same = q[i] == self.last_q[i];
-                self.repeats[i] = if same { self.repeats[i].saturating_add(1) } else { 0 };
-                if stuck.is_none() && self.repeats[i] >= self.faults.stuck_frames - 1 {
+                if repeated(q[i], self.last_q[i], &mut self.repeats[i], limit) && stuck.is_none() {
                     stuck = Some(i);
                 }
             }
@@ -550,6 +549,15 @@ fn seconds<T: Real>(us: u64) -> T {
     // Saturated at u32::MAX us (71 min), far beyond every limit it is compared with, so the
     // conversion stays a single FPU instruction.
     T::from_count(u32::try_from(us).unwrap_or(u32::MAX)) * T::c(1e-6)
+}
+
+/// Counts a fresh reading `q` of a joint into `repeats` (the readings in a row bit-identical
+/// to the previous `last`); whether the count reached `limit`. Out of line: one copy for all
+/// joints in firmware (flash), a call per joint, and only with the stuck-encoder check on.
+#[inline(never)]
+fn repeated<T: Real>(q: T, last: T, repeats: &mut u32, limit: u32) -> bool {
+    *repeats = if q == last { repeats.saturating_add(1) } else { 0 };
+    *repeats >= limit
 }
 
 /// `tau` with every non-finite entry replaced by zero.

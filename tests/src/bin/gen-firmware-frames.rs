@@ -10,9 +10,11 @@
 //!    becomes a `static` of the image, its `f32` parts checked again by `Model::from_parts` in
 //!    const evaluation: an invalid model fails to compile, and the firmware needs no `f64` code.
 //! 3. The host runs the same frames through the firmware's servo loop in `f32`: that model,
-//!    `Config::high` at the start posture,
-//!    every controller 1-8 at `M = 3` and `M = 6`, each in a fresh `ServoLoop` engaged on the
-//!    first frame. Their torques are what the firmware must reproduce, bit for bit.
+//!    `Config::high` at the start posture, every controller 1-8 at `M = 3` and `M = 6`, each
+//!    in a fresh `ServoLoop` engaged on the first frame. Their torques are what the firmware
+//!    must reproduce, bit for bit. The configuration becomes a `static` too (`CONFIG`): the
+//!    images take their gains from it, as a firmware takes them from flash, instead of
+//!    linking the setup code that computes them (2.3 KB on a Cortex-M4F).
 //!
 //! `cargo run -p taskspace-tests --bin gen-firmware-frames` rewrites the file (`--check`: exit 1 if
 //! it is stale instead); the unit test below fails while the committed file is stale, e.g.
@@ -29,6 +31,7 @@ use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Dynamics, Model, ModelSpec};
 use spatial_algebra::{Axis, Inertia, Mat3, Transform, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use taskspace_control::config::{AccelGains, Derivatives};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
@@ -60,14 +63,29 @@ struct Source<const N: usize> {
     /// What the file's header says about the arm, and the model's name there.
     about: String,
     name: String,
-    /// The host's torques through the arm's generated dynamics, if the images use them.
-    generated: Option<Host<N>>,
+    /// The host's torques and controller configuration through the arm's generated
+    /// dynamics, if the images use them.
+    generated: Option<(Host<N>, Setup<N>)>,
 }
 
 /// The host's torques of controller `kind` at task dimension `m` (3 or 6) on the frames,
 /// through dynamics of one kind for `model`.
 type Host<const N: usize> =
     fn(&Recording<N>, &Model<f32, N>, ControllerKind, usize) -> Result<Vec<[f32; N]>, String>;
+
+/// The controllers' configuration on some dynamics of the model: `Config::high` at `q_rest`.
+type Setup<const N: usize> = fn(&Model<f32, N>, &SVector<f32, N>) -> Config<f32, N>;
+
+fn generic_setup<const N: usize>(
+    model: &Model<f32, N>,
+    q_rest: &SVector<f32, N>,
+) -> Config<f32, N> {
+    Config::high(model, q_rest)
+}
+
+fn sarcos_setup(model: &Model<f32, 7>, q_rest: &SVector<f32, 7>) -> Config<f32, 7> {
+    Config::high(&SarcosMasterArm::from(*model), q_rest)
+}
 
 /// Through the generic algorithms ([`Model`]).
 fn generic_host<const N: usize>(
@@ -102,7 +120,14 @@ fn builtin() -> Result<Source<7>, String> {
     let arm = Arm::builtin(&cfg)?;
     let about = "true model".to_string();
     let name = "SARCOS_MASTER_ARM".into();
-    Ok(Source { cfg, arm, spec: SARCOS_MASTER_ARM, about, name, generated: Some(sarcos_host) })
+    Ok(Source {
+        cfg,
+        arm,
+        spec: SARCOS_MASTER_ARM,
+        about,
+        name,
+        generated: Some((sarcos_host, sarcos_setup)),
+    })
 }
 
 /// An arm of one's own, set up as `taskspace-sim --robot PATH --ee FRAME` sets it up for task 7.
@@ -320,10 +345,53 @@ fn model_expr<const N: usize>(model: &Model<f32, N>) -> String {
     s
 }
 
+/// `config` as a Rust expression (every field named: a new one fails to compile the
+/// firmware until it is written here).
+fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
+    let acc = |g: &AccelGains<f32>| {
+        format!("AccelGains {{ kp: {:?}, kd: {:?}, ko: {:?}, kwo: {:?} }}", g.kp, g.kd, g.ko, g.kwo)
+    };
+    let (j, n) = (&c.joint, &c.null);
+    let derivatives = match c.hhs_derivatives {
+        Derivatives::Analytic => "Analytic",
+        #[allow(unreachable_patterns)]
+        _ => "Numerical",
+    };
+    format!(
+        "Config {{\n    vel: VelocityGains {{ kp: {:?}, ko: {:?} }},\n    acc: {},\n    hhs: {},\n    \
+         joint: JointGains {{\n        kqp: {},\n        kqd: {},\n        ksafe: {},\n    }},\n    \
+         null: NullSpace {{\n        alpha: {:?},\n        kw: {},\n        q_rest: {},\n        \
+         kn: {:?},\n        kqd: {},\n        inertia: {},\n    }},\n    \
+         damping: Damping {{ eps: {:?}, lambda_max: {:?} }},\n    cutoff_hz: {:?},\n    \
+         hhs_derivatives: Derivatives::{derivatives},\n    mass_check: MassCheck::{:?},\n    \
+         shortest_path: {},\n}}",
+        c.vel.kp,
+        c.vel.ko,
+        acc(&c.acc),
+        acc(&c.hhs),
+        svec(&j.kqp),
+        svec(&j.kqd),
+        svec(&j.ksafe),
+        n.alpha,
+        svec(&n.kw),
+        svec(&n.q_rest),
+        n.kn,
+        svec(&n.kqd),
+        svec(&n.inertia),
+        c.damping.eps,
+        c.damping.lambda_max,
+        c.cutoff_hz,
+        c.mass_check,
+        c.shortest_path,
+    )
+}
+
 /// The imports of `frames.rs`.
 const USES: &str =
     "use nalgebra::{ArrayStorage, Matrix};\nuse rbd_dynamics::{Joint, Model, ModelParts};\n\
-                    use spatial_algebra::{Axis, Inertia, JointType, Transform};";
+                    use spatial_algebra::{Axis, Inertia, JointType, Transform};\n\
+                    use taskspace_control::config::{\n    AccelGains, Config, Damping, Derivatives, \
+                    JointGains, MassCheck, NullSpace, VelocityGains,\n};";
 
 /// The text of `frames.rs` for a recording on `src`.
 fn generate<const N: usize>(src: &Source<N>, rec: &Recording<N>) -> Result<String, String> {
@@ -388,14 +456,25 @@ pub const Q_REST: [f32; N] = {};",
     let _ = writeln!(w, "];");
     // The images' dynamics: the generated code (`TAU_M*`) unless built with the generic
     // algorithms (`TAU_M*_GENERIC`, feature `generic-model`; an arm of one's own has only these).
-    let mut sets: Vec<(&str, &str, Host<N>)> = Vec::new();
-    if let Some(host) = src.generated {
-        sets.push(("", "the arm's generated dynamics", host));
+    let mut sets: Vec<(&str, &str, Host<N>, Setup<N>)> = Vec::new();
+    if let Some((host, setup)) = src.generated {
+        sets.push(("", "the arm's generated dynamics", host, setup));
     }
-    sets.push(("_GENERIC", "the generic algorithms", generic_host::<N>));
+    sets.push(("_GENERIC", "the generic algorithms", generic_host::<N>, generic_setup::<N>));
     // One static per controller, so that an image with one controller carries its torques
     // alone; `TAU_M{m}` indexes them by controller.
-    for (suffix, what, host) in sets {
+    let q_rest = SVector::from(f32s(&rec.q_rest));
+    for (suffix, what, host, setup) in sets {
+        let _ = writeln!(
+            w,
+            "\n/// The controllers' configuration, `Config::high` at `Q_REST` through {what}: data,\n\
+             /// so that an image needs no setup code to reproduce the host's gains bit for bit."
+        );
+        let _ = writeln!(
+            w,
+            "pub static CONFIG{suffix}: Config<f32, N> = {};",
+            config_expr(&setup(&model, &q_rest))
+        );
         for m in [3, 6] {
             for kind in ControllerKind::ALL {
                 let c = kind.number();
