@@ -84,7 +84,8 @@ fn cycle<const M: usize>(node: &mut LinkNode<M>, bytes: &[u8], reply: &mut [u8])
 pub fn run<const M: usize>(slot: &mut MaybeUninit<LinkNode<M>>) -> bool {
     let mut out = Out::new();
     out.str("taskspace-firmware-link").kv("m", M as u32).str("\n");
-    let node = slot.write(Node::new(config()));
+    // The node's address hidden from the optimiser, as in `replay::run_case`.
+    let node = core::hint::black_box(slot).write(Node::new(config()));
     let mut uart = Uart::new();
     let mut buf = [0u8; CYCLE_BYTES + 2];
     let mut reply = [0u8; MAX_WIRE];
