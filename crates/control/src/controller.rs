@@ -35,7 +35,7 @@ use crate::task::{
     acceleration_reference, top_rows, velocity_reference, Desired, Measured, TaskError,
 };
 use crate::velocity::{c1, c2, VelocityState};
-use fpu_real::Real;
+use fpu_real::{all_finite, Real};
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{Cholesky, Data, Dynamics};
 
@@ -96,15 +96,24 @@ struct Workspace<T: Real, const N: usize, const M: usize> {
 }
 
 impl<T: Real, const N: usize, const M: usize> Default for Workspace<T, N, M> {
+    /// All zeros, the factors included: a tick writes each factor before it reads it, and
+    /// zeros are one `memset` in firmware where the identity is a store per diagonal entry.
     fn default() -> Self {
+        let damped =
+            || DampedCholesky { chol: zero_factor(), lambda2: T::zero(), sigma_min: T::zero() };
         Self {
             J: SMatrix::zeros(),
             gram: SMatrix::zeros(),
-            mass: Cholesky::default(),
-            A: DampedCholesky::default(),
-            W: WeightedInverse::default(),
+            mass: zero_factor(),
+            A: damped(),
+            W: WeightedInverse { X: SMatrix::zeros(), B: damped() },
         }
     }
+}
+
+/// A factor of zeros (not a factorisation: a placeholder until the first `refactor`).
+fn zero_factor<T: Real, const K: usize>() -> Cholesky<T, K> {
+    Cholesky { L: SMatrix::zeros(), inv_diag: SVector::zeros() }
 }
 
 impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
@@ -146,7 +155,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     /// initialisation to the first tick with a healthy one.
     pub fn engage(&mut self, q: &SVector<T, N>, qd: &SVector<T, N>) {
         self.engaged = true;
-        if q.iter().chain(qd.iter()).all(|x| x.finite()) {
+        if all_finite(q.as_slice()) && all_finite(qd.as_slice()) {
             self.reset_state(q, qd);
         } else {
             self.restart = true;
@@ -164,7 +173,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     }
 
     /// The integrated joint reference `q_r` of controller 1 (the measured `q` of the last
-    /// tick for controller 2; unused by 3-8).
+    /// tick for controller 2; not kept by 3-8).
     pub fn q_r(&self) -> &SVector<T, N> {
         &self.vel.q_r
     }
@@ -175,7 +184,11 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
     }
 
     fn reset_state(&mut self, q: &SVector<T, N>, qd: &SVector<T, N>) {
-        self.vel = VelocityState::new(q, qd);
+        // Only controllers 1-2 read the velocity state (an engaging tick of the others
+        // saves its hundred bytes of stores).
+        if self.kind.is_velocity_based() {
+            self.vel = VelocityState::new(q, qd);
+        }
         self.hhs = HhsState::new();
         self.restart = false;
     }
@@ -239,7 +252,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             return self.fallback(dynamics, data, input, Status::INPUT_FAULT);
         }
         let (q, qd) = (&input.q, &input.qd);
-        let finite = |v: &SVector<T, N>| v.as_slice().iter().all(|x| x.finite());
+        let finite = |v: &SVector<T, N>| all_finite(v.as_slice());
         if !(dt.finite()
             && dt > T::zero()
             && finite(q)

@@ -13,7 +13,7 @@
 //! small errors is half the rotation vector from the desired to the current orientation, so
 //! the minus signs turn the end effector back towards `a_d`.
 use crate::config::{AccelGains, VelocityGains};
-use fpu_real::Real;
+use fpu_real::{all_finite, Real};
 use hamilton_quat::{orientation_error, Quat};
 use nalgebra::{SMatrix, SVector, Vector6};
 use rbd_dynamics::Data;
@@ -52,7 +52,7 @@ impl<T: Real> Desired<T> {
     /// Every number finite and, if `orientation` (m = 6), every orientation number finite
     /// and the quaternion non-zero. With `orientation = false` only the position parts count.
     pub fn is_valid(&self, orientation: bool) -> bool {
-        let v = |x: &Vec3<T>| x.iter().all(|c| c.finite());
+        let v = |x: &Vec3<T>| all_finite(x.as_slice());
         let position = v(&self.p) && v(&self.p_dot) && v(&self.p_ddot);
         if !orientation {
             return position;

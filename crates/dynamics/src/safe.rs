@@ -60,16 +60,21 @@ pub fn saturate<T: Real, const N: usize>(
 ) -> [bool; N] {
     let mut at = [false; N];
     for ((t, lim), at) in tau.iter_mut().zip(tau_max.iter()).zip(at.iter_mut()) {
-        (*t, *at) = saturate_joint(*t, *lim);
+        // The common case in one comparison: `|t| < lim` holds only for a finite `t` within
+        // a positive limit, which `clamp_joint` would return unchanged and unmarked.
+        let inside = t.abs() < *lim;
+        if !inside {
+            (*t, *at) = clamp_joint(*t, *lim);
+        }
     }
     at
 }
 
-/// One joint of [`saturate`]: the clamped torque and whether it is at its limit. Out of
-/// line: firmware carries one copy of it instead of one per joint (some 800 bytes of flash
-/// on a Cortex-M4F for a call per joint).
+/// One joint of [`saturate`] outside the common case: the clamped torque and whether it is
+/// at its limit. Out of line: firmware carries one copy of it instead of one per joint
+/// (some 800 bytes of flash on a Cortex-M4F).
 #[inline(never)]
-fn saturate_joint<T: Real>(t: T, lim: T) -> (T, bool) {
+fn clamp_joint<T: Real>(t: T, lim: T) -> (T, bool) {
     // False for a NaN limit too.
     let limited = lim > T::zero();
     // NaN becomes 0; the clamp takes +-inf to +-lim; what is still not finite (an

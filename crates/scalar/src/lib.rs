@@ -108,6 +108,15 @@ impl Real for f32 {
     }
 }
 
+/// Whether every entry of `xs` is finite. `x * 0` is zero for a finite `x` and NaN for an
+/// infinite or NaN one, so the sum of those products is finite exactly when every entry is:
+/// one multiply-add per entry and one test at the end, where testing each entry's bits
+/// takes integer instructions and a branch per entry on a Cortex-M4F.
+#[inline]
+pub fn all_finite<T: Real>(xs: &[T]) -> bool {
+    xs.iter().fold(T::zero(), |s, &x| s + x * T::zero()).finite()
+}
+
 /// `x` clamped to `[lo, hi]`; NaN maps to `lo` so a bad value can never pass through.
 #[inline]
 pub fn clamp<T: Real>(x: T, lo: T, hi: T) -> T {
@@ -125,6 +134,19 @@ pub fn clamp<T: Real>(x: T, lo: T, hi: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_finite_is_false_for_any_infinity_or_nan() {
+        assert!(all_finite(&[0.0_f32, -1.0, f32::MAX, -f32::MAX, f32::MIN_POSITIVE]));
+        assert!(all_finite::<f64>(&[]));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for i in 0..3 {
+                let mut v = [1.0, -2.0, 3.0];
+                v[i] = bad;
+                assert!(!all_finite(&v), "{v:?}");
+            }
+        }
+    }
 
     #[test]
     fn clamp_maps_nan_to_lower_bound() {

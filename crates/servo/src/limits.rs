@@ -36,21 +36,32 @@ pub fn soft_limit_torque<T: Real, const N: usize>(
     }
     for i in 0..N {
         let (d_lo, d_hi) = (q[i] - q_min[i], q_max[i] - q[i]);
-        let (k, d) = (stiffness[i], damping[i]);
-        let v = if qd[i].finite() { qd[i] } else { T::zero() };
-        if d_lo < zone {
+        // Away from both limits (the common case) nothing else is computed.
+        if d_lo < zone || d_hi < zone {
             inside = true;
-            tau[i] += k * (zone - d_lo) - d * v.min(T::zero());
-        }
-        if d_hi < zone {
-            inside = true;
-            tau[i] -= k * (zone - d_hi) + d * v.max(T::zero());
-        }
-        if !tau[i].finite() {
-            tau[i] = T::zero();
+            tau[i] = zone_torque(d_lo, d_hi, zone, stiffness[i], damping[i], qd[i]);
         }
     }
     (tau, inside)
+}
+
+/// The torque of one joint inside a zone (module docs), zero if it is not finite. Out of
+/// line: one copy for all joints in firmware (flash).
+#[inline(never)]
+fn zone_torque<T: Real>(d_lo: T, d_hi: T, zone: T, k: T, d: T, qd: T) -> T {
+    let v = if qd.finite() { qd } else { T::zero() };
+    let mut tau = T::zero();
+    if d_lo < zone {
+        tau += k * (zone - d_lo) - d * v.min(T::zero());
+    }
+    if d_hi < zone {
+        tau -= k * (zone - d_hi) + d * v.max(T::zero());
+    }
+    if tau.finite() {
+        tau
+    } else {
+        T::zero()
+    }
 }
 
 #[cfg(test)]

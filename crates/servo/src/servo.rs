@@ -13,7 +13,7 @@ use crate::flags::Flags;
 use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
 use crate::rate::rate_limit;
-use fpu_real::{clamp, Real};
+use fpu_real::{all_finite, clamp, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
 use rbd_dynamics::{Data, Dynamics, Model};
@@ -471,7 +471,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         if L::singular(&status) {
             report.flags.insert(Flags::SINGULAR);
         }
-        let event = if L::healthy(&status) && raw.iter().all(|x| x.finite()) {
+        let event = if L::healthy(&status) && all_finite(raw.as_slice()) {
             Event::Healthy
         } else if L::model_fault(&status) {
             report.flags.insert(Flags::MODEL_FAULT);
