@@ -118,6 +118,32 @@ mod tests {
     }
 
     #[test]
+    fn the_common_case_shortcut_agrees_with_the_full_rule() {
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            -2.0,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for &t in &special {
+            for &lim in &special {
+                let mut tau = SVector::<f64, 1>::new(t);
+                let at = saturate(&mut tau, &SVector::<f64, 1>::new(lim));
+                let (out, full) = clamp_joint(t, lim);
+                assert_eq!((tau[0].to_bits(), at[0]), (out.to_bits(), full), "t {t}, lim {lim}");
+            }
+        }
+    }
+
+    #[test]
     fn a_limit_that_is_not_positive_gives_zero_torque() {
         let nan = f64::NAN;
         let mut t = Vector4::new(5.0, -5.0, 1.0, 0.0);
