@@ -138,6 +138,7 @@ mod tests {
     #[test]
     fn all_finite_is_false_for_any_infinity_or_nan() {
         assert!(all_finite(&[0.0_f32, -1.0, f32::MAX, -f32::MAX, f32::MIN_POSITIVE]));
+        assert!(all_finite(&[f64::MAX, f64::MAX]), "no overflow: a sum of the entries would");
         assert!(all_finite::<f64>(&[]));
         for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
             for i in 0..3 {
