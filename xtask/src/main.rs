@@ -24,6 +24,7 @@ mod firmware;
 mod firmware_budgets;
 mod firmware_robot;
 mod pil;
+mod prereq;
 mod python;
 mod test;
 

@@ -23,9 +23,15 @@
 //!    `qemu-system-arm`, `binutils-arm-none-eabi` and `gcc` are installed; their absence is an
 //!    error when `CI` is set and a skip otherwise.
 //!
+//! Before step 1 it adds the rustup components and targets of `rust-toolchain.toml` that
+//! the toolchain lacks, and prints one line with the command that installs the missing
+//! system packages ([`crate::prereq`]). A step whose packages are missing is skipped (an
+//! error when `CI` is set), and the summary before the closing line says which were.
+//!
 //! `--no-thumb` skips steps 6 and 7 (a quicker local loop without the embedded target),
 //! `--no-python` the Python package.
 use crate::cargo::{cargo, cargo_env, cargo_test, root};
+use crate::prereq::{ensure_rust, is_root, Missing, Toolchain};
 
 /// The short processor-in-the-loop case: 6 s of task 1 (the RMS window opens after the
 /// 4 s ramp cycle) under controller 5, 1 % of the frames dropped and 1 % corrupted each
@@ -71,6 +77,33 @@ fn library_crates() -> Result<Vec<String>, String> {
     Ok(names)
 }
 
+/// The steps skipped for missing system packages or by flag, as the summary lists them.
+#[derive(Default)]
+struct Skipped(Vec<String>);
+
+impl Skipped {
+    /// Whether the step `what`, needing `packages`, can run: if not, it is recorded, and
+    /// under CI that is an error.
+    fn check(&mut self, what: &str, packages: &[&str], in_ci: bool) -> Result<bool, String> {
+        if packages.is_empty() {
+            return Ok(true);
+        }
+        if in_ci {
+            return Err(format!("CI needs {} for {what}", packages.join(", ")));
+        }
+        self.0.push(format!("{what} (needs {})", packages.join(", ")));
+        Ok(false)
+    }
+
+    fn summary(&self) -> String {
+        if self.0.is_empty() {
+            "skipped: nothing".into()
+        } else {
+            format!("skipped: {}", self.0.join("; "))
+        }
+    }
+}
+
 /// Runs the whole suite; `--no-thumb` skips steps 6 and 7, `--no-python` the Python package.
 pub fn run(args: &[String]) -> Result<(), String> {
     let (mut thumb, mut python) = (true, true);
@@ -85,6 +118,35 @@ pub fn run(args: &[String]) -> Result<(), String> {
             }
         }
     }
+    let in_ci = std::env::var_os("CI").is_some();
+    let mut skipped = Skipped::default();
+    if !thumb {
+        skipped.0.push("thumbv7em builds and the firmware (--no-thumb)".into());
+    }
+    if !python {
+        skipped.0.push("the Python package (--no-python)".into());
+    }
+    let missing = Missing::probe();
+    if let Some(line) = missing.install_line(is_root()) {
+        println!("{line}");
+    }
+    let toolchain = Toolchain::workspace()?;
+    match ensure_rust(&toolchain) {
+        Ok(added) if !added.is_empty() => println!("rustup added: {}", added.join(", ")),
+        Ok(_) => {}
+        Err(e) if in_ci => return Err(e),
+        // Without rustup only the embedded target is certainly missing; fmt and clippy
+        // fail on their own if they are too.
+        Err(e) => {
+            println!("{e}: `rustup target add {}` was not run", toolchain.targets.join(" "));
+            if thumb {
+                skipped.0.push(format!("thumbv7em builds and the firmware ({e})"));
+                thumb = false;
+            }
+        }
+    }
+    python = python && skipped.check("the Python package", &missing.python, in_ci)?;
+    let firmware = thumb && skipped.check("the firmware in QEMU", &missing.firmware, in_ci)?;
     cargo(&["fmt", "--all", "--check"])?;
     cargo(&["clippy", "--workspace", "--all-targets", "--all-features", "--", "-D", "warnings"])?;
     let mut counts = cargo_test(&["test", "--workspace", "--all-features"])?;
@@ -120,19 +182,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
         )?;
         println!("thumbv7em-none-eabihf release build ok: {}", crates.join(", "));
         crate::firmware::lint()?;
-        let missing = crate::firmware::missing_tools();
-        if missing.is_empty() {
-            crate::firmware::run(&["--strict".to_string()])?;
-            crate::pil::run(&CI_PIL.map(String::from))?;
-            for (robot, ee) in CI_ROBOTS {
-                crate::firmware::run(&["--robot", robot, "--ee", ee].map(String::from))?;
-            }
-        } else if std::env::var_os("CI").is_some() {
-            return Err(format!("CI needs {} for the firmware check", missing.join(", ")));
-        } else {
-            println!("firmware check skipped: {} not installed", missing.join(", "));
+    }
+    if firmware {
+        crate::firmware::run(&["--strict".to_string()])?;
+        crate::pil::run(&CI_PIL.map(String::from))?;
+        for (robot, ee) in CI_ROBOTS {
+            crate::firmware::run(&["--robot", robot, "--ee", ee].map(String::from))?;
         }
     }
+    println!("{}", skipped.summary());
     // One closing line that any CI log reader can count.
     println!("tests: {} passed, {} failed", counts.passed, counts.failed);
     Ok(())
@@ -159,6 +217,16 @@ mod tests {
         c.add_line("test result: FAILED. 7 passed; 1 failed; 0 ignored; 0 measured");
         c.add_line("running 3 tests");
         assert_eq!((c.passed, c.failed), (20, 1));
+    }
+
+    #[test]
+    fn a_missing_package_is_skipped_and_listed_outside_ci_and_fails_in_ci() {
+        let mut s = Skipped::default();
+        assert_eq!(s.check("the firmware in QEMU", &[], false), Ok(true));
+        assert_eq!(s.summary(), "skipped: nothing");
+        assert_eq!(s.check("the firmware in QEMU", &["qemu-system-arm"], false), Ok(false));
+        assert_eq!(s.summary(), "skipped: the firmware in QEMU (needs qemu-system-arm)");
+        assert!(s.check("the Python package", &["python3-venv"], true).is_err());
     }
 
     #[test]
