@@ -35,6 +35,10 @@ pub const WATCHDOG: Watchdog<f32> = Watchdog { time: 0.01, recovery_frames: 10 }
 /// joints (1000 N m/s, `kMaxTorqueRate`), for scale; 2 N m per 2 ms tick.
 pub const TORQUE_RATE: f32 = 1000.0;
 
+/// The emulated arm's torque-loop bandwidth (Hz), as the host node derives its gains with
+/// (`taskspace_sim::SimConfig::builtin`'s actuators): the same gains on both ends.
+pub const ACTUATOR_HZ: f32 = 60.0;
+
 /// The node of an image at task dimension `M`.
 pub type LinkNode<const M: usize> = Node<N, M>;
 
@@ -53,6 +57,8 @@ pub fn config() -> NodeConfig<N> {
         rad_per_count: RAD_PER_COUNT,
         watchdog: WATCHDOG,
         torque_rate: TORQUE_RATE,
+        actuator_hz: ACTUATOR_HZ,
+        actuator_damping: core::f32::consts::FRAC_1_SQRT_2,
     }
 }
 

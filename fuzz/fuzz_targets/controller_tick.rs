@@ -3,12 +3,14 @@
 //! integrators and differentiators, is fuzzed too). Every tick must return finite torques
 //! within the model's limits, in `f64` and `f32`.
 #![no_main]
+use fpu_real::Real;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::SVector;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
+use taskspace_control::{
+    Config, ControllerKind, Desired, LoopTiming, Quat, TaskController, TickInput,
+};
 use taskspace_fuzz::Bytes;
-use fpu_real::Real;
 
 const N: usize = 7;
 
@@ -34,7 +36,11 @@ fn run<T: Real, const M: usize>(kind: ControllerKind, low: bool, data: &[u8]) {
     let Ok(model) = Model::<T, N>::new(&SARCOS_MASTER_ARM) else { return };
     let mut b = Bytes::new(data);
     let q0 = SVector::<T, N>::from_fn(|i, _| T::c(b.real(1e-3)));
-    let cfg = if low { Config::low(&model, &q0) } else { Config::high(&model, &q0) };
+    let cfg = if low {
+        Config::low(&model, &q0, &LoopTiming::builtin_hydraulic())
+    } else {
+        Config::high(&model, &q0, &LoopTiming::builtin_hydraulic())
+    };
     // A non-finite rest posture is a configuration error, refused up front.
     let Ok(mut c) = TaskController::<T, N, M>::new(kind, cfg) else { return };
     let mut ws = Data::new();

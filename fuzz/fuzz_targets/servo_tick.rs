@@ -5,8 +5,8 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use nalgebra::SVector;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
+use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_fuzz::Bytes;
 use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
@@ -81,7 +81,10 @@ fuzz_target!(|data: &[u8]| {
     let head = b.byte();
     let q0 = SVector::from([0.52, 0.17, 0.0, 1.57, 0.0, 0.0, -0.09]);
     let kind = if head & 1 == 0 { ControllerKind::C5 } else { ControllerKind::C7 };
-    let Ok(law) = TaskController::<f64, N, 3>::new(kind, Config::high(&model, &q0)) else {
+    let Ok(law) = TaskController::<f64, N, 3>::new(
+        kind,
+        Config::high(&model, &q0, &LoopTiming::builtin_hydraulic()),
+    ) else {
         return;
     };
     let cfg = ServoConfig {

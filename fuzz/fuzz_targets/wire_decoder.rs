@@ -4,7 +4,9 @@
 //! frame with a matching CRC is ever acted on).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use taskspace_wire::{CommandFrame, Deframer, LinkStats, SensorFrame, SetpointFrame, MAX_PAYLOAD, MAX_WIRE};
+use taskspace_wire::{
+    CommandFrame, Deframer, LinkStats, SensorFrame, SetpointFrame, MAX_PAYLOAD, MAX_WIRE,
+};
 
 const N: usize = 7;
 

@@ -27,6 +27,7 @@ pub trait Controller {
 pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
     let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM)
         .map_err(|e| format!("built-in arm rejected in f32: {e:?}"))?;
+    let timing = cfg.loop_timing();
     Ok(NodeConfig {
         model,
         q_rest: cfg.start_posture.map(|x| x as f32),
@@ -40,6 +41,8 @@ pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
         rad_per_count: cfg.sensors.resolution as f32,
         watchdog: WATCHDOG,
         torque_rate: TORQUE_RATE,
+        actuator_hz: timing.actuator_hz as f32,
+        actuator_damping: timing.actuator_damping as f32,
     })
 }
 

@@ -19,7 +19,9 @@ use numpy::{Element, PyArray1, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_dynamics::{Data, Model as RsModel, Real};
-use taskspace_control::{Config, ControllerKind, Status, TaskController, TickInput};
+use taskspace_control::{
+    check, Config, ControllerKind, LoopTiming, Status, TaskController, TickInput,
+};
 
 /// A precision the controllers run in, with the model and workspace of that precision.
 pub trait Precision: Real + Element {
@@ -250,22 +252,37 @@ impl Controller {
 }
 
 /// The documented default configuration `gains` (`high` or `low`, SPEC sec. 7) of `model`
-/// around the rest posture `q_rest`, as nested dicts.
+/// around the rest posture `q_rest`, as nested dicts, its model-dependent gains derived for
+/// the loop (servo period `dt`, one tick of delay, torque loops of `actuator_hz` with
+/// `zeta = 1/sqrt 2`, the velocity low-pass; defaults: the built-in arm's) and checked at
+/// setup (`ValueError` outside the stability margin).
 #[pyfunction]
-#[pyo3(signature = (model, q_rest, gains="high"))]
+#[pyo3(signature = (model, q_rest, gains="high", dt=0.002, actuator_hz=60.0, velocity_cutoff_hz=Some(40.0)))]
 pub fn default_config<'py>(
     py: Python<'py>,
     model: &Model,
     q_rest: &Bound<'py, PyAny>,
     gains: &str,
+    dt: f64,
+    actuator_hz: f64,
+    velocity_cutoff_hz: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let timing = LoopTiming {
+        dt,
+        delay_ticks: 1.0,
+        actuator_hz,
+        actuator_damping: core::f64::consts::FRAC_1_SQRT_2,
+        velocity_cutoff_hz,
+    };
     dispatch!(&model.arm, a => {
         let q = vector(q_rest, "q_rest")?;
         let cfg = match gains {
-            "high" => Config::high(&a.m64, &q),
-            "low" => Config::low(&a.m64, &q),
+            "high" => Config::high(&a.m64, &q, &timing),
+            "low" => Config::low(&a.m64, &q, &timing),
             other => return Err(value_error(format!("gains `{other}`: expected `high` or `low`"))),
         };
+        check(&cfg, &a.m64, &q, &timing)
+            .map_err(|e| value_error(format!("controller setup refused: {e}")))?;
         to_dict(py, &cfg)
     })
 }

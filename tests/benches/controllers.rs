@@ -31,7 +31,9 @@ use rbd_dynamics::{
 };
 use spatial_algebra::Vec3;
 use std::hint::black_box;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput};
+use taskspace_control::{
+    Config, ControllerKind, Desired, LoopTiming, Quat, Status, TaskController, TickInput,
+};
 
 const N: usize = 7;
 
@@ -80,7 +82,7 @@ fn bench<T: Real, const M: usize, D: Dynamics<T, N> + From<Model<T, N>>>(
     let dynamics = D::from(model);
     let s = inputs(spec, &model);
     let q_rest = SVector::from_fn(|i, _| T::c(0.5 * (spec.joints[i].q_min + spec.joints[i].q_max)));
-    let cfg = Config::high(&model, &q_rest);
+    let cfg = Config::high(&model, &q_rest, &LoopTiming::builtin_hydraulic());
     let dt = T::c(1e-3);
     let mut data = Data::<T, N>::new();
     for kind in ControllerKind::ALL {

@@ -9,7 +9,9 @@ use nalgebra::{SVector, Vector3, Vector6};
 use rbd_dynamics::io::urdf;
 use rbd_dynamics::{aba, jacobian, kinematics, Data, Model};
 use std::path::PathBuf;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput};
+use taskspace_control::{
+    Config, ControllerKind, Desired, LoopTiming, Quat, Status, TaskController, TickInput,
+};
 
 type V6 = SVector<f64, 6>;
 
@@ -72,7 +74,7 @@ fn tick(
 fn every_controller_runs_and_null_space_terms_vanish() {
     let model = arm();
     for (q, qd) in states() {
-        let base = Config::high(&model, &q);
+        let base = Config::high(&model, &q, &LoopTiming::builtin_hydraulic());
         // Every null-space parameter changed: gains, rest posture, damping, the HHS gain.
         let mut other = base;
         other.null.alpha = 7.0 * base.null.alpha + 3.0;

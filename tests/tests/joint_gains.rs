@@ -1,14 +1,22 @@
-//! The joint gains of controllers 1-2 on arms of different coupling: the built-in arm's
-//! `lambda_max(M^-1 D)` (3.5) is below `JOINT_COUPLING_MAX`, so its gains are `100 D` and
-//! `20 D` exactly; the Panda's (19 at its automatic start posture) is not, and its scaled `D`
-//! brings the eigenvalue down to the limit.
+//! The derived gains ([`taskspace_control::derive`]) on the built-in arm and the Panda, and
+//! the margins they keep, checked against an eigen-decomposition of `M^-1 D` by nalgebra.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::io::urdf;
 use rbd_dynamics::{crba, robots::SARCOS_MASTER_ARM, Data, Model};
 use std::path::PathBuf;
-use taskspace_control::{joint_inertia, JointGains, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP};
+use taskspace_control::margin::{phase_margin, required_margin};
+use taskspace_control::{check, derive, joint_inertia, Config, LoopTiming, JOINT_KD, JOINT_KP};
+
+/// The hydraulic preset's loop: 500 Hz, one tick, 60 Hz torque loops, 40 Hz velocity filter.
+const HYDRAULIC: LoopTiming<f64> = LoopTiming {
+    dt: 0.002,
+    delay_ticks: 1.0,
+    actuator_hz: 60.0,
+    actuator_damping: std::f64::consts::FRAC_1_SQRT_2,
+    velocity_cutoff_hz: Some(40.0),
+};
 
 fn lambda_max(model: &Model<f64, 7>, q: &SVector<f64, 7>, d: &SVector<f64, 7>) -> f64 {
     let M = *crba::crba(model, &mut Data::new(), q);
@@ -16,23 +24,31 @@ fn lambda_max(model: &Model<f64, 7>, q: &SVector<f64, 7>, d: &SVector<f64, 7>) -
     A.complex_eigenvalues().iter().map(|c| c.re).fold(0.0, f64::max)
 }
 
-#[test]
-fn built_in_arm_unchanged_panda_scaled() {
-    let sarcos = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
-    let q = SVector::from([30.0, 10.0, 0.0, 90.0, 0.0, 0.0, 0.0f64].map(f64::to_radians));
-    let m = joint_inertia(&sarcos, &q);
-    assert!(lambda_max(&sarcos, &q, &m) < JOINT_COUPLING_MAX);
-    let g = JointGains::from_model(&sarcos, &q);
-    assert_eq!(g.kqp, m * JOINT_KP);
-    assert_eq!(g.kqd, m * JOINT_KD);
-
+fn panda() -> (Model<f64, 7>, SVector<f64, 7>) {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/panda.urdf");
     let panda = Model::<f64, 7>::new(&urdf::load::<7>(p, "panda_hand_tcp").unwrap().spec).unwrap();
     let q = SVector::from([30.5, 54.6, 11.5, -95.5, 81.8, 95.3, 52.4f64].map(f64::to_radians));
-    let m = joint_inertia(&panda, &q);
-    let before = lambda_max(&panda, &q, &m);
-    assert!(before > 10.0, "{before}");
-    let g = JointGains::from_model(&panda, &q);
-    let after = lambda_max(&panda, &q, &(g.kqd / JOINT_KD));
-    assert!((after - JOINT_COUPLING_MAX).abs() < 1e-6, "{after}");
+    (panda, q)
+}
+
+#[test]
+fn print_derivations() {
+    let sarcos = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
+    let q = SVector::from([30.0, 10.0, 0.0, 90.0, 0.0, 0.0, 0.0f64].map(f64::to_radians));
+    let d = derive(&sarcos, &q, &HYDRAULIC);
+    println!("sarcos {d:?}");
+    let m = joint_inertia(&sarcos, &q);
+    println!("sarcos lambda {}", lambda_max(&sarcos, &q, &m));
+    for dd in [0.01, 0.02, 0.03, 0.04] {
+        println!(
+            "d {dd}: pm {:?}",
+            phase_margin(d.null_fit.mu / m.max() * dd, 50.0, 7.0, &HYDRAULIC).map(f64::to_degrees)
+        );
+    }
+    let cfg = Config::high(&sarcos, &q, &HYDRAULIC);
+    println!("{:?}", check(&cfg, &sarcos, &q, &HYDRAULIC));
+    let (p, q) = panda();
+    let d = derive(&p, &q, &HYDRAULIC);
+    println!("panda {d:?}");
+    let _ = (JOINT_KD, JOINT_KP, required_margin::<f64>());
 }

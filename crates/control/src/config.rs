@@ -6,42 +6,34 @@
 //! controller alike, as the constants below; why each value, and what was tried before, is
 //! in the crate's `DESIGN.md`.
 //!
-//! - **Joint gains** (controllers 1, 2) from the inertia diagonal at the rest posture,
-//!   `D = diag(m_i)`, `m_i = M_ii(q_rest)` floored at `1e-3 max_j M_jj`: `K_qp = 100 m_i`
-//!   (N m/rad), `K_qd = 20 m_i` (N m s/rad), a critically damped 10 rad/s loop per joint,
-//!   kept this soft by the one tick of delay and the lag of the torque loops.
-//!   On an arm whose coupling `lambda_max(M^-1 D)` at the rest posture exceeds
-//!   [`JOINT_COUPLING_MAX`] = 4 (the built-in arm: 3.5, its gains unchanged; the Panda at its
-//!   automatic start posture: 19), `D` is scaled by `JOINT_COUPLING_MAX / lambda_max`, so the
-//!   fastest joint-loop mode is no faster than on the built-in arm.
+//! - **Joint gains** (controllers 1, 2, the safe torque) and the **null-space torque
+//!   inertia** `D_n` of controllers 5-7 come from the arm and the loop's timing by the rule
+//!   of [`crate::derive`]: as designed (`K_qp = 100 D`, `K_qd = 20 D`, `K_safe = 10 D` with
+//!   `D = diag M_ii(q_rest)`), scaled down where the fastest mode would keep less than the
+//!   required phase margin; `D_n = d I` with `d` the stiffest the margin allows.
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
 //!   (controllers 1-3), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
 //!   `(I - J+ J) d/dt e_N = -K_N e_N`).
 //! - **`xi_2 = qdd_0 = -K_qd qd - alpha grad G` is an acceleration** (controllers 4 and 8
 //!   premultiply it by `M`) with its own damping [`NullSpace::kqd`] `= 7 I` (1/s): the same
 //!   null-space dynamics on every joint (`sqrt(50)` rad/s, damping ratio 0.5).
-//! - **The null-space torque of controllers 5-7 is `tau_null = D_n xi_2`**, `D_n = d I` with
-//!   `d = 0.03 kg m^2`: a multiple of `I` keeps controller 5's kinematically projected
-//!   torque passive, and `d` is the largest that keeps its null-space damping inside the
-//!   delay margin at the light wrist.
 //! - **Controller 3** has its own task gains [`Config::hhs`]: `K_o = 400`, `K_w_o = 20` in
 //!   `high()`, the common gains in `low()`.
-//! - **Safe torque** damping `K_safe = 10 m_i` (time constant 0.1 s), see [`crate::safe`].
 //! - **Damping** of the pseudo-inverses ([`crate::pinv`]): threshold `eps = 0.02` on the
 //!   estimate `s` of the smallest singular value of `J` (m/rad for the position rows),
 //!   `lambda_max = 0.05`.
 //! - **Differentiation** (controllers 1-3): no low-pass by default (`cutoff_hz = None`);
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
+use crate::derive::{derive, inertia_diagonal};
+use crate::margin::LoopTiming;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Cholesky, Data, Dynamics};
+use rbd_dynamics::{Data, Dynamics};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
 pub const JOINT_KP: f64 = 100.0;
 /// Joint damping rate of controllers 1, 2: `K_qd = JOINT_KD D` (1/s).
 pub const JOINT_KD: f64 = 20.0;
-/// Largest `lambda_max(M^-1 D)` at the rest posture for which `D` is used unscaled.
-pub const JOINT_COUPLING_MAX: f64 = 4.0;
 /// Damping rate of the safe torque: `K_safe = SAFE_KD D` (1/s).
 pub const SAFE_KD: f64 = 10.0;
 /// Null-space damping rate `K_qd` of `xi_2` (1/s, every joint).
@@ -49,8 +41,6 @@ pub const NULL_KD: f64 = 7.0;
 /// `alpha` of `h = -alpha grad G` (with `K_w = I`: 1/s at the velocity level, 1/s^2 in
 /// `xi_2`).
 pub const ALPHA: f64 = 50.0;
-/// `d` of `tau_null = d xi_2` (kg m^2), controllers 5-7.
-pub const NULL_TORQUE_INERTIA: f64 = 0.03;
 
 /// Velocity-based task gains (controllers 1, 2): SPEC eq. (3) and sec. 4.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,7 +91,7 @@ pub struct NullSpace<T: Real, const N: usize> {
     /// acceleration level (1/s, per joint); see the module docs.
     pub kqd: SVector<T, N>,
     /// `D_n` (kg m^2, per joint): converts the acceleration `xi_2` into the null-space
-    /// torque `tau_null = D_n xi_2` of controllers 5-7 (default `d I`, see the module docs).
+    /// torque `tau_null = D_n xi_2` of controllers 5-7 (derived: `d I`, [`crate::derive`]).
     pub inertia: SVector<T, N>,
 }
 
@@ -183,28 +173,6 @@ fn non_negative<T: Real>(x: T) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError;
 
-/// `lambda_max(M^-1 D)` by power iteration (its eigenvalues are real and positive: it is
-/// similar to `D^1/2 M^-1 D^1/2`); `None` if `M` is not positive definite or the iteration
-/// does not give a finite number. In-place factor and solve: the controllers' own code.
-fn coupling<T: Real, const N: usize>(M: &SMatrix<T, N, N>, d: &SVector<T, N>) -> Option<T> {
-    let mut chol = Cholesky::default();
-    chol.refactor(M).ok()?;
-    let mut x = SVector::<T, N>::repeat(T::one());
-    let mut lambda = T::zero();
-    for _ in 0..200 {
-        let mut y = d.component_mul(&x);
-        chol.solve_in_place(&mut y);
-        // `root` is the FPU's square root; nalgebra's `norm` would link a software one.
-        let norm = y.norm_squared().root();
-        if !(norm.finite() && norm > T::zero()) {
-            return None;
-        }
-        lambda = norm / x.norm_squared().root();
-        x = y / norm;
-    }
-    Some(lambda)
-}
-
 /// `M(q)` for setup code: [`Dynamics::compute_all`] at `qd = 0`, whose `M` is
 /// [`Dynamics::crba`]'s bit for bit (tested for the built-in robots), so that firmware links
 /// no CRBA besides the tick's `compute_all` (2.9 KB of flash on a Cortex-M4F).
@@ -227,63 +195,28 @@ pub fn joint_inertia<T: Real, const N: usize>(
     inertia_diagonal(mass_matrix(model, &mut data, q_rest))
 }
 
-/// The floored diagonal of [`joint_inertia`] from `M`.
-fn inertia_diagonal<T: Real, const N: usize>(M: &SMatrix<T, N, N>) -> SVector<T, N> {
-    let mut max = T::zero();
-    for i in 0..N {
-        if M[(i, i)].finite() && M[(i, i)] > max {
-            max = M[(i, i)];
-        }
-    }
-    let floor = if max > T::zero() { max * T::c(1e-3) } else { T::one() };
-    SVector::<T, N>::from_fn(|i, _| {
-        let d = M[(i, i)];
-        if d.finite() && d > floor {
-            d
-        } else {
-            floor
-        }
-    })
-}
-
-impl<T: Real, const N: usize> JointGains<T, N> {
-    /// The documented rule: `K_qp = JOINT_KP m_i`, `K_qd = JOINT_KD m_i`,
-    /// `K_safe = SAFE_KD m_i` with `m_i` from [`joint_inertia`], scaled down where the
-    /// coupling exceeds [`JOINT_COUPLING_MAX`].
-    pub fn from_model(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
-        let mut data = Data::new();
-        let M = mass_matrix(model, &mut data, q_rest);
-        let mut m = inertia_diagonal(M);
-        let limit = T::c(JOINT_COUPLING_MAX);
-        if let Some(lambda) = coupling(M, &m) {
-            if lambda > limit {
-                m *= limit / lambda;
-            }
-        }
-        Self { kqp: m * T::c(JOINT_KP), kqd: m * T::c(JOINT_KD), ksafe: m * T::c(SAFE_KD) }
-    }
-}
-
 impl<T: Real, const N: usize> Config<T, N> {
     fn with_task(
         model: &impl Dynamics<T, N>,
         q_rest: &SVector<T, N>,
+        timing: &LoopTiming<T>,
         vel: VelocityGains<T>,
         acc: AccelGains<T>,
         hhs: AccelGains<T>,
     ) -> Self {
+        let derived = derive(model, q_rest, timing);
         Self {
             vel,
             acc,
             hhs,
-            joint: JointGains::from_model(model, q_rest),
+            joint: derived.joint,
             null: NullSpace {
                 alpha: T::c(ALPHA),
                 kw: SVector::repeat(T::one()),
                 q_rest: *q_rest,
                 kn: T::c(10.0),
                 kqd: SVector::repeat(T::c(NULL_KD)),
-                inertia: SVector::repeat(T::c(NULL_TORQUE_INERTIA)),
+                inertia: SVector::repeat(derived.null_inertia),
             },
             damping: Damping { eps: T::c(0.02), lambda_max: T::c(0.05) },
             cutoff_hz: None,
@@ -295,12 +228,18 @@ impl<T: Real, const N: usize> Config<T, N> {
 
     /// SPEC sec. 7 "high": `K_p = 10, K_o = 50` (velocity-based); `K_p = 50,
     /// K_d = sqrt(50), K_o = 1000, K_w_o = sqrt(1000)` (acceleration-based); controller 3
-    /// with `K_o = 400, K_w_o = 20`. Joint and null-space parameters as in the module docs.
-    pub fn high(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
+    /// with `K_o = 400, K_w_o = 20`. Joint and null-space parameters as in the module docs,
+    /// derived for the loop's `timing`.
+    pub fn high(
+        model: &impl Dynamics<T, N>,
+        q_rest: &SVector<T, N>,
+        timing: &LoopTiming<T>,
+    ) -> Self {
         let kd = T::c(50.0).root();
         Self::with_task(
             model,
             q_rest,
+            timing,
             VelocityGains { kp: T::c(10.0), ko: T::c(50.0) },
             AccelGains { kp: T::c(50.0), kd, ko: T::c(1000.0), kwo: T::c(1000.0).root() },
             AccelGains { kp: T::c(50.0), kd, ko: T::c(400.0), kwo: T::c(20.0) },
@@ -309,10 +248,15 @@ impl<T: Real, const N: usize> Config<T, N> {
 
     /// SPEC sec. 7 "low": `K_p = 5, K_o = 25` (velocity-based); `K_p = 25, K_d = 5,
     /// K_o = 500, K_w_o = sqrt(500)` (acceleration-based, controller 3 included).
-    pub fn low(model: &impl Dynamics<T, N>, q_rest: &SVector<T, N>) -> Self {
+    pub fn low(
+        model: &impl Dynamics<T, N>,
+        q_rest: &SVector<T, N>,
+        timing: &LoopTiming<T>,
+    ) -> Self {
         let acc =
             AccelGains { kp: T::c(25.0), kd: T::c(5.0), ko: T::c(500.0), kwo: T::c(500.0).root() };
-        Self::with_task(model, q_rest, VelocityGains { kp: T::c(5.0), ko: T::c(25.0) }, acc, acc)
+        let vel = VelocityGains { kp: T::c(5.0), ko: T::c(25.0) };
+        Self::with_task(model, q_rest, timing, vel, acc, acc)
     }
 
     /// Checks that every number is finite and every gain non-negative (`eps` positive).

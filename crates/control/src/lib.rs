@@ -36,14 +36,18 @@
 #![warn(missing_docs)]
 #![allow(non_snake_case)]
 
+pub mod check;
 pub mod config;
 pub mod controller;
 mod decoupling;
 pub mod deriv;
+pub mod derive;
 mod hhs;
 mod joint;
 pub mod kind;
 mod law;
+pub mod margin;
+pub mod modes;
 pub mod nullspace;
 mod osc;
 pub mod pinv;
@@ -53,14 +57,16 @@ pub mod status;
 pub mod task;
 mod velocity;
 
+pub use check::{check, LoopMargin, MarginError, Margins};
 pub use config::{
     joint_inertia, mass_matrix, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains,
-    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
-    NULL_TORQUE_INERTIA, SAFE_KD,
+    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
 pub use deriv::Differentiator;
+pub use derive::{derive, Derivation, LoopFit};
 pub use hamilton_quat::Quat;
 pub use kind::ControllerKind;
+pub use margin::LoopTiming;
 pub use status::Status;
 pub use task::{Desired, Measured, TaskError};

@@ -17,7 +17,8 @@ use nalgebra::SVector;
 use rbd_dynamics::{Data, Model};
 use spatial_algebra::Vec3;
 use taskspace_control::{
-    Config, ControllerKind, Derivatives, Desired, Quat, Status, TaskController, TickInput,
+    Config, ControllerKind, Derivatives, Desired, LoopTiming, Quat, Status, TaskController,
+    TickInput,
 };
 
 /// Bounds on (RMS, max) of the position error and (m = 6) RMS orientation error.
@@ -48,7 +49,7 @@ fn figure8_tracking<const M: usize>() {
     let plant = sarcos();
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
-    let cfg = Config::high(&plant, &q);
+    let cfg = Config::high(&plant, &q, &LoopTiming::builtin_hydraulic());
     for kind in ControllerKind::ALL {
         let log = run::<M>(kind, cfg, &plant, &q, 4.0, |t| figure8(t, &p0, 0.225, 2.0, a0));
         assert_clean(&log, &format!("{kind:?}"));
@@ -77,7 +78,7 @@ fn converges_from_a_position_offset() {
     let plant = sarcos();
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
-    let cfg = Config::high(&plant, &q);
+    let cfg = Config::high(&plant, &q, &LoopTiming::builtin_hydraulic());
     let target = p0 + Vec3::new(0.05, -0.05, 0.05);
     for kind in ControllerKind::ALL {
         let t = settle_time(kind);
@@ -104,7 +105,7 @@ fn orientation_converges_from_large_errors() {
     let plant = sarcos();
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
-    let cfg = Config::high(&plant, &q);
+    let cfg = Config::high(&plant, &q, &LoopTiming::builtin_hydraulic());
     for deg in [100.0f64, 150.0, 179.0] {
         let target = Quat::from_axis_angle(&Vec3::new(1.0, 1.0, 0.0), deg.to_radians()) * a0;
         for kind in ControllerKind::ALL {
@@ -128,7 +129,7 @@ fn controller_3_with_numerical_derivatives_tracks() {
     let plant = sarcos();
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
-    let mut cfg = Config::high(&plant, &q);
+    let mut cfg = Config::high(&plant, &q, &LoopTiming::builtin_hydraulic());
     cfg.hhs_derivatives = Derivatives::Numerical;
     let l3 =
         run::<3>(ControllerKind::C3, cfg, &plant, &q, 4.0, |t| figure8(t, &p0, 0.225, 2.0, a0));
@@ -148,7 +149,7 @@ fn figure8_tracking_f32() {
     let q = q0();
     let (p0, a0) = ee_pose(&plant, &q);
     let to32 = |v: &V7| SVector::<f32, 7>::from_fn(|i, _| v[i] as f32);
-    let cfg = Config::<f32, 7>::high(&model32, &to32(&q));
+    let cfg = Config::<f32, 7>::high(&model32, &to32(&q), &LoopTiming::builtin_hydraulic());
     let v32 = |v: &Vec3<f64>| Vec3::new(v.x as f32, v.y as f32, v.z as f32);
     for kind in ControllerKind::ALL {
         let mut c = TaskController::<f32, 7, 6>::new(kind, cfg).unwrap();

@@ -17,7 +17,8 @@ use proptest::prelude::*;
 use rbd_dynamics::{Data, Model};
 use spatial_algebra::Vec3;
 use taskspace_control::{
-    Config, ControllerKind, Derivatives, Desired, Quat, Status, TaskController, TickInput,
+    Config, ControllerKind, Derivatives, Desired, LoopTiming, Quat, Status, TaskController,
+    TickInput,
 };
 
 const DELTA: f64 = 1e-4;
@@ -78,7 +79,7 @@ fn law_and_parts<const M: usize>(s: &Setup) -> (V7, V7, V7, Status) {
 fn setup(q: V7, qd: V7, dp: Vec3<f64>, rot: f64, q_rest: V7) -> Setup {
     let model = sarcos();
     let (p, a) = ee_pose(&model, &q);
-    let mut cfg = Config::high(&model, &q0());
+    let mut cfg = Config::high(&model, &q0(), &LoopTiming::builtin_hydraulic());
     cfg.null.q_rest = q_rest;
     // The hand-picked case of `why` was chosen with alpha = 10 (the identities hold for any
     // alpha; at the default 50 the `h` part swamps the relative residual measured there).
@@ -185,7 +186,7 @@ fn numerical_derivatives_approach_the_analytic_ones() {
     let (p0, a0) = ee_pose(&model, &q);
     let mut errs = Vec::new();
     for dt in [2e-3, 1e-3, 5e-4] {
-        let mut cfg = Config::high(&model, &q);
+        let mut cfg = Config::high(&model, &q, &LoopTiming::builtin_hydraulic());
         cfg.null.q_rest = q + V7::repeat(0.2);
         let mut num_cfg = cfg;
         num_cfg.hhs_derivatives = Derivatives::Numerical;

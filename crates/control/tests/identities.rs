@@ -14,7 +14,8 @@ use proptest::prelude::*;
 use rbd_dynamics::{Data, Model};
 use spatial_algebra::Vec3;
 use taskspace_control::{
-    Config, ControllerKind, Desired, Quat, Status, TaskController, TickInput, TickOutput,
+    Config, ControllerKind, Desired, LoopTiming, Quat, Status, TaskController, TickInput,
+    TickOutput,
 };
 
 /// A random scenario: state, desired state and gains.
@@ -53,7 +54,7 @@ fn case() -> impl Strategy<Value = Case> {
             let (p, a) = ee_pose(&model, &q);
             let quat = Quat::from_axis_angle(&(axis + Vec3::new(0.0, 0.0, 1e-3)), angle) * a;
             let d = Desired { p: p + dp, p_dot: pd, p_ddot: pdd, quat, w, w_dot: wd };
-            let mut cfg = Config::high(&model, &q0());
+            let mut cfg = Config::high(&model, &q0(), &LoopTiming::builtin_hydraulic());
             cfg.vel.kp = kp;
             cfg.vel.ko = ko / 20.0;
             cfg.acc = taskspace_control::AccelGains { kp, kd, ko, kwo };

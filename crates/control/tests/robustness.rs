@@ -11,8 +11,8 @@ use proptest::prelude::*;
 use rbd_dynamics::{rnea::gravity, robots::SARCOS_MASTER_ARM, Data, Model};
 use spatial_algebra::{Inertia, Vec3};
 use taskspace_control::{
-    Config, ConfigError, ControllerKind, Desired, MassCheck, Quat, Status, TaskController,
-    TickInput,
+    Config, ConfigError, ControllerKind, Desired, LoopTiming, MassCheck, Quat, Status,
+    TaskController, TickInput,
 };
 
 /// Which estimated model the controller gets.
@@ -105,7 +105,7 @@ fn all_finite<T: Real, const M: usize>(
     };
     let input = TickInput { q: conv(q), qd: conv(qd), desired };
     let true_model = estimated::<T>(Estimate::True);
-    let mut cfg = Config::high(&true_model, &conv(&q0()));
+    let mut cfg = Config::high(&true_model, &conv(&q0()), &LoopTiming::builtin_hydraulic());
     cfg.mass_check = check;
     let mut data = Data::new();
     for kind in ControllerKind::ALL {
@@ -176,7 +176,7 @@ fn healthy_input() -> (Model<f64, 7>, TickInput<f64, 7>) {
 #[test]
 fn not_engaged_gives_gravity_compensation_with_damping() {
     let (model, input) = healthy_input();
-    let cfg = Config::high(&model, &input.q);
+    let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut c = TaskController::<f64, 7, 6>::new(ControllerKind::C5, cfg).unwrap();
     let out = c.tick(&model, &mut Data::new(), &input, 1e-3);
     assert_eq!(out.status, Status::NOT_ENGAGED);
@@ -189,7 +189,7 @@ fn not_engaged_gives_gravity_compensation_with_damping() {
 #[test]
 fn input_faults_then_restart() {
     let (model, input) = healthy_input();
-    let cfg = Config::high(&model, &input.q);
+    let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut data = Data::new();
     let mut c = TaskController::<f64, 7, 6>::new(ControllerKind::C1, cfg).unwrap();
     c.engage(&input.q, &input.qd);
@@ -219,7 +219,7 @@ fn input_faults_then_restart() {
 #[test]
 fn tick_fixed_to_its_own_kind_is_tick_and_to_another_an_input_fault() {
     let (model, input) = healthy_input();
-    let cfg = Config::high(&model, &input.q);
+    let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut a = TaskController::<f64, 7, 6>::new(ControllerKind::C5, cfg).unwrap();
     a.engage(&input.q, &input.qd);
     let mut b = a;
@@ -238,7 +238,7 @@ fn tick_fixed_to_its_own_kind_is_tick_and_to_another_an_input_fault() {
 fn indefinite_mass_is_a_model_fault_unless_only_multiplied() {
     let (_, input) = healthy_input();
     let model = estimated::<f64>(Estimate::AllNegative);
-    let cfg = Config::high(&sarcos(), &input.q);
+    let cfg = Config::high(&sarcos(), &input.q, &LoopTiming::builtin_hydraulic());
     for kind in ControllerKind::ALL {
         for check in [MassCheck::Always, MassCheck::WhenInverted] {
             let mut cfg = cfg;
@@ -260,7 +260,7 @@ fn exactly_singular_posture_is_damped() {
     let (p, a) = ee_pose(&model, &q);
     let d = Desired::hold(p + Vec3::new(0.0, 0.0, -0.1), a);
     let input = TickInput { q, qd: V7::zeros(), desired: d };
-    let cfg = Config::high(&model, &q0());
+    let cfg = Config::high(&model, &q0(), &LoopTiming::builtin_hydraulic());
     for kind in ControllerKind::ALL {
         let mut c = TaskController::<f64, 7, 6>::new(kind, cfg).unwrap();
         c.engage(&q, &input.qd);
@@ -285,7 +285,7 @@ fn exactly_singular_posture_is_damped() {
 fn saturation_is_reported() {
     let (model, mut input) = healthy_input();
     input.desired.p += Vec3::new(3.0, 3.0, 3.0);
-    let cfg = Config::high(&model, &input.q);
+    let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut c = TaskController::<f64, 7, 3>::new(ControllerKind::C6, cfg).unwrap();
     c.engage(&input.q, &input.qd);
     let out = c.tick(&model, &mut Data::new(), &input, 1e-3);
@@ -303,8 +303,11 @@ fn kinds_and_configs() {
     assert_eq!(ControllerKind::from_number(0), None);
     assert_eq!(ControllerKind::from_number(9), None);
     let model = sarcos();
-    let good = Config::high(&model, &q0());
-    assert!(good.validate().is_ok() && Config::low(&model, &q0()).validate().is_ok());
+    let good = Config::high(&model, &q0(), &LoopTiming::builtin_hydraulic());
+    assert!(
+        good.validate().is_ok()
+            && Config::low(&model, &q0(), &LoopTiming::builtin_hydraulic()).validate().is_ok()
+    );
     let mut bad = good;
     bad.acc.kp = -1.0;
     assert_eq!(TaskController::<f64, 7, 3>::new(ControllerKind::C4, bad).err(), Some(ConfigError));
@@ -320,7 +323,7 @@ fn kinds_and_configs() {
         (good.acc.kd - 50f64.sqrt()).abs() < 1e-15 && (good.acc.kwo - 1000f64.sqrt()).abs() < 1e-12
     );
     assert_eq!((good.hhs.ko, good.hhs.kwo), (400.0, 20.0));
-    let low = Config::low(&model, &q0());
+    let low = Config::low(&model, &q0(), &LoopTiming::builtin_hydraulic());
     assert_eq!(
         (low.vel.kp, low.vel.ko, low.acc.kp, low.acc.kd, low.acc.ko),
         (5.0, 25.0, 25.0, 5.0, 500.0)
@@ -332,7 +335,7 @@ fn position_task_ignores_orientation_inputs() {
     let (model, mut input) = healthy_input();
     input.desired.quat = Quat::new(0.0, 0.0, 0.0, 0.0);
     input.desired.w = Vec3::new(f64::NAN, 0.0, 0.0);
-    let cfg = Config::high(&model, &input.q);
+    let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut c3 = TaskController::<f64, 7, 3>::new(ControllerKind::C4, cfg).unwrap();
     c3.engage(&input.q, &input.qd);
     assert!(!c3.tick(&model, &mut Data::new(), &input, 1e-3).status.is_fault());

@@ -6,7 +6,9 @@
 use fpu_real::Real;
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Data, Model};
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController, TickInput};
+use taskspace_control::{
+    Config, ControllerKind, Desired, LoopTiming, Quat, TaskController, TickInput,
+};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): small, seedable, good enough for test inputs.
 struct Rng(u64);
@@ -75,9 +77,9 @@ fn soak<T: Real, const M: usize>(seed: u64, ticks: usize) -> (usize, usize) {
     let per = ticks / 8;
     for kind in ControllerKind::ALL {
         let cfg = if rng.next().is_multiple_of(2) {
-            Config::high(&model, &q_rest)
+            Config::high(&model, &q_rest, &LoopTiming::builtin_hydraulic())
         } else {
-            Config::low(&model, &q_rest)
+            Config::low(&model, &q_rest, &LoopTiming::builtin_hydraulic())
         };
         let mut c = TaskController::<T, 7, M>::new(kind, cfg).unwrap();
         c.engage(&q_rest, &SVector::zeros());

@@ -1,7 +1,7 @@
 //! [`Node`]: one bus cycle in, one servo tick, one command frame out (see the crate docs).
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{check, Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{
@@ -28,6 +28,25 @@ pub struct NodeConfig<const N: usize> {
     pub watchdog: Watchdog<f32>,
     /// Torque-rate limit of every joint (N m/s).
     pub torque_rate: f32,
+    /// -3 dB bandwidth of the slowest joint's torque loop (Hz), for the gain derivation and
+    /// the setup check ([`taskspace_control::check`]).
+    pub actuator_hz: f32,
+    /// Damping ratio of that torque loop.
+    pub actuator_damping: f32,
+}
+
+impl<const N: usize> NodeConfig<N> {
+    /// The controller's loop: the servo's period and velocity low-pass, one tick of delay,
+    /// the torque loop.
+    pub fn timing(&self) -> LoopTiming<f32> {
+        LoopTiming {
+            dt: self.servo.dt,
+            delay_ticks: 1.0,
+            actuator_hz: self.actuator_hz,
+            actuator_damping: self.actuator_damping,
+            velocity_cutoff_hz: self.servo.velocity_cutoff_hz,
+        }
+    }
 }
 
 type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>>;
@@ -206,16 +225,19 @@ impl<const N: usize, const M: usize> Node<N, M> {
         }
         let c = &self.config;
         let q_rest = SVector::from(c.q_rest);
+        let timing = c.timing();
         let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 {
-            Config::low(&c.model, &q_rest)
+            Config::low(&c.model, &q_rest, &timing)
         } else {
-            Config::high(&c.model, &q_rest)
+            Config::high(&c.model, &q_rest, &timing)
         };
+        // A configuration outside the stability margin is refused like an invalid one.
         let law = c
             .servo
             .validate()
             .ok()
-            .and_then(|()| TaskController::<f32, N, M>::new(kind, gains).ok());
+            .and_then(|()| check(&gains, &c.model, &q_rest, &timing).ok())
+            .and_then(|_| TaskController::<f32, N, M>::new(kind, gains).ok());
         self.servo = match law {
             Some(law) => {
                 let mut servo = ServoLoop::new(c.model, law, c.servo);

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::panic)]
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_link::*;
 use taskspace_servo::{ServoConfig, ServoLoop, Watchdog};
@@ -27,6 +27,8 @@ fn config() -> NodeConfig<N> {
         rad_per_count: RES,
         watchdog: Watchdog { time: 0.01, recovery_frames: 10 },
         torque_rate: 1e6,
+        actuator_hz: 60.0,
+        actuator_damping: core::f32::consts::FRAC_1_SQRT_2,
     }
 }
 
@@ -104,7 +106,7 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
     let mut node = Node::<N, 3>::new(c);
     let law = TaskController::<f32, N, 3>::new(
         ControllerKind::C5,
-        Config::high(&c.model, &SVector::from(c.q_rest)),
+        Config::high(&c.model, &SVector::from(c.q_rest), &LoopTiming::builtin_hydraulic()),
     )
     .unwrap();
     let mut direct = ServoLoop::new(c.model, law, c.servo);

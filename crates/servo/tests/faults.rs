@@ -7,7 +7,7 @@ use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{kinematics, rnea, Data, Model};
 use spatial_algebra::{Inertia, Mat3, Vec3};
 use std::cell::Cell;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState};
 
@@ -73,7 +73,11 @@ impl Rig {
     fn at(q: [f64; 7]) -> Self {
         let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
         let q0 = SVector::from(Q0);
-        let law = Law::new(ControllerKind::C5, Config::high(&model, &q0)).unwrap();
+        let law = Law::new(
+            ControllerKind::C5,
+            Config::high(&model, &q0, &LoopTiming::builtin_hydraulic()),
+        )
+        .unwrap();
         let cfg = ServoConfig {
             dt: 0.002,
             velocity_cutoff_hz: None,

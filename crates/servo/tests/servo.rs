@@ -196,11 +196,14 @@ fn saturation_controller_and_actuator_faults() {
 
 #[test]
 fn task_controller_runs_in_the_loop() {
-    use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+    use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
-    let law =
-        TaskController::<f64, 7, 3>::new(ControllerKind::C7, Config::high(&model, &q0)).unwrap();
+    let law = TaskController::<f64, 7, 3>::new(
+        ControllerKind::C7,
+        Config::high(&model, &q0, &LoopTiming::builtin_hydraulic()),
+    )
+    .unwrap();
     let cfg = ServoConfig {
         dt: 0.002,
         velocity_cutoff_hz: Some(40.0),

@@ -15,6 +15,7 @@ use crate::emulator::plant::FrictionParams;
 use crate::emulator::sensors::SensorParams;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::ModelSpec;
+use taskspace_control::LoopTiming;
 
 /// Joints of the built-in arm.
 pub const BUILTIN_N: usize = 7;
@@ -165,5 +166,20 @@ impl<const N: usize> SimConfig<N> {
     /// Plant step (s).
     pub fn plant_dt(&self) -> f64 {
         self.servo_dt() / f64::from(self.substeps.max(1))
+    }
+
+    /// The controller's loop as the gain derivation and the setup check see it: the servo
+    /// period, the rig's one tick of compute delay, the slowest joint's torque loop and the
+    /// servo's velocity low-pass.
+    pub fn loop_timing(&self) -> LoopTiming<f64> {
+        let slowest =
+            self.actuators.iter().min_by(|a, b| a.bandwidth_hz.total_cmp(&b.bandwidth_hz));
+        LoopTiming {
+            dt: self.servo_dt(),
+            delay_ticks: 1.0,
+            actuator_hz: slowest.map_or(f64::NAN, |a| a.bandwidth_hz),
+            actuator_damping: slowest.map_or(f64::NAN, |a| a.damping),
+            velocity_cutoff_hz: self.velocity_cutoff_hz,
+        }
     }
 }

@@ -24,13 +24,14 @@ use crate::emulator::perturb::with_payload;
 use crate::emulator::plant::Plant;
 use crate::rig::probe::Probe;
 use crate::rig::{Delivery, Flow, Hook, Rig, Timing};
-use crate::runner::tasks::{plane, task, Gains, Task};
+use crate::runner::run::controller_config;
+use crate::runner::tasks::{plane, task, Task};
 use crate::runner::trajectory::{Plane, Vec3};
 use rbd_dynamics::Model;
 use spatial_algebra::{Inertia, Mat3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
+use taskspace_control::{ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::{SensorError, SensorFrame};
 use taskspace_servo::{Flags, ServoState, TickReport, Watchdog};
 
@@ -424,10 +425,7 @@ fn run_m<const N: usize, const M: usize>(
     baseline_peak: f64,
 ) -> Result<Outcome, String> {
     let model = arm.truth;
-    let ccfg = match task.gains {
-        Gains::High => Config::high(&model, &arm.q0),
-        Gains::Low => Config::low(&model, &arm.q0),
-    };
+    let ccfg = controller_config(&model, &arm.q0, task.gains, cfg)?;
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
     let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };

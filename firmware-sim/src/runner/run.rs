@@ -25,8 +25,9 @@ use crate::rig::{Flow, Hook, Rig};
 use crate::runner::tasks::{plane, task, Gains, Task};
 use crate::runner::trajectory::{Plane, Vec3};
 use hamilton_quat::orientation_error;
+use nalgebra::SVector;
 use rbd_dynamics::Model;
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{check, Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_servo::{Flags, ServoState, TickReport};
 
 /// A scripted push at the end effector.
@@ -287,6 +288,25 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Benc
     }
 }
 
+/// The controllers' configuration for the model at the start posture `q0` and the rig's
+/// loop ([`SimConfig::loop_timing`]): the derived gains, refused with the setup check's
+/// message where a loop is outside the stability margin. Every experiment builds its
+/// controllers with this.
+pub fn controller_config<const N: usize>(
+    model: &Model<f64, N>,
+    q0: &SVector<f64, N>,
+    gains: Gains,
+    cfg: &SimConfig<N>,
+) -> Result<Config<f64, N>, String> {
+    let timing = cfg.loop_timing();
+    let ccfg = match gains {
+        Gains::High => Config::high(model, q0, &timing),
+        Gains::Low => Config::low(model, q0, &timing),
+    };
+    check(&ccfg, model, q0, &timing).map_err(|e| format!("controller setup refused: {e}"))?;
+    Ok(ccfg)
+}
+
 fn run_m<const N: usize, const M: usize>(
     spec: &RunSpec<N>,
     cfg: &SimConfig<N>,
@@ -294,10 +314,7 @@ fn run_m<const N: usize, const M: usize>(
     task: &Task,
     kind: ControllerKind,
 ) -> Result<RunResult<N>, String> {
-    let mut ccfg = match task.gains {
-        Gains::High => Config::high(&spec.model, &arm.q0),
-        Gains::Low => Config::low(&spec.model, &arm.q0),
-    };
+    let mut ccfg = controller_config(&spec.model, &arm.q0, task.gains, cfg)?;
     scale_task_gains(&mut ccfg, cfg.task_gain_scale);
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;

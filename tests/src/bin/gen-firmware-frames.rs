@@ -32,7 +32,7 @@ use spatial_algebra::{Axis, Inertia, Mat3, Transform, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use taskspace_control::config::{AccelGains, Derivatives};
-use taskspace_control::{Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
 use taskspace_sim::arm::file::{load_robot, tag};
@@ -74,17 +74,23 @@ type Host<const N: usize> =
     fn(&Recording<N>, &Model<f32, N>, ControllerKind, usize) -> Result<Vec<[f32; N]>, String>;
 
 /// The controllers' configuration on some dynamics of the model: `Config::high` at `q_rest`.
-type Setup<const N: usize> = fn(&Model<f32, N>, &SVector<f32, N>) -> Config<f32, N>;
+type Setup<const N: usize> =
+    fn(&Model<f32, N>, &SVector<f32, N>, &LoopTiming<f32>) -> Config<f32, N>;
 
 fn generic_setup<const N: usize>(
     model: &Model<f32, N>,
     q_rest: &SVector<f32, N>,
+    timing: &LoopTiming<f32>,
 ) -> Config<f32, N> {
-    Config::high(model, q_rest)
+    Config::high(model, q_rest, timing)
 }
 
-fn sarcos_setup(model: &Model<f32, 7>, q_rest: &SVector<f32, 7>) -> Config<f32, 7> {
-    Config::high(&SarcosMasterArm::from(*model), q_rest)
+fn sarcos_setup(
+    model: &Model<f32, 7>,
+    q_rest: &SVector<f32, 7>,
+    timing: &LoopTiming<f32>,
+) -> Config<f32, 7> {
+    Config::high(&SarcosMasterArm::from(*model), q_rest, timing)
 }
 
 /// Through the generic algorithms ([`Model`]).
@@ -146,6 +152,8 @@ fn own<const N: usize>(
 struct Recording<const N: usize> {
     dt: f64,
     cutoff_hz: Option<f64>,
+    /// The loop the gains are derived for, in `f32` as the firmware has it.
+    timing: LoopTiming<f32>,
     /// The servo's frame checks, as in the simulator.
     limit_margin: f64,
     max_missed: u32,
@@ -153,6 +161,16 @@ struct Recording<const N: usize> {
     q: Vec<[f64; N]>,
     /// p, p_dot, p_ddot, quaternion `[w, x, y, z]`.
     desired: Vec<[f64; 13]>,
+}
+
+fn timing_f32(t: &LoopTiming<f64>) -> LoopTiming<f32> {
+    LoopTiming {
+        dt: t.dt as f32,
+        delay_ticks: t.delay_ticks as f32,
+        actuator_hz: t.actuator_hz as f32,
+        actuator_damping: t.actuator_damping as f32,
+        velocity_cutoff_hz: t.velocity_cutoff_hz.map(|f| f as f32),
+    }
 }
 
 fn record<const N: usize>(src: &Source<N>) -> Result<Recording<N>, String> {
@@ -179,6 +197,7 @@ fn record<const N: usize>(src: &Source<N>) -> Result<Recording<N>, String> {
     let mut rec = Recording {
         dt,
         cutoff_hz: cfg.velocity_cutoff_hz,
+        timing: timing_f32(&cfg.loop_timing()),
         limit_margin: cfg.limit_margin,
         max_missed: cfg.max_missed,
         q_rest: cfg.start_posture,
@@ -247,7 +266,7 @@ fn torques<const N: usize, const M: usize, D: Dynamics<f32, N>>(
 ) -> Result<Vec<[f32; N]>, String> {
     let model = *dynamics.model();
     let q_rest = SVector::from(f32s(&rec.q_rest));
-    let law = TaskController::<f32, N, M>::new(kind, Config::high(&dynamics, &q_rest))
+    let law = TaskController::<f32, N, M>::new(kind, Config::high(&dynamics, &q_rest, &rec.timing))
         .map_err(|e| format!("{e:?}"))?;
     let config = ServoConfig {
         dt: rec.dt as f32,
@@ -473,7 +492,7 @@ pub const Q_REST: [f32; N] = {};",
         let _ = writeln!(
             w,
             "pub static CONFIG{suffix}: Config<f32, N> = {};",
-            config_expr(&setup(&model, &q_rest))
+            config_expr(&setup(&model, &q_rest, &rec.timing))
         );
         for m in [3, 6] {
             for kind in ControllerKind::ALL {

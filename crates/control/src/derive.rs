@@ -1,0 +1,122 @@
+//! The model-dependent numbers of a [`crate::Config`], derived from the arm at its start posture and
+//! the loop's timing by one rule: as designed, unless the fastest mode of the loop would keep
+//! less than [`required_margin`] of phase margin ([`crate::margin`]), then scaled down to
+//! exactly that margin.
+//!
+//! In: the model (`M(q_rest)`, the end-effector Jacobian's position rows `J_p`), `q_rest`
+//! (N, rad) and the [`LoopTiming`]. Out: [`Derivation`], the joint and null-space gains with
+//! the mode, the factor and the margin of each loop.
+//!
+//! - **Joint gains** (controllers 1, 2, the safe torque): `D = diag(m_i)`,
+//!   `m_i = M_ii(q_rest)` floored at `1e-3 max_j M_jj`; `K_qp = JOINT_KP D`,
+//!   `K_qd = JOINT_KD D`, `K_safe = SAFE_KD D` (a critically damped 10 rad/s loop on each
+//!   joint's own inertia). The coupling through `M^-1 D` makes the fastest mode
+//!   `mu_J = lambda_max(M^-1 D)` times faster; `D` is scaled by the largest factor in
+//!   `(0, 1]` whose modes `s mu_J (JOINT_KD s + JOINT_KP) / s^2` and
+//!   `s mu_J SAFE_KD / s` keep the margin.
+//! - **Null-space torque inertia** `D_n = d I` (controllers 5-7, `tau_null = d xi_2`): a
+//!   multiple of `I`, so that controller 5's kinematically projected torque stays passive.
+//!   `d` is the largest value up to `max_i M_ii` whose fastest null-space mode
+//!   `d mu_N (NULL_KD s + ALPHA) / s^2`, `mu_N` of [`modes::null`], keeps the margin: the
+//!   stiffest posture control the loop's lags allow, which on a light wrist is soft.
+//!
+//! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
+//! smallest tried (`2^-64`) is used and [`crate::check`] refuses the configuration.
+use crate::config::{JointGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
+use crate::margin::{largest_scale, phase_margin, required_margin, LoopTiming};
+use crate::modes;
+use fpu_real::Real;
+use nalgebra::{SMatrix, SVector};
+use rbd_dynamics::{Data, Dynamics};
+
+/// The factor used where none holds the margin: `2^-64`, the smallest tried.
+const TINY: f64 = 5.421_010_862_427_522e-20;
+
+/// One loop of the derivation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopFit<T> {
+    /// The fastest mode `mu` with the loop as designed (see the module docs for its units).
+    pub mu: T,
+    /// The factor applied (1: as designed); `None`: no factor holds the margin.
+    pub scale: Option<T>,
+    /// The phase margin of the fastest mode after scaling (rad); `None`: no loop.
+    pub margin: Option<T>,
+}
+
+/// The derived gains and how they were obtained.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derivation<T: Real, const N: usize> {
+    /// `K_qp`, `K_qd`, `K_safe`.
+    pub joint: JointGains<T, N>,
+    /// The joint loop (`mu_J`, the factor on `D`).
+    pub joint_fit: LoopFit<T>,
+    /// `d` of `D_n = d I` (kg m^2).
+    pub null_inertia: T,
+    /// The null-space loop (`mu_N max_i M_ii`, the factor on `max_i M_ii` that gives `d`).
+    pub null_fit: LoopFit<T>,
+}
+
+/// The floored inertia diagonal `D` from `M` (1 everywhere if `M` has no positive finite
+/// diagonal entry).
+pub(crate) fn inertia_diagonal<T: Real, const N: usize>(M: &SMatrix<T, N, N>) -> SVector<T, N> {
+    let mut max = T::zero();
+    for i in 0..N {
+        if M[(i, i)].finite() && M[(i, i)] > max {
+            max = M[(i, i)];
+        }
+    }
+    let floor = if max > T::zero() { max * T::c(1e-3) } else { T::one() };
+    SVector::<T, N>::from_fn(|i, _| {
+        let d = M[(i, i)];
+        if d.finite() && d > floor {
+            d
+        } else {
+            floor
+        }
+    })
+}
+
+/// The smaller of two optional factors (`None` wins: no factor holds).
+fn min_scale<T: Real>(a: Option<T>, b: Option<T>) -> Option<T> {
+    Some(a?.min(b?))
+}
+
+/// Derives the joint and null-space gains (module docs).
+pub fn derive<T: Real, const N: usize>(
+    model: &impl Dynamics<T, N>,
+    q_rest: &SVector<T, N>,
+    timing: &LoopTiming<T>,
+) -> Derivation<T, N> {
+    let required = required_margin::<T>();
+    let mut data = Data::new();
+    model.compute_all(&mut data, q_rest, &SVector::zeros());
+    let M = data.M;
+    let Jp = model.jacobian(&mut data, q_rest).fixed_rows::<3>(0).into_owned();
+
+    let d = inertia_diagonal(&M);
+    let (kp, kd, ks) = (T::c(JOINT_KP), T::c(JOINT_KD), T::c(SAFE_KD));
+    let mu_j = modes::joint(&M, &d).map_or(T::zero(), |m| m.mu);
+    let scale_j = min_scale(
+        largest_scale(mu_j, kp, kd, timing, required),
+        largest_scale(mu_j, T::zero(), ks, timing, required),
+    );
+    let s = scale_j.unwrap_or(T::c(TINY));
+    let joint_fit =
+        LoopFit { mu: mu_j, scale: scale_j, margin: phase_margin(s * mu_j, kp, kd, timing) };
+    let m = d * s;
+
+    let d_max = d.max();
+    let mu_n = modes::null(&M, &Jp).map_or(T::zero(), |m| m.mu) * d_max;
+    let (alpha, kn) = (T::c(ALPHA), T::c(NULL_KD));
+    let scale_n = largest_scale(mu_n, alpha, kn, timing, required);
+    let sn = scale_n.unwrap_or(T::c(TINY));
+    let null_fit =
+        LoopFit { mu: mu_n, scale: scale_n, margin: phase_margin(sn * mu_n, alpha, kn, timing) };
+
+    Derivation {
+        joint: JointGains { kqp: m * kp, kqd: m * kd, ksafe: m * ks },
+        joint_fit,
+        null_inertia: sn * d_max,
+        null_fit,
+    }
+}

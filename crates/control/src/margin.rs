@@ -1,0 +1,186 @@
+//! Phase margin of one joint-space or null-space loop behind the servo's lags: the stability
+//! criterion of gain derivation and of setup ([`crate::config`], [`crate::check`]).
+//!
+//! A loop `tau = -D (k_d qd + k_p e)` on an arm `M qdd = tau` decouples at one posture into
+//! modes `s^2 + mu k_d s + mu k_p`, one per eigenvalue `mu` of `M^-1 D` (of `M^-1 P D` for a
+//! loop projected by `P`). Each mode's open loop, with what lies between a sample and the
+//! torque it causes, is
+//!
+//! ```text
+//! L(s) = mu (k_p + k_d s V(s)) A(s) exp(-s T) / s^2
+//! T    = (delay_ticks + 1/2) dt                      the computation's delay and the hold
+//! V(s) = exp(-s dt/2) / (1 + s / w_v)                the velocity estimate: a backward
+//!                                                    difference, low-passed at w_v
+//! A(s) = w_a^2 / (s^2 + 2 zeta w_a s + w_a^2)        the actuators' closed torque loop
+//! ```
+//!
+//! In: `mu` (1/kg m^2 times the gains' inertia, dimensionless for rate gains), `k_p` (1/s^2),
+//! `k_d` (1/s) and the [`LoopTiming`]. Out: the phase margin `pi + arg L(j w_c)` (rad) at the
+//! gain crossover `|L(j w_c)| = 1`, and the largest factor on `mu` that keeps a required
+//! margin. A faster mode crosses over higher, where the lags take more phase, so the fastest
+//! mode of a loop is the one to check. Reference: K. J. Astrom, R. M. Murray, *Feedback
+//! Systems*, 2nd ed., 2021, ch. 10 (phase margin, time delay).
+use fpu_real::Real;
+
+/// What lies between a sensor sample and the torque it causes (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopTiming<T> {
+    /// Servo period `dt` (s).
+    pub dt: T,
+    /// Whole ticks between a sample and the command computed from it taking effect.
+    pub delay_ticks: T,
+    /// -3 dB bandwidth of the actuators' torque loop (Hz); the slowest joint's.
+    pub actuator_hz: T,
+    /// Damping ratio `zeta` of the torque loop.
+    pub actuator_damping: T,
+    /// Cut-off of the velocity estimate's low-pass (Hz); `None`: the raw difference.
+    pub velocity_cutoff_hz: Option<T>,
+}
+
+impl<T: Real> LoopTiming<T> {
+    /// The built-in arm's loop in the simulator: a 500 Hz servo, one tick of delay, 60 Hz
+    /// torque loops with `zeta = 1/sqrt 2` and a 40 Hz velocity low-pass (what
+    /// `taskspace_sim`'s `SimConfig::builtin().loop_timing()` gives, tested there).
+    pub fn builtin_hydraulic() -> Self {
+        Self {
+            dt: T::c(0.002),
+            delay_ticks: T::one(),
+            actuator_hz: T::c(60.0),
+            actuator_damping: T::c(core::f64::consts::FRAC_1_SQRT_2),
+            velocity_cutoff_hz: Some(T::c(40.0)),
+        }
+    }
+
+    /// Whether every number is a positive finite value (the delay may be zero).
+    pub fn is_valid(&self) -> bool {
+        self.dt.positive_finite()
+            && self.delay_ticks.finite()
+            && self.delay_ticks >= T::zero()
+            && self.actuator_hz.positive_finite()
+            && self.actuator_damping.positive_finite()
+            && self.velocity_cutoff_hz.is_none_or(|f| f.positive_finite())
+    }
+}
+
+/// The phase margin every derived loop keeps: 30 degrees.
+pub fn required_margin<T: Real>() -> T {
+    T::c(30.0 * core::f64::consts::PI / 180.0)
+}
+
+/// The least phase margin setup accepts ([`crate::check`]): 25 degrees. Below the derived
+/// loops' 30, so that they pass whatever the rounding of a recomputed mode, and below the
+/// 29 that SPEC sec. 7's orientation gains (`K_o = 1000`, `K_w_o = sqrt 1000`, damping
+/// ratio 1/2) keep behind the built-in arm's loop.
+pub fn accepted_margin<T: Real>() -> T {
+    T::c(25.0 * core::f64::consts::PI / 180.0)
+}
+
+/// `atan(t)` for `t` in `[0, 1]`: two half-angle steps bring `t` below `tan(pi/16)`, where
+/// the series to `t^11` is within 1e-10 (and within `f32` rounding).
+fn atan_unit<T: Real>(t: T) -> T {
+    let half = |x: T| x / (T::one() + (T::one() + x * x).root());
+    let x = half(half(t));
+    let x2 = x * x;
+    let mut sum = T::zero();
+    for k in (0..6u32).rev() {
+        let (n, sign) = (T::from_count(2 * k + 1), if k % 2 == 0 { T::one() } else { -T::one() });
+        sum = sum * x2 + sign / n;
+    }
+    T::c(4.0) * x * sum
+}
+
+/// The angle of `(x, y)` in `(-pi, pi]`; `0` at the origin.
+fn atan2<T: Real>(y: T, x: T) -> T {
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax > T::zero() || ay > T::zero()) {
+        return T::zero();
+    }
+    let a = if ay > ax { T::frac_pi_2() - atan_unit(ax / ay) } else { atan_unit(ay / ax) };
+    let a = if x < T::zero() { T::pi() - a } else { a };
+    if y < T::zero() {
+        -a
+    } else {
+        a
+    }
+}
+
+/// `mu (k_p + k_d s V(s))` at `s = j w`, as `(re, im)`.
+fn numerator<T: Real>(mu: T, kp: T, kd: T, w: T, t: &LoopTiming<T>) -> (T, T) {
+    let (s, c) = (w * t.dt * T::c(0.5)).sincos();
+    // j w exp(-j w dt/2) = w (sin, cos), then over (1 + j w / w_v).
+    let (mut re, mut im) = (w * s, w * c);
+    if let Some(f) = t.velocity_cutoff_hz {
+        let r = w / (T::two_pi() * f);
+        let den = T::one() + r * r;
+        (re, im) = ((re + im * r) / den, (im - re * r) / den);
+    }
+    (mu * (kp + kd * re), mu * kd * im)
+}
+
+/// `|A(j w)|` and the phase lag of `A` (rad, in `[0, pi)`).
+fn actuator<T: Real>(w: T, t: &LoopTiming<T>) -> (T, T) {
+    let r = w / (T::two_pi() * t.actuator_hz);
+    let (re, im) = (T::one() - r * r, T::c(2.0) * t.actuator_damping * r);
+    (T::one() / (re * re + im * im).root(), atan2(im, re))
+}
+
+/// `|L(j w)|`.
+fn gain<T: Real>(mu: T, kp: T, kd: T, w: T, t: &LoopTiming<T>) -> T {
+    let (re, im) = numerator(mu, kp, kd, w, t);
+    (re * re + im * im).root() * actuator(w, t).0 / (w * w)
+}
+
+/// The phase margin (rad) of the mode `mu` of the loop `(k_p, k_d)`; `None` if there is no
+/// loop (`mu k_p` and `mu k_d` zero), the inputs are not finite and non-negative, or the
+/// timing is invalid. Negative: the mode is unstable.
+pub fn phase_margin<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>) -> Option<T> {
+    let ok = |x: T| x.finite() && x >= T::zero();
+    if !(ok(mu) && ok(kp) && ok(kd) && t.is_valid()) || !(mu * (kp + kd) > T::zero()) {
+        return None;
+    }
+    // |L| falls from infinity to zero over the bracket; bisect on a logarithmic scale.
+    let (mut lo, mut hi) = (T::c(1e-4), T::c(1e7));
+    for _ in 0..64 {
+        let mid = (lo * hi).root();
+        if gain(mu, kp, kd, mid, t) > T::one() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let w = (lo * hi).root();
+    let (re, im) = numerator(mu, kp, kd, w, t);
+    let delay = w * t.dt * (t.delay_ticks + T::c(0.5));
+    Some(atan2(im, re) - delay - actuator(w, t).1)
+}
+
+/// The largest factor `s` in `(0, 1]` on `mu` whose mode keeps the margin `required`: `1` if
+/// `mu` itself does (or there is no loop), else found by halving `s` until the margin holds
+/// and bisecting back up (64 steps each). `None` if no factor down to `2^-64` holds it.
+pub fn largest_scale<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>, required: T) -> Option<T> {
+    let holds = |s: T| phase_margin(s * mu, kp, kd, t).is_none_or(|pm| pm >= required);
+    if holds(T::one()) {
+        return Some(T::one());
+    }
+    let (mut lo, mut hi) = (T::c(0.5), T::one());
+    let mut found = false;
+    for _ in 0..64 {
+        if holds(lo) {
+            found = true;
+            break;
+        }
+        (lo, hi) = (lo * T::c(0.5), lo);
+    }
+    if !found {
+        return None;
+    }
+    for _ in 0..64 {
+        let mid = (lo + hi) * T::c(0.5);
+        if holds(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
