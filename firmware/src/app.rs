@@ -5,10 +5,10 @@
 //! tick in the order of the `case` lines):
 //!
 //! ```text
-//! taskspace-firmware m=6 frames=16 tolerance_e9=100000
-//! case controller=1 m=6 ticks=16 mismatches=0 inexact=0 max_rel_e9=0 stack=1234 status=8 healthy=1
+//! taskspace-firmware m=6 frames=8 tolerance_e9=100000
+//! case controller=1 m=6 ticks=8 mismatches=0 inexact=0 max_rel_e9=0 stack=1234 status=8 healthy=1
 //! ...
-//! dynamics ticks=16 stack=456 healthy=1
+//! dynamics ticks=8 stack=456 healthy=1
 //! stack image=5678 init=1234
 //! result ok
 //! ```
