@@ -22,9 +22,9 @@
 //! `Jdot` that controller 3 needs from [`rbd_dynamics::jacobian_dot`].
 //!
 //! Feature `numerical-derivatives` (off by default): controller 3's `Jdot` and `d/dt(J+)`
-//! by causal differences, the original experiments' method ([`Derivatives`]). Measured on
-//! the Cortex-M4F images, it adds 5.2 KB (m = 3) and 8.9 KB (m = 6) of flash, so firmware
-//! that keeps the analytic derivatives leaves it out.
+//! by causal differences, the original experiments' method ([`Derivatives`]). Off by
+//! default because it adds the differentiators' code and state to every controller, which
+//! firmware that keeps the analytic derivatives would carry for nothing.
 //!
 //! References: J. Nakanishi, R. Cory, M. Mistry, J. Peters, S. Schaal, "Operational space
 //! control: a theoretical and empirical comparison", IJRR 27(6), 2008 (the comparison the

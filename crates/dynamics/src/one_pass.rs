@@ -5,8 +5,8 @@
 //! the safe torque needs `g(q)` only on a fault. Through `OnePass`, `gravity` is the `nle`
 //! of `compute_all` at `qd = 0`. For the generated code of the built-in robots that is the
 //! generated gravity pass bit for bit (`tests/at_rest.rs`, `f32` and `f64`: a zero velocity
-//! only adds exact zeros), so nothing changes but the flash (on a Cortex-M4F the generated
-//! gravity pass is 2.3 KB) and the time of that call (a `compute_all`). Everything else is
+//! only adds exact zeros), so nothing changes but the flash (one generated pass fewer) and
+//! the time of that call (a `compute_all`). Everything else is
 //! the wrapped `D`'s; the setup's `M` comes from `compute_all` for every model already
 //! (`taskspace_control::mass_matrix`). Not for the generic [`crate::Model`]: its
 //! `compute_all` sums in another order than its RNEA, so its `nle` at rest differs from

@@ -2,8 +2,7 @@
 //!
 //! In: `x` (rad). Out: `(sin x, cos x)`. A single-precision FPU (Cortex-M4F) has no `f64`
 //! hardware, and `libm::sinf`/`cosf` reduce and evaluate in `f64`, i.e. in software there;
-//! this kernel keeps every operation in `f32` (about 40 instructions for both values on the
-//! M4F, constant loads included).
+//! this kernel keeps every operation in `f32`.
 //!
 //! Method (Cody & Waite, *Software Manual for the Elementary Functions*, 1980, ch. 8):
 //! `x = k pi/2 + r` with `k` the nearest integer to `x 2/pi` and `|r| <= pi/4` (up to
@@ -21,10 +20,8 @@
 //! but never reached by joint angles). Non-finite input gives NaN.
 //!
 //! Error bound: absolute error at most [`MAX_ABS_ERROR`] = 1e-7 (1.7 ulp at 1) for every
-//! finite `x`, and `sin x` within 1 ulp of `x` for `|x| < 2^-12` (the tests check both
-//! against `f64` on dense grids). Measured once against `f64` over every `f32` in
-//! `[0, 2 pi]`: 9.37e-8; over every 7th `f32` in `[2 pi, 1e4]`: 9.26e-8; over every 97th
-//! `f32` above `REDUCE_MAX`: 9.38e-8 (and 1.07e-7 relative where the result is below 1e-3).
+//! finite `x`, and `sin x` within 1 ulp of `x` for `|x| < 2^-12`; the tests check both
+//! against `f64` on dense grids.
 
 /// Largest `|x|` of the Cody-Waite path: `|k| = |round(x 2/pi)| < 2^13` keeps `k P1`, `k P2`
 /// exact.
