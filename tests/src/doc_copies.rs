@@ -17,6 +17,12 @@
 //! rewritten by its command fails the check (`tests/tests/doc_copies.rs`) until the copies
 //! are refreshed (`cargo run -p taskspace-tests --bin doc-copies`, which rewrites each copy
 //! from its first line), and a hand-edited or partial copy fails at once.
+//!
+//! The first line must start only one paragraph of the file, or the copy could be checked
+//! against the wrong one (two tables with the same header row). When it starts several, the
+//! marker names the section that holds the copy by its heading's anchor, as GitHub spells it
+//! ([`slug`]): `<!-- copied from results/arms/panda/tables.md#rms-position-error-mm -->`.
+//! The section runs from its heading to the next heading of the same or a higher level.
 use std::path::{Path, PathBuf};
 
 /// The line that opens a copy, before the source path and ` -->`.
@@ -31,6 +37,8 @@ pub struct Copy {
     pub line: usize,
     /// The copied file, relative to the repository root.
     pub source: String,
+    /// The anchor of the section of `source` that holds the copy, if the marker names one.
+    pub section: Option<String>,
     /// The lines between the markers.
     pub lines: Vec<String>,
 }
@@ -46,8 +54,13 @@ pub fn copies(text: &str) -> Result<Vec<Copy>, String> {
             if let Some(c) = &open {
                 return Err(format!("line {}: copy opened at line {} not closed", n + 1, c.line));
             }
-            let source = rest.strip_suffix("-->").ok_or(format!("line {}: bad marker", n + 1))?;
-            open = Some(Copy { line: n + 1, source: source.trim().to_string(), lines: vec![] });
+            let target = rest.strip_suffix("-->").ok_or(format!("line {}: bad marker", n + 1))?;
+            let (source, section) = match target.trim().split_once('#') {
+                Some((path, id)) => (path, Some(id.to_string())),
+                None => (target.trim(), None),
+            };
+            let source = source.to_string();
+            open = Some(Copy { line: n + 1, source, section, lines: vec![] });
         } else if t == CLOSE {
             let c = open.take().ok_or(format!("line {}: end of a copy never opened", n + 1))?;
             if c.lines.iter().all(|l| l.trim().is_empty()) {
@@ -106,9 +119,50 @@ fn same(a: &[String], b: &[String]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.trim_end() == y.trim_end())
 }
 
+/// The anchor GitHub gives a heading: lower case, spaces as hyphens, punctuation other
+/// than `-` and `_` dropped (`RMS position error (mm)` is `rms-position-error-mm`).
+pub fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
+}
+
+/// A heading's level and text.
+fn heading(line: &str) -> Option<(usize, &str)> {
+    let level = line.chars().take_while(|&c| c == '#').count();
+    let text = line[level..].strip_prefix(' ')?;
+    (1..=6).contains(&level).then_some((level, text))
+}
+
+/// The lines of the section of `src` whose heading has the anchor `id`.
+fn section<'a>(src: &[&'a str], id: &str) -> Result<Vec<&'a str>, String> {
+    let starts: Vec<(usize, usize)> = (0..src.len())
+        .filter_map(|i| heading(src[i]).filter(|(_, t)| slug(t) == id).map(|(l, _)| (i, l)))
+        .collect();
+    let &[(start, level)] = starts.as_slice() else {
+        return Err(format!("{} headings of the file have the anchor #{id}", starts.len()));
+    };
+    let end = (start + 1..src.len())
+        .find(|&i| heading(src[i]).is_some_and(|(l, _)| l <= level))
+        .unwrap_or(src.len());
+    Ok(src[start..end].to_vec())
+}
+
 /// What `copy` should be, given the current text of its source: the paragraphs from the one
-/// that starts with the copy's first line (of several such, one that matches if any).
-pub fn expected(copy: &[String], source: &str) -> Result<Vec<String>, String> {
+/// that starts with the copy's first line, within the section with the anchor `section` if
+/// given; an error if no paragraph or several start with that line.
+pub fn expected(
+    copy: &[String],
+    source: &str,
+    section: Option<&str>,
+) -> Result<Vec<String>, String> {
     let copy: Vec<String> = copy.iter().skip_while(|l| blank(l)).cloned().collect();
     let trimmed: Vec<String> = {
         let mut c = copy.clone();
@@ -119,25 +173,31 @@ pub fn expected(copy: &[String], source: &str) -> Result<Vec<String>, String> {
     };
     let first = trimmed.first().ok_or("empty copy")?;
     let src: Vec<&str> = source.lines().collect();
-    let count = paragraphs(&trimmed);
-    let candidates: Vec<Vec<String>> = (0..src.len())
+    let src = match section {
+        Some(id) => self::section(&src, id)?,
+        None => src,
+    };
+    let starts: Vec<usize> = (0..src.len())
         .filter(|&i| src[i].trim_end() == first.trim_end() && (i == 0 || blank(src[i - 1])))
-        .map(|i| take(&src, i, count))
         .collect();
-    if let Some(c) = candidates.iter().find(|c| same(c, &trimmed)) {
-        return Ok(c.clone());
-    }
-    candidates.into_iter().next().ok_or_else(|| {
-        format!(
-            "no paragraph of the file starts with the copy's first line {first:?}; \
+    let within = section.map_or(String::from("the file"), |id| format!("section #{id}"));
+    match starts.as_slice() {
+        [i] => Ok(take(&src, *i, paragraphs(&trimmed))),
+        [] => Err(format!(
+            "no paragraph of {within} starts with the copy's first line {first:?}; \
              copy the new text by hand"
-        )
-    })
+        )),
+        _ => Err(format!(
+            "{} paragraphs of {within} start with the copy's first line {first:?}; \
+             name the section in the marker (`FILE#anchor`)",
+            starts.len()
+        )),
+    }
 }
 
 /// Whether `copy` is what its source holds now (see [`expected`]).
-pub fn check(copy: &[String], source: &str) -> Result<(), String> {
-    let want = expected(copy, source)?;
+pub fn check(copy: &[String], source: &str, section: Option<&str>) -> Result<(), String> {
+    let want = expected(copy, source, section)?;
     let mut have: Vec<String> = copy.iter().skip_while(|l| blank(l)).cloned().collect();
     while have.last().is_some_and(|l| blank(l)) {
         have.pop();
@@ -166,7 +226,8 @@ pub fn refresh(text: &str, root: &Path) -> Result<String, String> {
         let Some(c) = next.next_if(|c| c.line == n + 1) else { continue };
         let path = root.join(&c.source);
         let source = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", c.source))?;
-        let fresh = expected(&c.lines, &source).map_err(|e| format!("line {}: {e}", c.line))?;
+        let fresh = expected(&c.lines, &source, c.section.as_deref())
+            .map_err(|e| format!("line {}: {e}", c.line))?;
         for l in &fresh {
             out.push_str(l);
             out.push('\n');

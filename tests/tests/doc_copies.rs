@@ -8,7 +8,7 @@
 //! copy, or the line before it says which command measured it (`<!-- measured by: COMMAND
 //! -->`, for figures that no committed file holds, such as timings of one machine).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use taskspace_tests::doc_copies::{check, copies, expected, markdown_files, refresh, root};
+use taskspace_tests::doc_copies::{check, copies, expected, markdown_files, refresh, root, slug};
 use taskspace_tests::doc_copies::{CLOSE, OPEN};
 
 const MEASURED: &str = "<!-- measured by: ";
@@ -34,7 +34,7 @@ fn every_copy_matches_its_source() {
             match std::fs::read_to_string(root.join(&c.source)) {
                 Err(e) => errors.push(format!("{name}:{}: {}: {e}", c.line, c.source)),
                 Ok(source) => {
-                    if let Err(e) = check(&c.lines, &source) {
+                    if let Err(e) = check(&c.lines, &source, c.section.as_deref()) {
                         errors.push(format!("{name}:{}: the copy of {} {e}", c.line, c.source));
                     }
                 }
@@ -101,20 +101,41 @@ fn the_checks_can_fail_and_refresh_repairs() {
     let source = "intro\n\n| a | b |\n|---|---|\n| 1 | 2 |\n| 3 | 4 |\n\nnote\nmore\n\nend\n";
     let lines = |s: &str| s.lines().map(String::from).collect::<Vec<_>>();
     let table = "| a | b |\n|---|---|\n| 1 | 2 |\n| 3 | 4 |";
-    assert!(check(&lines(table), source).is_ok());
-    assert!(check(&lines(&format!("{table}\n\nnote\nmore")), source).is_ok());
-    assert!(check(&lines("end"), source).is_ok());
+    // A copy whose marker names no section.
+    let unmarked = |copy: &str, source: &str| check(&lines(copy), source, None);
+    assert!(unmarked(table, source).is_ok());
+    assert!(unmarked(&format!("{table}\n\nnote\nmore"), source).is_ok());
+    assert!(unmarked("end", source).is_ok());
     // A changed figure, a dropped last row, rows out of order, half a paragraph, a copy that
     // starts inside a paragraph.
-    assert!(check(&lines("| a | b |\n|---|---|\n| 1 | 2 |\n| 3 | 5 |"), source).is_err());
-    assert!(check(&lines("| a | b |\n|---|---|\n| 1 | 2 |"), source).is_err());
-    assert!(check(&lines("| a | b |\n|---|---|\n| 3 | 4 |\n| 1 | 2 |"), source).is_err());
-    assert!(check(&lines("note"), source).is_err());
-    assert!(check(&lines("more"), source).is_err());
-    assert_eq!(expected(&lines("| a | b |\n| 9 |"), source).unwrap(), lines(table));
+    assert!(unmarked("| a | b |\n|---|---|\n| 1 | 2 |\n| 3 | 5 |", source).is_err());
+    assert!(unmarked("| a | b |\n|---|---|\n| 1 | 2 |", source).is_err());
+    assert!(unmarked("| a | b |\n|---|---|\n| 3 | 4 |\n| 1 | 2 |", source).is_err());
+    assert!(unmarked("note", source).is_err());
+    assert!(unmarked("more", source).is_err());
+    assert_eq!(expected(&lines("| a | b |\n| 9 |"), source, None).unwrap(), lines(table));
+
+    // Two tables with the same header row (the Panda's position and orientation tables):
+    // without a section the copy is refused even when it equals one of them, and a section
+    // checks it against its own.
+    let two = "# t\n\n## Position (mm)\n\n| a |\n|---|\n| 1 |\n\n## Angle |e| (x 10^-3)\n\n| a |\n|---|\n| 2 |\n";
+    let (first, second) = ("| a |\n|---|\n| 1 |", "| a |\n|---|\n| 2 |");
+    assert!(unmarked(first, two).is_err());
+    let within = |copy: &str, id: &str| check(&lines(copy), two, Some(id));
+    assert!(within(first, "position-mm").is_ok());
+    assert!(within(second, "angle-e-x-10-3").is_ok());
+    assert!(within(first, "angle-e-x-10-3").is_err());
+    assert!(within(first, "t").is_err(), "a section holds its subsections");
+    assert!(within(first, "missing").is_err());
+    assert_eq!(slug("RMS orientation error |e_o| (x 10^-3)"), "rms-orientation-error-e_o-x-10-3");
 
     let marked = format!("{OPEN}x.md -->\nline\n{CLOSE}\n");
     assert_eq!(copies(&marked).unwrap()[0].source, "x.md");
+    let anchored = copies(&format!("{OPEN}x.md#part-two -->\nline\n{CLOSE}\n")).unwrap();
+    assert_eq!(
+        (anchored[0].source.as_str(), anchored[0].section.as_deref()),
+        ("x.md", Some("part-two"))
+    );
     assert!(copies(&format!("{OPEN}x.md -->\nline\n")).is_err());
     assert!(copies(&format!("{OPEN}x.md -->\n\n{CLOSE}\n")).is_err());
     assert!(copies(&format!("{CLOSE}\n")).is_err());
@@ -129,5 +150,11 @@ fn the_checks_can_fail_and_refresh_repairs() {
     let fresh = refresh(&doc, &dir).unwrap();
     assert_eq!(fresh, format!("# doc\n\n{OPEN}r.md -->\n{table}\n{CLOSE}\n\nafter\n"));
     assert_eq!(refresh(&fresh, &dir).unwrap(), fresh);
+    // ... and from the named section.
+    std::fs::write(dir.join("two.md"), two).unwrap();
+    let doc = format!("{OPEN}two.md#angle-e-x-10-3 -->\n{first}\n{CLOSE}\n");
+    let want = format!("{OPEN}two.md#angle-e-x-10-3 -->\n{second}\n{CLOSE}\n");
+    assert_eq!(refresh(&doc, &dir).unwrap(), want);
+    assert!(refresh(&format!("{OPEN}two.md -->\n{first}\n{CLOSE}\n"), &dir).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }

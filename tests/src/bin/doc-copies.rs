@@ -16,7 +16,7 @@ fn run(check_only: bool) -> Result<usize, String> {
             for c in copies(&text).map_err(|e| format!("{name}: {e}"))? {
                 let source = std::fs::read_to_string(root.join(&c.source))
                     .map_err(|e| format!("{name}:{}: {}: {e}", c.line, c.source))?;
-                if let Err(e) = check(&c.lines, &source) {
+                if let Err(e) = check(&c.lines, &source, c.section.as_deref()) {
                     println!("{name}:{}: the copy of {} {e}", c.line, c.source);
                     stale += 1;
                 }
