@@ -98,14 +98,6 @@ pub trait Clock {
 mod tests {
     use super::*;
 
-    struct Fixed(SensorFrame<f32, 2>);
-    impl Sensors<f32, 2> for Fixed {
-        fn read(&mut self) -> Result<SensorFrame<f32, 2>, SensorError> {
-            self.0.sequence = self.0.sequence.wrapping_add(1);
-            Ok(self.0)
-        }
-    }
-
     #[test]
     fn default_frame_is_invalid_and_has_no_torque() {
         let f = SensorFrame::<f64, 3>::default();
@@ -115,11 +107,13 @@ mod tests {
     }
 
     #[test]
-    fn a_sensor_implementation_advances_its_sequence() {
-        let mut s = Fixed(SensorFrame { valid: [true, true], ..SensorFrame::default() });
-        let a = s.read().map(|f| f.sequence);
-        let b = s.read().map(|f| f.sequence);
-        assert_eq!((a, b), (Ok(1), Ok(2)));
-        assert!(s.0.all_valid());
+    fn a_frame_is_valid_only_if_every_joint_is() {
+        let frame = |valid| SensorFrame::<f32, 3> { valid, ..SensorFrame::default() };
+        assert!(frame([true; 3]).all_valid());
+        for joint in 0..3 {
+            let mut valid = [true; 3];
+            valid[joint] = false;
+            assert!(!frame(valid).all_valid(), "joint {joint} invalid");
+        }
     }
 }
