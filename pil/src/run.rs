@@ -14,8 +14,9 @@
 //! and is finite and within `tau_max`; otherwise it keeps
 //! the last accepted command, which is what a valve driver's hold does.
 //!
-//! Checks on every accepted command: finite, `|tau_i| <= tau_max_i`, and the step from the
-//! previous accepted command per joint (reported as a rate, N m/s). RMS position error:
+//! Checks on every decoded command, refused or not: finite, and its largest
+//! `|tau_i| / tau_max_i`; on every accepted command, the step from the previous accepted
+//! command per joint (reported as a rate, N m/s). RMS position error:
 //! over the task's window, as in `taskspace-sim`, from the plant's true pose.
 use crate::channel::Channel;
 use crate::controller::Controller;
@@ -86,7 +87,8 @@ pub struct PilResult {
     pub arm_refused: u64,
     /// Accepted commands with a non-finite torque (must be 0).
     pub non_finite: u64,
-    /// Largest `|tau_i| / tau_max_i` of the accepted commands.
+    /// Largest `|tau_i| / tau_max_i` of the finite decoded commands, accepted or refused:
+    /// above 1 the node sent a torque over the limit (which the arm refuses).
     pub peak_ratio: f64,
     /// Largest torque rate between consecutive accepted commands, any joint, over the
     /// periods between them (N m/s).
@@ -234,11 +236,15 @@ pub fn run(
             let enabled =
                 c.bits & CommandFrame::<N>::ENABLE != 0 || c.tau.iter().all(|x| *x == 0.0);
             out.non_finite += u64::from(!finite);
+            if finite {
+                for (x, m) in c.tau.iter().zip(tau_max.iter()) {
+                    out.peak_ratio = out.peak_ratio.max(f64::from(x.abs()) / m);
+                }
+            }
             let fresh = c.ack == 0 || c.ack == sensor.sequence;
             if fresh && finite && within && enabled {
                 let tau = c.tau.map(f64::from);
                 for i in 0..N {
-                    out.peak_ratio = out.peak_ratio.max(tau[i].abs() / tau_max[i]);
                     // Per controller tick: commands lost in between span several periods.
                     if let Some((prev, k_prev)) = last_accepted {
                         let span = (k - k_prev).max(1) as f64 * dt;

@@ -24,7 +24,9 @@ fn faulty_link_runs_are_deterministic_and_every_bad_frame_is_caught() {
     assert_eq!(u64::from(ra.arm_rx.rejected()), ra.up[2]);
     assert_eq!(u64::from(ra.arm_rx.empty), ra.up[1]);
     assert_eq!(ra.non_finite, 0);
-    assert!(ra.peak_ratio <= 1.0);
+    // Over every decoded command, refused ones included: the node never sent one over the
+    // limit.
+    assert!(ra.peak_ratio > 0.0 && ra.peak_ratio <= 1.0, "peak {}", ra.peak_ratio);
     // A clean run of the same length differs only by the faults.
     let mut c = HostNode::<3>::new(node_config(&cfg).unwrap());
     let rc = run(&spec(0.0, 0.0), &cfg, &mut c).unwrap();
