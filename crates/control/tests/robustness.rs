@@ -1,6 +1,7 @@
 //! Every output finite and within the torque limits for every finite input, including
-//! exactly singular postures, huge magnitudes and an indefinite estimated `M`; faults and
-//! restarts reported as documented; f64 and f32.
+//! exactly singular postures, huge magnitudes and an indefinite estimated `M`, and on
+//! ordinary inputs the law's own torque, not the safe one; faults and restarts reported as
+//! documented; f64 and f32.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 mod common;
 
@@ -38,7 +39,7 @@ fn estimated<T: Real>(e: Estimate) -> Model<T, 7> {
     m.with_inertias(inertias)
 }
 
-fn magnitude() -> impl Strategy<Value = f64> {
+fn magnitude() -> impl Strategy<Value = f64> + Clone {
     prop_oneof![Just(1.0), Just(1e-300), Just(1e3), Just(1e30), Just(1e150), Just(1e300)]
 }
 
@@ -58,12 +59,13 @@ fn posture() -> impl Strategy<Value = V7> {
     prop_oneof![Just(V7::zeros()), straight, vec7()]
 }
 
-fn desired() -> impl Strategy<Value = Desired<f64>> {
+/// Desired states scaled by `magnitude`.
+fn desired(magnitude: impl Strategy<Value = f64> + Clone) -> impl Strategy<Value = Desired<f64>> {
     (
         prop::array::uniform3(-1.0..1.0f64),
-        magnitude(),
+        magnitude.clone(),
         prop::array::uniform4(-1.0..1.0f64),
-        magnitude(),
+        magnitude,
     )
         .prop_map(|(p, s, a, sq)| {
             let v = Vec3::from(p) * s;
@@ -81,16 +83,39 @@ fn estimate() -> impl Strategy<Value = Estimate> {
     ]
 }
 
+/// One case: the estimated model, `q`, `qd`, the desired state, the period, the mass check
+/// (`WhenInverted` if set) and whether the inputs are ordinary (the true model, unit
+/// magnitudes, a 1 ms period), on which the law itself must run.
+type Case = (Estimate, V7, V7, Desired<f64>, f64, bool, bool);
+
+/// Half the cases at every extreme of [`estimate`], [`posture`], [`vec7`], [`desired`] and
+/// the period, half ordinary.
+fn cases() -> impl Strategy<Value = Case> {
+    let dt = prop_oneof![Just(1e-3), Just(1e-9), Just(1e9)];
+    let extreme = (estimate(), posture(), vec7(), desired(magnitude()), dt, any::<bool>())
+        .prop_map(|(e, q, qd, d, dt, w)| (e, q, qd, d, dt, w, false));
+    let unit = || prop::array::uniform7(-3.0..3.0f64).prop_map(V7::from);
+    let ordinary = (unit(), unit(), desired(Just(1.0)), any::<bool>())
+        .prop_map(|(q, qd, d, w)| (Estimate::True, q, qd, d, 1e-3, w, true));
+    prop_oneof![extreme, ordinary]
+}
+
+/// Ticks of [`all_finite`], and those on which the law ran (not the safe torque): the final
+/// filter and saturation make every output finite and bounded, so only those test the law.
+#[derive(Default)]
+struct Ticks {
+    all: u32,
+    law: u32,
+}
+
 /// Three ticks (so integrators and differentiators run) of every controller; all outputs
-/// finite and within limits.
+/// finite and within limits; counted in `ticks`.
 fn all_finite<T: Real, const M: usize>(
-    e: Estimate,
-    q: &V7,
-    qd: &V7,
-    d: &Desired<f64>,
-    dt: f64,
+    (e, q, qd, d, dt, _, _): &Case,
     check: MassCheck,
+    ticks: &mut Ticks,
 ) -> Result<(), TestCaseError> {
+    let (e, dt) = (*e, *dt);
     let model = estimated::<T>(e);
     let conv = |v: &V7| SVector::<T, 7>::from_fn(|i, _| T::c(v[i]));
     let c3 = |v: &Vec3<f64>| Vec3::new(T::c(v.x), T::c(v.y), T::c(v.z));
@@ -120,6 +145,8 @@ fn all_finite<T: Real, const M: usize>(
             c.engage(&input.q, &input.qd);
             for _ in 0..3 {
                 let out = c.tick(&model, &mut data, &input, T::c(dt));
+                ticks.all += 1;
+                ticks.law += u32::from(!out.status.is_safe_torque());
                 for i in 0..7 {
                     let t = out.tau[i];
                     prop_assert!(
@@ -142,28 +169,43 @@ fn all_finite<T: Real, const M: usize>(
     Ok(())
 }
 
-proptest! {
-    #![proptest_config(prop_cfg(96))]
+/// Runs `case` on [`cases`]; the ticks of the extreme and of the ordinary cases.
+fn run_cases(case: impl Fn(&Case, &mut Ticks) -> Result<(), TestCaseError>) -> [Ticks; 2] {
+    let ticks = std::cell::RefCell::new([Ticks::default(), Ticks::default()]);
+    proptest::test_runner::TestRunner::new(prop_cfg(128))
+        .run(&cases(), |c| case(&c, &mut ticks.borrow_mut()[usize::from(c.6)]))
+        .unwrap();
+    ticks.into_inner()
+}
 
-    #[test]
-    fn finite_for_every_finite_input_f64(
-        e in estimate(), q in posture(), qd in vec7(), d in desired(), dt in prop_oneof![Just(1e-3), Just(1e-9), Just(1e9)],
-        when_inverted in any::<bool>(),
-    ) {
-        let check = if when_inverted { MassCheck::WhenInverted } else { MassCheck::Always };
-        all_finite::<f64, 3>(e, &q, &qd, &d, dt, check)?;
-        all_finite::<f64, 6>(e, &q, &qd, &d, dt, check)?;
-    }
+/// The law ran on every tick of the ordinary cases (and there were some).
+fn law_ran_on_ordinary_inputs([extreme, ordinary]: &[Ticks; 2]) {
+    println!("the law ran on {} of {} ticks at the extremes", extreme.law, extreme.all);
+    assert!(
+        ordinary.all > 0 && ordinary.law == ordinary.all,
+        "law ran on {} of {} ordinary ticks",
+        ordinary.law,
+        ordinary.all
+    );
+}
 
-    #[test]
-    fn finite_for_every_finite_input_f32(
-        e in estimate(), q in posture(), qd in vec7(), d in desired(), dt in prop_oneof![Just(1e-3), Just(1e-9), Just(1e9)],
-    ) {
-        // Magnitudes beyond f32's range become infinities on conversion: the input checks
-        // see them.
-        all_finite::<f32, 3>(e, &q, &qd, &d, dt, MassCheck::Always)?;
-        all_finite::<f32, 6>(e, &q, &qd, &d, dt, MassCheck::Always)?;
-    }
+#[test]
+fn finite_for_every_finite_input_f64() {
+    law_ran_on_ordinary_inputs(&run_cases(|c, ticks| {
+        let check = if c.5 { MassCheck::WhenInverted } else { MassCheck::Always };
+        all_finite::<f64, 3>(c, check, ticks)?;
+        all_finite::<f64, 6>(c, check, ticks)
+    }));
+}
+
+#[test]
+fn finite_for_every_finite_input_f32() {
+    // Magnitudes beyond f32's range become infinities on conversion: the input checks see
+    // them.
+    law_ran_on_ordinary_inputs(&run_cases(|c, ticks| {
+        all_finite::<f32, 3>(c, MassCheck::Always, ticks)?;
+        all_finite::<f32, 6>(c, MassCheck::Always, ticks)
+    }));
 }
 
 fn healthy_input() -> (Model<f64, 7>, TickInput<f64, 7>) {
