@@ -172,7 +172,7 @@ fn all_finite<T: Real, const M: usize>(
 /// Runs `case` on [`cases`]; the ticks of the extreme and of the ordinary cases.
 fn run_cases(case: impl Fn(&Case, &mut Ticks) -> Result<(), TestCaseError>) -> [Ticks; 2] {
     let ticks = std::cell::RefCell::new([Ticks::default(), Ticks::default()]);
-    proptest::test_runner::TestRunner::new(prop_cfg(128))
+    proptest::test_runner::TestRunner::new(prop_cfg(192))
         .run(&cases(), |c| case(&c, &mut ticks.borrow_mut()[usize::from(c.6)]))
         .unwrap();
     ticks.into_inner()
