@@ -50,7 +50,8 @@ fn runs_csv_has_the_exact_schema() {
     let cfg = quick_cfg();
     let a = Arm::builtin(&cfg).unwrap();
     let results: Vec<RunResult<7>> =
-        [short(&a, 5, 3, 1, 0.2, false), short(&a, 6, 7, 2, 0.2, false)]
+        // Task 8's window starts after its first 2 s period.
+        [short(&a, 5, 3, 1, 0.2, false), short(&a, 6, 8, 2, 2.2, false)]
             .iter()
             .map(|s| run(s, &cfg, &a).unwrap())
             .collect();
@@ -59,13 +60,22 @@ fn runs_csv_has_the_exact_schema() {
     assert_eq!(lines[0], "controller,task,seed,rms_position_m,rms_orientation");
     assert_eq!(lines[0], RUNS_HEADER);
     assert_eq!(lines.len(), 3);
+    // Each row carries its run's errors, and those are errors of a real run: an RMS above
+    // zero and at most the peak.
+    let (r1, r2) = (&results[0], &results[1]);
+    for r in [r1, r2] {
+        assert!(r.rms_position > 0.0 && r.rms_position <= r.peak_position, "{}", r.rms_position);
+    }
     let f1: Vec<&str> = lines[1].split(',').collect();
     assert_eq!(&f1[..3], &["5", "3", "1"]);
-    assert!(f1[3].parse::<f64>().unwrap() >= 0.0);
+    assert_eq!(f1[3], format!("{:.9}", r1.rms_position));
     assert_eq!(f1[4], "", "no orientation for task 3");
     let f2: Vec<&str> = lines[2].split(',').collect();
-    assert_eq!(&f2[..3], &["6", "7", "2"]);
-    assert!(f2[4].parse::<f64>().unwrap() >= 0.0, "orientation for task 7");
+    assert_eq!(&f2[..3], &["6", "8", "2"]);
+    assert_eq!(f2[3], format!("{:.9}", r2.rms_position));
+    let o2 = r2.rms_orientation.unwrap();
+    assert!(o2 > 0.0, "orientation for task 8");
+    assert_eq!(f2[4], format!("{o2:.9}"));
 }
 
 #[test]
