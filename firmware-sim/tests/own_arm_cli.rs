@@ -2,7 +2,7 @@
 //! runs), through the binary:
 //! - in the ideal case (`--model true --noiseless --no-friction`) every controller tracks
 //!   tasks 1 and 7 on the Panda (URDF) and the iiwa (JSON model) without diverging, over the
-//!   whole task;
+//!   whole task, within the bounds of `ideal_bounds`;
 //! - the 6-DOF test arm end to end: `sim` (the RMS lines), `paper --tasks 1,7 --seeds 1`
 //!   (16 runs, the tables), `identify --quick` (66 parameters, both consistent models pass
 //!   their checks, the files carry the arm's key) and `sim --model identified` on its cache;
@@ -44,11 +44,26 @@ fn value(text: &str, prefix: &str) -> Option<f64> {
     line[prefix.len()..].split_whitespace().next()?.parse().ok()
 }
 
+/// Bounds of the ideal case on the Panda and the iiwa: RMS position error (mm) on tasks 1
+/// and 7, `|e_o|` on task 7. A hand standing still at the figure 8's centre scores 112.5 mm
+/// (the pattern's RMS radius, half its 225 mm size: `u = s/2 sin 2 phi`, `v = s/2 sin phi`),
+/// so a bound near that passes without tracking. Controller 6 tracks worst here (the
+/// deterministic runs give up to 21 mm on task 1 and 77 mm on task 7; the others up to
+/// 15 mm and 4 mm).
+fn ideal_bounds(controller: u8, task: &str) -> (f64, f64) {
+    match (controller, task) {
+        (6, "1") => (30.0, 0.0),
+        (6, _) => (85.0, 0.06),
+        (_, "1") => (20.0, 0.0),
+        _ => (6.0, 0.01),
+    }
+}
+
 fn every_controller_tracks(robot: &str, ee: Option<&str>, tag: &str) {
     let out = temp(tag);
     for task in ["1", "7"] {
-        for c in 1..=8 {
-            let c = c.to_string();
+        for controller in 1..=8u8 {
+            let c = controller.to_string();
             let mut args = vec!["sim", "--robot", robot, "--controller", &c, "--task", task];
             if let Some(ee) = ee {
                 args.extend(["--ee", ee]);
@@ -57,11 +72,12 @@ fn every_controller_tracks(robot: &str, ee: Option<&str>, tag: &str) {
             args.extend(["--no-plots", "--out", &out]);
             let text = ok(&args);
             assert!(!text.contains("diverged"), "{tag} c{c} task {task}: {text}");
+            let (bound, o_bound) = ideal_bounds(controller, task);
             let rms = value(&text, "rms position error: ").unwrap();
-            assert!(rms.is_finite() && rms < 100.0, "{tag} c{c} task {task}: {rms} mm");
+            assert!(rms > 0.0 && rms < bound, "{tag} c{c} task {task}: {rms} mm");
             if task == "7" {
                 let o = value(&text, "rms orientation error |e_o|: ").unwrap();
-                assert!(o < 0.1, "{tag} c{c} task 7: |e_o| {o}");
+                assert!(o < o_bound, "{tag} c{c} task 7: |e_o| {o}");
             }
         }
     }
@@ -92,7 +108,10 @@ fn six_dof_arm_sim_and_paper() {
         &out,
     ]);
     assert!(text.contains("arm testarm6 (6 joints, electric drives)"), "{text}");
-    assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
+    assert!(text.contains("pattern scale 1.000"), "{text}");
+    // With noise and friction; the deterministic run gives 31 mm.
+    let rms = value(&text, "rms position error: ").unwrap();
+    assert!(rms > 0.0 && rms < 40.0, "{text}");
     assert!(value(&text, "rms orientation error |e_o|: ").is_some(), "{text}");
     let text = ok(&[
         "paper",
@@ -151,7 +170,7 @@ fn six_dof_arm_identify() {
         "--controller",
         "5",
         "--task",
-        "1",
+        "3",
         "--model",
         "identified",
         "--max-time",
@@ -163,7 +182,10 @@ fn six_dof_arm_identify() {
     let text = ok(&sim);
     assert!(text.contains("no identified models with key "), "{text}");
     assert!(text.contains("model identified:virtual"), "{text}");
-    assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
+    // The star's window starts at once (the figure 8's only after its first period); the
+    // deterministic run gives 5 mm.
+    let rms = value(&text, "rms position error: ").unwrap();
+    assert!(rms > 0.0 && rms < 10.0, "{text}");
     let again = ok(&sim);
     assert!(!again.contains("no identified models"), "the cache was not used: {again}");
 }
