@@ -13,8 +13,8 @@
 //! a non-finite entry makes non-finite); task error and reference (SPEC secs. 3-4); the
 //! damped factor of `J J^T` and, for 6-8, of `J M^-1 J^T`; the control law; a final
 //! finiteness check and saturation to the model's torque limits. The factors live in the
-//! controller (a workspace of 1,056 bytes for `N = 7, M = 6` in `f32`) and are overwritten in
-//! place each tick.
+//! controller (a workspace of fixed size, set by `N` and `M`) and are overwritten in place
+//! each tick.
 //!
 //! Faults (non-finite input, `M` not positive definite, any non-finite intermediate) give
 //! the safe torque of [`crate::safe`] and make the controller restart at the next healthy

@@ -65,8 +65,8 @@ impl<T: Real, const N: usize> Data<T, N> {
     /// A zeroed workspace, the poses the identity.
     pub fn new() -> Self {
         // Every field zero (one `memset`), then the identity rotations in one loop: written
-        // field by field, with the identities in the initialiser, it is 1.1 KB of stores on
-        // a Cortex-M4F.
+        // field by field, with the identities in the initialiser, it compiles to a store per
+        // entry on a Cortex-M4F.
         let none = Transform { rot: SMatrix::zeros(), trans: SVector::zeros() };
         let mut data = Self {
             X_p_i: [none; N],

@@ -71,8 +71,7 @@ pub fn saturate<T: Real, const N: usize>(
 }
 
 /// One joint of [`saturate`] outside the common case: the clamped torque and whether it is
-/// at its limit. Out of line: firmware carries one copy of it instead of one per joint
-/// (some 600 bytes of flash on a Cortex-M4F).
+/// at its limit. Out of line: firmware carries one copy of it instead of one per joint.
 #[inline(never)]
 fn clamp_joint<T: Real>(t: T, lim: T) -> (T, bool) {
     // False for a NaN limit too.
