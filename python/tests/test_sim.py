@@ -2,7 +2,9 @@
 deterministic; two threads running experiments at once (the GIL is released) give exactly
 the sequential results; ``paper`` reproduces ``results/tables.md`` byte for byte."""
 import os
+import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -40,19 +42,34 @@ def test_simulate_log(ident_out):
 
 def test_threads_run_in_parallel_and_match_sequential(ident_out):
     jobs = [dict(controller=c, model="identified", out=ident_out, **RUN) for c in (1, 5)]
-    ts.simulate(**jobs[0])  # identify once before timing
+    ts.simulate(**jobs[0])  # identify once, outside the threads
     sequential = [ts.simulate(**j) for j in jobs]
     results = [None, None]
+    spans = [None, None]
+    barrier = threading.Barrier(2)
 
     def work(i):
+        barrier.wait()
+        start = time.perf_counter()
         results[i] = ts.simulate(**jobs[i])
+        spans[i] = (start, time.perf_counter())
 
-    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=300)
+    # With no forced switches a thread gives up the GIL only where it blocks or the native
+    # code releases it: were it held through `simulate`, one thread's call would end before
+    # the other's began; released, the second call starts while the first is still inside.
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e6)
+    try:
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(timeout=300)
+    finally:
+        sys.setswitchinterval(interval)
     assert all(not t.is_alive() for t in threads)
+    (a0, a1), (b0, b1) = spans
+    assert a0 < b1 and b0 < a1, f"the two calls did not overlap: {spans}"
     for seq, par in zip(sequential, results):
         same(seq, par)
 
