@@ -157,29 +157,10 @@ pub struct IdentifyOptions {
     pub jobs: usize,
 }
 
-/// Parses the arguments after the program name.
-pub fn parse(args: &[String]) -> Result<Command, String> {
-    let Some((cmd, rest)) = args.split_first() else {
-        return Err("missing command (paper, sim, compliance, identify; see --help)".into());
-    };
-    let switches = ["--noiseless", "--no-friction", "--no-plots", "--quick", "--no-controllers"];
-    match cmd.as_str() {
-        "help" | "--help" | "-h" => return Ok(Command::Help),
-        "sweep" => {
-            return sweep::parse(rest).map(|s| match s {
-                sweep::Sweep::Help => Command::Help,
-                sweep::Sweep::Run(o) => Command::Sweep(o),
-                sweep::Sweep::Merge(o) => Command::Merge(o),
-            })
-        }
-        "paper" | "sim" | "compliance" | "identify" | "faults" => {}
-        other => {
-            return Err(format!(
-                "unknown command `{other}` (paper, sim, compliance, identify; see --help)"
-            ))
-        }
-    }
-    let allowed: &[&str] = match cmd.as_str() {
+/// The flags `cmd` (`paper`, `sim`, `compliance`, `identify` or `faults`) accepts, none for
+/// any other; `--robot` adds its default `--model true` only where this lists `--model`.
+pub fn flags_of(cmd: &str) -> &'static [&'static str] {
+    match cmd {
         "paper" => &[
             "--controllers",
             "--tasks",
@@ -216,7 +197,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--no-controllers",
             "--jobs",
         ],
-        _ => &[
+        "compliance" => &[
             "--controllers",
             "--seed",
             "--model",
@@ -228,8 +209,33 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--noiseless",
             "--no-friction",
         ],
+        _ => &[],
+    }
+}
+
+/// Parses the arguments after the program name.
+pub fn parse(args: &[String]) -> Result<Command, String> {
+    let Some((cmd, rest)) = args.split_first() else {
+        return Err("missing command (paper, sim, compliance, identify; see --help)".into());
     };
-    let flags = pairs(cmd, rest, &switches, allowed)?;
+    let switches = ["--noiseless", "--no-friction", "--no-plots", "--quick", "--no-controllers"];
+    match cmd.as_str() {
+        "help" | "--help" | "-h" => return Ok(Command::Help),
+        "sweep" => {
+            return sweep::parse(rest).map(|s| match s {
+                sweep::Sweep::Help => Command::Help,
+                sweep::Sweep::Run(o) => Command::Sweep(o),
+                sweep::Sweep::Merge(o) => Command::Merge(o),
+            })
+        }
+        "paper" | "sim" | "compliance" | "identify" | "faults" => {}
+        other => {
+            return Err(format!(
+                "unknown command `{other}` (paper, sim, compliance, identify; see --help)"
+            ))
+        }
+    }
+    let flags = pairs(cmd, rest, &switches, flags_of(cmd))?;
     if flags.iter().any(|(k, _)| k == "--help") {
         return Ok(Command::Help);
     }

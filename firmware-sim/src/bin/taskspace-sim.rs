@@ -13,7 +13,9 @@ use taskspace_sim::arm::file::{load_robot, tag};
 use taskspace_sim::arm::ready::{ready, Ready};
 use taskspace_sim::arm::setup::Drives;
 use taskspace_sim::cli::own_arm;
-use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
+use taskspace_sim::cli::{
+    default_out, flags_of, parse, Command, IdentifyOptions, SimOptions, USAGE,
+};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
 use taskspace_sim::experiments::compliance::compliance;
@@ -252,7 +254,8 @@ fn own(flags: &own_arm::ArmFlags, rest: Vec<String>) -> Result<(), String> {
     let desc = load_robot(&flags.robot, flags.ee.as_deref())?;
     let dir = default_out().join("arms").join(tag(&desc, &flags.robot));
     let mut rest = own_arm::with_out(rest, &dir);
-    let takes_model = rest.first().is_some_and(|c| c != "identify");
+    // `identify` and `faults` use the plant's own model and refuse `--model`.
+    let takes_model = rest.first().is_some_and(|c| flags_of(c).contains(&"--model"));
     if takes_model && !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
         rest.extend(["--model".to_string(), "true".to_string()]);
     }
