@@ -1,0 +1,64 @@
+//! What a scenario run takes ([`FaultOptions`]) and gives ([`Outcome`]), and when an outcome
+//! passes.
+use super::scenario::Scenario;
+use std::path::PathBuf;
+use taskspace_servo::Flags;
+
+/// Pattern time of every injection (s).
+pub const INJECT_AT: f64 = 1.0;
+/// Recovery tolerance above the fault-free run's peak error (m).
+pub const RECOVERY_SLACK: f64 = 0.005;
+
+/// Options of `taskspace-sim faults`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaultOptions {
+    /// Controller 1-8.
+    pub controller: u8,
+    /// Task 1-8.
+    pub task: u8,
+    /// Noise seed.
+    pub seed: u64,
+    /// Pattern time simulated (s), at least `inject_at + 0.5`.
+    pub duration: f64,
+    /// Pattern time of every injection (s).
+    pub inject_at: f64,
+    /// Output directory.
+    pub out: PathBuf,
+}
+
+/// The outcome of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Time from the injection to the expected flag (s); `None`: not raised in time.
+    pub detect_time: Option<f64>,
+    /// Largest `|tau_cmd_i|` written (N m).
+    pub peak_torque: f64,
+    /// Largest `|tau_cmd_i| / tau_max_i`.
+    pub peak_ratio: f64,
+    /// Largest position error against the undisturbed pattern, after settling (m).
+    pub max_error: f64,
+    /// Recovery time after the injection ends (s); `None`: not recovered in the run.
+    pub recovery: Option<f64>,
+    /// Whether the servo ended latched in a fault.
+    pub latched: bool,
+    /// Whether the controller returned a NaN or infinite torque on some tick (seen by a
+    /// [`Probe`](crate::rig::probe::Probe) before the servo replaces it) or any written
+    /// torque was one.
+    pub non_finite: bool,
+    /// Every flag seen during the run.
+    pub seen: Flags,
+}
+
+impl Outcome {
+    /// Whether the scenario met its requirements: expected flag in time, finite torques
+    /// within the limits, and latched exactly when documented.
+    pub fn passed(&self) -> bool {
+        let detected = self.scenario.expect.is_none() || self.detect_time.is_some();
+        detected
+            && !self.non_finite
+            && self.peak_ratio <= 1.0
+            && self.latched == self.scenario.latches
+    }
+}

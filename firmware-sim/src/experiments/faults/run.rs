@@ -1,0 +1,124 @@
+//! Running the scenarios: one on the rig with its hook, and the measures of its outcome
+//! from the hook's per-tick records; all of them, the fault-free one first.
+use super::inject::{Inject, Row};
+use super::outcome::{FaultOptions, Outcome, RECOVERY_SLACK};
+use super::scenario::{
+    scenarios, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG, STUCK_FRAMES,
+};
+use crate::emulator::arm::Arm;
+use crate::emulator::config::SimConfig;
+use crate::emulator::perturb::with_payload;
+use crate::rig::probe::Probe;
+use crate::rig::Rig;
+use crate::runner::tasks::{task, Gains, Task};
+use taskspace_control::{Config, ControllerKind, TaskController};
+use taskspace_servo::{Flags, ServoState};
+
+/// Compute time of a tick on time (us): well within the budget.
+pub const NOMINAL_COMPUTE_US: u64 = 50;
+
+/// Runs one scenario on `arm`; `baseline_peak` is the fault-free run's peak error (for
+/// recovery).
+pub fn run<const N: usize>(
+    sc: &Scenario,
+    o: &FaultOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    baseline_peak: f64,
+) -> Result<Outcome, String> {
+    let t = task(o.task, cfg).ok_or_else(|| format!("no task {}", o.task))?;
+    let kind = ControllerKind::from_number(o.controller)
+        .ok_or_else(|| format!("no controller {}", o.controller))?;
+    if t.orientation {
+        run_m::<N, 6>(sc, o, cfg, arm, &t, kind, baseline_peak)
+    } else {
+        run_m::<N, 3>(sc, o, cfg, arm, &t, kind, baseline_peak)
+    }
+}
+
+fn run_m<const N: usize, const M: usize>(
+    sc: &Scenario,
+    o: &FaultOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    task: &Task,
+    kind: ControllerKind,
+    baseline_peak: f64,
+) -> Result<Outcome, String> {
+    let model = arm.truth;
+    let ccfg = match task.gains {
+        Gains::High => Config::high(&model, &arm.q0),
+        Gains::Low => Config::low(&model, &arm.q0),
+    };
+    let law = TaskController::<f64, N, M>::new(kind, ccfg)
+        .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
+    let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };
+    let plant = with_payload(&arm.truth, payload);
+    let law = Probe::new(law);
+    let mut rig = Rig::new(cfg, arm, plant, arm.q0, model, law, o.seed)?.timed(NOMINAL_COMPUTE_US);
+    let mut faults = *rig.servo.faults();
+    // The stuck-encoder check is sound when the noise dithers the last count.
+    let dithered = cfg.sensors.position_noise > 0.3 * cfg.sensors.resolution;
+    faults.stuck_frames = if dithered { STUCK_FRAMES } else { 0 };
+    if sc.injection == Injection::Outage {
+        faults.watchdog = Some(OUTAGE_WATCHDOG);
+        faults.torque_rate = Some(nalgebra::SVector::repeat(OUTAGE_TORQUE_RATE));
+    }
+    rig.servo.set_faults(faults);
+    let settle = cfg.ticks(cfg.settle_time);
+    let total = settle + cfg.ticks(o.duration.min(task.pattern.duration()));
+    let inject = (settle + cfg.ticks(o.inject_at), settle + cfg.ticks(o.inject_at + sc.duration));
+    let mut hook = Inject::new(sc, cfg, arm, task, settle, inject, total.max(0) as usize);
+    rig.run(total.max(0) as u64, &mut hook)?;
+    let rows = hook.rows;
+    let t_inject = o.inject_at;
+    let detect_time = sc.expect.and_then(|f| {
+        rows.iter()
+            .find(|r| r.tp >= t_inject - 1e-9 && r.flags.contains(f))
+            .map(|r| r.tp - t_inject)
+            .filter(|d| *d <= sc.deadline + 1e-9)
+    });
+    let max_error = rows.iter().map(|r| r.e).fold(0.0, f64::max);
+    let latched = matches!(rig.servo.state(), ServoState::Faulted(_));
+    let t_end = t_inject + sc.duration;
+    let flag = sc.expect.unwrap_or(Flags::NONE);
+    let ok =
+        |r: &Row| r.running && !r.flags.intersects(flag) && r.e <= baseline_peak + RECOVERY_SLACK;
+    // The last tick that is not recovered; recovery is the tick after it.
+    let recovery = if latched {
+        None
+    } else {
+        let last_bad = rows.iter().rposition(|r| r.tp >= t_end - 1e-9 && !ok(r));
+        match last_bad {
+            None => Some(0.0),
+            Some(i) => rows.get(i + 1).map(|next| (next.tp - t_end).max(0.0)),
+        }
+    };
+    Ok(Outcome {
+        scenario: *sc,
+        detect_time,
+        peak_torque: hook.peak_torque,
+        peak_ratio: hook.peak_ratio,
+        max_error,
+        recovery,
+        latched,
+        non_finite: hook.non_finite || rig.servo.law().non_finite,
+        seen: hook.seen,
+    })
+}
+
+/// Runs every scenario on `arm` (the fault-free one first, for the recovery tolerance).
+pub fn run_all<const N: usize>(
+    o: &FaultOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+) -> Result<Vec<Outcome>, String> {
+    let all = scenarios(cfg);
+    let base = run(&all[0], o, cfg, arm, f64::INFINITY)?;
+    let peak = base.max_error;
+    let mut out = vec![Outcome { recovery: Some(0.0), ..base }];
+    for sc in &all[1..] {
+        out.push(run(sc, o, cfg, arm, peak)?);
+    }
+    Ok(out)
+}
