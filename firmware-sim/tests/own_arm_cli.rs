@@ -155,7 +155,7 @@ fn six_dof_arm_identify() {
         "--model",
         "identified",
         "--max-time",
-        "2",
+        "5",
         "--no-plots",
         "--out",
         &out,
@@ -163,7 +163,8 @@ fn six_dof_arm_identify() {
     let text = ok(&sim);
     assert!(text.contains("no identified models with key "), "{text}");
     assert!(text.contains("model identified:virtual"), "{text}");
-    assert!(value(&text, "rms position error: ").unwrap() < 100.0, "{text}");
+    let rms = value(&text, "rms position error: ").unwrap();
+    assert!(rms > 0.0 && rms < 100.0, "{text}");
     let again = ok(&sim);
     assert!(!again.contains("no identified models"), "the cache was not used: {again}");
 }

@@ -86,7 +86,9 @@ fn sim() {
     for &arm in ARMS {
         let out = out_dir("sim", arm.0);
         let args = ["--controller", "5", "--task", "1", "--max-time", "4", "--no-plots"];
-        run("sim", arm, &args, &out);
+        let stdout = run("sim", arm, &args, &out);
+        // 4 s is the ramp cycle alone: the measured window has not begun, no RMS (not 0 mm).
+        assert!(stdout.contains("rms position error: none (--max-time 4 s"), "{stdout}");
         let csv = read(out.join("sim_c5_t1_s1.csv"));
         let mut lines = csv.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();

@@ -28,6 +28,7 @@ use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
+use taskspace_sim::runner::tasks::task;
 
 /// The controllers' model for runs on `arm` (notes printed).
 fn resolved(
@@ -77,9 +78,19 @@ fn sim_on<const N: usize>(
         "controller {}, task {}, seed {}, model {}",
         o.controller, o.task, o.seed, model.label
     );
-    println!("rms position error: {:.3} mm", r.rms_position * 1e3);
-    if let Some(x) = r.rms_orientation {
-        println!("rms orientation error |e_o|: {x:.5}");
+    // A preview that stops before the RMS window has no error to report (not 0 mm).
+    let w0 = task(o.task, cfg).map_or(0.0, |t| t.pattern.window().0);
+    match o.max_time {
+        Some(m) if m <= w0 => println!(
+            "rms position error: none (--max-time {m} s stops before the measured window, \
+             from {w0} s)"
+        ),
+        _ => {
+            println!("rms position error: {:.3} mm", r.rms_position * 1e3);
+            if let Some(x) = r.rms_orientation {
+                println!("rms orientation error |e_o|: {x:.5}");
+            }
+        }
     }
     if let Some(n) = &r.diverged {
         println!("note: {n}");
