@@ -322,6 +322,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             duration,
             inject_at: INJECT_AT,
             out,
+            robot_flags: String::new(),
         }),
         "identify" => Command::Identify(IdentifyOptions {
             seed,

@@ -25,7 +25,16 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     cfg.settle_time = 0.1;
     let arm = Arm::builtin(&cfg).unwrap();
     let out = std::env::temp_dir().join("taskspace-faults-test");
-    let o = FaultOptions { controller: 5, task: 1, seed: 1, duration: 0.8, inject_at: 0.3, out };
+    let robot_flags = String::new();
+    let o = FaultOptions {
+        controller: 5,
+        task: 1,
+        seed: 1,
+        duration: 0.8,
+        inject_at: 0.3,
+        out,
+        robot_flags,
+    };
     let results = run_all(&o, &cfg, &arm).unwrap();
     assert_eq!(results.len(), scenarios(&cfg).len());
     for r in &results {

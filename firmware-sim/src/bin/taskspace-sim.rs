@@ -350,7 +350,9 @@ fn own_n<const N: usize, const P: usize>(
             println!("wrote {}", p.display());
             Ok(())
         }
-        Command::Faults(o) => faults::main(&o, cfg, arm),
+        Command::Faults(o) => {
+            faults::main(&faults::FaultOptions { robot_flags: flags_text, ..o }, cfg, arm)
+        }
         _ => Err(format!("--robot is taken by {}", own_arm::COMMANDS.join(", "))),
     }
 }

@@ -24,6 +24,9 @@ pub struct FaultOptions {
     pub inject_at: f64,
     /// Output directory.
     pub out: PathBuf,
+    /// The arm flags (` --robot PATH --ee FRAME ...`) for the report's command line; empty
+    /// for the built-in arm.
+    pub robot_flags: String,
 }
 
 /// The outcome of one scenario.
