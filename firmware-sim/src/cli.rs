@@ -1,4 +1,5 @@
-//! Argument parsing of `taskspace-sim` (`cargo xtask paper | sim | compliance | identify`).
+//! Argument parsing of `taskspace-sim` (`cargo xtask paper | sim | compliance | identify |
+//! faults | sweep`).
 //!
 //! Every problem is reported as one line naming the flag and the value at fault; the binary
 //! prints it and exits with status 2 (usage) or 1 (a failed run), never with a panic.

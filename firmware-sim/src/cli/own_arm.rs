@@ -1,5 +1,5 @@
-//! The flags of an arm of one's own, taken out of a `paper | sim | compliance | faults`
-//! command line before the command's own parser sees it:
+//! The flags of an arm of one's own, taken out of a `paper | sim | compliance | faults |
+//! identify` command line before the command's own parser sees it:
 //! `--robot PATH [--ee FRAME] [--actuators hydraulic|electric] [--start q1,...,qN]`.
 //!
 //! Without `--robot` the command line is left as it is (the built-in arm). With it, and
