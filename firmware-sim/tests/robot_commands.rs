@@ -105,6 +105,7 @@ fn sim() {
             .collect();
         // 1 s settling and 4 s of the pattern at 500 Hz.
         assert!((2490..=2510).contains(&rows.len()), "{} rows", rows.len());
+        // Against a hand that stays where the run starts (the pattern's centre).
         let start = &rows[0];
         let (mut track, mut still) = (0.0, 0.0);
         for r in &rows {
