@@ -174,7 +174,7 @@ fn six_dof_arm_identify() {
         "--model",
         "identified",
         "--max-time",
-        "2",
+        "5",
         "--no-plots",
         "--out",
         &out,

@@ -13,7 +13,9 @@ use taskspace_sim::arm::file::{load_robot, tag};
 use taskspace_sim::arm::ready::{ready, Ready};
 use taskspace_sim::arm::setup::Drives;
 use taskspace_sim::cli::own_arm;
-use taskspace_sim::cli::{default_out, parse, Command, IdentifyOptions, SimOptions, USAGE};
+use taskspace_sim::cli::{
+    default_out, flags_of, parse, Command, IdentifyOptions, SimOptions, USAGE,
+};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
 use taskspace_sim::experiments::compliance::compliance;
@@ -26,6 +28,7 @@ use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
 use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
+use taskspace_sim::runner::tasks::task;
 
 /// The controllers' model for runs on `arm` (notes printed).
 fn resolved(
@@ -75,9 +78,19 @@ fn sim_on<const N: usize>(
         "controller {}, task {}, seed {}, model {}",
         o.controller, o.task, o.seed, model.label
     );
-    println!("rms position error: {:.3} mm", r.rms_position * 1e3);
-    if let Some(x) = r.rms_orientation {
-        println!("rms orientation error |e_o|: {x:.5}");
+    // A preview that stops before the RMS window has no error to report (not 0 mm).
+    let w0 = task(o.task, cfg).map_or(0.0, |t| t.pattern.window().0);
+    match o.max_time {
+        Some(m) if m <= w0 => println!(
+            "rms position error: none (--max-time {m} s stops before the measured window, \
+             from {w0} s)"
+        ),
+        _ => {
+            println!("rms position error: {:.3} mm", r.rms_position * 1e3);
+            if let Some(x) = r.rms_orientation {
+                println!("rms orientation error |e_o|: {x:.5}");
+            }
+        }
     }
     if let Some(n) = &r.diverged {
         println!("note: {n}");
@@ -252,7 +265,8 @@ fn own(flags: &own_arm::ArmFlags, rest: Vec<String>) -> Result<(), String> {
     let desc = load_robot(&flags.robot, flags.ee.as_deref())?;
     let dir = default_out().join("arms").join(tag(&desc, &flags.robot));
     let mut rest = own_arm::with_out(rest, &dir);
-    let takes_model = rest.first().is_some_and(|c| c != "identify");
+    // `identify` and `faults` use the plant's own model and refuse `--model`.
+    let takes_model = rest.first().is_some_and(|c| flags_of(c).contains(&"--model"));
     if takes_model && !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
         rest.extend(["--model".to_string(), "true".to_string()]);
     }
@@ -336,7 +350,9 @@ fn own_n<const N: usize, const P: usize>(
             println!("wrote {}", p.display());
             Ok(())
         }
-        Command::Faults(o) => faults::main(&o, cfg, arm),
+        Command::Faults(o) => {
+            faults::main(&faults::FaultOptions { robot_flags: flags_text, ..o }, cfg, arm)
+        }
         _ => Err(format!("--robot is taken by {}", own_arm::COMMANDS.join(", "))),
     }
 }
