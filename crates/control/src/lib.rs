@@ -68,5 +68,6 @@ pub use derive::{derive, Derivation, LoopFit};
 pub use hamilton_quat::Quat;
 pub use kind::ControllerKind;
 pub use margin::LoopTiming;
+pub use modes::Mode;
 pub use status::Status;
 pub use task::{Desired, Measured, TaskError};

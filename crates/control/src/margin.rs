@@ -75,18 +75,18 @@ pub fn accepted_margin<T: Real>() -> T {
     T::c(25.0 * core::f64::consts::PI / 180.0)
 }
 
-/// `atan(t)` for `t` in `[0, 1]`: two half-angle steps bring `t` below `tan(pi/16)`, where
-/// the series to `t^11` is within 1e-10 (and within `f32` rounding).
+/// `atan(t)` for `t` in `[0, 1]`: three half-angle steps bring `t` below `tan(pi/32)`, where
+/// the series to `t^11` is within 1e-13 (and within `f32` rounding).
 fn atan_unit<T: Real>(t: T) -> T {
     let half = |x: T| x / (T::one() + (T::one() + x * x).root());
-    let x = half(half(t));
+    let x = half(half(half(t)));
     let x2 = x * x;
     let mut sum = T::zero();
     for k in (0..6u32).rev() {
         let (n, sign) = (T::from_count(2 * k + 1), if k % 2 == 0 { T::one() } else { -T::one() });
         sum = sum * x2 + sign / n;
     }
-    T::c(4.0) * x * sum
+    T::c(8.0) * x * sum
 }
 
 /// The angle of `(x, y)` in `(-pi, pi]`; `0` at the origin.
@@ -183,4 +183,85 @@ pub fn largest_scale<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>, required: 
         }
     }
     Some(lo)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No actuator lag worth the name and no filter: only the delay and the hold.
+    fn ideal(dt: f64) -> LoopTiming<f64> {
+        LoopTiming {
+            dt,
+            delay_ticks: 1.0,
+            actuator_hz: 1e9,
+            actuator_damping: 0.7,
+            velocity_cutoff_hz: None,
+        }
+    }
+
+    #[test]
+    fn atan2_matches_libm_on_every_quadrant() {
+        for i in 0..400 {
+            let a = -3.14 + 0.0157 * f64::from(i);
+            for r in [1e-6, 0.3, 1.0, 7e5] {
+                let (s, c) = (r * libm::sin(a), r * libm::cos(a));
+                let (ours, theirs) = (atan2(s, c), libm::atan2(s, c));
+                assert!((ours - theirs).abs() < 1e-12, "{a} {r}: {ours} {theirs}");
+                let ours32 = atan2(s as f32, c as f32);
+                assert!((f64::from(ours32) - theirs).abs() < 1e-6, "{a} {r}: {ours32}");
+            }
+        }
+        assert_eq!(atan2(0.0, 0.0), 0.0);
+        assert!((atan2(0.0, -1.0) - core::f64::consts::PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_damping_loop_behind_a_delay_has_the_textbook_margin() {
+        // mu k_d / s behind exp(-s (1.5 dt)) and the half tick of the difference: the
+        // crossover is at mu k_d, the margin pi/2 - w (2 dt).
+        let t = ideal(0.002);
+        for w in [5.0, 50.0, 300.0] {
+            let pm = phase_margin(w, 0.0, 1.0, &t).unwrap_or(f64::NAN);
+            let expected = core::f64::consts::FRAC_PI_2 - w * 2.0 * t.dt;
+            assert!((pm - expected).abs() < 1e-6, "{w}: {pm} {expected}");
+        }
+    }
+
+    #[test]
+    fn faster_modes_and_slower_actuators_lose_margin() {
+        let t = LoopTiming::<f64>::builtin_hydraulic();
+        let pm = |mu: f64, t: &LoopTiming<f64>| phase_margin(mu, 100.0, 20.0, t).unwrap_or(0.0);
+        assert!(pm(3.5, &t) > pm(7.0, &t) && pm(7.0, &t) > pm(14.0, &t));
+        let slow = LoopTiming { actuator_hz: 20.0, ..t };
+        assert!(pm(3.5, &slow) < pm(3.5, &t));
+        // The 400 D, 40 D joint gains once tried on the built-in arm (coupling 3.5) rang
+        // at 25 Hz; the loop has no margin left there.
+        assert!(phase_margin(3.5, 400.0 / 40.0 * 40.0, 40.0, &t).unwrap_or(1.0) < 0.1);
+    }
+
+    #[test]
+    fn the_largest_scale_keeps_exactly_the_required_margin() {
+        let t = LoopTiming::<f64>::builtin_hydraulic();
+        let req = required_margin::<f64>();
+        assert_eq!(largest_scale(1.0, 100.0, 20.0, &t, req), Some(1.0));
+        let s = largest_scale(20.0, 100.0, 20.0, &t, req).unwrap_or(0.0);
+        assert!(s > 0.0 && s < 1.0, "{s}");
+        let at = phase_margin(s * 20.0, 100.0, 20.0, &t).unwrap_or(0.0);
+        assert!(at >= req && at - req < 1e-9, "{at}");
+        // No loop, and a timing no gain survives.
+        assert_eq!(largest_scale(0.0, 100.0, 20.0, &t, req), Some(1.0));
+        let hopeless = LoopTiming { delay_ticks: 1e9, ..t };
+        assert_eq!(largest_scale(1.0, 100.0, 20.0, &hopeless, req), None);
+    }
+
+    #[test]
+    fn bad_inputs_give_no_margin() {
+        let t = LoopTiming::<f64>::builtin_hydraulic();
+        assert_eq!(phase_margin(f64::NAN, 1.0, 1.0, &t), None);
+        assert_eq!(phase_margin(1.0, -1.0, 1.0, &t), None);
+        assert_eq!(phase_margin(1.0, 1.0, 1.0, &LoopTiming { dt: 0.0, ..t }), None);
+        let no_filter = LoopTiming { velocity_cutoff_hz: Some(f64::INFINITY), ..t };
+        assert_eq!(phase_margin(1.0, 1.0, 1.0, &no_filter), None);
+    }
 }
