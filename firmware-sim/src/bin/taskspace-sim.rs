@@ -27,7 +27,7 @@ use taskspace_sim::experiments::models::{
 use taskspace_sim::experiments::paper::paper;
 use taskspace_sim::experiments::plot::{write_panels, Panel};
 use taskspace_sim::experiments::sweep::{merge_into, sweep, SweepOptions};
-use taskspace_sim::runner::run::{log_csv, run, Record, RunSpec};
+use taskspace_sim::runner::run::{describe_gains, log_csv, run, Record, RunSpec};
 use taskspace_sim::runner::tasks::task;
 
 /// The controllers' model for runs on `arm` (notes printed).
@@ -67,6 +67,9 @@ fn sim_on<const N: usize>(
         record: Record { log: true, path: true, trace: false },
         max_time: o.max_time,
     };
+    for line in describe_gains(&model.model, &arm.q0, cfg) {
+        println!("{line}");
+    }
     let r = run(&spec, cfg, arm)?;
     std::fs::create_dir_all(&o.out)
         .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;

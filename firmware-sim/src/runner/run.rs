@@ -27,7 +27,8 @@ use crate::runner::trajectory::{Plane, Vec3};
 use hamilton_quat::orientation_error;
 use nalgebra::SVector;
 use rbd_dynamics::Model;
-use taskspace_control::{check, Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::margin::accepted_margin;
+use taskspace_control::{check, derive, Config, ControllerKind, Desired, Quat, TaskController};
 use taskspace_servo::{Flags, ServoState, TickReport};
 
 /// A scripted push at the end effector.
@@ -305,6 +306,47 @@ pub fn controller_config<const N: usize>(
     };
     check(&ccfg, model, q0, &timing).map_err(|e| format!("controller setup refused: {e}"))?;
     Ok(ccfg)
+}
+
+/// Two lines for a person: the derived gains with their factors, and the margins the setup
+/// check found (`sim` prints them, so that a user sees why an arm is slow or refused).
+pub fn describe_gains<const N: usize>(
+    model: &Model<f64, N>,
+    q0: &SVector<f64, N>,
+    cfg: &SimConfig<N>,
+) -> [String; 2] {
+    let timing = cfg.loop_timing();
+    let d = derive(model, q0, &timing);
+    let deg = |x: Option<f64>| x.map_or("-".into(), |r| format!("{:.1} deg", r.to_degrees()));
+    let list =
+        |v: &SVector<f64, N>| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ");
+    let factor = |f: Option<f64>| f.map_or("none holds".into(), |s| format!("{s:.3}"));
+    let gains = format!(
+        "gains: K_qd = [{}] N m s/rad (D x {}, fastest joint mode {:.2}, margin {}); \
+         null-space inertia d = {:.4} kg m^2 (margin {})",
+        list(&d.joint.kqd),
+        factor(d.joint_fit.scale),
+        d.joint_fit.mu,
+        deg(d.joint_fit.margin),
+        d.null_inertia,
+        deg(d.null_fit.margin),
+    );
+    let ccfg = Config::high(model, q0, &timing);
+    let margin = match check(&ccfg, model, q0, &timing) {
+        Ok(m) => match m.least() {
+            Some(l) => format!(
+                "margin: least {} in the {} (accepted from {}; {:.0} Hz servo, {:.0} Hz torque loops)",
+                deg(Some(l.margin)),
+                l.name,
+                deg(Some(accepted_margin())),
+                1.0 / timing.dt,
+                timing.actuator_hz
+            ),
+            None => "margin: no loop".into(),
+        },
+        Err(e) => format!("margin: setup refuses the configuration: {e}"),
+    };
+    [gains, margin]
 }
 
 fn run_m<const N: usize, const M: usize>(
