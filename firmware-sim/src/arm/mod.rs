@@ -10,9 +10,11 @@
 //! | [`start`] | the start posture: `--start` in degrees, or the automatic choice |
 //! | [`setup`] | all of it together, and the check of the tasks to run |
 //! | [`ready`] | the configuration and the emulated arm for one command |
+//! | [`random`] | random 6- and 7-DOF arms as URDF, for the tests |
 pub mod electric;
 pub mod file;
 pub mod place;
+pub mod random;
 pub mod reach;
 pub mod ready;
 pub mod setup;
