@@ -14,15 +14,13 @@
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
-//!   stack, flash (`firmware.rs`).
+//!   stack, flash (`firmware.rs`, `firmware/`).
 //! - `pil`: processor in the loop, the link image in QEMU against the emulated arm
 //!   (`pil.rs`, `taskspace-pil`).
 use std::process::ExitCode;
 
 mod cargo;
 mod firmware;
-mod firmware_budgets;
-mod firmware_robot;
 mod pil;
 mod python;
 mod test;

@@ -13,8 +13,10 @@
 //! results). Errors: a bad arm or flag (one line, from the generator), a build failure, a
 //! torque mismatch; with `--strict` also the enforced budgets, which are the built-in
 //! arm's. The next build without `--robot` rebuilds the images with the built-in arm.
+use super::build::firmware_cargo_with;
+use super::image::measure;
+use super::report::report;
 use crate::cargo::root;
-use crate::firmware::{firmware_cargo_with, measure, report};
 use std::process::Command;
 
 /// Where the generated test vector goes, relative to `firmware/` (as `firmware/build.rs`
