@@ -269,6 +269,10 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             self.reset_state(q, qd);
             status |= Status::RESTARTED;
         }
+        // Here rather than in `law`: the law's frame (the temporaries of every controller it
+        // holds) is then not on the stack under `compute_all`, on an arm's generated code the
+        // deepest call of a tick.
+        dynamics.compute_all(data, q, qd);
         match self.law::<C, D>(dynamics, data, input, dt) {
             Some(LawOutput { mut tau, error, reference, damped }) if finite(&tau) => {
                 if damped {
@@ -283,7 +287,8 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         }
     }
 
-    /// The control law of controller `C` (`C = 0`: [`Self::kind`]); `None` on a model fault.
+    /// The control law of controller `C` (`C = 0`: [`Self::kind`]) on `data` holding the
+    /// `compute_all` of the measured state; `None` on a model fault.
     fn law<const C: u8, D: Dynamics<T, N>>(
         &mut self,
         dynamics: &D,
@@ -292,7 +297,6 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         dt: T,
     ) -> Option<LawOutput<T, N, M>> {
         let (q, qd) = (&input.q, &input.qd);
-        dynamics.compute_all(data, q, qd);
         let kind = ControllerKind::from_number(C).unwrap_or(self.kind);
         let ws = &mut self.ws;
         let factor_mass = kind.inverts_mass() || self.config.mass_check == MassCheck::Always;
