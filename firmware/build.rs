@@ -4,11 +4,12 @@
 //!
 //! With `TASKSPACE_FIRMWARE_ROBOT=1` in the environment (set by `cargo xtask firmware
 //! --robot`), the images embed the test vector `target/robot/frames.rs` of another arm
-//! instead of `src/frames.rs` (cfg `robot_frames`).
+//! instead of `src/frames.rs` and run that arm's generated kinematics and dynamics
+//! `target/robot/arm.rs` (cfg `robot_frames`).
 use std::path::PathBuf;
 
-/// The test vector of another arm, relative to the package.
-const ROBOT_FRAMES: &str = "target/robot/frames.rs";
+/// The test vector and the generated code of another arm, relative to the package.
+const ROBOT_FILES: [&str; 2] = ["target/robot/frames.rs", "target/robot/arm.rs"];
 
 fn main() {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
@@ -29,11 +30,13 @@ fn main() {
     println!("cargo::rustc-check-cfg=cfg(robot_frames)");
     println!("cargo::rerun-if-env-changed=TASKSPACE_FIRMWARE_ROBOT");
     if std::env::var_os("TASKSPACE_FIRMWARE_ROBOT").is_some_and(|v| v == "1") {
-        if !std::path::Path::new(ROBOT_FRAMES).is_file() {
-            println!("cargo::error=TASKSPACE_FIRMWARE_ROBOT=1 but {ROBOT_FRAMES} does not exist");
-            return;
+        for file in ROBOT_FILES {
+            if !std::path::Path::new(file).is_file() {
+                println!("cargo::error=TASKSPACE_FIRMWARE_ROBOT=1 but {file} does not exist");
+                return;
+            }
+            println!("cargo::rerun-if-changed={file}");
         }
         println!("cargo::rustc-cfg=robot_frames");
-        println!("cargo::rerun-if-changed={ROBOT_FRAMES}");
     }
 }

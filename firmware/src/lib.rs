@@ -6,6 +6,7 @@
 //! |---|---|
 //! | [`app`] | one image's run: every case, one line each, the verdict |
 //! | [`frames`] | generated: sensor frames, desired states, the host's `f32` torques |
+//! | `robot_arm` | generated: another arm's kinematics and dynamics (`cargo xtask firmware --robot`) |
 //! | [`replay`] | the HAL implementations, one case (controller, `M`) through a `ServoLoop` |
 //! | [`single`] | one controller fixed at compile time (the single-controller image) |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
@@ -26,11 +27,16 @@
 #![warn(missing_docs)]
 
 pub mod app;
-// `cargo xtask firmware --robot` builds the images with the test vector of another arm,
-// generated under `target/` (see `build.rs`).
+// `cargo xtask firmware --robot` builds the images with the test vector of another arm and
+// that arm's generated kinematics and dynamics (`codegen-model --dynamics`), both generated
+// under `target/` (see `build.rs`).
 #[rustfmt::skip]
 #[cfg_attr(robot_frames, path = "../target/robot/frames.rs")]
 pub mod frames;
+#[cfg(robot_frames)]
+#[rustfmt::skip]
+#[path = "../target/robot/arm.rs"]
+pub mod robot_arm;
 pub mod link;
 pub mod probe;
 pub mod replay;

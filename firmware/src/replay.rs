@@ -27,13 +27,16 @@ pub const TAU_FLOOR: f32 = 1e-3;
 
 /// The kinematics and dynamics the images run on: the built-in arm's generated code, its
 /// safe-torque gravity from the tick's `compute_all` ([`rbd_dynamics::OnePass`], bit for bit
-/// the generated gravity); the generic algorithms with the feature
-/// `generic-model` and with another arm's test vector (`cargo xtask firmware --robot`). The
-/// host torques of [`frames`] are those of the same.
+/// the generated gravity); with another arm's test vector (`cargo xtask firmware --robot`)
+/// that arm's generated code, the same way; the generic algorithms with the feature
+/// `generic-model`. The host torques of [`frames`] are those of the same.
 #[cfg(not(any(feature = "generic-model", robot_frames)))]
 pub type Arm = rbd_dynamics::OnePass<rbd_dynamics::generated::SarcosMasterArm<f32>>;
-/// The kinematics and dynamics the images run on (see the other configuration).
-#[cfg(any(feature = "generic-model", robot_frames))]
+/// The kinematics and dynamics the images run on (see the first configuration).
+#[cfg(all(robot_frames, not(feature = "generic-model")))]
+pub type Arm = rbd_dynamics::OnePass<crate::robot_arm::RobotArm<f32>>;
+/// The kinematics and dynamics the images run on (see the first configuration).
+#[cfg(feature = "generic-model")]
 pub type Arm = Model<f32, N>;
 
 /// The servo loop of one case.
@@ -248,19 +251,19 @@ fn dynamics(model: &Arm, data: &mut Data<f32, N>, q: &SVector<f32, N>, qd: &SVec
 pub const CASES: usize = 9;
 
 /// The controllers' configuration the host computed through [`Arm`].
-#[cfg(not(any(feature = "generic-model", robot_frames)))]
+#[cfg(not(feature = "generic-model"))]
 pub fn config() -> &'static Config<f32, N> {
     &frames::CONFIG
 }
 
 /// The controllers' configuration the host computed through [`Arm`].
-#[cfg(any(feature = "generic-model", robot_frames))]
+#[cfg(feature = "generic-model")]
 pub fn config() -> &'static Config<f32, N> {
     &frames::CONFIG_GENERIC
 }
 
 /// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
-#[cfg(not(any(feature = "generic-model", robot_frames)))]
+#[cfg(not(feature = "generic-model"))]
 pub fn host_torques<const M: usize>() -> Option<&'static [&'static [[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3),
@@ -270,7 +273,7 @@ pub fn host_torques<const M: usize>() -> Option<&'static [&'static [[f32; N]; fr
 }
 
 /// The host's torques for task dimension `M` through [`Arm`] (none for other `M`).
-#[cfg(any(feature = "generic-model", robot_frames))]
+#[cfg(feature = "generic-model")]
 pub fn host_torques<const M: usize>() -> Option<&'static [&'static [[f32; N]; frames::FRAMES]; 8]> {
     match M {
         3 => Some(&frames::TAU_M3_GENERIC),

@@ -107,5 +107,12 @@ fn builtin(strict: bool) -> Result<(), String> {
         images.push(image);
     }
 
-    report::report(INTRO, &images, &failed_runs, &root().join("results"), strict)
+    report::report(
+        INTRO,
+        "the built-in arm's",
+        &images,
+        &failed_runs,
+        &root().join("results"),
+        strict,
+    )
 }

@@ -53,9 +53,10 @@ commands:
                                kinematics and dynamics (a type implementing Dynamics)
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
                                tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
-  firmware [--strict] [--robot URDF|JSON --ee FRAME]
+  firmware [--strict] [--robot URDF --ee FRAME]
                                Cortex-M4F images in QEMU: instructions/tick, stack, flash
-                               (--robot: on an arm of your own, results/arms/<arm>/)
+                               (--robot: on an arm of your own with its generated code,
+                               results/arms/<arm>/)
   pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst T0,LEN]
       [--max-time S] [--out STEM]
                                processor in the loop: the image in QEMU controls the

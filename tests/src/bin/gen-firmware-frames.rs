@@ -23,8 +23,13 @@
 //! `--robot PATH --ee FRAME --out FILE`: the same for an arm of one's own (a 6- or 7-DOF URDF
 //! or JSON model, as `taskspace-sim --robot`: electric drives, the automatic start posture,
 //! task 7 placed in its workspace), written to `FILE` (`cargo xtask firmware --robot` writes
-//! it under `firmware/target/` and builds the images with it). A bad flag or arm: one line
-//! `error: ...` and exit status 2.
+//! it under `firmware/target/` and builds the images with it). Built with the arm's generated
+//! kinematics and dynamics (`TASKSPACE_FIRMWARE_ROBOT=1`, see `build.rs`; `cargo xtask
+//! firmware --robot` generates them first), the host's torques and configuration come through
+//! that code as the images run it, after it has matched the generic algorithms on 1,000
+//! seeded random states (`f64`, relative error at most 1e-9 in every quantity of the
+//! `Dynamics` seam). A bad flag or arm, or generated code that disagrees: one
+//! line `error: ...` and exit status 2.
 use nalgebra::SVector;
 use rbd_dynamics::generated::SarcosMasterArm;
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Dynamics, Model, ModelSpec};
@@ -128,6 +133,159 @@ fn builtin() -> Result<Source<7>, String> {
         name,
         generated: Some((sarcos_host, sarcos_setup)),
     })
+}
+
+/// The arm's generated code (`TASKSPACE_FIRMWARE_ROBOT=1`, `build.rs`).
+#[cfg(robot_code)]
+#[rustfmt::skip]
+#[path = "../../../firmware/target/robot/arm.rs"]
+mod robot_arm;
+
+/// Joints of the arm's generated code.
+#[cfg(robot_joints = "6")]
+const ROBOT_N: usize = 6;
+/// Joints of the arm's generated code.
+#[cfg(robot_joints = "7")]
+const ROBOT_N: usize = 7;
+
+/// The arm's generated code as the images run it: gravity from `compute_all`.
+#[cfg(robot_code)]
+type RobotCode<T> = rbd_dynamics::OnePass<robot_arm::RobotArm<T>>;
+
+/// Random states of the check of the arm's generated code against the generic algorithms.
+#[cfg(robot_code)]
+const AGREE_STATES: usize = 1000;
+/// The largest relative error (`f64`, infinity norm of a quantity) the check accepts.
+#[cfg(robot_code)]
+const AGREE_TOL: f64 = 1e-9;
+
+#[cfg(robot_code)]
+fn robot_setup(
+    model: &Model<f32, ROBOT_N>,
+    q_rest: &SVector<f32, ROBOT_N>,
+) -> Config<f32, ROBOT_N> {
+    Config::high(&RobotCode::from(*model), q_rest)
+}
+
+/// Through the arm's generated code.
+#[cfg(robot_code)]
+fn robot_host(
+    rec: &Recording<ROBOT_N>,
+    model: &Model<f32, ROBOT_N>,
+    kind: ControllerKind,
+    m: usize,
+) -> Result<Vec<[f32; ROBOT_N]>, String> {
+    let arm = RobotCode::from(*model);
+    match m {
+        3 => torques::<ROBOT_N, 3, _>(rec, arm, kind),
+        _ => torques::<ROBOT_N, 6, _>(rec, arm, kind),
+    }
+}
+
+/// splitmix64: a seeded, portable stream of uniform numbers.
+#[cfg(robot_code)]
+struct Rng(u64);
+
+#[cfg(robot_code)]
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Every quantity of the `Dynamics` seam at one state, flattened: (name, values).
+#[cfg(robot_code)]
+fn quantities<const N: usize, D: Dynamics<f64, N>>(
+    d: &D,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    qdd: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+) -> Vec<(&'static str, Vec<f64>)> {
+    let pose = |x: &Transform<f64>| [x.rot.as_slice(), x.trans.as_slice()].concat();
+    let mut data = rbd_dynamics::Data::new();
+    d.compute_all(&mut data, q, qd);
+    let mut out = vec![
+        ("compute_all oX_ee", pose(&data.oX_ee)),
+        ("compute_all J", data.J.as_slice().to_vec()),
+        ("compute_all ee_bias", data.ee_bias.as_slice().to_vec()),
+        ("compute_all nle", data.nle.as_slice().to_vec()),
+        ("compute_all M", data.M.as_slice().to_vec()),
+        ("jacobian_dot", d.jacobian_dot(&mut data, q, qd).as_slice().to_vec()),
+    ];
+    let mut data = rbd_dynamics::Data::new();
+    d.forward_kinematics(&mut data, q);
+    out.push((
+        "forward_kinematics",
+        data.oX_i.iter().chain([&data.oX_ee]).flat_map(pose).collect(),
+    ));
+    let mut data = rbd_dynamics::Data::new();
+    out.push(("jacobian", d.jacobian(&mut data, q).as_slice().to_vec()));
+    out.push(("jacobian oX_ee", pose(&data.oX_ee)));
+    let mut data = rbd_dynamics::Data::new();
+    out.push(("jacobian_bias", d.jacobian_bias(&mut data, q, qd).as_slice().to_vec()));
+    out.push(("rnea", d.rnea(&mut data, q, qd, qdd).as_slice().to_vec()));
+    out.push(("nle", d.nle(&mut data, q, qd).as_slice().to_vec()));
+    out.push(("gravity", d.gravity(&mut data, q).as_slice().to_vec()));
+    out.push(("crba", d.crba(&mut data, q).as_slice().to_vec()));
+    out.push(("aba", d.aba(&mut data, q, qd, tau).as_slice().to_vec()));
+    out
+}
+
+/// The arm's generated code against the generic algorithms on [`AGREE_STATES`] seeded random
+/// states (`q` uniform within the joint limits, `qd`, `qdd` in +-2, `tau` in +-50 N m); the
+/// worst relative error, or which quantity missed [`AGREE_TOL`] where.
+#[cfg(robot_code)]
+fn agree(spec: &ModelSpec<ROBOT_N>) -> Result<f64, String> {
+    let model = Model::<f64, ROBOT_N>::new(spec).map_err(|e| format!("{e:?}"))?;
+    let code = RobotCode::from(model);
+    let mut rng = Rng(1);
+    let mut worst = 0.0_f64;
+    for k in 0..AGREE_STATES {
+        let q = SVector::from_fn(|i, _| rng.uniform(model.q_min()[i], model.q_max()[i]));
+        let qd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+        let qdd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
+        let tau = SVector::from_fn(|_, _| rng.uniform(-50.0, 50.0));
+        let generated = quantities(&code, &q, &qd, &qdd, &tau);
+        let generic = quantities(&model, &q, &qd, &qdd, &tau);
+        for ((name, a), (_, b)) in generated.iter().zip(&generic) {
+            let scale = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let diff = a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+            let e = if scale > 0.0 { diff / scale } else { diff };
+            // `!(e <= tol)`: a NaN fails too.
+            if !(e <= AGREE_TOL) {
+                return Err(format!(
+                    "the generated code (firmware/target/robot/arm.rs) disagrees with the \
+                     generic algorithms: {name} relative error {e:.1e} > {AGREE_TOL:.0e} at \
+                     random state {k} (q = {:?})",
+                    q.as_slice()
+                ));
+            }
+            worst = worst.max(e);
+        }
+    }
+    Ok(worst)
+}
+
+/// [`own`] with the arm's generated code, once it matches the generic algorithms.
+#[cfg(robot_code)]
+fn own_generated(
+    desc: &rbd_dynamics::io::DynDescription,
+    flags: &str,
+) -> Result<Source<ROBOT_N>, String> {
+    let mut src = own::<ROBOT_N>(desc, flags)?;
+    let worst = agree(&src.spec)?;
+    println!(
+        "generated code: worst relative error {worst:.1e} against the generic algorithms over \
+         {AGREE_STATES} random states"
+    );
+    src.generated = Some((robot_host, robot_setup));
+    Ok(src)
 }
 
 /// An arm of one's own, set up as `taskspace-sim --robot PATH --ee FRAME` sets it up for task 7.
@@ -552,8 +710,17 @@ fn text(a: &Args) -> Result<(String, PathBuf, Option<String>), String> {
         None => format!("--robot {robot}"),
     };
     let text = match desc.joints.len() {
+        #[cfg(robot_code)]
+        n if n == ROBOT_N => {
+            own_generated(&desc, &flags).and_then(|src| generate(&src, &record(&src)?))?
+        }
+        #[cfg(robot_code)]
+        n => return Err(format!("{n} joints, but the generated code has {ROBOT_N}")),
+        #[cfg(not(robot_code))]
         6 => own::<6>(&desc, &flags).and_then(|src| generate(&src, &record(&src)?))?,
+        #[cfg(not(robot_code))]
         7 => own::<7>(&desc, &flags).and_then(|src| generate(&src, &record(&src)?))?,
+        #[cfg(not(robot_code))]
         n => return Err(format!("{n} joints: --robot needs 6 or 7")),
     };
     Ok((text, PathBuf::from(out), Some(tag(&desc, std::path::Path::new(robot)))))

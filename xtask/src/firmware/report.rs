@@ -107,18 +107,19 @@ pub const INTRO: &str = "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          pointer before the ticks, the deepest overwritten word after them (the tick's own \
          call frame included).\n\n";
 
-/// The report of `images`, after the paragraphs `intro`.
-pub fn markdown(intro: &str, images: &[Image]) -> String {
+/// The report of `images`, after the paragraphs `intro`; `arm` names whose generated code
+/// the images run ("the built-in arm's").
+pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
     let mut s = String::from(intro);
     let frames = images.first().map_or(0, |i| i.run.frames);
     s.push_str(&format!("Frames per case: {frames}.\n\n"));
     let compare = images.iter().any(|i| i.generic);
     if compare {
-        s.push_str(
-            "Instructions with the built-in arm's generated kinematics and dynamics (what the \
-             images run), and with the generic algorithms (feature `generic-model`, the same \
-             images otherwise):\n\n",
-        );
+        s.push_str(&format!(
+            "Instructions with {arm} generated kinematics and dynamics (what the images run), \
+             and with the generic algorithms (feature `generic-model`, the same images \
+             otherwise):\n\n"
+        ));
         s.push_str("| controller | name | m | instructions per tick (max) | mean | generic model (max) | stack bytes |\n");
         s.push_str("|---|---|---|---|---|---|---|\n");
     } else {
@@ -197,16 +198,17 @@ pub fn markdown(intro: &str, images: &[Image]) -> String {
     s
 }
 
-/// Writes `firmware.{md,csv}` of `images` into `out`; an error for a failed run, and with
-/// `strict` for a missed enforced budget.
+/// Writes `firmware.{md,csv}` of `images` into `out` (see [`markdown`] for `intro` and
+/// `arm`); an error for a failed run, and with `strict` for a missed enforced budget.
 pub fn report(
     intro: &str,
+    arm: &str,
     images: &[Image],
     failed_runs: &[String],
     out: &Path,
     strict: bool,
 ) -> Result<(), String> {
-    let md = markdown(intro, images);
+    let md = markdown(intro, arm, images);
     println!("\n{md}");
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(images))] {
@@ -289,7 +291,7 @@ mod tests {
         assert_eq!(measured(&images).tick_stack, 3100, "the comparison images have no budget");
         assert!(csv(&images).ends_with("5,6,120,3000,950\n"));
         images[0].sizes.text = 70_000;
-        let md = markdown(INTRO, &images);
+        let md = markdown(INTRO, "the built-in arm's", &images);
         assert!(md.contains("| 5 | simplified | 6 | 120 | 110 | 950 | 3000 |"), "{md}");
         assert!(md.contains("| m = 6, generic model | 99000 |"), "{md}");
         assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");
