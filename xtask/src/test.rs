@@ -125,7 +125,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
             crate::firmware::run(&["--strict".to_string()])?;
             crate::pil::run(&CI_PIL.map(String::from))?;
             for (robot, ee) in CI_ROBOTS {
-                crate::firmware::run(&["--robot", robot, "--ee", ee].map(String::from))?;
+                crate::firmware::run(
+                    &["--robot", robot, "--ee", ee, "--strict"].map(String::from),
+                )?;
             }
         } else if std::env::var_os("CI").is_some() {
             return Err(format!("CI needs {} for the firmware check", missing.join(", ")));
