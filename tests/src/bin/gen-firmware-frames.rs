@@ -159,6 +159,7 @@ const AGREE_STATES: usize = 1000;
 #[cfg(robot_code)]
 const AGREE_TOL: f64 = 1e-9;
 
+/// The controllers' configuration through the arm's generated code.
 #[cfg(robot_code)]
 fn robot_setup(
     model: &Model<f32, ROBOT_N>,
