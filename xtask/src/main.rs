@@ -14,15 +14,13 @@
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
-//!   stack, flash (`firmware.rs`).
+//!   stack, flash (`firmware.rs`, `firmware/`).
 //! - `pil`: processor in the loop, the link image in QEMU against the emulated arm
 //!   (`pil.rs`, `taskspace-pil`).
 use std::process::ExitCode;
 
 mod cargo;
 mod firmware;
-mod firmware_budgets;
-mod firmware_robot;
 mod pil;
 mod prereq;
 mod python;
@@ -56,9 +54,10 @@ commands:
                                kinematics and dynamics (a type implementing Dynamics)
   dynamics --model FILE [--ee FRAME] --states FILE --out FILE
                                tau, nle, g, M, qdd, pose, Jacobian, Jdot v per state
-  firmware [--strict] [--robot URDF|JSON --ee FRAME]
+  firmware [--strict] [--robot URDF --ee FRAME]
                                Cortex-M4F images in QEMU: instructions/tick, stack, flash
-                               (--robot: on an arm of your own, results/arms/<arm>/)
+                               (--robot: on an arm of your own with its generated code,
+                               results/arms/<arm>/)
   pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst T0,LEN]
       [--max-time S] [--out STEM]
                                processor in the loop: the image in QEMU controls the
