@@ -114,7 +114,7 @@ pub enum Derivatives {
     /// Causal finite differences of `J` and `J+` over one tick, low-passed with
     /// [`Config::cutoff_hz`]: the original experiments' method and noise sensitivity.
     /// With the `numerical-derivatives` feature only: its differentiator state and code
-    /// (5-9 KB of flash on a Cortex-M4F) stay out of firmware that does not use it.
+    /// stay out of firmware that does not use it.
     #[cfg(feature = "numerical-derivatives")]
     Numerical,
 }
@@ -175,7 +175,7 @@ pub struct ConfigError;
 
 /// `M(q)` for setup code: [`Dynamics::compute_all`] at `qd = 0`, whose `M` is
 /// [`Dynamics::crba`]'s bit for bit (tested for the built-in robots), so that firmware links
-/// no CRBA besides the tick's `compute_all` (2.9 KB of flash on a Cortex-M4F).
+/// no CRBA besides the tick's `compute_all`.
 pub fn mass_matrix<'a, T: Real, const N: usize>(
     model: &impl Dynamics<T, N>,
     data: &'a mut Data<T, N>,
