@@ -2,7 +2,8 @@
 //! URDF bytes, different seeds differ; every arm of the property test (`random_arms.rs`)
 //! loads through `--robot`'s loader, gets an automatic start posture from which tasks 1
 //! and 7 fit, has a positive-definite `M` there, and torque limits above its static gravity
-//! torques there; the distal inertias reach down to the 1e-4 kg m^2 class.
+//! torques there; the distal inertias reach down to the 1e-4 kg m^2 class; `write_random_arm`
+//! gives the binary (`--robot PATH --ee EE`) an arm in one line.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 
 use rbd_dynamics::io::DynDescription;
@@ -74,4 +75,20 @@ fn every_arm_loads_starts_and_holds_itself() {
     }
     println!("smallest principal moment of inertia: {smallest:.2e} kg m^2");
     assert!(smallest < 2e-4, "{smallest}");
+}
+
+#[test]
+fn the_cli_runs_a_random_arm() {
+    let dir = std::env::temp_dir().join(format!("random-arm-gen-cli-{}", std::process::id()));
+    let (path, ee) = random::write_random_arm(&dir, 3, 7).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_taskspace-sim"))
+        .args(["sim", "--robot", path.to_str().unwrap(), "--ee", ee, "--controller", "3"])
+        .args(["--task", "1", "--model", "true", "--noiseless", "--no-friction", "--no-plots"])
+        .args(["--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}{text}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("arm random7_3 (7 joints, electric drives)"), "{text}");
+    assert!(text.contains("rms position error: ") && !text.contains("diverged"), "{text}");
 }
