@@ -1,5 +1,5 @@
-//! Joint helpers shared by the recursions: `X_p_i(q)` and the products with the motion
-//! subspace `S` (RBDA table 4.1, sec. 4.4).
+//! The joint model, the only one (the recursions and the URDF loader use it): `X_p_i(q)` and
+//! the products with the motion subspace `S` (RBDA table 4.1, sec. 4.4).
 //!
 //! The motion subspace of a one-DOF joint is a unit axis in one half of a spatial vector, so
 //! `S^T f`, `S x`, `v x S x` and `I S` are selections and sign swaps, not products; the
@@ -201,4 +201,47 @@ pub(crate) fn S_I_S_moved<T: Real>(j: &Joint<T>, X: &Transform<T>, I: &Inertia<T
         JointType::Prismatic => Motion { w: Vec3::zeros(), v: Ra },
     };
     I.kinetic_energy(&s) * T::c(2.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn unit_axis() -> impl Strategy<Value = Vec3<f64>> {
+        prop::array::uniform3(-1.0..1.0_f64)
+            .prop_map(|a| Vec3::new(a[0], a[1], a[2]))
+            .prop_filter("inside the ball, away from 0", |a| {
+                (0.01..=1.0).contains(&a.norm_squared())
+            })
+            .prop_map(|a| a.normalize())
+    }
+
+    proptest! {
+        /// With an identity placement `X_p_i` is the joint transform `X_J(q)`: a one-parameter
+        /// group whose derivative at unit rate, in child coordinates, is `S` (`S_times`).
+        #[test]
+        fn joint_transforms_compose_and_differentiate_to_s(u in unit_axis(), q1 in -3.0..3.0_f64, q2 in -3.0..3.0_f64) {
+            let close = |a: &Transform<f64>, b: &Transform<f64>| {
+                (a.rot - b.rot).norm() < 1e-12 && (a.trans - b.trans).norm() < 1e-12
+            };
+            for kind in [JointType::Revolute, JointType::Prismatic] {
+                for axis in [Axis::X, Axis::Y, Axis::Z, Axis::General(u)] {
+                    let j = Joint::new(kind, axis, None, Transform::identity());
+                    let X = |q| X_p_i(&j, q);
+                    prop_assert!(close(&(X(q1) * X(q2)), &X(q1 + q2)));
+                    let h = 1e-6;
+                    let (Xp, Xm) = (X(q1 + h), X(q1 - h));
+                    let dR = (Xp.rot - Xm.rot) / (2.0 * h);
+                    let dp = (Xp.trans - Xm.trans) / (2.0 * h);
+                    let R = X(q1).rot;
+                    let W = R.transpose() * dR;
+                    let w = Vec3::new(W[(2, 1)], W[(0, 2)], W[(1, 0)]);
+                    let S = S_times(&j, 1.0);
+                    prop_assert!((w - S.w).norm() < 1e-8, "{:?} {:?}: {:?} vs {:?}", kind, axis, w, S.w);
+                    prop_assert!((R.transpose() * dp - S.v).norm() < 1e-8);
+                }
+            }
+        }
+    }
 }

@@ -1,11 +1,11 @@
-//! Joint models: motion subspace `S` and joint transform (RBDA sec. 4.4, table 4.1).
+//! The vocabulary of a one-DOF joint: its kind and its axis (RBDA sec. 4.4, table 4.1).
 //!
-//! A joint of a serial chain moves its child frame relative to a fixed placement in the
-//! parent: `X_parent_child(q) = placement * X_J(q)`. Revolute joints rotate about, prismatic
-//! joints translate along, a unit axis given in the child frame. The axis is classified once
-//! ([`Axis::classify`]) so that the coordinate-axis cases, by far the most common in URDFs,
-//! cost a sine and a cosine and no matrix products.
-use crate::{Mat3, Motion, Transform, Vec3};
+//! Revolute joints rotate about, prismatic joints translate along, a unit axis given in the
+//! child frame. The axis is classified once ([`Axis::classify`]) so that the coordinate-axis
+//! cases, by far the most common in URDFs, cost a sine and a cosine and no matrix products.
+//! The joint model built on these (`X_parent_child(q)`, the motion subspace `S` and its
+//! products) is `rbd-dynamics`' joint module, the one the recursions and the URDF loader use.
+use crate::{Mat3, Vec3};
 use fpu_real::Real;
 
 /// A joint axis, with the coordinate axes singled out for speed.
@@ -74,24 +74,6 @@ impl<T: Real> Axis<T> {
     }
 }
 
-/// Motion subspace `S` of a joint (RBDA table 4.1), in the child frame.
-#[inline]
-pub fn motion_subspace<T: Real>(kind: JointType, axis: &Axis<T>) -> Motion<T> {
-    match kind {
-        JointType::Revolute => Motion { w: axis.vector(), v: Vec3::zeros() },
-        JointType::Prismatic => Motion { w: Vec3::zeros(), v: axis.vector() },
-    }
-}
-
-/// Joint transform `X_J(q)`: child frame relative to its zero-position frame.
-#[inline]
-pub fn joint_transform<T: Real>(kind: JointType, axis: &Axis<T>, q: T) -> Transform<T> {
-    match kind {
-        JointType::Revolute => Transform { rot: axis.rotation(q), trans: Vec3::zeros() },
-        JointType::Prismatic => Transform { rot: Mat3::identity(), trans: axis.vector() * q },
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,9 +85,8 @@ mod tests {
 
     #[test]
     fn quarter_turns_about_coordinate_axes() {
-        let X = joint_transform(JointType::Revolute, &Axis::Z, FRAC_PI_2);
-        assert!((X.rot * Vec3::x() - Vec3::y()).norm() < 1e-15);
-        assert_eq!(X.trans, Vec3::zeros());
+        let R = Axis::<f64>::Z.rotation(FRAC_PI_2);
+        assert!((R * Vec3::x() - Vec3::y()).norm() < 1e-15);
         let R = Axis::<f64>::X.rotation(FRAC_PI_2);
         assert!((R * Vec3::y() - Vec3::z()).norm() < 1e-15);
         let R = Axis::<f64>::Y.rotation(FRAC_PI_2);
@@ -126,18 +107,5 @@ mod tests {
         // Rodrigues about k = (0.6, 0, 0.8) by pi/2: x -> k x x + k (k . x) = (0.36, 0.8, 0.48).
         let R = Axis::General(g).rotation(FRAC_PI_2);
         assert!((R * Vec3::x() - Vec3::new(0.36, 0.8, 0.48)).norm() < 1e-15);
-    }
-
-    #[test]
-    fn prismatic_and_subspaces() {
-        let X = joint_transform(JointType::Prismatic, &Axis::Y, 0.5);
-        assert_eq!(X, Transform::translation(Vec3::new(0.0, 0.5, 0.0)));
-        let S = motion_subspace(JointType::Revolute, &Axis::<f64>::Z);
-        assert_eq!(S, Motion::new(Vec3::z(), Vec3::zeros()));
-        let S = motion_subspace(JointType::Prismatic, &Axis::<f64>::X);
-        assert_eq!(S, Motion::new(Vec3::zeros(), Vec3::x()));
-        let g = Vec3::new(0.0, 0.6, 0.8);
-        let S = motion_subspace(JointType::Revolute, &Axis::General(g));
-        assert_eq!(S, Motion::new(g, Vec3::zeros()));
     }
 }

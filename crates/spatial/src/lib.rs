@@ -29,7 +29,7 @@ mod transform;
 
 pub use force::Force;
 pub use inertia::Inertia;
-pub use joint::{joint_transform, motion_subspace, Axis, JointType};
+pub use joint::{Axis, JointType};
 pub use motion::Motion;
 pub use transform::Transform;
 

@@ -1,15 +1,12 @@
 //! Property tests of the spatial algebra: transform group laws, dense-matrix consistency,
-//! cross products, power invariance, inertia transforms and joint models.
+//! cross products, power invariance, inertia transforms and joint-axis rotations.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 #![allow(non_snake_case)]
 
 use nalgebra::{Rotation3, Unit, Vector6};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use spatial_algebra::{
-    joint_transform, motion_subspace, Axis, Force, Inertia, JointType, Mat3, Mat6, Motion,
-    Transform, Vec3,
-};
+use spatial_algebra::{Axis, Force, Inertia, Mat3, Mat6, Motion, Transform, Vec3};
 
 const TOL: f64 = 1e-12;
 
@@ -202,28 +199,6 @@ proptest! {
         for (a, v) in [(Axis::X, Vec3::x()), (Axis::Y, Vec3::y()), (Axis::Z, Vec3::z())] {
             prop_assert!((a.rotation(q) - na(v)).norm() < TOL);
             prop_assert!((a.rotation(q) - Axis::General(v).rotation(q)).norm() < TOL);
-        }
-    }
-
-    #[test]
-    fn joint_transforms_compose_and_differentiate_to_s(u in unit_axis(), q1 in -3.0..3.0_f64, q2 in -3.0..3.0_f64) {
-        for kind in [JointType::Revolute, JointType::Prismatic] {
-            for axis in [Axis::X, Axis::Y, Axis::Z, Axis::General(u)] {
-                let X = |q| joint_transform(kind, &axis, q);
-                prop_assert!(close_x(&(X(q1) * X(q2)), &X(q1 + q2)));
-                // The child's velocity relative to the parent at qd = 1, in child coordinates,
-                // is S: X(q)^-1 dX/dq by central differences.
-                let h = 1e-6;
-                let (Xp, Xm) = (X(q1 + h), X(q1 - h));
-                let dR = (Xp.rot - Xm.rot) / (2.0 * h);
-                let dp = (Xp.trans - Xm.trans) / (2.0 * h);
-                let R = X(q1).rot;
-                let W = R.transpose() * dR;
-                let w = Vec3::new(W[(2, 1)], W[(0, 2)], W[(1, 0)]);
-                let S = motion_subspace(kind, &axis);
-                prop_assert!((w - S.w).norm() < 1e-8, "{:?} {:?}: {:?} vs {:?}", kind, axis, w, S.w);
-                prop_assert!((R.transpose() * dp - S.v).norm() < 1e-8);
-            }
         }
     }
 

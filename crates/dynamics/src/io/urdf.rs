@@ -26,8 +26,9 @@
 //! relations are ignored (locked joints are rigid anyway).
 use super::{is_physical_inertia, rpy_to_rot};
 use super::{read_text, DynDescription, Format, LoadError, RobotDescription, GRAVITY, UNLIMITED};
-use crate::model::JointSpec;
-use spatial_algebra::{joint_transform, Axis, JointType, Mat3, Transform, Vec3};
+use crate::joint::X_p_i;
+use crate::model::{Joint, JointSpec};
+use spatial_algebra::{Axis, JointType, Mat3, Transform, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 use std::string::{String, ToString};
@@ -332,14 +333,14 @@ fn build(text: &str, ee_frame: &str, locked: &[(&str, f64)]) -> Result<DynDescri
     }
     let mut rigid = Vec::with_capacity(robot.joints.len());
     for (j, joint) in robot.joints.iter().enumerate() {
-        let x_j = match moving_kind(&joint.joint_type) {
+        let origin = pose(&joint.origin);
+        rigid.push(match moving_kind(&joint.joint_type) {
             Some(kind) => {
-                let a = Vec3::from(unit_axis(joint)?);
-                joint_transform(kind, &Axis::General(a), lock_value[j])
+                let a = Axis::General(Vec3::from(unit_axis(joint)?));
+                X_p_i(&Joint::new(kind, a, None, origin), lock_value[j])
             }
-            None => Transform::identity(),
-        };
-        rigid.push(pose(&joint.origin) * x_j);
+            None => origin,
+        });
     }
     let tree = Tree { robot: &robot, parent_link, parent_joint, chain_index, rigid };
 
