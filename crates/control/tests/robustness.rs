@@ -35,7 +35,7 @@ fn estimated<T: Real>(e: Estimate) -> Model<T, 7> {
         Estimate::OneNegative(k) => inertias[k] = neg(&inertias[k]),
         Estimate::AllNegative => inertias = inertias.map(|i| neg(&i)),
     }
-    m.with_inertias(inertias)
+    m.with_inertias_unchecked(inertias)
 }
 
 fn magnitude() -> impl Strategy<Value = f64> {

@@ -3,8 +3,12 @@
 //! A model is built once and validated: from a [`ModelSpec`] (plain `f64` arrays,
 //! `const`-constructible) by [`Model::new`], or from parts already converted to `f32`/`f64`
 //! by [`Model::from_parts`], a `const fn`, so that a model generated into firmware is checked
-//! at compile time. Its fields are private: nothing builds a model around the checks, and the
-//! algorithms only read it through the accessors. Bodies are numbered like their joints,
+//! at compile time. Both run the same checks (see [`ModelParts`]'s module), as do the loaders
+//! and [`Model::with_inertias`] / [`Model::with_viscous`]. Its fields are private, and the
+//! only way around the physical checks is by name: [`Model::with_inertias_unchecked`] and
+//! [`Model::with_viscous_unchecked`], for parameter sets that may be non-physical on purpose;
+//! the chain's structure, what the algorithms rely on, is always checked. The algorithms read
+//! the model through the accessors. Bodies are numbered like their joints,
 //! parents before children (`parent(i) < i`), so every recursion is a forward or backward
 //! sweep over `0..N`.
 //!
@@ -15,6 +19,7 @@ use nalgebra::SVector;
 use spatial_algebra::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
 
 mod parts;
+pub(crate) use parts::checks_f64;
 pub use parts::ModelParts;
 
 /// One joint as plain `f64` data (`const`-constructible).
@@ -168,30 +173,43 @@ fn vec3<T: Real>(v: &[f64; 3]) -> Vec3<T> {
     Vec3::new(T::c(v[0]), T::c(v[1]), T::c(v[2]))
 }
 
-fn finite(xs: &[f64]) -> bool {
-    xs.iter().all(|x| x.is_finite())
-}
-
-fn is_rotation(r: &[[f64; 3]; 3]) -> bool {
-    let m = mat3::<f64>(r);
-    let err = (m.transpose() * m - Mat3::identity()).abs().max();
-    err < 1e-6 && (m.determinant() - 1.0).abs() < 1e-6
-}
-
-/// Symmetric, positive semidefinite, and the principal moments satisfy the triangle
-/// inequalities (checked on the diagonal of the eigen-decomposition).
-fn is_physical_inertia(i: &[[f64; 3]; 3]) -> bool {
-    let m = mat3::<f64>(i);
-    let scale = m.abs().max().max(1e-12);
-    if (m - m.transpose()).abs().max() > 1e-9 * scale {
-        return false;
+/// Joint `js` in `T`: axis normalised and classified, placement rounding residues zeroed.
+fn joint_of<T: Real>(js: &JointSpec) -> Joint<T> {
+    let a = vec3::<f64>(&js.axis);
+    let unit = a / a.norm();
+    Joint {
+        kind: js.kind,
+        axis: Axis::classify(Vec3::new(T::c(unit.x), T::c(unit.y), T::c(unit.z))),
+        parent: js.parent,
+        placement: Transform::new(rot3(&js.rot), vec3(&js.xyz)),
     }
-    let e = m.symmetric_eigenvalues();
-    let tol = 1e-9 * scale;
-    e.iter().all(|&x| x >= -tol)
-        && e[0] + e[1] + tol >= e[2]
-        && e[1] + e[2] + tol >= e[0]
-        && e[2] + e[0] + tol >= e[1]
+}
+
+/// Body `js` in `T`, about the joint frame's origin.
+fn inertia_of<T: Real>(js: &JointSpec) -> Inertia<T> {
+    Inertia::from_com(T::c(js.mass), vec3(&js.com), mat3(&js.inertia_com))
+}
+
+/// Joint `i` of a spec: converted to `f64` and checked like parts ([`checks_f64`]). A zero
+/// axis is refused first, since normalising it would turn it into NaNs.
+pub(crate) fn check_joint_spec(i: usize, js: &JointSpec) -> Result<(), ModelError> {
+    if vec3::<f64>(&js.axis).norm() < 1e-12 {
+        return Err(ModelError::ZeroAxis(i));
+    }
+    let limits = [js.viscous, js.q_min, js.q_max, js.qd_max, js.tau_max];
+    checks_f64::check_joint(i, &joint_of(js), &inertia_of(js), limits)
+}
+
+/// The end-effector frame and gravity of an `n`-joint spec, checked like parts.
+pub(crate) fn check_frame_spec(
+    n: usize,
+    gravity: &[f64; 3],
+    ee_parent: usize,
+    ee_xyz: &[f64; 3],
+    ee_rot: &[[f64; 3]; 3],
+) -> Result<(), ModelError> {
+    let ee = Transform::new(rot3(ee_rot), vec3(ee_xyz));
+    checks_f64::check_frame(n, ee_parent, &vec3(gravity), &ee)
 }
 
 impl<T: Real, const N: usize> Model<T, N> {
@@ -208,60 +226,16 @@ impl<T: Real, const N: usize> Model<T, N> {
         let (mut q_min, mut q_max) = (SVector::<T, N>::zeros(), SVector::<T, N>::zeros());
         let (mut qd_max, mut tau_max) = (SVector::<T, N>::zeros(), SVector::<T, N>::zeros());
         for (i, js) in spec.joints.iter().enumerate() {
-            let scalars = [js.mass, js.q_min, js.q_max, js.qd_max, js.tau_max, js.viscous];
-            let arrays = js.axis.iter().chain(&js.xyz).chain(&js.com);
-            let mats = js.rot.iter().chain(&js.inertia_com).flatten();
-            if !finite(&scalars) || !arrays.chain(mats).all(|x| x.is_finite()) {
-                return Err(ModelError::NonFinite(i));
-            }
-            if let Some(p) = js.parent {
-                if p >= i {
-                    return Err(ModelError::BadParent(i));
-                }
-            }
-            let a = vec3::<f64>(&js.axis);
-            let len = a.norm();
-            if len < 1e-12 {
-                return Err(ModelError::ZeroAxis(i));
-            }
-            if !is_rotation(&js.rot) {
-                return Err(ModelError::BadRotation(i));
-            }
-            if js.mass < 0.0 {
-                return Err(ModelError::NegativeMass(i));
-            }
-            if !is_physical_inertia(&js.inertia_com) {
-                return Err(ModelError::BadInertia(i));
-            }
-            if js.q_min > js.q_max || js.qd_max < 0.0 || js.tau_max < 0.0 || js.viscous < 0.0 {
-                return Err(ModelError::BadLimits(i));
-            }
-            let unit = a / len;
-            joints[i] = Joint {
-                kind: js.kind,
-                axis: Axis::classify(Vec3::new(T::c(unit.x), T::c(unit.y), T::c(unit.z))),
-                parent: js.parent,
-                placement: Transform::new(rot3(&js.rot), vec3(&js.xyz)),
-            };
-            inertias[i] = Inertia::from_com(T::c(js.mass), vec3(&js.com), mat3(&js.inertia_com));
+            check_joint_spec(i, js)?;
+            joints[i] = joint_of(js);
+            inertias[i] = inertia_of(js);
             viscous[i] = T::c(js.viscous);
             q_min[i] = T::c(js.q_min);
             q_max[i] = T::c(js.q_max);
             qd_max[i] = T::c(js.qd_max);
             tau_max[i] = T::c(js.tau_max);
         }
-        if spec.ee_parent >= N {
-            return Err(ModelError::BadEndEffector);
-        }
-        if !finite(&spec.gravity)
-            || !finite(&spec.ee_xyz)
-            || !spec.ee_rot.iter().flatten().all(|x| x.is_finite())
-        {
-            return Err(ModelError::NonFinite(N));
-        }
-        if !is_rotation(&spec.ee_rot) {
-            return Err(ModelError::BadRotation(N));
-        }
+        check_frame_spec(N, &spec.gravity, spec.ee_parent, &spec.ee_xyz, &spec.ee_rot)?;
         Ok(Self {
             joints,
             inertias,
@@ -362,14 +336,16 @@ impl<T: Real, const N: usize> Model<T, N> {
         }
     }
 
-    /// The same model with the body inertias replaced (identification, perturbation). Not
-    /// checked for physical consistency: an identified set may not be, on purpose.
-    pub fn with_inertias(&self, inertias: [Inertia<T>; N]) -> Self {
+    /// The same model with the body inertias replaced, not checked for physical consistency:
+    /// for sets that may be non-physical on purpose (identified parameters, injected
+    /// faults). The checked form is [`Model::with_inertias`].
+    pub fn with_inertias_unchecked(&self, inertias: [Inertia<T>; N]) -> Self {
         Self { inertias, ..*self }
     }
 
-    /// The same model with other viscous friction coefficients (identification).
-    pub fn with_viscous(&self, viscous: SVector<T, N>) -> Self {
+    /// The same model with other viscous friction coefficients, not checked (identified ones
+    /// may be negative). The checked form is [`Model::with_viscous`].
+    pub fn with_viscous_unchecked(&self, viscous: SVector<T, N>) -> Self {
         Self { viscous, ..*self }
     }
 }

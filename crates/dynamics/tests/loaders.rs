@@ -187,7 +187,13 @@ fn bad_inertias() {
     // The fixture's first inertia_about_com row is [0.70337, -0.000139, 0.006772].
     let bad = text("panda_public.json").replacen("-0.000139", "-0.5", 1);
     let e = json::parse::<7>(&bad).unwrap_err();
-    assert_eq!(e, LoadError::NonSymmetricInertia { body: "panda_joint1".into() });
+    assert_eq!(e, LoadError::NonPhysicalInertia { body: "panda_joint1".into() });
+    // Joint 3's ixx above iyy + izz: the model's check refuses joint index 2, the loader
+    // names it.
+    let bad = text("panda_public.json").replacen("0.037242", "0.9", 1);
+    let e = json::parse::<7>(&bad).unwrap_err();
+    assert_eq!(e, LoadError::NonPhysicalInertia { body: "panda_joint3".into() });
+    assert!(e.to_string().starts_with("body `panda_joint3`: inertia not physically consistent"));
     // izz > ixx + iyy violates the triangle inequality.
     let bad = text("iiwa_pybullet.urdf").replacen("izz=\"0.02\"", "izz=\"0.5\"", 1);
     let e = urdf_err(&bad, "lbr_iiwa_link_7");

@@ -88,3 +88,23 @@ fn agrees_with_new_on_an_invalid_spec() {
     p.inertias[2] = body;
     assert_eq!(Model::<f64, 7>::from_parts(p), Err(ModelError::BadInertia(2)));
 }
+
+#[test]
+fn with_inertias_and_viscous_are_checked_unless_named_unchecked() {
+    let m = Model::<f64, 7>::new(BUILTIN[0].spec).unwrap();
+    let mut inertias = *m.inertias();
+    assert_eq!(m.with_inertias(inertias), Ok(m));
+    inertias[3].I = -inertias[3].I;
+    assert_eq!(m.with_inertias(inertias), Err(ModelError::BadInertia(3)));
+    inertias[5].m = -1.0;
+    assert_eq!(m.with_inertias(inertias), Err(ModelError::BadInertia(3)));
+    assert_eq!(m.with_inertias_unchecked(inertias).inertias(), &inertias);
+    let mut viscous = *m.viscous();
+    viscous[6] = -0.1;
+    assert_eq!(m.with_viscous(viscous), Err(ModelError::BadLimits(6)));
+    assert_eq!(m.with_viscous_unchecked(viscous).viscous(), &viscous);
+    let m32 = Model::<f32, 7>::new(BUILTIN[0].spec).unwrap();
+    let mut inertias = *m32.inertias();
+    inertias[1].m = -2.0;
+    assert_eq!(m32.with_inertias(inertias), Err(ModelError::NegativeMass(1)));
+}

@@ -52,5 +52,5 @@ pub fn with_params<T: Real, const N: usize>(
         inertias[j] = I;
         viscous[j] = d;
     }
-    model.with_inertias(inertias).with_viscous(viscous)
+    model.with_inertias_unchecked(inertias).with_viscous_unchecked(viscous)
 }

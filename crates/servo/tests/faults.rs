@@ -221,7 +221,7 @@ fn an_indefinite_model_latches_pure_damping_then_torque_off() {
     // The wrist link with a negative rotational inertia: M is not positive definite.
     let mut inertias = *r.servo.model().inertias();
     inertias[6] = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
-    r.servo.set_model(r.servo.model().with_inertias(inertias));
+    r.servo.set_model(r.servo.model().with_inertias_unchecked(inertias));
     r.fresh();
     r.bus.frame.q[1] += 0.002;
     let rep = r.tick();

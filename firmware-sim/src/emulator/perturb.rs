@@ -32,7 +32,7 @@ pub fn perturb<const N: usize>(truth: &Model<f64, N>, f: f64, seed: u64) -> Mode
         let c2 = c + Vec3::new(shift[0], shift[1], shift[2]) * r_g;
         *body = Inertia::from_com(body.m * a, c2, I_c * b);
     }
-    truth.with_inertias(inertias)
+    truth.with_inertias_unchecked(inertias)
 }
 
 /// The plant model with a point mass `kg` at the end-effector origin.
@@ -43,5 +43,5 @@ pub fn with_payload<const N: usize>(truth: &Model<f64, N>, kg: f64) -> Model<f64
             *body += Inertia::from_com(kg, truth.ee_placement().trans, Mat3::zeros());
         }
     }
-    truth.with_inertias(inertias)
+    truth.with_inertias_unchecked(inertias)
 }

@@ -515,7 +515,7 @@ pub fn indefinite<const N: usize>(model: &Model<f64, N>) -> Model<f64, N> {
     if let Some(last) = inertias.last_mut() {
         *last = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
     }
-    model.with_inertias(inertias)
+    model.with_inertias_unchecked(inertias)
 }
 
 /// Runs every scenario on `arm` (the fault-free one first, for the recovery tolerance).

@@ -6,15 +6,16 @@
 //! frame). Loading goes through a size-erased [`DynDescription`] (the DOF of a file is known
 //! only when it is read), then [`DynDescription::to_fixed`] checks it against the const `N`.
 //!
-//! Everything a loader returns has passed [`DynDescription::check`] and [`Model::new`], so a
-//! [`Model`] built from it is always `Ok`. Loaders refuse, with a [`LoadError`] naming the
-//! joint or body at fault:
+//! Everything a loader returns has passed [`DynDescription::check`], which is [`Model::new`](crate::Model::new)'s
+//! check (the error's joint index mapped to the joint's name) plus a positive mass per moving
+//! body, so a [`Model`](crate::Model) built from it is always `Ok`. Loaders refuse, with a [`LoadError`]
+//! naming the joint or body at fault:
 //! - non-finite numbers (`NaN`, `inf`, literals out of `f64` range);
 //! - a moving body of zero or negative total mass (a massless distal body makes `M(q)`
 //!   singular and ABA divide by zero), or a URDF link of negative mass (massless links, such
 //!   as tool frames, are fine when merged into a body that has mass);
-//! - inertias about the centre of mass that are not symmetric, not positive semidefinite or
-//!   violate the triangle inequalities of the principal moments;
+//! - inertias that are not physically consistent (about the centre of mass: not symmetric, not
+//!   positive semidefinite, or principal moments violating the triangle inequalities);
 //! - joint types other than revolute, continuous, prismatic and fixed;
 //! - a DOF different from `N`.
 //!
@@ -29,9 +30,8 @@ mod gen;
 pub mod json;
 pub mod urdf;
 
-use crate::model::{JointSpec, Model, ModelError, ModelSpec};
+use crate::model::{check_frame_spec, check_joint_spec, JointSpec, ModelError, ModelSpec};
 use core::fmt;
-use spatial_algebra::Mat3;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
@@ -214,13 +214,8 @@ pub enum LoadError {
         /// The mass (kg).
         mass: f64,
     },
-    /// The rotational inertia is not symmetric.
-    NonSymmetricInertia {
-        /// Body or link name.
-        body: String,
-    },
-    /// The rotational inertia is not positive semidefinite or violates the triangle
-    /// inequalities.
+    /// The inertia is not physically consistent: about the centre of mass not symmetric, not
+    /// positive semidefinite, or violating the triangle inequalities.
     NonPhysicalInertia {
         /// Body or link name.
         body: String,
@@ -231,7 +226,7 @@ pub enum LoadError {
         /// Joint name.
         joint: String,
     },
-    /// Refused by [`Model::new`] for a reason not covered above.
+    /// Refused by [`Model::new`](crate::Model::new) for a reason not covered above.
     Invalid(ModelError),
 }
 
@@ -310,13 +305,10 @@ impl fmt::Display for LoadError {
             BadMass { body, mass } => {
                 write!(f, "body `{body}` has mass {mass} kg (moving bodies need > 0, links >= 0)")
             }
-            NonSymmetricInertia { body } => {
-                write!(f, "inertia of body `{body}` is not symmetric")
-            }
             NonPhysicalInertia { body } => write!(
                 f,
-                "inertia of body `{body}` is not physical (not positive semidefinite, or \
-                 principal moments violate the triangle inequality)"
+                "body `{body}`: inertia not physically consistent (not symmetric, not positive \
+                 semidefinite, or principal moments violating the triangle inequality)"
             ),
             BadLimits { joint } => write!(
                 f,
@@ -360,87 +352,23 @@ pub fn rpy_to_rot(rpy: [f64; 3]) -> [[f64; 3]; 3] {
     ]
 }
 
-fn all_finite<'a>(xs: impl IntoIterator<Item = &'a f64>) -> bool {
-    xs.into_iter().all(|x| x.is_finite())
-}
-
-fn is_symmetric(m: &[[f64; 3]; 3]) -> bool {
-    let scale = m.iter().flatten().fold(1e-12_f64, |a, x| a.max(x.abs()));
-    (0..3).all(|i| (0..3).all(|j| (m[i][j] - m[j][i]).abs() <= 1e-9 * scale))
-}
-
-/// Orthonormal with determinant 1 (the tolerance of [`Model::new`]).
-fn is_rotation(r: &[[f64; 3]; 3]) -> bool {
-    let m = Mat3::from_fn(|i, j| r[i][j]);
-    (m.transpose() * m - Mat3::identity()).abs().max() < 1e-6
-        && (m.determinant() - 1.0).abs() < 1e-6
-}
-
-/// Positive semidefinite with principal moments satisfying the triangle inequalities.
-pub(crate) fn is_physical_inertia(I: &Mat3<f64>) -> bool {
-    let e = I.symmetric_eigenvalues();
-    let tol = 1e-9 * I.abs().max().max(1e-12);
-    e.iter().all(|&x| x >= -tol)
-        && e[0] + e[1] + tol >= e[2]
-        && e[1] + e[2] + tol >= e[0]
-        && e[2] + e[0] + tol >= e[1]
-}
-
 impl DynDescription {
-    /// Checks everything [`Model::new`] checks, and a positive mass per moving body, with
-    /// errors that name the joint or body.
+    /// Checks what [`Model::new`](crate::Model::new) checks, with the same code, and a positive mass per moving
+    /// body; errors name the joint or frame.
     pub fn check(&self) -> Result<(), LoadError> {
         for (i, js) in self.joints.iter().enumerate() {
-            let joint = self.joint_names.get(i).cloned().unwrap_or_else(|| i.to_string());
-            let scalars = [js.mass, js.q_min, js.q_max, js.qd_max, js.tau_max, js.viscous];
-            let vectors = js.axis.iter().chain(&js.xyz).chain(&js.com);
-            let matrices = js.rot.iter().chain(&js.inertia_com).flatten();
-            if !all_finite(scalars.iter().chain(vectors).chain(matrices)) {
-                return Err(LoadError::NonFinite { location: std::format!("joint `{joint}`") });
-            }
-            if let Some(p) = js.parent {
-                if p >= i {
-                    return Err(LoadError::BadParent { joint, parent: p as i64 });
-                }
-            }
-            if js.axis.iter().map(|a| a * a).sum::<f64>().sqrt() < 1e-12 {
-                return Err(LoadError::ZeroAxis { joint });
-            }
+            check_joint_spec(i, js).map_err(|e| self.named(e))?;
+            // The loader's one rule beyond the model's: a massless distal body makes `M(q)`
+            // singular, and a file describing one is wrong.
             if js.mass <= 0.0 {
-                return Err(LoadError::BadMass { body: joint, mass: js.mass });
-            }
-            if !is_symmetric(&js.inertia_com) {
-                return Err(LoadError::NonSymmetricInertia { body: joint });
-            }
-            if !is_physical_inertia(&Mat3::from_fn(|r, c| js.inertia_com[r][c])) {
-                return Err(LoadError::NonPhysicalInertia { body: joint });
-            }
-            if !is_rotation(&js.rot) {
-                return Err(LoadError::BadRotation { frame: joint });
-            }
-            if js.q_min > js.q_max || js.qd_max < 0.0 || js.tau_max < 0.0 || js.viscous < 0.0 {
-                return Err(LoadError::BadLimits { joint });
+                return Err(LoadError::BadMass { body: self.name(i), mass: js.mass });
             }
         }
-        if !all_finite(self.gravity.iter().chain(&self.ee_xyz).chain(self.ee_rot.iter().flatten()))
-        {
-            return Err(LoadError::NonFinite {
-                location: std::format!("end-effector frame `{}` or gravity", self.ee_name),
-            });
-        }
-        if !is_rotation(&self.ee_rot) {
-            return Err(LoadError::BadRotation { frame: self.ee_name.clone() });
-        }
-        if self.ee_parent >= self.joints.len() {
-            return Err(LoadError::BadEndEffector {
-                name: self.ee_name.clone(),
-                parent: self.ee_parent as i64,
-            });
-        }
-        Ok(())
+        let (n, ee) = (self.joints.len(), (&self.ee_xyz, &self.ee_rot));
+        check_frame_spec(n, &self.gravity, self.ee_parent, ee.0, ee.1).map_err(|e| self.named(e))
     }
 
-    /// Fixes the size to `N`: [`DynDescription::check`], then [`Model::new`] (in `f64`).
+    /// Fixes the size to `N`, after [`DynDescription::check`].
     pub fn to_fixed<const N: usize>(&self) -> Result<RobotDescription<N>, LoadError> {
         let joints: [JointSpec; N] = self
             .joints
@@ -458,7 +386,6 @@ impl DynDescription {
             ee_xyz: self.ee_xyz,
             ee_rot: self.ee_rot,
         };
-        Model::<f64, N>::new(&spec).map_err(|e| self.named(e))?;
         Ok(RobotDescription {
             name: self.name.clone(),
             joint_names: self.joint_names.clone(),
@@ -467,20 +394,37 @@ impl DynDescription {
         })
     }
 
-    /// A [`ModelError`] from [`Model::new`] with the joint's name attached.
+    /// The name of joint `i`, or of the end-effector frame for `i = N` (the index
+    /// [`ModelError`] gives it).
+    fn name(&self, i: usize) -> String {
+        self.joint_names.get(i).cloned().unwrap_or_else(|| self.ee_name.clone())
+    }
+
+    /// A [`ModelError`] with the joint's or frame's name in place of its index.
     fn named(&self, e: ModelError) -> LoadError {
-        let name =
-            |i: usize| self.joint_names.get(i).cloned().unwrap_or_else(|| self.ee_name.clone());
         match e {
-            ModelError::BadRotation(i) => LoadError::BadRotation { frame: name(i) },
-            ModelError::BadInertia(i) => LoadError::NonPhysicalInertia { body: name(i) },
+            ModelError::NonFinite(i) if i < self.joints.len() => {
+                LoadError::NonFinite { location: std::format!("joint `{}`", self.name(i)) }
+            }
+            ModelError::NonFinite(_) => LoadError::NonFinite {
+                location: std::format!("end-effector frame `{}` or gravity", self.ee_name),
+            },
+            ModelError::BadParent(i) => LoadError::BadParent {
+                joint: self.name(i),
+                parent: self.joints.get(i).and_then(|j| j.parent).map_or(-1, |p| p as i64),
+            },
+            ModelError::ZeroAxis(i) => LoadError::ZeroAxis { joint: self.name(i) },
+            ModelError::BadRotation(i) => LoadError::BadRotation { frame: self.name(i) },
             ModelError::NegativeMass(i) => LoadError::BadMass {
-                body: name(i),
+                body: self.name(i),
                 mass: self.joints.get(i).map_or(f64::NAN, |j| j.mass),
             },
-            ModelError::BadLimits(i) => LoadError::BadLimits { joint: name(i) },
-            ModelError::ZeroAxis(i) => LoadError::ZeroAxis { joint: name(i) },
-            other => LoadError::Invalid(other),
+            ModelError::BadInertia(i) => LoadError::NonPhysicalInertia { body: self.name(i) },
+            ModelError::BadLimits(i) => LoadError::BadLimits { joint: self.name(i) },
+            ModelError::BadEndEffector => LoadError::BadEndEffector {
+                name: self.ee_name.clone(),
+                parent: self.ee_parent as i64,
+            },
         }
     }
 }

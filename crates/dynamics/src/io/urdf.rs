@@ -24,11 +24,11 @@
 //! friction is `<dynamics damping>`; Coulomb friction and armature are not read. Floating,
 //! planar and spherical joints are refused anywhere in the file, as are unknown types. Mimic
 //! relations are ignored (locked joints are rigid anyway).
-use super::{is_physical_inertia, rpy_to_rot};
+use super::rpy_to_rot;
 use super::{read_text, DynDescription, Format, LoadError, RobotDescription, GRAVITY, UNLIMITED};
 use crate::joint::X_p_i;
-use crate::model::{Joint, JointSpec};
-use spatial_algebra::{Axis, JointType, Mat3, Transform, Vec3};
+use crate::model::{checks_f64, Joint, JointSpec};
+use spatial_algebra::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 use std::string::{String, ToString};
@@ -223,7 +223,8 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Part, LoadError> {
         return Err(LoadError::BadMass { body: link.name.clone(), mass: m });
     }
     let I = Mat3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    if !is_physical_inertia(&I) {
+    // The model's own check of a body, on the link alone (its name is in the error).
+    if !checks_f64::is_physical(&Inertia::from_com(m, Vec3::zeros(), I)) {
         return Err(LoadError::NonPhysicalInertia { body: link.name.clone() });
     }
     let part = Part { m, c: Vec3::zeros(), I_c: I };

@@ -8,16 +8,19 @@
 //! so an invalid one fails to compile (the `panic!` runs in const evaluation) and never at
 //! run time.
 //!
-//! [`Model::from_parts`] refuses what [`Model::new`] refuses, in the same order, restated for
-//! converted parts: numbers finite; parents earlier joints; a general axis of unit length;
-//! rotations orthonormal with determinant 1; mass non-negative; `I` symmetric and the
-//! pseudo-inertia `J = [[tr(I)/2 1 - I, h], [h^T, m]]` positive semidefinite, which is
-//! `Model::new`'s "`I_c` positive semidefinite with the triangle inequalities" stated about
-//! the frame origin (P. M. Wensing, S. Kim, J.-J. E. Slotine, "Linear matrix inequalities
-//! for physically consistent inertial parameter identification", IEEE RA-L 3(1), 2018);
-//! limits ordered, velocity and torque limits and friction non-negative; the end-effector
-//! body a joint. Trait methods cannot be called in a `const fn`, so the checks are written
-//! once per scalar type (a macro), with tolerances for that type's rounding.
+//! These are the model's only checks: [`Model::new`] runs the `f64` ones on its spec
+//! converted to `f64`, the loaders on theirs (mapping the joint index of the error to a
+//! name), [`Model::with_inertias`] and [`Model::with_viscous`] on the changed parts. They
+//! refuse: non-finite numbers; parents that are not earlier joints; a general axis not of unit
+//! length; rotations not orthonormal with determinant 1; negative mass; an `I` that is not
+//! symmetric or a pseudo-inertia `J = [[tr(I)/2 1 - I, h], [h^T, m]]` that is not positive
+//! semidefinite, which is "`I_c` positive semidefinite with the triangle inequalities of its
+//! principal moments" stated about the frame origin (P. M. Wensing, S. Kim, J.-J. E. Slotine,
+//! "Linear matrix inequalities for physically consistent inertial parameter identification",
+//! IEEE RA-L 3(1), 2018); limits out of order, negative velocity or torque limits or friction;
+//! an end-effector body that is not a joint. Trait methods cannot be called in a `const fn`,
+//! so the checks are written once per scalar type (a macro), with tolerances for that type's
+//! rounding.
 use super::{Joint, Model, ModelError};
 use nalgebra::SVector;
 use spatial_algebra::{Axis, Inertia, Mat3, Transform, Vec3};
@@ -49,7 +52,7 @@ pub struct ModelParts<T: fpu_real::Real, const N: usize> {
 
 macro_rules! const_path {
     ($module:ident, $t:ty, $tol_unit:expr, $tol_inertia:expr) => {
-        mod $module {
+        pub(crate) mod $module {
             use super::*;
             type T = $t;
 
@@ -111,7 +114,7 @@ macro_rules! const_path {
 
             /// `I` symmetric and `J + tol s 1` positive definite (every pivot of its
             /// `L D L^T` positive), `s` the largest entry of `J`.
-            const fn is_physical(b: &Inertia<T>) -> bool {
+            pub(crate) const fn is_physical(b: &Inertia<T>) -> bool {
                 let half_trace = 0.5 * (m3(&b.I, 0, 0) + m3(&b.I, 1, 1) + m3(&b.I, 2, 2));
                 let mut j = [[0.0 as T; 4]; 4];
                 let mut scale = abs(b.m);
@@ -171,12 +174,81 @@ macro_rules! const_path {
                 true
             }
 
-            pub(super) const fn check<const N: usize>(
-                p: &ModelParts<T, N>,
+            /// Joint `i`: its placement and axis, its body, and its limits and friction
+            /// (`[viscous, q_min, q_max, qd_max, tau_max]`).
+            pub(crate) const fn check_joint(
+                i: usize,
+                joint: &Joint<T>,
+                body: &Inertia<T>,
+                limits: [T; 5],
             ) -> Result<(), ModelError> {
+                let [visc, lo, hi, qd, tau] = limits;
+                let axis_finite = match &joint.axis {
+                    Axis::General(a) => finite3(a),
+                    _ => true,
+                };
+                if !(axis_finite
+                    && finite_transform(&joint.placement)
+                    && body.m.is_finite()
+                    && finite3(&body.h)
+                    && finite33(&body.I)
+                    && visc.is_finite()
+                    && lo.is_finite()
+                    && hi.is_finite()
+                    && qd.is_finite()
+                    && tau.is_finite())
+                {
+                    return Err(ModelError::NonFinite(i));
+                }
+                if let Some(parent) = joint.parent {
+                    if parent >= i {
+                        return Err(ModelError::BadParent(i));
+                    }
+                }
+                if let Axis::General(a) = &joint.axis {
+                    let len2 = at(a, 0) * at(a, 0) + at(a, 1) * at(a, 1) + at(a, 2) * at(a, 2);
+                    if !(abs(len2 - 1.0) < $tol_unit) {
+                        return Err(ModelError::ZeroAxis(i));
+                    }
+                }
+                if !is_rotation(&joint.placement.rot) {
+                    return Err(ModelError::BadRotation(i));
+                }
+                if body.m < 0.0 {
+                    return Err(ModelError::NegativeMass(i));
+                }
+                if !is_physical(body) {
+                    return Err(ModelError::BadInertia(i));
+                }
+                if lo > hi || qd < 0.0 || tau < 0.0 || visc < 0.0 {
+                    return Err(ModelError::BadLimits(i));
+                }
+                Ok(())
+            }
+
+            /// The end-effector frame of an `n`-joint chain, and gravity (errors name joint
+            /// `n`).
+            pub(crate) const fn check_frame(
+                n: usize,
+                ee_parent: usize,
+                gravity: &Vec3<T>,
+                ee_placement: &Transform<T>,
+            ) -> Result<(), ModelError> {
+                if ee_parent >= n {
+                    return Err(ModelError::BadEndEffector);
+                }
+                if !finite3(gravity) || !finite_transform(ee_placement) {
+                    return Err(ModelError::NonFinite(n));
+                }
+                if !is_rotation(&ee_placement.rot) {
+                    return Err(ModelError::BadRotation(n));
+                }
+                Ok(())
+            }
+
+            const fn check<const N: usize>(p: &ModelParts<T, N>) -> Result<(), ModelError> {
                 let mut i = 0;
                 while i < N {
-                    let (joint, body) = (&p.joints[i], &p.inertias[i]);
                     let limits = [
                         p.viscous.data.0[0][i],
                         p.q_min.data.0[0][i],
@@ -184,91 +256,59 @@ macro_rules! const_path {
                         p.qd_max.data.0[0][i],
                         p.tau_max.data.0[0][i],
                     ];
-                    let (visc, lo, hi, qd, tau) =
-                        (limits[0], limits[1], limits[2], limits[3], limits[4]);
-                    let axis_finite = match &joint.axis {
-                        Axis::General(a) => finite3(a),
-                        _ => true,
-                    };
-                    if !(axis_finite
-                        && finite_transform(&joint.placement)
-                        && body.m.is_finite()
-                        && finite3(&body.h)
-                        && finite33(&body.I)
-                        && visc.is_finite()
-                        && lo.is_finite()
-                        && hi.is_finite()
-                        && qd.is_finite()
-                        && tau.is_finite())
-                    {
-                        return Err(ModelError::NonFinite(i));
-                    }
-                    if let Some(parent) = joint.parent {
-                        if parent >= i {
-                            return Err(ModelError::BadParent(i));
-                        }
-                    }
-                    if let Axis::General(a) = &joint.axis {
-                        let len2 = at(a, 0) * at(a, 0) + at(a, 1) * at(a, 1) + at(a, 2) * at(a, 2);
-                        if !(abs(len2 - 1.0) < $tol_unit) {
-                            return Err(ModelError::ZeroAxis(i));
-                        }
-                    }
-                    if !is_rotation(&joint.placement.rot) {
-                        return Err(ModelError::BadRotation(i));
-                    }
-                    if body.m < 0.0 {
-                        return Err(ModelError::NegativeMass(i));
-                    }
-                    if !is_physical(body) {
-                        return Err(ModelError::BadInertia(i));
-                    }
-                    if lo > hi || qd < 0.0 || tau < 0.0 || visc < 0.0 {
-                        return Err(ModelError::BadLimits(i));
+                    if let Err(e) = check_joint(i, &p.joints[i], &p.inertias[i], limits) {
+                        return Err(e);
                     }
                     i += 1;
                 }
-                if p.ee_parent >= N {
-                    return Err(ModelError::BadEndEffector);
-                }
-                if !finite3(&p.gravity) || !finite_transform(&p.ee_placement) {
-                    return Err(ModelError::NonFinite(N));
-                }
-                if !is_rotation(&p.ee_placement.rot) {
-                    return Err(ModelError::BadRotation(N));
-                }
-                Ok(())
+                check_frame(N, p.ee_parent, &p.gravity, &p.ee_placement)
             }
-        }
 
-        impl<const N: usize> Model<$t, N> {
-            /// Validates converted parts, in `const` context too: refuses what [`Model::new`]
-            /// refuses (pseudo-inertia positive semidefinite for the bodies), with tolerances
-            /// for this scalar's rounding. Generated firmware models are written
-            /// `static MODEL: Model<f32, N> = match Model::from_parts(..) { Ok(m) => m,
-            /// Err(_) => panic!("..") };`: an invalid one fails to compile.
-            pub const fn from_parts(p: ModelParts<$t, N>) -> Result<Self, ModelError> {
-                if let Err(e) = $module::check(&p) {
-                    return Err(e);
+            impl<const N: usize> Model<T, N> {
+                /// Validates converted parts, in `const` context too: refuses what
+                /// [`Model::new`] refuses, with tolerances for this scalar's rounding.
+                /// Generated firmware models are written `static MODEL: Model<f32, N> =
+                /// match Model::from_parts(..) { Ok(m) => m, Err(_) => panic!("..") };`: an
+                /// invalid one fails to compile.
+                pub const fn from_parts(p: ModelParts<T, N>) -> Result<Self, ModelError> {
+                    if let Err(e) = check(&p) {
+                        return Err(e);
+                    }
+                    Ok(Self {
+                        joints: p.joints,
+                        inertias: p.inertias,
+                        viscous: p.viscous,
+                        q_min: p.q_min,
+                        q_max: p.q_max,
+                        qd_max: p.qd_max,
+                        tau_max: p.tau_max,
+                        gravity: p.gravity,
+                        ee_parent: p.ee_parent,
+                        ee_placement: p.ee_placement,
+                    })
                 }
-                Ok(Self {
-                    joints: p.joints,
-                    inertias: p.inertias,
-                    viscous: p.viscous,
-                    q_min: p.q_min,
-                    q_max: p.q_max,
-                    qd_max: p.qd_max,
-                    tau_max: p.tau_max,
-                    gravity: p.gravity,
-                    ee_parent: p.ee_parent,
-                    ee_placement: p.ee_placement,
-                })
+
+                /// The same model with the body inertias replaced (perturbation, payload),
+                /// validated like a new one: `Err` names the first refused joint index. For
+                /// a set that may be non-physical on purpose,
+                /// [`Model::with_inertias_unchecked`].
+                pub fn with_inertias(&self, inertias: [Inertia<T>; N]) -> Result<Self, ModelError> {
+                    Self::from_parts(ModelParts { inertias, ..self.parts() })
+                }
+
+                /// The same model with other viscous friction coefficients, validated (a
+                /// negative one is [`ModelError::BadLimits`] of its joint). Unchecked:
+                /// [`Model::with_viscous_unchecked`].
+                pub fn with_viscous(&self, viscous: SVector<T, N>) -> Result<Self, ModelError> {
+                    Self::from_parts(ModelParts { viscous, ..self.parts() })
+                }
             }
         }
     };
 }
 
-// Tolerances: `Model::new`'s (1e-6 on rotations, 1e-9 of the scale on inertias) for `f64`;
+// Tolerances: for `f64` (also `Model::new`'s, which checks its spec converted to `f64`) 1e-6
+// on rotations and 1e-9 of the scale on inertias;
 // for `f32`, whose rounding of a unit entry alone is 6e-8, 1e-5 and 1e-6.
 const_path!(checks_f64, f64, 1e-6, 1e-9);
 const_path!(checks_f32, f32, 1e-5, 1e-6);

@@ -71,7 +71,7 @@ pub fn model_of<const N: usize>(desc: &RobotDescription<N>) -> Result<Model<f64,
         Inertia::from_com(js.mass, Vector3::from(js.com), Ic)
     });
     let viscous = nalgebra::SVector::<f64, N>::from_fn(|i, _| desc.spec.joints[i].viscous);
-    Ok(kin.with_inertias(inertias).with_viscous(viscous))
+    Ok(kin.with_inertias_unchecked(inertias).with_viscous_unchecked(viscous))
 }
 
 /// The JSON text of `desc` (see the module docs for models the strict writer refuses).

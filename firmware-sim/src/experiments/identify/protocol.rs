@@ -125,5 +125,5 @@ pub fn nominal_model<const N: usize>(
     for d in viscous.iter_mut() {
         *d *= rng.uniform_in(1.0 - fraction, 1.0 + fraction);
     }
-    m.with_viscous(viscous)
+    m.with_viscous_unchecked(viscous)
 }
