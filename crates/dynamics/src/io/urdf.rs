@@ -24,10 +24,11 @@
 //! friction is `<dynamics damping>`; Coulomb friction and armature are not read. Floating,
 //! planar and spherical joints are refused anywhere in the file, as are unknown types. Mimic
 //! relations are ignored (locked joints are rigid anyway).
-use super::{is_physical_inertia, rpy_to_rot};
+use super::rpy_to_rot;
 use super::{read_text, DynDescription, Format, LoadError, RobotDescription, GRAVITY, UNLIMITED};
-use crate::model::JointSpec;
-use spatial_algebra::{joint_transform, Axis, JointType, Mat3, Transform, Vec3};
+use crate::joint::X_p_i;
+use crate::model::{checks_f64, Joint, JointSpec};
+use spatial_algebra::{Axis, Inertia, JointType, Mat3, Transform, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 use std::string::{String, ToString};
@@ -222,7 +223,8 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Part, LoadError> {
         return Err(LoadError::BadMass { body: link.name.clone(), mass: m });
     }
     let I = Mat3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    if !is_physical_inertia(&I) {
+    // The model's own check of a body, on the link alone (its name is in the error).
+    if !checks_f64::is_physical(&Inertia::from_com(m, Vec3::zeros(), I)) {
         return Err(LoadError::NonPhysicalInertia { body: link.name.clone() });
     }
     let part = Part { m, c: Vec3::zeros(), I_c: I };
@@ -332,14 +334,14 @@ fn build(text: &str, ee_frame: &str, locked: &[(&str, f64)]) -> Result<DynDescri
     }
     let mut rigid = Vec::with_capacity(robot.joints.len());
     for (j, joint) in robot.joints.iter().enumerate() {
-        let x_j = match moving_kind(&joint.joint_type) {
+        let origin = pose(&joint.origin);
+        rigid.push(match moving_kind(&joint.joint_type) {
             Some(kind) => {
-                let a = Vec3::from(unit_axis(joint)?);
-                joint_transform(kind, &Axis::General(a), lock_value[j])
+                let a = Axis::General(Vec3::from(unit_axis(joint)?));
+                X_p_i(&Joint::new(kind, a, None, origin), lock_value[j])
             }
-            None => Transform::identity(),
-        };
-        rigid.push(pose(&joint.origin) * x_j);
+            None => origin,
+        });
     }
     let tree = Tree { robot: &robot, parent_link, parent_joint, chain_index, rigid };
 
