@@ -145,3 +145,19 @@ fn setup_refuses_a_loop_outside_the_margin_and_names_it() {
         Err(MarginError::Unusable)
     );
 }
+
+#[test]
+fn an_indefinite_model_is_left_to_the_mass_check() {
+    let timing = LoopTiming::builtin_hydraulic();
+    let (model, q) = sarcos();
+    let mut inertias = *model.inertias();
+    inertias[6] = spatial_algebra::Inertia::from_com(
+        0.2,
+        spatial_algebra::Vec3::zeros(),
+        spatial_algebra::Mat3::identity() * -0.01,
+    );
+    let bad = model.with_inertias_unchecked(inertias);
+    let cfg = Config::high(&model, &q, &timing);
+    let m = check(&cfg, &bad, &q, &timing).unwrap();
+    assert!(m.loops[0].is_none() && m.loops[2].is_none() && m.loops[5].is_some());
+}

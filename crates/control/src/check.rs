@@ -16,7 +16,10 @@
 //! | task, controllers 4-8 and 3 (through `M`) | 1 | `(K_p, K_d)`, `(K_o, K_w_o)` |
 //!
 //! The velocity-level task gains of controllers 1, 2 act through their joint loop, which is
-//! checked; with the model, the task loops of 3-8 are decoupled (`mu = 1`).
+//! checked; with the model, the task loops of 3-8 are decoupled (`mu = 1`). Where `M(q0)`
+//! is not positive definite the three loops whose modes need it are not checked: that model
+//! is the controllers' own mass check's to refuse, at their first tick
+//! ([`crate::config::MassCheck`]).
 use crate::config::Config;
 use crate::margin::{accepted_margin, phase_margin, LoopTiming};
 use crate::modes::{self, Mode};
@@ -52,7 +55,7 @@ pub struct LoopMargin<T> {
 }
 
 /// The loops of a configuration that has passed ([`LOOPS`] order; `None`: a loop with zero
-/// gains).
+/// gains, or not checked for an `M(q0)` that is not positive definite).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Margins<T> {
     /// One per loop.
@@ -69,7 +72,7 @@ impl<T: Real> Margins<T> {
 /// Why setup refused a configuration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MarginError<T> {
-    /// The timing is not positive and finite, or `M(q0)` is not positive definite.
+    /// The timing is not positive and finite.
     Unusable,
     /// A loop's fastest mode keeps less than the accepted margin (negative: unstable).
     Loop {
@@ -85,7 +88,7 @@ impl<T: Real + fmt::Display> fmt::Display for MarginError<T> {
         let deg = |x: T| x.f64() * 180.0 / core::f64::consts::PI;
         match self {
             Self::Unusable => {
-                write!(f, "no stability check: the loop timing is invalid or M(q0) is not positive definite")
+                write!(f, "no stability check: the loop timing is not positive and finite")
             }
             Self::Loop { at, accepted } => write!(
                 f,
@@ -130,16 +133,15 @@ pub fn check<T: Real, const N: usize>(
     model.compute_all(&mut data, q0, &SVector::zeros());
     let M = data.M;
     let Jp = model.jacobian(&mut data, q0).fixed_rows::<3>(0).into_owned();
-    let unit = Mode { mu: T::one(), joint: 0 };
+    let unit = Some(Mode { mu: T::one(), joint: 0 });
     let (j, n) = (&cfg.joint, &cfg.null);
     let null_inertia = largest(&n.inertia);
     let (alpha, kqd) = (n.alpha * largest(&n.kw), largest(&n.kqd));
-    let modes_of = |d: &SVector<T, N>| modes::joint(&M, d).ok_or(MarginError::Unusable);
-    let mut null = modes::null(&M, &Jp).ok_or(MarginError::Unusable)?;
-    null.mu *= null_inertia;
-    let loops: [(Mode<T>, T, T); 9] = [
-        (modes_of(&j.kqd)?, ratio(&j.kqp, &j.kqd), T::one()),
-        (modes_of(&j.ksafe)?, T::zero(), T::one()),
+    // `None` where `M` (or `J J^T`) is not positive definite: not checked (module docs).
+    let null = modes::null(&M, &Jp).map(|m| Mode { mu: m.mu * null_inertia, ..m });
+    let loops: [(Option<Mode<T>>, T, T); 9] = [
+        (modes::joint(&M, &j.kqd), ratio(&j.kqp, &j.kqd), T::one()),
+        (modes::joint(&M, &j.ksafe), T::zero(), T::one()),
         (null, alpha, kqd),
         (unit, alpha, kqd),
         (unit, T::zero(), n.kn),
@@ -151,6 +153,7 @@ pub fn check<T: Real, const N: usize>(
     let accepted = accepted_margin::<T>();
     let mut out = Margins { loops: [None; 9] };
     for (k, (mode, kp, kd)) in loops.iter().enumerate() {
+        let Some(mode) = mode else { continue };
         let Some(margin) = phase_margin(mode.mu, *kp, *kd, timing) else { continue };
         let at = LoopMargin { name: LOOPS[k], mu: mode.mu, joint: mode.joint, margin };
         if !(margin >= accepted) {
