@@ -170,8 +170,9 @@ const AGREE_TOL: f64 = 1e-9;
 fn robot_setup(
     model: &Model<f32, ROBOT_N>,
     q_rest: &SVector<f32, ROBOT_N>,
+    timing: &LoopTiming<f32>,
 ) -> Config<f32, ROBOT_N> {
-    Config::high(&RobotCode::from(*model), q_rest)
+    Config::high(&RobotCode::from(*model), q_rest, timing)
 }
 
 /// Through the arm's generated code.
@@ -186,22 +187,6 @@ fn robot_host(
     match m {
         3 => torques::<ROBOT_N, 3, _>(rec, arm, kind),
         _ => torques::<ROBOT_N, 6, _>(rec, arm, kind),
-    }
-}
-
-/// splitmix64: a seeded, portable stream of uniform numbers.
-#[cfg(robot_code)]
-struct Rng(u64);
-
-#[cfg(robot_code)]
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
 
@@ -251,13 +236,13 @@ fn quantities<const N: usize, D: Dynamics<f64, N>>(
 fn agree(spec: &ModelSpec<ROBOT_N>) -> Result<f64, String> {
     let model = Model::<f64, ROBOT_N>::new(spec).map_err(|e| format!("{e:?}"))?;
     let code = RobotCode::from(model);
-    let mut rng = Rng(1);
+    let mut rng = taskspace_sim::emulator::noise::Rng::new(1);
     let mut worst = 0.0_f64;
     for k in 0..AGREE_STATES {
-        let q = SVector::from_fn(|i, _| rng.uniform(model.q_min()[i], model.q_max()[i]));
-        let qd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
-        let qdd = SVector::from_fn(|_, _| rng.uniform(-2.0, 2.0));
-        let tau = SVector::from_fn(|_, _| rng.uniform(-50.0, 50.0));
+        let q = SVector::from_fn(|i, _| rng.uniform_in(model.q_min()[i], model.q_max()[i]));
+        let qd = SVector::from_fn(|_, _| rng.uniform_in(-2.0, 2.0));
+        let qdd = SVector::from_fn(|_, _| rng.uniform_in(-2.0, 2.0));
+        let tau = SVector::from_fn(|_, _| rng.uniform_in(-50.0, 50.0));
         let generated = quantities(&code, &q, &qd, &qdd, &tau);
         let generic = quantities(&model, &q, &qd, &qdd, &tau);
         for ((name, a), (_, b)) in generated.iter().zip(&generic) {
