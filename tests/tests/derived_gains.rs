@@ -9,8 +9,8 @@ use rbd_dynamics::{crba, robots::SARCOS_MASTER_ARM, Data, Dynamics, Model};
 use std::path::PathBuf;
 use taskspace_control::margin::{phase_margin, required_margin};
 use taskspace_control::{
-    check, derive, joint_inertia, modes, Config, LoopTiming, MarginError, ALPHA, JOINT_KD,
-    JOINT_KP, NULL_KD, SAFE_KD,
+    check, derive, joint_inertia, modes, Config, LoopTiming, MarginError, ALPHA,
+    JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD,
 };
 
 type M7 = SMatrix<f64, 7, 7>;
@@ -78,7 +78,16 @@ fn the_built_in_arm_keeps_its_joint_gains_and_the_panda_is_scaled_to_the_margin(
     let D = g.joint.kqd / JOINT_KD;
     let M = mass(&model, &q);
     let mu = lambda_max(&(M.try_inverse().unwrap() * M7::from_diagonal(&D)));
-    let pm = phase_margin(mu, JOINT_KP, JOINT_KD, &timing).unwrap();
+    // The coupling bound holds it (the margin alone would allow more).
+    assert!((mu - JOINT_COUPLING_MAX).abs() < 1e-6, "{mu}");
+    assert!(phase_margin(mu, JOINT_KP, JOINT_KD, &timing).unwrap() > req);
+    // With a slower loop the margin binds instead.
+    let slow = LoopTiming { actuator_hz: 20.0, ..timing };
+    let g = derive(&model, &q, &slow);
+    let D = g.joint.kqd / JOINT_KD;
+    let mu = lambda_max(&(M.try_inverse().unwrap() * M7::from_diagonal(&D)));
+    assert!(mu < JOINT_COUPLING_MAX, "{mu}");
+    let pm = phase_margin(mu, JOINT_KP, JOINT_KD, &slow).unwrap();
     assert!((pm - req).abs() < 1e-6, "{pm}");
 }
 

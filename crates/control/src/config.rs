@@ -34,6 +34,9 @@ use rbd_dynamics::{Data, Dynamics};
 pub const JOINT_KP: f64 = 100.0;
 /// Joint damping rate of controllers 1, 2: `K_qd = JOINT_KD D` (1/s).
 pub const JOINT_KD: f64 = 20.0;
+/// Largest fastest joint-space mode `lambda_max(M^-1 D)` the joint gains are used at
+/// ([`crate::derive`]); the built-in arm's is 3.5.
+pub const JOINT_COUPLING_MAX: f64 = 4.0;
 /// Damping rate of the safe torque: `K_safe = SAFE_KD D` (1/s).
 pub const SAFE_KD: f64 = 10.0;
 /// Null-space damping rate `K_qd` of `xi_2` (1/s, every joint).

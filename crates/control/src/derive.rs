@@ -13,7 +13,11 @@
 //!   joint's own inertia). The coupling through `M^-1 D` makes the fastest mode
 //!   `mu_J = lambda_max(M^-1 D)` times faster; `D` is scaled by the largest factor in
 //!   `(0, 1]` whose modes `s mu_J (JOINT_KD s + JOINT_KP) / s^2` and
-//!   `s mu_J SAFE_KD / s` keep the margin.
+//!   `s mu_J SAFE_KD / s` keep the margin, and that brings `s mu_J` to at most
+//!   [`JOINT_COUPLING_MAX`]: the joint loop carries the velocity-level task and null-space
+//!   loops of controllers 1 and 2, whose phase the single-loop margin leaves out, and with
+//!   the margin alone controller 2 diverged on the Panda (`s mu_J = 5.1`, 30 deg) where the
+//!   bound (4, 41 deg there) holds.
 //! - **Null-space torque inertia** `D_n = d I` (controllers 5-7, `tau_null = d xi_2`): a
 //!   multiple of `I`, so that controller 5's kinematically projected torque stays passive.
 //!   `d` is the largest value up to `max_i M_ii` whose fastest null-space mode
@@ -22,7 +26,7 @@
 //!
 //! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
 //! smallest tried (`2^-64`) is used and [`crate::check`] refuses the configuration.
-use crate::config::{JointGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
+use crate::config::{JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
 use crate::margin::{largest_scale, phase_margin, required_margin, LoopTiming};
 use crate::modes;
 use fpu_real::Real;
@@ -96,10 +100,13 @@ pub fn derive<T: Real, const N: usize>(
     let d = inertia_diagonal(&M);
     let (kp, kd, ks) = (T::c(JOINT_KP), T::c(JOINT_KD), T::c(SAFE_KD));
     let mu_j = modes::joint(&M, &d).map_or(T::zero(), |m| m.mu);
+    let coupling =
+        if mu_j > T::c(JOINT_COUPLING_MAX) { T::c(JOINT_COUPLING_MAX) / mu_j } else { T::one() };
     let scale_j = min_scale(
         largest_scale(mu_j, kp, kd, timing, required),
         largest_scale(mu_j, T::zero(), ks, timing, required),
-    );
+    )
+    .map(|s| s.min(coupling));
     let s = scale_j.unwrap_or(T::c(TINY));
     let joint_fit =
         LoopFit { mu: mu_j, scale: scale_j, margin: phase_margin(s * mu_j, kp, kd, timing) };

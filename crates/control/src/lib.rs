@@ -60,7 +60,8 @@ mod velocity;
 pub use check::{check, LoopMargin, MarginError, Margins};
 pub use config::{
     joint_inertia, mass_matrix, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains,
-    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD,
+    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
+    SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
 pub use deriv::Differentiator;
