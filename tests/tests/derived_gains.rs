@@ -1,5 +1,5 @@
-//! The gains derived from the arm ([`taskspace_control::derive`]) and the setup check
-//! ([`taskspace_control::check`]) on the built-in arm and the Panda, with the fastest modes
+//! The gains derived from the arm ([`taskspace_control::derive()`]) and the setup check
+//! ([`taskspace_control::check()`]) on the built-in arm and the Panda, with the fastest modes
 //! checked against nalgebra's eigenvalues.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 

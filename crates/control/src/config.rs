@@ -8,7 +8,7 @@
 //!
 //! - **Joint gains** (controllers 1, 2, the safe torque) and the **null-space torque
 //!   inertia** `D_n` of controllers 5-7 come from the arm and the loop's timing by the rule
-//!   of [`crate::derive`]: as designed (`K_qp = 100 D`, `K_qd = 20 D`, `K_safe = 10 D` with
+//!   of [`crate::derive()`]: as designed (`K_qp = 100 D`, `K_qd = 20 D`, `K_safe = 10 D` with
 //!   `D = diag M_ii(q_rest)`), scaled down where the fastest mode would keep less than the
 //!   required phase margin; `D_n = d I` with `d` the stiffest the margin allows.
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
@@ -35,7 +35,7 @@ pub const JOINT_KP: f64 = 100.0;
 /// Joint damping rate of controllers 1, 2: `K_qd = JOINT_KD D` (1/s).
 pub const JOINT_KD: f64 = 20.0;
 /// Largest fastest joint-space mode `lambda_max(M^-1 D)` the joint gains are used at
-/// ([`crate::derive`]); the built-in arm's is 3.5.
+/// ([`crate::derive()`]); the built-in arm's is 3.5.
 pub const JOINT_COUPLING_MAX: f64 = 4.0;
 /// Damping rate of the safe torque: `K_safe = SAFE_KD D` (1/s).
 pub const SAFE_KD: f64 = 10.0;
@@ -94,7 +94,7 @@ pub struct NullSpace<T: Real, const N: usize> {
     /// acceleration level (1/s, per joint); see the module docs.
     pub kqd: SVector<T, N>,
     /// `D_n` (kg m^2, per joint): converts the acceleration `xi_2` into the null-space
-    /// torque `tau_null = D_n xi_2` of controllers 5-7 (derived: `d I`, [`crate::derive`]).
+    /// torque `tau_null = D_n xi_2` of controllers 5-7 (derived: `d I`, [`crate::derive()`]).
     pub inertia: SVector<T, N>,
 }
 

@@ -25,7 +25,7 @@
 //!   stiffest posture control the loop's lags allow, which on a light wrist is soft.
 //!
 //! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
-//! smallest tried (`2^-64`) is used and [`crate::check`] refuses the configuration.
+//! smallest tried (`2^-64`) is used and [`crate::check()`] refuses the configuration.
 use crate::config::{JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
 use crate::margin::{largest_scale, phase_margin, required_margin, LoopTiming};
 use crate::modes;

@@ -1,5 +1,5 @@
 //! Phase margin of one joint-space or null-space loop behind the servo's lags: the stability
-//! criterion of gain derivation and of setup ([`crate::config`], [`crate::check`]).
+//! criterion of gain derivation and of setup ([`crate::config`], [`crate::check()`]).
 //!
 //! A loop `tau = -D (k_d qd + k_p e)` on an arm `M qdd = tau` decouples at one posture into
 //! modes `s^2 + mu k_d s + mu k_p`, one per eigenvalue `mu` of `M^-1 D` (of `M^-1 P D` for a
@@ -67,7 +67,7 @@ pub fn required_margin<T: Real>() -> T {
     T::c(30.0 * core::f64::consts::PI / 180.0)
 }
 
-/// The least phase margin setup accepts ([`crate::check`]): 25 degrees. Below the derived
+/// The least phase margin setup accepts ([`crate::check()`]): 25 degrees. Below the derived
 /// loops' 30, so that they pass whatever the rounding of a recomputed mode, and below the
 /// 29 that SPEC sec. 7's orientation gains (`K_o = 1000`, `K_w_o = sqrt 1000`, damping
 /// ratio 1/2) keep behind the built-in arm's loop.

@@ -29,7 +29,7 @@ pub struct NodeConfig<const N: usize> {
     /// Torque-rate limit of every joint (N m/s).
     pub torque_rate: f32,
     /// -3 dB bandwidth of the slowest joint's torque loop (Hz), for the gain derivation and
-    /// the setup check ([`taskspace_control::check`]).
+    /// the setup check ([`taskspace_control::check()`]).
     pub actuator_hz: f32,
     /// Damping ratio of that torque loop.
     pub actuator_damping: f32,
