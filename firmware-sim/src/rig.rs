@@ -123,8 +123,8 @@ pub struct Rig<const N: usize, L: ControlLaw<f64, N>> {
 impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
     /// The plant `plant_model` with the stops of `arm`, at rest at `q_start` with its
     /// actuators holding it against gravity; the servo with `controller_model` and `law`;
-    /// sensor noise from `seed`. Errors if [`ServoConfig::validate`] refuses the servo's
-    /// settings.
+    /// sensor noise from `seed`. Errors if [`ServoLoop::new`] refuses the servo's settings
+    /// ([`ServoConfig::validate`]).
     pub fn new(
         cfg: &SimConfig<N>,
         arm: &Arm<N>,
@@ -135,7 +135,8 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
         seed: u64,
     ) -> Result<Self, String> {
         let servo_cfg = servo_config(cfg, *controller_model.tau_max());
-        servo_cfg.validate().map_err(|e| format!("servo configuration rejected: {e}"))?;
+        let servo = ServoLoop::new(controller_model, law, servo_cfg)
+            .map_err(|e| format!("servo configuration rejected: {e}"))?;
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
@@ -144,7 +145,7 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
             plant,
             sensors: SimSensors::new(cfg.sensors, seed),
             actuators: SimActuators::default(),
-            servo: ServoLoop::new(controller_model, law, servo_cfg),
+            servo,
             substeps: cfg.substeps.max(1),
             dt_us: cfg.servo_dt_us(),
             compute_us: None,

@@ -179,10 +179,15 @@ where
         limit_margin: frames::LIMIT_MARGIN,
         max_missed: frames::MAX_MISSED,
     };
+    // A configuration `ServoLoop::new` refuses runs no case: the result of a law that did not
+    // build (no ticks, not healthy), like a controller that refuses its gains above.
+    let Ok(built) = ServoLoop::new(arm, wrap(law), config) else {
+        return (res, None);
+    };
     // The slot's address hidden from the optimiser: known (a static's), every access to the
     // loop's fields becomes a 32-bit absolute address (`movw` + `movt`), which costs the
     // single-controller image 1.3 KB of flash and its tick some 190 instructions.
-    let servo = core::hint::black_box(slot).write(ServoLoop::new(arm, wrap(law), config));
+    let servo = core::hint::black_box(slot).write(built);
     let mut bench = Bench {
         sensors: Replay { next: 0 },
         act: Capture([0.0; N]),

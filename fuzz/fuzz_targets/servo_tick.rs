@@ -94,7 +94,7 @@ fuzz_target!(|data: &[u8]| {
         limit_margin: 0.2,
         max_missed: u32::from(head >> 4),
     };
-    let mut servo = ServoLoop::new(model, law, cfg);
+    let Ok(mut servo) = ServoLoop::new(model, law, cfg) else { return };
     let mut drive = Drive { fail: false, limit: *model.tau_max() };
     let mut clock = Time(0);
     let mut frame = SensorFrame::<f64, N>::default();

@@ -232,15 +232,12 @@ impl<const N: usize, const M: usize> Node<N, M> {
             Config::high(&c.model, &q_rest, &timing)
         };
         // A configuration outside the stability margin is refused like an invalid one.
-        let law = c
-            .servo
-            .validate()
+        let servo = check(&gains, &c.model, &q_rest, &timing)
             .ok()
-            .and_then(|()| check(&gains, &c.model, &q_rest, &timing).ok())
-            .and_then(|_| TaskController::<f32, N, M>::new(kind, gains).ok());
-        self.servo = match law {
-            Some(law) => {
-                let mut servo = ServoLoop::new(c.model, law, c.servo);
+            .and_then(|_| TaskController::<f32, N, M>::new(kind, gains).ok())
+            .and_then(|law| ServoLoop::new(c.model, law, c.servo).ok());
+        self.servo = match servo {
+            Some(mut servo) => {
                 let mut faults = *servo.faults();
                 faults.watchdog = Some(c.watchdog);
                 faults.torque_rate = Some(SVector::repeat(c.torque_rate));

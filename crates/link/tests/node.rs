@@ -109,7 +109,7 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
         Config::high(&c.model, &SVector::from(c.q_rest), &LoopTiming::builtin_hydraulic()),
     )
     .unwrap();
-    let mut direct = ServoLoop::new(c.model, law, c.servo);
+    let mut direct = ServoLoop::new(c.model, law, c.servo).unwrap();
     let mut faults = *direct.faults();
     faults.watchdog = Some(c.watchdog);
     faults.torque_rate = Some(SVector::repeat(c.torque_rate));

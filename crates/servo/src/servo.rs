@@ -7,7 +7,7 @@
 //! to [`Actuators`], always finite and within `+-tau_max`, and a [`TickReport`]. The loop
 //! owns the controller's model and workspace, the law and the velocity filter
 //! ([`taskspace_control::Differentiator`]); it owns no hardware and allocates nothing.
-use crate::config::{FaultConfig, ServoConfig};
+use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
 use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
 use crate::flags::Flags;
 use crate::law::ControlLaw;
@@ -101,15 +101,17 @@ pub struct ServoLoop<
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
-    /// A loop in [`ServoState::Init`].
-    pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Self {
+    /// A loop in [`ServoState::Init`], or the error of [`ServoConfig::validate`]: an invalid
+    /// configuration builds no loop.
+    pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Result<Self, ServoConfigError> {
+        config.validate()?;
         let mut data = Data::new();
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
         let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min()[i], m.q_max()[i]));
         let m = mass_matrix(&model, &mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
-        Self {
+        Ok(Self {
             model,
             data,
             law,
@@ -129,7 +131,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             last_good_q: None,
             watch_ticks: 0,
             commanded: false,
-        }
+        })
     }
 
     /// The current state.

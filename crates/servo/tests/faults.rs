@@ -90,7 +90,7 @@ impl Rig {
         let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
         let frame = SensorFrame { q, valid: [true; 7], sequence: 0, ..SensorFrame::default() };
         Rig {
-            servo: ServoLoop::new(model, law, cfg),
+            servo: ServoLoop::new(model, law, cfg).unwrap(),
             bus: Bus { frame, error: None },
             drive: Drive::default(),
             clock: Stopwatch { t: Cell::new(0), step: Cell::new(100) },

@@ -6,7 +6,9 @@ use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
-use taskspace_servo::{ControlLaw, Fault, FrameFault, ServoConfig, ServoLoop, ServoState};
+use taskspace_servo::{
+    ControlLaw, Fault, FrameFault, ServoConfig, ServoConfigError, ServoLoop, ServoState,
+};
 
 /// `tau = g(q) + K_p (q_d - q) - K_d qd` with a switch to report an unhealthy status.
 struct Pd {
@@ -82,8 +84,29 @@ fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
     let frame =
         SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
-    let servo = ServoLoop::new(model, Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false }, cfg);
+    let servo =
+        ServoLoop::new(model, Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false }, cfg).unwrap();
     (servo, FakeSensors { frame, error: None }, FakeActuators::default(), q0)
+}
+
+#[test]
+fn an_invalid_configuration_builds_no_loop() {
+    let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
+    for f in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let cfg = ServoConfig {
+            dt: 0.002,
+            velocity_cutoff_hz: Some(f),
+            tau_max: *model.tau_max(),
+            limit_margin: 0.1,
+            max_missed: 2,
+        };
+        let law = Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false };
+        assert_eq!(
+            ServoLoop::new(model, law, cfg).err(),
+            Some(ServoConfigError::VelocityCutoff),
+            "{f}"
+        );
+    }
 }
 
 #[test]
@@ -211,7 +234,7 @@ fn task_controller_runs_in_the_loop() {
         limit_margin: 0.1,
         max_missed: 2,
     };
-    let mut s = ServoLoop::new(model, law, cfg);
+    let mut s = ServoLoop::new(model, law, cfg).unwrap();
     let mut data = Data::new();
     rbd_dynamics::kinematics::forward_kinematics(&model, &mut data, &q0);
     let desired = Desired::hold(data.oX_ee.trans, Quat::identity());

@@ -75,7 +75,7 @@ fn rig() -> (ServoLoop<f64, 7, Pd>, Bus, SVector<f64, 7>) {
         limit_margin: 0.2,
         max_missed: 5,
     };
-    let mut servo = ServoLoop::new(model, Pd, config);
+    let mut servo = ServoLoop::new(model, Pd, config).unwrap();
     let mut faults = *servo.faults();
     faults.watchdog = Some(Watchdog { time: 0.01, recovery_frames: 10 });
     faults.torque_rate = Some(SVector::repeat(RATE));

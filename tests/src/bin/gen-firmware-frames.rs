@@ -434,7 +434,7 @@ fn torques<const N: usize, const M: usize, D: Dynamics<f32, N>>(
         limit_margin: rec.limit_margin as f32,
         max_missed: rec.max_missed,
     };
-    let mut servo = ServoLoop::new(dynamics, law, config);
+    let mut servo = ServoLoop::new(dynamics, law, config).map_err(|e| e.to_string())?;
     let q: Vec<[f32; N]> = rec.q.iter().map(f32s).collect();
     let mut sensors = Replay { q: &q, next: 0 };
     let mut act = Capture([0.0; N]);
