@@ -16,6 +16,7 @@ use crate::qemu::{self, Qemu};
 use crate::report::{self, Case};
 use crate::run::{end_cycle, run, PilResult, PilSpec};
 use std::path::{Path, PathBuf};
+use taskspace_servo::ServoState;
 use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::runner::tasks::task;
 
@@ -147,7 +148,8 @@ pub fn failures(c: &Case) -> Vec<String> {
     if !(p.max_rate <= f64::from(TORQUE_RATE) * (1.0 + 1e-4)) {
         f.push(format!("a torque changed at {:.1} N m/s (limit {TORQUE_RATE})", p.max_rate));
     }
-    if c.spec.burst.is_some() && (p.watchdog_ticks == 0 || p.last_state != 1) {
+    if c.spec.burst.is_some() && (p.watchdog_ticks == 0 || p.last_state != ServoState::CODE_RUNNING)
+    {
         f.push(format!(
             "outage: {} watchdog ticks, final state code {} (want > 0 and 1, running)",
             p.watchdog_ticks, p.last_state

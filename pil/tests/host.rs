@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used)]
 use taskspace_pil::controller::{node_config, HostNode};
 use taskspace_pil::run::{run, PilSpec};
+use taskspace_servo::ServoState;
 use taskspace_sim::emulator::config::SimConfig;
 
 fn spec(drop: f64, corrupt: f64) -> PilSpec {
@@ -50,7 +51,10 @@ fn a_100_ms_outage_is_held_and_recovered_smoothly() {
     let held: Vec<_> = r.log.iter().filter(|row| row.bits & 0b1000 != 0).collect();
     assert_eq!(held.len(), 9);
     assert!((held[0].t - 2.1).abs() < 1e-9 && (held[8].t - 2.116).abs() < 1e-9);
-    assert!(held.iter().all(|row| row.bits & 0b10 != 0 && row.state == 4), "hold bits");
+    assert!(
+        held.iter().all(|row| row.bits & 0b10 != 0 && row.state == ServoState::CODE_WATCHDOG),
+        "hold bits"
+    );
     assert!(r.log.iter().filter(|x| x.t >= 2.0 && x.t < 2.1).all(|x| x.fates == [1, 1, 1]));
     // Smooth: no torque step, the error stays within twice the error before the outage
     // and is back to it at the end.
@@ -59,6 +63,6 @@ fn a_100_ms_outage_is_held_and_recovered_smoothly() {
     let peak = r.log.iter().filter(|x| x.t >= 2.0).map(|x| x.e_p).fold(0.0, f64::max);
     assert!(peak < 2.0 * before, "peak {peak} vs {before} before");
     assert!(r.log.last().unwrap().e_p < 1.2 * before);
-    assert_eq!(r.last_state, 1, "running again");
+    assert_eq!(r.last_state, ServoState::CODE_RUNNING, "running again");
     assert_eq!(r.watchdog_ticks, 9);
 }

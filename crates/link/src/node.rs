@@ -87,16 +87,6 @@ impl<const N: usize> Actuators<f32, N> for Reply<N> {
     }
 }
 
-fn state_code(s: ServoState) -> u8 {
-    match s {
-        ServoState::Init => 0,
-        ServoState::Running => 1,
-        ServoState::Degraded { .. } => 2,
-        ServoState::Faulted(_) => 3,
-        ServoState::Watchdog { .. } => 4,
-    }
-}
-
 fn desired(s: &SetpointFrame) -> Option<Desired<f32>> {
     let all = [&s.p[..], &s.quat, &s.p_dot, &s.w, &s.p_ddot, &s.w_dot];
     if !all.iter().all(|v| v.iter().all(|x| x.is_finite())) {
@@ -180,7 +170,7 @@ impl<const N: usize, const M: usize> Node<N, M> {
             ack,
             tau: [0.0; N],
             bits: 0,
-            state: 0,
+            state: ServoState::CODE_INIT,
             flags: 0,
         };
         self.sequence = self.sequence.wrapping_add(1);
@@ -188,7 +178,7 @@ impl<const N: usize, const M: usize> Node<N, M> {
             let mut reply = Reply([0.0; N]);
             let report = servo.tick(&mut Slot(read), &mut reply, d);
             cmd.tau = reply.0;
-            cmd.state = state_code(report.state);
+            cmd.state = report.state.code();
             cmd.flags = report.flags.0;
             let mut bits = 0;
             if report.output != Output::Off {

@@ -6,7 +6,7 @@ use rbd_dynamics::{kinematics, robots::SARCOS_MASTER_ARM, Data, Model};
 use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_link::*;
-use taskspace_servo::{ServoConfig, ServoLoop, Watchdog};
+use taskspace_servo::{ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{encode_frame, Deframer, MAX_PAYLOAD, MAX_WIRE};
 
 const N: usize = 7;
@@ -132,7 +132,7 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
             }
             direct.tick(&mut Fail, &mut out, &d);
             assert_eq!(cmd.ack, 0);
-            assert_eq!(cmd.state, 2, "degraded: the last command held");
+            assert_eq!(cmd.state, ServoState::CODE_DEGRADED, "degraded: the last command held");
         } else {
             direct.tick(&mut Bus(f), &mut out, &d);
             assert_eq!(cmd.ack, f.sequence);

@@ -167,6 +167,30 @@ pub enum ServoState {
 }
 
 impl ServoState {
+    /// [`ServoState::code`] of [`ServoState::Init`].
+    pub const CODE_INIT: u8 = 0;
+    /// [`ServoState::code`] of [`ServoState::Running`].
+    pub const CODE_RUNNING: u8 = 1;
+    /// [`ServoState::code`] of [`ServoState::Degraded`].
+    pub const CODE_DEGRADED: u8 = 2;
+    /// [`ServoState::code`] of [`ServoState::Faulted`].
+    pub const CODE_FAULTED: u8 = 3;
+    /// [`ServoState::code`] of [`ServoState::Watchdog`].
+    pub const CODE_WATCHDOG: u8 = 4;
+
+    /// The state's one-byte code, without its payload: the `state` byte of the wire's
+    /// command frame and of the simulator's tick log (0 init, 1 running, 2 degraded,
+    /// 3 faulted, 4 watchdog hold; the `CODE_*` constants).
+    pub fn code(&self) -> u8 {
+        match self {
+            ServoState::Init => Self::CODE_INIT,
+            ServoState::Running => Self::CODE_RUNNING,
+            ServoState::Degraded { .. } => Self::CODE_DEGRADED,
+            ServoState::Faulted(_) => Self::CODE_FAULTED,
+            ServoState::Watchdog { .. } => Self::CODE_WATCHDOG,
+        }
+    }
+
     /// Whether the controller's torques (fresh or held) are being applied.
     pub fn is_active(&self) -> bool {
         matches!(self, ServoState::Running | ServoState::Degraded { .. })

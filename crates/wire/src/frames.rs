@@ -87,7 +87,8 @@ pub struct CommandFrame<const N: usize> {
     /// [`CommandFrame::ENABLE`], [`CommandFrame::HOLD`], [`CommandFrame::FAULT`],
     /// [`CommandFrame::WATCHDOG`].
     pub bits: u8,
-    /// The servo loop's state code (0 init, 1 running, 2 degraded, 3 faulted, 4 watchdog hold).
+    /// The servo loop's state code (0 init, 1 running, 2 degraded, 3 faulted, 4 watchdog hold;
+    /// `taskspace_servo::ServoState::code`).
     pub state: u8,
     /// The servo loop's detection flags of the tick.
     pub flags: u16,

@@ -99,7 +99,8 @@ pub struct TickRow<const N: usize> {
     pub tau_act: [f64; N],
     /// Load-cell reading (N m).
     pub tau_meas: [f64; N],
-    /// Servo state: 0 init, 1 running, 2 degraded, 3 faulted, 4 watchdog hold.
+    /// Servo state ([`ServoState::code`]): 0 init, 1 running, 2 degraded, 3 faulted, 4 watchdog
+    /// hold.
     pub state: u8,
     /// Controller status bits (`taskspace_control::Status`).
     pub status: u16,
@@ -130,16 +131,6 @@ pub struct RunResult<const N: usize> {
     pub trace: Vec<(f64, Vec3, Vec3)>,
     /// Per-tick log.
     pub log: Vec<TickRow<N>>,
-}
-
-fn state_code(s: ServoState) -> u8 {
-    match s {
-        ServoState::Init => 0,
-        ServoState::Running => 1,
-        ServoState::Degraded { .. } => 2,
-        ServoState::Faulted(_) => 3,
-        ServoState::Watchdog { .. } => 4,
-    }
 }
 
 /// Runs `spec` on `arm` with the parameters of `cfg`.
@@ -245,7 +236,7 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Benc
                 tau_cmd: rig.actuators.command,
                 tau_act: plant.actuators.tau,
                 tau_meas: f.tau_measured,
-                state: state_code(report.state),
+                state: report.state.code(),
                 status: report.law.map_or(0, |s| s.bits()),
             });
         }
