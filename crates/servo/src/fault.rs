@@ -59,7 +59,7 @@
 //! | Init | Frame | unchanged | Engage |
 //! | Init | Rejected, Lost, Silent | unchanged | Off |
 //! | Running, Degraded | Frame | unchanged | Control |
-//! | Running, Degraded | Rejected | Degraded + 1 | Held |
+//! | Running, Degraded | Rejected | Degraded + 1 | Repeat |
 //! | Running, Degraded | Lost | Faulted(Sensor) | Off |
 //! | Running, Degraded | Silent | Watchdog | Hold |
 //! | Watchdog | Frame | Watchdog + 1 | Hold |
@@ -237,7 +237,7 @@ pub enum Action {
     /// Write the law's torque plus the soft-limit torque, saturated.
     Apply,
     /// Write the last command again.
-    Held,
+    Repeat,
     /// Write the fault hold of the new state (module table), zero without a good frame.
     Hold,
     /// Nothing more this tick: what was written stays written.
@@ -275,9 +275,9 @@ pub fn next(state: ServoState, event: Event) -> (ServoState, Action) {
         (S::Init, Event::Frame) => (state, A::Engage),
         (S::Init, Event::Rejected(_) | Event::Lost(_) | Event::Silent) => (state, A::Off),
         (S::Running | S::Degraded { .. }, Event::Frame) => (state, A::Control),
-        (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Held),
+        (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Repeat),
         (S::Degraded { missed, .. }, Event::Rejected(reason)) => {
-            (S::Degraded { missed: missed.saturating_add(1), reason }, A::Held)
+            (S::Degraded { missed: missed.saturating_add(1), reason }, A::Repeat)
         }
         (S::Running | S::Degraded { .. }, Event::Lost(r)) => (S::Faulted(Fault::Sensor(r)), A::Off),
         (S::Init | S::Running | S::Degraded { .. }, Event::Healthy) => (S::Running, A::Apply),
@@ -322,7 +322,7 @@ pub const TRANSITIONS: [Transition; 21] = [
         from: "Running, Degraded",
         event: "Rejected",
         to: "Degraded + 1",
-        action: Action::Held,
+        action: Action::Repeat,
     },
     Transition {
         from: "Running, Degraded",

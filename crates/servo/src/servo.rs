@@ -28,8 +28,8 @@ pub enum Output {
     Off,
     /// The law's torque of this tick (plus the soft-limit torque), saturated.
     Law,
-    /// The last command, held over a rejected frame.
-    Held,
+    /// The last command, repeated over a rejected frame.
+    Repeat,
     /// The fault hold: joint damping, with gravity compensation unless the model failed.
     Hold,
 }
@@ -381,8 +381,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
                 };
                 self.hold(state.as_ref(), &mut report)
             }
-            (Action::Held, _) => {
-                report.output = Output::Held;
+            (Action::Repeat, _) => {
+                report.output = Output::Repeat;
                 self.last_tau
             }
             _ => SVector::zeros(),

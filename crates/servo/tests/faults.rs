@@ -126,7 +126,7 @@ fn bad_values_are_flagged_on_arrival_and_held_over() {
         r.bus.frame.q[j] = v;
         let rep = r.tick();
         assert!(rep.flags.contains(flag), "{:?}", rep.flags);
-        assert_eq!(rep.output, Output::Held);
+        assert_eq!(rep.output, Output::Repeat);
         assert_eq!(r.drive.last(), held);
         // Recovery: the next good frame.
         r.fresh();

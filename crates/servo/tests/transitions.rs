@@ -150,6 +150,6 @@ fn a_degraded_count_grows_by_one_and_never_wraps() {
     let (s, a) = next(ServoState::Running, Event::Rejected(FrameFault::Invalid(2)));
     assert_eq!(
         (s, a),
-        (ServoState::Degraded { missed: 1, reason: FrameFault::Invalid(2) }, Action::Held)
+        (ServoState::Degraded { missed: 1, reason: FrameFault::Invalid(2) }, Action::Repeat)
     );
 }

@@ -113,7 +113,7 @@ fn an_outage_is_held_and_recovered_without_a_torque_step() {
     assert!(worst <= RATE * (1.0 + 1e-9), "largest torque rate {worst} N m/s");
     // Engaging from zero torque is rate limited too: gravity is reached over many ticks.
     assert!(states[1].3.contains(Flags::RATE_LIMITED));
-    // Held command for 4 ticks, then (at 10 ms without a frame) the watchdog's hold.
+    // The last command repeated for 4 ticks, then (at 10 ms without a frame) the watchdog's hold.
     assert!(matches!(states[250].1, ServoState::Degraded { missed: 1, .. }));
     assert!(matches!(states[253].1, ServoState::Degraded { .. }));
     assert_eq!(states[254].1, ServoState::Watchdog { good: 0 });
