@@ -49,8 +49,8 @@ impl<const C: u8, const M: usize> ControlLaw<f32, N, Arm> for Only<C, M> {
         <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::model_fault(status)
     }
 
-    fn singular(status: &Status) -> bool {
-        <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::singular(status)
+    fn damped(status: &Status) -> bool {
+        <TaskController<f32, N, M> as ControlLaw<f32, N, Arm>>::damped(status)
     }
 
     fn joint_damping(&self) -> SVector<f32, N> {

@@ -21,8 +21,9 @@ impl Flags {
     pub const OVERRUN: Flags = Flags(1 << 5);
     /// A torque was clamped to its limit.
     pub const SATURATED: Flags = Flags(1 << 6);
-    /// The law damped its pseudo-inverse at a (near) singular posture.
-    pub const SINGULAR: Flags = Flags(1 << 7);
+    /// The law damped its pseudo-inverse at a (near) singular posture (the controller's
+    /// `Status::DAMPED`; printed `singular`, the name of the reports).
+    pub const DAMPED: Flags = Flags(1 << 7);
     /// The law's model was unusable.
     pub const MODEL_FAULT: Flags = Flags(1 << 8);
     /// The law was otherwise unhealthy or its torque not finite.
@@ -47,7 +48,7 @@ impl Flags {
         (Self::DROPPED, "dropped"),
         (Self::OVERRUN, "overrun"),
         (Self::SATURATED, "saturated"),
-        (Self::SINGULAR, "singular"),
+        (Self::DAMPED, "singular"),
         (Self::MODEL_FAULT, "model-fault"),
         (Self::LAW_FAULT, "law-fault"),
         (Self::JOINT_LIMIT, "joint-limit"),

@@ -43,7 +43,7 @@ pub trait ControlLaw<T: Real, const N: usize, D: Dynamics<T, N> = Model<T, N>> {
     }
 
     /// Whether the law damped its solution at a (near) singular posture. Default: no.
-    fn singular(_status: &Self::Status) -> bool {
+    fn damped(_status: &Self::Status) -> bool {
         false
     }
 
@@ -90,7 +90,7 @@ impl<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>> ControlLaw<T, N
         status.contains(Status::MODEL_FAULT)
     }
 
-    fn singular(status: &Status) -> bool {
+    fn damped(status: &Status) -> bool {
         status.contains(Status::DAMPED)
     }
 

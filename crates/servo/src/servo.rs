@@ -470,8 +470,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let dt = self.config.dt;
         let (raw, status) = self.law.tick(&self.model, &mut self.data, q, qd, reference, dt);
         report.law = Some(status);
-        if L::singular(&status) {
-            report.flags.insert(Flags::SINGULAR);
+        if L::damped(&status) {
+            report.flags.insert(Flags::DAMPED);
         }
         let event = if L::healthy(&status) && all_finite(raw.as_slice()) {
             Event::Healthy

@@ -282,7 +282,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     let mut r = Rig::at([0.0; 7]);
     r.fresh();
     let rep = r.tick();
-    assert!(rep.flags.contains(Flags::SINGULAR), "{:?} {:?}", rep.flags, rep.law);
+    assert!(rep.flags.contains(Flags::DAMPED), "{:?} {:?}", rep.flags, rep.law);
     assert!(r.drive.last().iter().all(|x| x.is_finite()));
 }
 

@@ -56,8 +56,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ControlLaw<T, N> for Probe<L>
         L::model_fault(status)
     }
 
-    fn singular(status: &L::Status) -> bool {
-        L::singular(status)
+    fn damped(status: &L::Status) -> bool {
+        L::damped(status)
     }
 
     fn joint_damping(&self) -> SVector<T, N> {

@@ -134,7 +134,7 @@ pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
             "singular: target 1 m from the shoulder (2 s)",
             Injection::OutOfReach(1.0),
             2.0,
-            Some(Flags::SINGULAR),
+            Some(Flags::DAMPED),
             1.5,
             false,
         ),
