@@ -13,7 +13,7 @@
 //! | `DROPPED` | the read failed, or the sequence skipped frames | the tick it happens | read failure: rejected; skipped frames: used, velocity differenced over the gap | next frame in sequence |
 //! | `OVERRUN` | (with a clock) the tick started more than `overrun_tolerance` after `dt` since the last, or ran longer than `budget` | the tick it happens | velocity differenced over the measured interval; more than `max_overruns` in a row: [`Fault::Overrun`] | a tick on time |
 //! | `SATURATED` | a commanded torque was clamped to `+-tau_max` | the tick it happens | clamp | the next unclamped tick |
-//! | `SINGULAR` | the law reports damping at an exact or near singular posture ([`crate::ControlLaw::singular`]; controller `DAMPED`: `s < eps`) | the tick it happens | the law's damped least squares (bounded) | the flag clears with `s >= eps` |
+//! | `DAMPED` | the law reports damping at an exact or near singular posture ([`crate::ControlLaw::damped`]; controller `DAMPED`: `s < eps`) | the tick it happens | the law's damped least squares (bounded) | the flag clears with `s >= eps` |
 //! | `MODEL_FAULT` | the law reports its model unusable ([`crate::ControlLaw::model_fault`]; controller `MODEL_FAULT`: `M` not positive definite, non-finite dynamics) | the first tick on that model | [`Fault::Model`]: pure joint damping (no gravity term: the model is the faulty part) | latched; [`crate::ServoLoop::reset`] |
 //! | `LAW_FAULT` | the law is otherwise unhealthy (e.g. a non-finite reference) or returned a non-finite torque | the tick it happens | [`Fault::Controller`]: gravity compensation and joint damping | latched; reset |
 //! | `JOINT_LIMIT` | `q_i` within `limit_zone` of a limit | the first tick in the zone | repulsive spring `k (w - d)` plus damping of the motion towards the limit, added to the law's torque (see [`crate::limits`]) | leaves the zone |
@@ -59,7 +59,7 @@
 //! | Init | Frame | unchanged | Engage |
 //! | Init | Rejected, Lost, Silent | unchanged | Off |
 //! | Running, Degraded | Frame | unchanged | Control |
-//! | Running, Degraded | Rejected | Degraded + 1 | Held |
+//! | Running, Degraded | Rejected | Degraded + 1 | Repeat |
 //! | Running, Degraded | Lost | Faulted(Sensor) | Off |
 //! | Running, Degraded | Silent | Watchdog | Hold |
 //! | Watchdog | Frame | Watchdog + 1 | Hold |
@@ -167,6 +167,30 @@ pub enum ServoState {
 }
 
 impl ServoState {
+    /// [`ServoState::code`] of [`ServoState::Init`].
+    pub const CODE_INIT: u8 = 0;
+    /// [`ServoState::code`] of [`ServoState::Running`].
+    pub const CODE_RUNNING: u8 = 1;
+    /// [`ServoState::code`] of [`ServoState::Degraded`].
+    pub const CODE_DEGRADED: u8 = 2;
+    /// [`ServoState::code`] of [`ServoState::Faulted`].
+    pub const CODE_FAULTED: u8 = 3;
+    /// [`ServoState::code`] of [`ServoState::Watchdog`].
+    pub const CODE_WATCHDOG: u8 = 4;
+
+    /// The state's one-byte code, without its payload: the `state` byte of the wire's
+    /// command frame and of the simulator's tick log (0 init, 1 running, 2 degraded,
+    /// 3 faulted, 4 watchdog hold; the `CODE_*` constants).
+    pub fn code(&self) -> u8 {
+        match self {
+            ServoState::Init => Self::CODE_INIT,
+            ServoState::Running => Self::CODE_RUNNING,
+            ServoState::Degraded { .. } => Self::CODE_DEGRADED,
+            ServoState::Faulted(_) => Self::CODE_FAULTED,
+            ServoState::Watchdog { .. } => Self::CODE_WATCHDOG,
+        }
+    }
+
     /// Whether the controller's torques (fresh or held) are being applied.
     pub fn is_active(&self) -> bool {
         matches!(self, ServoState::Running | ServoState::Degraded { .. })
@@ -213,7 +237,7 @@ pub enum Action {
     /// Write the law's torque plus the soft-limit torque, saturated.
     Apply,
     /// Write the last command again.
-    Held,
+    Repeat,
     /// Write the fault hold of the new state (module table), zero without a good frame.
     Hold,
     /// Nothing more this tick: what was written stays written.
@@ -251,9 +275,9 @@ pub fn next(state: ServoState, event: Event) -> (ServoState, Action) {
         (S::Init, Event::Frame) => (state, A::Engage),
         (S::Init, Event::Rejected(_) | Event::Lost(_) | Event::Silent) => (state, A::Off),
         (S::Running | S::Degraded { .. }, Event::Frame) => (state, A::Control),
-        (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Held),
+        (S::Running, Event::Rejected(reason)) => (S::Degraded { missed: 1, reason }, A::Repeat),
         (S::Degraded { missed, .. }, Event::Rejected(reason)) => {
-            (S::Degraded { missed: missed.saturating_add(1), reason }, A::Held)
+            (S::Degraded { missed: missed.saturating_add(1), reason }, A::Repeat)
         }
         (S::Running | S::Degraded { .. }, Event::Lost(r)) => (S::Faulted(Fault::Sensor(r)), A::Off),
         (S::Init | S::Running | S::Degraded { .. }, Event::Healthy) => (S::Running, A::Apply),
@@ -298,7 +322,7 @@ pub const TRANSITIONS: [Transition; 21] = [
         from: "Running, Degraded",
         event: "Rejected",
         to: "Degraded + 1",
-        action: Action::Held,
+        action: Action::Repeat,
     },
     Transition {
         from: "Running, Degraded",

@@ -7,7 +7,7 @@
 //! to [`Actuators`], always finite and within `+-tau_max`, and a [`TickReport`]. The loop
 //! owns the controller's model and workspace, the law and the velocity filter
 //! ([`taskspace_control::Differentiator`]); it owns no hardware and allocates nothing.
-use crate::config::{FaultConfig, ServoConfig};
+use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
 use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
 use crate::flags::Flags;
 use crate::law::ControlLaw;
@@ -28,8 +28,8 @@ pub enum Output {
     Off,
     /// The law's torque of this tick (plus the soft-limit torque), saturated.
     Law,
-    /// The last command, held over a rejected frame.
-    Held,
+    /// The last command, repeated over a rejected frame.
+    Repeat,
     /// The fault hold: joint damping, with gravity compensation unless the model failed.
     Hold,
 }
@@ -101,15 +101,17 @@ pub struct ServoLoop<
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
-    /// A loop in [`ServoState::Init`].
-    pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Self {
+    /// A loop in [`ServoState::Init`], or the error of [`ServoConfig::validate`]: an invalid
+    /// configuration builds no loop.
+    pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Result<Self, ServoConfigError> {
+        config.validate()?;
         let mut data = Data::new();
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
         let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min()[i], m.q_max()[i]));
         let m = mass_matrix(&model, &mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
-        Self {
+        Ok(Self {
             model,
             data,
             law,
@@ -129,7 +131,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             last_good_q: None,
             watch_ticks: 0,
             commanded: false,
-        }
+        })
     }
 
     /// The current state.
@@ -379,8 +381,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
                 };
                 self.hold(state.as_ref(), &mut report)
             }
-            (Action::Held, _) => {
-                report.output = Output::Held;
+            (Action::Repeat, _) => {
+                report.output = Output::Repeat;
                 self.last_tau
             }
             _ => SVector::zeros(),
@@ -468,8 +470,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let dt = self.config.dt;
         let (raw, status) = self.law.tick(&self.model, &mut self.data, q, qd, reference, dt);
         report.law = Some(status);
-        if L::singular(&status) {
-            report.flags.insert(Flags::SINGULAR);
+        if L::damped(&status) {
+            report.flags.insert(Flags::DAMPED);
         }
         let event = if L::healthy(&status) && all_finite(raw.as_slice()) {
             Event::Healthy

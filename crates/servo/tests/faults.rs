@@ -90,7 +90,7 @@ impl Rig {
         let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
         let frame = SensorFrame { q, valid: [true; 7], sequence: 0, ..SensorFrame::default() };
         Rig {
-            servo: ServoLoop::new(model, law, cfg),
+            servo: ServoLoop::new(model, law, cfg).unwrap(),
             bus: Bus { frame, error: None },
             drive: Drive::default(),
             clock: Stopwatch { t: Cell::new(0), step: Cell::new(100) },
@@ -126,7 +126,7 @@ fn bad_values_are_flagged_on_arrival_and_held_over() {
         r.bus.frame.q[j] = v;
         let rep = r.tick();
         assert!(rep.flags.contains(flag), "{:?}", rep.flags);
-        assert_eq!(rep.output, Output::Held);
+        assert_eq!(rep.output, Output::Repeat);
         assert_eq!(r.drive.last(), held);
         // Recovery: the next good frame.
         r.fresh();
@@ -282,7 +282,7 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     let mut r = Rig::at([0.0; 7]);
     r.fresh();
     let rep = r.tick();
-    assert!(rep.flags.contains(Flags::SINGULAR), "{:?} {:?}", rep.flags, rep.law);
+    assert!(rep.flags.contains(Flags::DAMPED), "{:?} {:?}", rep.flags, rep.law);
     assert!(r.drive.last().iter().all(|x| x.is_finite()));
 }
 
