@@ -61,6 +61,10 @@ pub struct SimConfig<const N: usize> {
     /// Factor on the task gains ([`crate::runner::run`]); 1: as published (SPEC sec. 7),
     /// other values only for sensitivity sweeps.
     pub task_gain_scale: f64,
+    /// Whether a controller configuration outside the stability margin is refused at setup
+    /// ([`taskspace_control::check()`]); `false` only for sensitivity sweeps, which measure
+    /// what happens outside it.
+    pub refuse_outside_margin: bool,
     /// Figure-8 height and width (m).
     pub figure8_size: f64,
     /// Measured figure-8 cycles after the ramp cycle.
@@ -118,6 +122,7 @@ impl<const N: usize> SimConfig<N> {
             settle_time: 1.0,
             divergence_m: 0.5,
             task_gain_scale: 1.0,
+            refuse_outside_margin: true,
             figure8_size: 0.225,
             figure8_cycles: 2,
             stroke_length: 0.1125,

@@ -282,8 +282,9 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Benc
 
 /// The controllers' configuration for the model at the start posture `q0` and the rig's
 /// loop ([`SimConfig::loop_timing`]): the derived gains, refused with the setup check's
-/// message where a loop is outside the stability margin. Every experiment builds its
-/// controllers with this.
+/// message where a loop is outside the stability margin (unless
+/// [`SimConfig::refuse_outside_margin`] is off). Every experiment builds its controllers
+/// with this.
 pub fn controller_config<const N: usize>(
     model: &Model<f64, N>,
     q0: &SVector<f64, N>,
@@ -295,7 +296,9 @@ pub fn controller_config<const N: usize>(
         Gains::High => Config::high(model, q0, &timing),
         Gains::Low => Config::low(model, q0, &timing),
     };
-    check(&ccfg, model, q0, &timing).map_err(|e| format!("controller setup refused: {e}"))?;
+    if cfg.refuse_outside_margin {
+        check(&ccfg, model, q0, &timing).map_err(|e| format!("controller setup refused: {e}"))?;
+    }
     Ok(ccfg)
 }
 

@@ -43,6 +43,8 @@ pub fn setup<const N: usize>(
         a.bandwidth_hz = cell.value(AxisKind::Bandwidth);
     }
     cfg.task_gain_scale = cell.value(AxisKind::GainScale);
+    // The gain and bandwidth axes leave the stability margin on purpose: measured, not refused.
+    cfg.refuse_outside_margin = false;
     let spec = RunSpec {
         controller: cell.controller,
         task: cell.task,
