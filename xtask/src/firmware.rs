@@ -42,7 +42,7 @@ use image::measure;
 use report::INTRO;
 
 pub use build::{build_images, lint};
-pub use tools::missing_tools;
+pub use tools::{missing_packages, missing_tools};
 
 /// The images: binary suffix, task dimension, whether it holds one controller only.
 const IMAGES: [(&str, u64, bool); 3] = [("m3", 3, false), ("m6", 6, false), ("c5-m6", 6, true)];

@@ -115,13 +115,6 @@ struct Package {
     probe: &'static [&'static str],
 }
 
-/// What the firmware check needs: QEMU, the ARM binutils (size, nm), a C compiler.
-const FIRMWARE: [Package; 3] = [
-    Package { name: "qemu-system-arm", probe: &["qemu-system-arm", "--version"] },
-    Package { name: "binutils-arm-none-eabi", probe: &["arm-none-eabi-size", "--version"] },
-    Package { name: "gcc", probe: &["gcc", "--version"] },
-];
-
 /// What the Python package's tests need: python3 that can make a virtual environment (on
 /// Debian, `venv` without `ensurepip` is what a missing python3-venv leaves).
 const PYTHON: [Package; 1] =
@@ -142,10 +135,10 @@ pub struct Missing {
 }
 
 impl Missing {
-    /// Probes the machine.
+    /// Probes the machine (the firmware's tools are [`crate::firmware::missing_packages`]'s).
     pub fn probe() -> Self {
-        let names = |ps: &[Package]| ps.iter().filter(|p| !installed(p)).map(|p| p.name).collect();
-        Self { firmware: names(&FIRMWARE), python: names(&PYTHON) }
+        let python = PYTHON.iter().filter(|p| !installed(p)).map(|p| p.name).collect();
+        Self { firmware: crate::firmware::missing_packages(), python }
     }
 
     /// The one line that installs everything missing, or `None` if nothing is.
