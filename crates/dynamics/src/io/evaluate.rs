@@ -17,7 +17,8 @@
 //! The DOF is that of the file; the const-generic algorithms are dispatched on it here, at
 //! the command-line edge. A state with a vector of the wrong length, a non-finite input or
 //! result, a bad file or flag is an error naming it.
-use super::{file, read_text, write_text, DynDescription, LoadError, RobotDescription};
+use super::limits::read_at_most;
+use super::{file, write_text, DynDescription, LoadError, RobotDescription};
 use crate::{aba, crba, jacobian, kinematics, rnea, Data, Model};
 use hamilton_quat::Quat;
 use nalgebra::{SMatrix, SVector};
@@ -26,6 +27,10 @@ use std::format;
 use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
+
+/// Largest states file (bytes): data, not a robot, so beyond the robot files' 8 MiB (a
+/// fixture state of 7 joints is about 3 KB of JSON), but bounded.
+pub const MAX_STATES_BYTES: usize = 256 << 20;
 
 /// Command-line help of `dynamics`.
 pub const USAGE: &str = "usage: cargo xtask dynamics --model FILE [--ee FRAME] --states FILE \
@@ -78,7 +83,7 @@ impl Request {
         let desc = file::load_dyn(&base.join(&self.model), self.ee.as_deref())
             .map_err(|e| e.to_string())?;
         let states_path = base.join(&self.states);
-        let text = read_text(&states_path).map_err(|e| e.to_string())?;
+        let text = read_at_most(&states_path, MAX_STATES_BYTES).map_err(|e| e.to_string())?;
         let states: StatesIn =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", states_path.display()))?;
         let out = dispatch(&desc, &states.states)?;

@@ -24,9 +24,13 @@
 //! (the fixtures carry all four): missing ones become `-UNLIMITED`/`UNLIMITED` (see
 //! [`super::UNLIMITED`]). A `continuous` joint is revolute.
 //!
+//! Files and texts are read within the loaders' [`limits`]: at most 8 MiB, 1024 joints,
+//! 4 KiB per name.
+//!
 //! [`to_string`] writes the same format (with `nq`, `nv`, `index` and `viscous`); numbers are
 //! printed shortest-round-trip and read back correctly rounded (serde_json's
 //! `float_roundtrip`), so write -> read gives back exactly the same description.
+use super::limits::{self, Limit};
 use super::{read_text, write_text, DynDescription, Format, LoadError, RobotDescription};
 use super::{rpy_to_rot, UNLIMITED};
 use crate::model::JointSpec;
@@ -48,7 +52,7 @@ struct FileJson {
 
 #[derive(Serialize, Deserialize, Default)]
 struct MetaJson {
-    #[serde(default)]
+    #[serde(default, deserialize_with = "limits::short_string")]
     robot: String,
 }
 
@@ -59,6 +63,7 @@ struct ModelJson {
     #[serde(default)]
     nv: Option<usize>,
     gravity: GravityJson,
+    #[serde(deserialize_with = "limits::at_most_joints")]
     joints: Vec<JointJson>,
     ee_frame: FrameJson,
 }
@@ -74,9 +79,10 @@ struct GravityJson {
 struct JointJson {
     #[serde(default)]
     index: Option<usize>,
+    #[serde(deserialize_with = "limits::short_string")]
     name: String,
     parent: i64,
-    #[serde(rename = "type")]
+    #[serde(rename = "type", deserialize_with = "limits::short_string")]
     kind: String,
     axis: [f64; 3],
     placement: PlacementJson,
@@ -131,6 +137,7 @@ struct InertiaJson {
 
 #[derive(Serialize, Deserialize)]
 struct FrameJson {
+    #[serde(deserialize_with = "limits::short_string")]
     name: String,
     parent_joint: i64,
     placement: PlacementJson,
@@ -209,6 +216,9 @@ fn json_error(text: &str, e: serde_json::Error) -> LoadError {
     {
         return LoadError::NonFinite { location: format!("line {line} column {column}") };
     }
+    if let Some(limit) = Limit::in_message(&message) {
+        return LoadError::Refused { format: Format::Json, line, column, limit };
+    }
     LoadError::Parse { format: Format::Json, line, column, message }
 }
 
@@ -252,8 +262,19 @@ fn joint_spec(i: usize, j: &JointJson) -> Result<JointSpec, LoadError> {
     })
 }
 
-/// Parses a JSON model of any size (not yet checked against a const `N`).
+/// A text longer than [`limits::MAX_FILE_BYTES`], refused before it is parsed.
+fn check_size(text: &str) -> Result<(), LoadError> {
+    if text.len() > limits::MAX_FILE_BYTES {
+        let limit = Limit::FileSize;
+        return Err(LoadError::Refused { format: Format::Json, line: 0, column: 0, limit });
+    }
+    Ok(())
+}
+
+/// Parses a JSON model of any size (not yet checked against a const `N`) within the
+/// loaders' [`limits`].
 pub fn parse_dyn(text: &str) -> Result<DynDescription, LoadError> {
+    check_size(text)?;
     let file: FileJson = serde_json::from_str(text).map_err(|e| json_error(text, e))?;
     let m = file.model;
     for n in [m.nq, m.nv].into_iter().flatten() {
@@ -338,6 +359,7 @@ fn check_state(k: usize, s: &FixtureState, n: usize) -> Result<(), LoadError> {
 
 /// Reads the `states` array of a fixture file (sizes not checked; see [`parse_fixture`]).
 pub fn parse_states(text: &str) -> Result<Vec<FixtureState>, LoadError> {
+    check_size(text)?;
     let file: StatesJson = serde_json::from_str(text).map_err(|e| json_error(text, e))?;
     Ok(file.states)
 }

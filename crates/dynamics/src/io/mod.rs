@@ -17,7 +17,9 @@
 //! - inertias that are not physically consistent (about the centre of mass: not symmetric, not
 //!   positive semidefinite, or principal moments violating the triangle inequalities);
 //! - joint types other than revolute, continuous, prismatic and fixed;
-//! - a DOF different from `N`.
+//! - a DOF different from `N`;
+//! - files beyond the limits of [`limits`] (size, URDF nesting depth, value sizes, link and
+//!   joint counts, document type declarations), before any parser sees them.
 //!
 //! Conventions (those of the fixtures and of Pinocchio): SI units, row-major matrices,
 //! `placement` = `X_parent_joint` at `q = 0` (`p_parent = R p_joint + xyz`), URDF `rpy` =
@@ -28,6 +30,8 @@ pub mod evaluate;
 pub mod file;
 mod gen;
 pub mod json;
+pub mod limits;
+mod prepass;
 pub mod urdf;
 
 use crate::model::{check_frame_spec, check_joint_spec, JointSpec, ModelError, ModelSpec};
@@ -228,6 +232,24 @@ pub enum LoadError {
     },
     /// Refused by [`Model::new`](crate::Model::new) for a reason not covered above.
     Invalid(ModelError),
+    /// The file is larger than [`limits::MAX_FILE_BYTES`] (it is not read further).
+    TooLarge {
+        /// The path as given.
+        path: String,
+        /// The largest size accepted (bytes).
+        max: usize,
+    },
+    /// The text exceeds one of the loaders' [`limits`], checked before it is parsed.
+    Refused {
+        /// Format being read.
+        format: Format,
+        /// 1-based line where the limit is exceeded (0: the whole file).
+        line: usize,
+        /// 1-based column (0: the whole file).
+        column: usize,
+        /// Which limit.
+        limit: limits::Limit,
+    },
 }
 
 impl fmt::Display for Format {
@@ -316,22 +338,22 @@ impl fmt::Display for LoadError {
                  or damping"
             ),
             Invalid(e) => write!(f, "model refused: {e:?}"),
+            TooLarge { path, max } => {
+                write!(f, "{path} is larger than {max} bytes (the loaders' limit)")
+            }
+            Refused { format, line, column, limit } => {
+                write!(f, "{format} refused{}: {limit} (the loaders' limit)", At(*line, *column))
+            }
         }
     }
 }
 
 impl std::error::Error for LoadError {}
 
-/// Reads a whole file, telling "not found" apart from other failures.
+/// Reads a whole robot file of at most [`limits::MAX_FILE_BYTES`], telling "not found" apart
+/// from other failures.
 pub(crate) fn read_text(path: &Path) -> Result<String, LoadError> {
-    std::fs::read_to_string(path).map_err(|e| {
-        let path = path.display().to_string();
-        if e.kind() == std::io::ErrorKind::NotFound {
-            LoadError::NotFound { path }
-        } else {
-            LoadError::Io { path, message: e.to_string() }
-        }
-    })
+    limits::read_at_most(path, limits::MAX_FILE_BYTES)
 }
 
 /// Writes a whole file.

@@ -24,7 +24,12 @@
 //! friction is `<dynamics damping>`; Coulomb friction and armature are not read. Floating,
 //! planar and spherical joints are refused anywhere in the file, as are unknown types. Mimic
 //! relations are ignored (locked joints are rigid anyway).
-use super::rpy_to_rot;
+//!
+//! Before urdf-rs sees it, the text is checked against the loaders' [`limits`] in one
+//! streaming pass: at most 8 MiB, 32 levels of nesting, 4 KiB per name, attribute value or
+//! text run, 64 attributes per element, 65,536 elements, 1024 `<link>`s and 1024 `<joint>`s,
+//! and no document type declaration (so no entity, and no entity expansion).
+use super::{limits, rpy_to_rot};
 use super::{read_text, DynDescription, Format, LoadError, RobotDescription, GRAVITY, UNLIMITED};
 use crate::joint::X_p_i;
 use crate::model::{checks_f64, Joint, JointSpec};
@@ -259,6 +264,8 @@ fn unit_axis(j: &urdf_rs::Joint) -> Result<[f64; 3], LoadError> {
 }
 
 fn build(text: &str, ee_frame: &str, locked: &[(&str, f64)]) -> Result<DynDescription, LoadError> {
+    // Before urdf-rs, whose parsers recurse per level and store everything (see `limits`).
+    limits::check_urdf(text)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| urdf_error(text, e))?;
     let tree_err = |reason: String| LoadError::NotATree { reason };
     let mut link_index = HashMap::new();
