@@ -29,8 +29,9 @@ commands:
   compliance   push during the slow figure 8, per controller: results/compliance.md
   identify     excitation on the emulated arm, OLS / virtual-parameter / log-Cholesky fits:
                results/identified/{ols,virtual,log_cholesky}.json, results/identification.md
-  faults       fault injection during task 1 / controller 5: results/faults.md
-               (flags: --controller N --task K --seed S --duration S --out DIR)
+  faults       fault injection during task 1 under each controller: results/faults.md
+               (flags: --controller N or --controllers LIST (default 1-8), --task K,
+               --seed S, --duration S, --out DIR)
   sweep        a grid of model error, payload, sensor noise, gains, actuator bandwidth x
                controllers x tasks x seeds: results/sweep/<name>/{runs.csv,report.md,*.png};
                --shard K/N runs one slice (part-K-of-N.csv), --merge DIR joins them
@@ -188,7 +189,7 @@ pub fn flags_of(cmd: &str) -> &'static [&'static str] {
             "--jobs",
             "--max-time",
         ],
-        "faults" => &["--controller", "--task", "--seed", "--duration", "--out"],
+        "faults" => &["--controller", "--controllers", "--task", "--seed", "--duration", "--out"],
         "identify" => &[
             "--seed",
             "--out",
@@ -317,7 +318,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             max_time,
         }),
         "faults" => Command::Faults(FaultOptions {
-            controller: controller.unwrap_or(5),
+            controllers: controller.map_or(controllers, |c| vec![c]),
             task: task.unwrap_or(1),
             seed,
             duration,

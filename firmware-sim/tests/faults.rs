@@ -1,7 +1,9 @@
 //! Fault injection on the emulated arm (short scenarios of `taskspace-sim faults`): every injected
 //! fault is flagged within its documented time (and a detection after the deadline does not
 //! count), no scenario makes the controller compute a non-finite torque or writes one above
-//! the limits, and the latched faults latch; the probe that sees non-finite torques sees them
+//! the limits, and the latched faults latch; the command as a user runs it (every scenario
+//! under each of the eight controllers) meets every requirement but the documented
+//! exceptions, and writes `results/faults.md` as committed; the probe that sees non-finite torques sees them
 //! before the servo replaces them; and `taskspace-sim` refuses bad command lines and missing
 //! or malformed files with one error line naming the file and the reason, and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -13,7 +15,8 @@ use taskspace_sim::cli::{parse, Command as Cli};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::experiments::faults::{
-    markdown, run, run_all, scenarios, FaultOptions, Scenario,
+    freest_joint, markdown, run, run_all, scenarios, Exception, FaultOptions, Injection, Outcome,
+    Scenario,
 };
 use taskspace_sim::rig::probe::Probe;
 use taskspace_sim::rig::{Flow, Hook, Rig};
@@ -27,7 +30,7 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     let out = std::env::temp_dir().join("taskspace-faults-test");
     let robot_flags = String::new();
     let o = FaultOptions {
-        controller: 5,
+        controllers: vec![5],
         task: 1,
         seed: 1,
         duration: 0.8,
@@ -61,9 +64,57 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     let late = results.iter().find(|r| r.detect_time.is_some_and(|t| t > 0.0)).unwrap();
     let t = late.detect_time.unwrap();
     let strict = Scenario { deadline: 0.5 * t, ..late.scenario };
-    let again = run(&strict, &o, &cfg, &arm, base).unwrap();
+    let again = run(&strict, 5, &o, &cfg, &arm, base).unwrap();
     assert_eq!(again.detect_time, None, "{}: detected at {t} s", strict.name);
     assert!(!again.passed(), "{}", strict.name);
+}
+
+/// The outcome of the scenario named `name` under controller `c`.
+fn outcome<'a>(results: &'a [Outcome], c: u8, name: &str) -> &'a Outcome {
+    let found = results.iter().find(|r| r.controller == c && r.scenario.name.starts_with(name));
+    found.unwrap_or_else(|| panic!("no {name} for controller {c}"))
+}
+
+#[test]
+fn every_controller_meets_every_scenario_as_the_command_runs_it() {
+    // `cargo xtask faults` as a user runs it: all eight controllers, the default options.
+    let Cli::Faults(o) = parse(&["faults".to_string()]).unwrap() else { panic!("not faults") };
+    assert_eq!(o.controllers, (1..=8).collect::<Vec<u8>>());
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg).unwrap();
+    let results = run_all(&o, &cfg, &arm).unwrap();
+    assert_eq!(results.len(), 8 * scenarios(&cfg).len());
+    for r in &results {
+        assert!(r.passed(), "controller {}: {} failed: {r:?}", r.controller, r.scenario.name);
+        assert!(!r.non_finite && r.peak_ratio <= 1.0, "{}: {r:?}", r.scenario.name);
+    }
+    // The stimuli reach every controller they apply to: the 1000 m/s^2 demand saturates
+    // controllers 3-8 on the tick it starts, and the null space of every controller drives
+    // the freest joint (the built-in arm's wrist rotation, joint 5) into its limit zone.
+    assert_eq!(freest_joint(&arm, false), 4);
+    for c in 1..=8u8 {
+        let sat = outcome(&results, c, "saturation");
+        assert!(matches!(sat.scenario.injection, Injection::Accel(a) if a == 1000.0));
+        if c <= 2 {
+            assert!(matches!(sat.exception, Some(Exception::NotApplicable(_))), "{c}");
+        } else {
+            assert_eq!((sat.exception, sat.detect_time), (None, Some(0.0)), "{c}");
+        }
+        assert!(outcome(&results, c, "joint-limit").detect_time.is_some(), "{c}");
+    }
+    // Only the documented exceptions: saturation for 1-2, the singular target for 2.
+    let excepted: Vec<(u8, &str)> = results
+        .iter()
+        .filter(|r| r.exception.is_some())
+        .map(|r| (r.controller, r.scenario.name.split(':').next().unwrap_or("")))
+        .collect();
+    assert_eq!(excepted, [(1, "saturation"), (2, "saturation"), (2, "singular")]);
+    // The committed report is this run's.
+    let committed = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../results/faults.md"),
+    )
+    .unwrap();
+    assert_eq!(committed, markdown(&o, &results), "results/faults.md: run `cargo xtask faults`");
 }
 
 /// A law whose torque is NaN on every tick.
@@ -134,7 +185,9 @@ fn fault_flags_parse_and_refuse() {
     };
     let args = |v: &[&'static str]| v.to_vec();
     let o = parse_args(&args(&["--controller", "7", "--task=2", "--duration", "3"])).unwrap();
-    assert_eq!((o.controller, o.task, o.duration), (7, 2, 3.0));
+    assert_eq!((o.controllers, o.task, o.duration), (vec![7], 2, 3.0));
+    assert_eq!(parse_args(&[]).unwrap().controllers, (1..=8).collect::<Vec<u8>>());
+    assert_eq!(parse_args(&args(&["--controllers", "2-4"])).unwrap().controllers, [2, 3, 4]);
     assert!(parse_args(&args(&["--controller", "9"])).unwrap_err().contains("1 to 8"));
     assert!(parse_args(&args(&["--duration", "nan"])).unwrap_err().contains("--duration"));
     assert!(parse_args(&args(&["--bogus"])).unwrap_err().contains("unknown flag `--bogus`"));

@@ -3,11 +3,14 @@
 //! a benchmark task; per scenario: detected or not, time to detect, peak torque, largest
 //! tracking error, recovery time, any non-finite output. Written to `results/faults.md`.
 //!
-//! Setup: task 1 (slow figure 8) under controller 5 by default, the controller's model the
+//! Setup: task 1 (slow figure 8) under each of the eight controllers by default (or those
+//! of `--controller N` / `--controllers LIST`), the controller's model the
 //! plant's own (`true`: so that a fault is the injected one only), sensor noise on, the
 //! servo ticked with a clock ([`taskspace_servo::ServoLoop::tick_timed`]). Every fault starts at
 //! pattern time [`INJECT_AT`] = 1 s (after the 1 s settling; `FaultOptions::inject_at`). Measures:
-//! - *detected*: the scenario's flag was raised within its deadline after the injection;
+//! - *detected*: the scenario's flag was raised within its deadline after the injection
+//!   (not required where the scenario cannot apply to the controller,
+//!   [`Scenario::exception`]);
 //! - *peak torque*: the largest `|tau_cmd|` written, and its ratio to `tau_max` (<= 1);
 //! - *non-finite*: the controller returned a NaN or infinite torque on some tick (seen by
 //!   [`Probe`](crate::rig::probe::Probe) inside the servo loop, which writes only finite
@@ -32,8 +35,10 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 
-pub use inject::indefinite;
+pub use inject::{freest_joint, indefinite};
 pub use outcome::{FaultOptions, Outcome, INJECT_AT, RECOVERY_SLACK};
 pub use report::{main, markdown};
-pub use run::{run, run_all, NOMINAL_COMPUTE_US};
-pub use scenario::{scenarios, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG};
+pub use run::{run, run_all, run_controller, NOMINAL_COMPUTE_US};
+pub use scenario::{
+    scenarios, Exception, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG,
+};

@@ -1,6 +1,11 @@
 //! The rig hook of one scenario: it sets the reference (moved or spiked as the scenario
 //! says), corrupts the sensor frames, delays the ticks, changes the controller's model or
 //! rest posture, pushes the hand, and records per tick what the measures need.
+//!
+//! The joint whose rest posture the joint-limit scenario moves is [`freest_joint`]: the one
+//! whose motion the task least constrains at the start posture, the largest diagonal entry
+//! of the kinematic null-space projector `I - J+ J` (`J`: the task rows, 3 or 6 x N, of the
+//! end-effector Jacobian at `q0`), so that every controller's null space can drive it.
 use super::scenario::{Injection, Scenario};
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
@@ -9,7 +14,8 @@ use crate::rig::probe::Probe;
 use crate::rig::{Delivery, Flow, Hook, Rig, Timing};
 use crate::runner::tasks::{plane, Task};
 use crate::runner::trajectory::{Plane, Vec3};
-use rbd_dynamics::Model;
+use nalgebra::{SMatrix, SVector};
+use rbd_dynamics::{Data, Dynamics, Model};
 use spatial_algebra::{Inertia, Mat3};
 use taskspace_control::{Desired, Quat, Status, TaskController};
 use taskspace_hal::{SensorError, SensorFrame};
@@ -35,6 +41,8 @@ pub(super) struct Inject<'a, const N: usize> {
     /// First and last (exclusive) tick of the injection.
     inject: (i64, i64),
     bad_model: Model<f64, N>,
+    /// The joint the joint-limit scenario drives to its limit.
+    limit_joint: usize,
     /// The target of the out-of-reach scenario.
     o_far: Vec3,
     frozen: Option<SensorFrame<f64, N>>,
@@ -77,6 +85,7 @@ impl<'a, const N: usize> Inject<'a, N> {
             settle,
             inject,
             bad_model: indefinite(&arm.truth),
+            limit_joint: freest_joint(arm, task.orientation),
             o_far,
             frozen: None,
             stuck: None,
@@ -117,11 +126,11 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
             Injection::OutOfReach(_) if active => desired = Desired::hold(self.o_far, self.quat_d),
             Injection::IndefiniteModel if at == k0 => rig.servo.set_model(self.bad_model),
             Injection::JointLimit if at == k0 || at == k1 => {
-                let last = N - 1;
+                let i = self.limit_joint;
                 let mut c = *rig.servo.law().law.config();
                 let q_rest =
-                    if at == k0 { self.arm.truth.q_max()[last] + 0.3 } else { self.arm.q0[last] };
-                if let Some(q) = c.null.q_rest.get_mut(last) {
+                    if at == k0 { self.arm.truth.q_max()[i] + 0.3 } else { self.arm.q0[i] };
+                if let Some(q) = c.null.q_rest.get_mut(i) {
                     *q = q_rest;
                 }
                 rig.servo.law_mut().law.set_config(c).map_err(|e| format!("{e:?}"))?;
@@ -214,4 +223,27 @@ pub fn indefinite<const N: usize>(model: &Model<f64, N>) -> Model<f64, N> {
         *last = Inertia::from_com(0.2, Vec3::zeros(), Mat3::identity() * -0.01);
     }
     model.with_inertias_unchecked(inertias)
+}
+
+/// The joint with the most null-space freedom at `arm.q0` (module docs): the largest
+/// diagonal entry of `I - J+ J` for the task's rows (position, or with `orientation` pose);
+/// the last joint if `J J^T` is singular there.
+pub fn freest_joint<const N: usize>(arm: &Arm<N>, orientation: bool) -> usize {
+    let mut d = Data::<f64, N>::new();
+    arm.truth.compute_all(&mut d, &arm.q0, &SVector::zeros());
+    let free = if orientation {
+        null_space_diagonal(&d.J)
+    } else {
+        null_space_diagonal(&d.J.fixed_rows::<3>(0).into_owned())
+    };
+    let last = N.saturating_sub(1);
+    free.map_or(last, |f| (0..N).max_by(|&a, &b| f[a].total_cmp(&f[b])).unwrap_or(last))
+}
+
+/// The diagonal of `I - J^T (J J^T)^-1 J`; `None` if `J J^T` is singular.
+fn null_space_diagonal<const M: usize, const N: usize>(
+    J: &SMatrix<f64, M, N>,
+) -> Option<SVector<f64, N>> {
+    let inv = (J * J.transpose()).try_inverse()?;
+    Some((SMatrix::<f64, N, N>::identity() - J.transpose() * inv * J).diagonal())
 }

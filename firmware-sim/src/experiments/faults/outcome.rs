@@ -1,6 +1,6 @@
 //! What a scenario run takes ([`FaultOptions`]) and gives ([`Outcome`]), and when an outcome
 //! passes.
-use super::scenario::Scenario;
+use super::scenario::{Exception, Scenario};
 use std::path::PathBuf;
 use taskspace_servo::Flags;
 
@@ -12,8 +12,9 @@ pub const RECOVERY_SLACK: f64 = 0.005;
 /// Options of `taskspace-sim faults`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FaultOptions {
-    /// Controller 1-8.
-    pub controller: u8,
+    /// Controllers 1-8, each run through every scenario (`--controller N`, `--controllers
+    /// LIST`; default all eight).
+    pub controllers: Vec<u8>,
     /// Task 1-8.
     pub task: u8,
     /// Noise seed.
@@ -29,11 +30,15 @@ pub struct FaultOptions {
     pub robot_flags: String,
 }
 
-/// The outcome of one scenario.
+/// The outcome of one scenario under one controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
     /// The scenario.
     pub scenario: Scenario,
+    /// The controller (1-8).
+    pub controller: u8,
+    /// What the scenario requires less of this controller ([`Scenario::exception`]).
+    pub exception: Option<Exception>,
     /// Time from the injection to the expected flag (s); `None`: not raised in time.
     pub detect_time: Option<f64>,
     /// Largest `|tau_cmd_i|` written (N m).
@@ -55,13 +60,15 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// Whether the scenario met its requirements: expected flag in time, finite torques
-    /// within the limits, and latched exactly when documented.
+    /// Whether the scenario met its requirements: expected flag in time (unless not
+    /// applicable to the controller), finite torques within the limits, and latched exactly
+    /// when documented (or, where the controller may lose the task, on out-of-range readings).
     pub fn passed(&self) -> bool {
-        let detected = self.scenario.expect.is_none() || self.detect_time.is_some();
-        detected
-            && !self.non_finite
-            && self.peak_ratio <= 1.0
-            && self.latched == self.scenario.latches
+        let waived = matches!(self.exception, Some(Exception::NotApplicable(_)));
+        let detected = self.scenario.expect.is_none() || waived || self.detect_time.is_some();
+        let out_of_range = matches!(self.exception, Some(Exception::MayLatchOutOfRange(_)))
+            && self.seen.contains(Flags::OUT_OF_RANGE);
+        let latch = self.latched == self.scenario.latches || (self.latched && out_of_range);
+        detected && !self.non_finite && self.peak_ratio <= 1.0 && latch
     }
 }

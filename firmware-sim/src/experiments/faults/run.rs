@@ -1,5 +1,6 @@
 //! Running the scenarios: one on the rig with its hook, and the measures of its outcome
-//! from the hook's per-tick records; all of them, the fault-free one first.
+//! from the hook's per-tick records; all of them for one controller, the fault-free one
+//! first; all of them for every controller of the options.
 use super::inject::{Inject, Row};
 use super::outcome::{FaultOptions, Outcome, RECOVERY_SLACK};
 use super::scenario::{
@@ -18,18 +19,19 @@ use taskspace_servo::{Flags, ServoState};
 /// Compute time of a tick on time (us): well within the budget.
 pub const NOMINAL_COMPUTE_US: u64 = 50;
 
-/// Runs one scenario on `arm`; `baseline_peak` is the fault-free run's peak error (for
-/// recovery).
+/// Runs one scenario under `controller` on `arm`; `baseline_peak` is the fault-free run's
+/// peak error (for recovery).
 pub fn run<const N: usize>(
     sc: &Scenario,
+    controller: u8,
     o: &FaultOptions,
     cfg: &SimConfig<N>,
     arm: &Arm<N>,
     baseline_peak: f64,
 ) -> Result<Outcome, String> {
     let t = task(o.task, cfg).ok_or_else(|| format!("no task {}", o.task))?;
-    let kind = ControllerKind::from_number(o.controller)
-        .ok_or_else(|| format!("no controller {}", o.controller))?;
+    let kind = ControllerKind::from_number(controller)
+        .ok_or_else(|| format!("no controller {controller}"))?;
     if t.orientation {
         run_m::<N, 6>(sc, o, cfg, arm, &t, kind, baseline_peak)
     } else {
@@ -94,6 +96,8 @@ fn run_m<const N: usize, const M: usize>(
     };
     Ok(Outcome {
         scenario: *sc,
+        controller: kind.number(),
+        exception: sc.exception(kind),
         detect_time,
         peak_torque: hook.peak_torque,
         peak_ratio: hook.peak_ratio,
@@ -105,18 +109,34 @@ fn run_m<const N: usize, const M: usize>(
     })
 }
 
-/// Runs every scenario on `arm` (the fault-free one first, for the recovery tolerance).
-pub fn run_all<const N: usize>(
+/// Runs every scenario under `controller` on `arm` (the fault-free one first, for the
+/// recovery tolerance).
+pub fn run_controller<const N: usize>(
+    controller: u8,
     o: &FaultOptions,
     cfg: &SimConfig<N>,
     arm: &Arm<N>,
 ) -> Result<Vec<Outcome>, String> {
     let all = scenarios(cfg);
-    let base = run(&all[0], o, cfg, arm, f64::INFINITY)?;
+    let Some((first, rest)) = all.split_first() else { return Ok(Vec::new()) };
+    let base = run(first, controller, o, cfg, arm, f64::INFINITY)?;
     let peak = base.max_error;
     let mut out = vec![Outcome { recovery: Some(0.0), ..base }];
-    for sc in &all[1..] {
-        out.push(run(sc, o, cfg, arm, peak)?);
+    for sc in rest {
+        out.push(run(sc, controller, o, cfg, arm, peak)?);
+    }
+    Ok(out)
+}
+
+/// Runs every scenario under every controller of `o`, controller by controller.
+pub fn run_all<const N: usize>(
+    o: &FaultOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+) -> Result<Vec<Outcome>, String> {
+    let mut out = Vec::new();
+    for &c in &o.controllers {
+        out.extend(run_controller(c, o, cfg, arm)?);
     }
     Ok(out)
 }

@@ -1,6 +1,25 @@
 //! The scenarios of `taskspace-sim faults`, in report order: what each injects, for how
-//! long, the flag it must raise within its deadline, and whether it latches by design.
+//! long, the flag it must raise within its deadline, whether it latches by design, and where
+//! a controller is held to less ([`Scenario::exception`]) and why.
+//!
+//! Two stimuli are chosen so that they reach every controller they can apply to:
+//! - The saturation demand is 1000 m/s^2. A demand of 300 m/s^2 leaves the operational-space
+//!   and decoupling laws (controllers 6-8) within the limits on the built-in arm (at most
+//!   0.83 of `tau_max` during the demand): they realise the acceleration through the
+//!   task-space inertia `Lambda = (J M^-1 J^T)^-1`, which the light distal joints make small,
+//!   so nothing is clamped and rightly nothing is flagged. The velocity-based controllers 1-2
+//!   never see an acceleration demand (their reference is `p_d`, `pdot_d`): not applicable.
+//! - The joint-limit approach moves the rest posture of the joint with the most null-space
+//!   freedom at the start posture (the largest diagonal entry of `I - J+ J`, see
+//!   [`super::inject::freest_joint`]; the built-in arm: joint 5, the wrist rotation, which
+//!   does not move the hand there). The last joint would not do for controller 8: it moves
+//!   the hand through a 0.086 m lever, and the dynamically consistent projector `I - Jbar J`
+//!   (`Jbar = M^-1 J^T Lambda`) keeps 2 % of its null-space acceleration (diagonal entry
+//!   0.022) because the light joint is the one that compensates the task; moved 0.24 rad of
+//!   the 0.65 rad to its limit zone in 2 s, it was never flagged. That is the law, not a
+//!   fault of it.
 use crate::emulator::config::SimConfig;
+use taskspace_control::ControllerKind;
 use taskspace_servo::{Flags, Watchdog};
 
 /// What is injected.
@@ -30,7 +49,8 @@ pub enum Injection {
     OutOfReach(f64),
     /// The controller's model gets a negative wrist inertia (`M` not positive definite).
     IndefiniteModel,
-    /// The null-space rest posture of the last joint is moved past its upper limit.
+    /// The null-space rest posture of the joint with the most null-space freedom is moved
+    /// past its upper limit.
     JointLimit,
     /// A point mass (kg) at the hand, unknown to the controller, from the start.
     Payload(f64),
@@ -53,6 +73,53 @@ pub struct Scenario {
     pub deadline: f64,
     /// Whether the fault latches by design.
     pub latches: bool,
+}
+
+/// Where a controller is held to less than a scenario's requirements, and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Exception {
+    /// The scenario's fault cannot reach the controller: its flag is not required (the run
+    /// is still made, and its torques must be finite and within the limits).
+    NotApplicable(&'static str),
+    /// The controller may lose the task and drive a joint through its end stop: the servo
+    /// then rejects the readings as out of range and latches a sensor fault, which passes
+    /// only with `out-of-range` among the flags seen.
+    MayLatchOutOfRange(&'static str),
+}
+
+impl Exception {
+    /// Why.
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Exception::NotApplicable(r) | Exception::MayLatchOutOfRange(r) => r,
+        }
+    }
+}
+
+/// Why the saturation scenario does not apply to controllers 1-2.
+const NO_ACCELERATION: &str = "velocity-based: the reference is the desired position and \
+velocity (SPEC eq. 3), so a spike in the desired acceleration never reaches the law";
+
+/// Why controller 2 may latch in the singular scenario.
+const C2_SINGULAR: &str = "its `qdd_r` is the one-tick difference of `qd_r = J+ xd_r`, and \
+near the stretched posture the damped `J+` changes fast with `q`: the arm flails at saturated \
+torques until a joint passes its end stop (the built-in arm: joint 3 reaches 1.40 rad, past \
+its 1.22 rad limit and the servo's 0.1 rad margin) and the servo latches a sensor fault (zero \
+torque)";
+
+impl Scenario {
+    /// What this scenario requires less of controller `kind`, if anything.
+    pub fn exception(&self, kind: ControllerKind) -> Option<Exception> {
+        match (self.injection, kind) {
+            (Injection::Accel(_), k) if k.is_velocity_based() => {
+                Some(Exception::NotApplicable(NO_ACCELERATION))
+            }
+            (Injection::OutOfReach(_), ControllerKind::C2) => {
+                Some(Exception::MayLatchOutOfRange(C2_SINGULAR))
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Identical fresh readings of a joint that the servo rejects as a stuck encoder (0.2 s at
@@ -123,8 +190,8 @@ pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
         ),
         s("persistent overrun (50 ms)", Injection::Overrun, 0.05, Some(Flags::OVERRUN), 0.0, true),
         s(
-            "saturation: 300 m/s^2 demand (20 ms)",
-            Injection::Accel(300.0),
+            "saturation: 1000 m/s^2 demand (20 ms)",
+            Injection::Accel(1000.0),
             0.02,
             Some(Flags::SATURATED),
             0.0,
