@@ -30,8 +30,8 @@ commands:
   identify     excitation on the emulated arm, OLS / virtual-parameter / log-Cholesky fits:
                results/identified/{ols,virtual,log_cholesky}.json, results/identification.md
   faults       fault injection during task 1 under each controller: results/faults.md
-               (flags: --controller N or --controllers LIST (default 1-8), --task K,
-               --seed S, --duration S, --out DIR)
+               (flags: --controller N or --controllers LIST (default 1-8; with --robot: 5),
+               --task K, --seed S, --duration S, --out DIR)
   sweep        a grid of model error, payload, sensor noise, gains, actuator bandwidth x
                controllers x tasks x seeds: results/sweep/<name>/{runs.csv,report.md,*.png};
                --shard K/N runs one slice (part-K-of-N.csv), --merge DIR joins them

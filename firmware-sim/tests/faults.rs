@@ -7,8 +7,8 @@
 //! before the servo replaces them; and `taskspace-sim` refuses bad command lines and missing
 //! or malformed files with one error line naming the file and the reason, and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use nalgebra::SVector;
-use rbd_dynamics::{Data, Model};
+use nalgebra::{SMatrix, SVector};
+use rbd_dynamics::{Data, Dynamics, Model};
 use std::process::Command;
 use taskspace_servo::{ControlLaw, TickReport};
 use taskspace_sim::cli::{parse, Command as Cli};
@@ -115,6 +115,41 @@ fn every_controller_meets_every_scenario_as_the_command_runs_it() {
     )
     .unwrap();
     assert_eq!(committed, markdown(&o, &results), "results/faults.md: run `cargo xtask faults`");
+}
+
+#[test]
+fn the_stimuli_reach_the_controllers_for_the_documented_reasons() {
+    let mut cfg = SimConfig::builtin();
+    cfg.settle_time = 0.1;
+    let arm = Arm::builtin(&cfg).unwrap();
+    let out = std::env::temp_dir().join("taskspace-faults-reasons");
+    let o = FaultOptions {
+        controllers: vec![6, 7, 8],
+        task: 1,
+        seed: 1,
+        duration: 0.8,
+        inject_at: 0.3,
+        out,
+        robot_flags: String::new(),
+    };
+    // 300 m/s^2 stays within the limits of controllers 6-8: not clamped, so not flagged.
+    let all = scenarios(&cfg);
+    let sat = all.iter().find(|s| matches!(s.injection, Injection::Accel(_))).unwrap();
+    let low = Scenario { injection: Injection::Accel(300.0), ..*sat };
+    for c in [6, 7, 8] {
+        assert_eq!(run(&low, c, &o, &cfg, &arm, 1.0).unwrap().detect_time, None, "{c}");
+    }
+    // At the start posture the wrist rotation (joint 5) does not move the hand, so every
+    // projector leaves it free; the last joint keeps 2 % under `I - Jbar J`.
+    let mut d = Data::<f64, 7>::new();
+    arm.truth.compute_all(&mut d, &arm.q0, &SVector::zeros());
+    let J: SMatrix<f64, 3, 7> = d.J.fixed_rows::<3>(0).into_owned();
+    assert!(J.column(4).norm() < 1e-9, "{}", J.column(4).norm());
+    let Minv = d.M.try_inverse().unwrap();
+    let X = Minv * J.transpose();
+    let Jbar = X * (J * X).try_inverse().unwrap();
+    let kept = 1.0 - (Jbar * J)[(6, 6)];
+    assert!(kept > 0.0 && kept < 0.03, "{kept}");
 }
 
 /// A law whose torque is NaN on every tick.
@@ -227,6 +262,17 @@ fn taskspace_sim_refuses_bad_input_with_one_line() {
     // A model file that does not exist, and one that is not a model.
     let dir = std::env::temp_dir().join(format!("taskspace-sim-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    // A hostile robot file (200,000 nested elements) is refused before it is parsed.
+    let deep = dir.join("deep.urdf");
+    let n = 200_000;
+    std::fs::write(
+        &deep,
+        format!("<robot name=\"r\">{}{}</robot>", "<a>".repeat(n), "</a>".repeat(n)),
+    )
+    .unwrap();
+    let robot = ["sim", "--robot", deep.to_str().unwrap(), "--ee", "tip", "--controller", "5"];
+    let e = sim_fails(&[&robot[..], &["--task", "1"]].concat());
+    assert!(e.contains("elements nested deeper than 32 levels"), "{e}");
     let common = ["sim", "--controller", "5", "--task", "1", "--max-time", "0.01", "--no-plots"];
     let out = format!("--out={}", dir.display());
     let mut a: Vec<&str> = common.to_vec();

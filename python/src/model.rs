@@ -46,7 +46,8 @@ type Tuple<'py, T> = (Bound<'py, PyArray1<T>>, Bound<'py, PyArray2<T>>);
 #[pymethods]
 impl Model {
     /// Loads a URDF: the chain from the root to the link `ee`; moving joints off that chain
-    /// (or named in `locked`) are fixed, at the given value or 0.
+    /// (or named in `locked`) are fixed, at the given value or 0. A file beyond the loaders'
+    /// limits (size, nesting, value sizes, link and joint counts, a DTD) is a `LoadError`.
     #[staticmethod]
     #[pyo3(signature = (path, ee, locked=None))]
     fn from_urdf(path: PathBuf, ee: &str, locked: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
@@ -57,7 +58,8 @@ impl Model {
         Self::from_description(&desc)
     }
 
-    /// Loads a model in the project's JSON format (that of `tests/fixtures/*_public.json`).
+    /// Loads a model in the project's JSON format (that of `tests/fixtures/*_public.json`),
+    /// within the loaders' limits (size, joint count, name sizes).
     #[staticmethod]
     fn from_json(path: PathBuf) -> PyResult<Self> {
         let desc = json::load_dyn(&path)

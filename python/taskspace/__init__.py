@@ -17,6 +17,14 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
 Conventions: SI units; Jacobians and ``jdot_qd`` rows ``[linear; angular]`` in world axes
 at the end-effector origin; quaternions ``[w, x, y, z]``. Errors are :class:`ValueError`
 (subclasses :class:`LoadError`, :class:`ConfigError`) with the Rust message.
+
+Robot files are read within the loaders' limits (``rbd_dynamics::io::limits``), and a file
+beyond them raises :class:`LoadError` at once, naming the limit, before it is parsed: at most
+8 MiB; URDF elements nested at most 32 deep, names, attribute values and text runs of at most
+4 KiB, at most 64 attributes per element, 65,536 elements, 1024 links and 1024 joints, no
+document type declaration (so no entity expansion); a JSON model of at most 1024 joints with
+names of at most 4 KiB. A hostile file (deep nesting, a huge attribute, a chain of 100,000
+links, the billion laughs) never crashes the interpreter.
 """
 from enum import IntFlag
 

@@ -245,8 +245,20 @@ fn files_are_read_no_further_than_the_limit() {
     let _ = std::fs::remove_file(attr);
 }
 
+/// Runs `rbd-model ARGS`; asserts exit status 2 and one `error:` line containing `expect`.
+fn refused_by_the_binary(args: &[&str], expect: &str) {
+    let done = Command::new(env!("CARGO_BIN_EXE_rbd-model")).args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("error: ") && err.contains(expect), "{args:?}: {err}");
+}
+
 #[test]
 fn the_command_line_refuses_with_one_line() {
+    let deep_file = write("deep_codegen.urdf", &deep(200_000));
+    let args = ["codegen", "--urdf", deep_file.to_str().unwrap(), "--ee", "base"];
+    refused_by_the_binary(&args, "elements nested deeper than 32 levels");
     let states = write("states.json", "{\"states\": []}");
     let out = temp("out.json");
     for (name, text, expect) in [
@@ -255,15 +267,9 @@ fn the_command_line_refuses_with_one_line() {
         ("chain_cli.urdf", chain(100_000), "is larger than 8388608 bytes"),
     ] {
         let model = write(name, &text);
-        let done = Command::new(env!("CARGO_BIN_EXE_rbd-model"))
-            .args(["dynamics", "--model", model.to_str().unwrap(), "--ee", "base"])
-            .args(["--states", states.to_str().unwrap(), "--out", out.to_str().unwrap()])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&done.stderr);
-        assert_eq!(done.status.code(), Some(2), "{name}: {err}");
-        assert_eq!(err.lines().count(), 1, "{err}");
-        assert!(err.starts_with("error: ") && err.contains(expect), "{name}: {err}");
+        let (m, s, o) = (model.to_str().unwrap(), states.to_str().unwrap(), out.to_str().unwrap());
+        let args = ["dynamics", "--model", m, "--ee", "base", "--states", s, "--out", o];
+        refused_by_the_binary(&args, expect);
     }
 }
 

@@ -273,6 +273,12 @@ fn own(flags: &own_arm::ArmFlags, rest: Vec<String>) -> Result<(), String> {
     if takes_model && !rest.iter().any(|a| a == "--model" || a.starts_with("--model=")) {
         rest.extend(["--model".to_string(), "true".to_string()]);
     }
+    // `faults` runs controller 5 unless told otherwise: the scenarios' exceptions per
+    // controller are established on the built-in arm.
+    let faults = rest.first().is_some_and(|c| c == "faults");
+    if faults && !rest.iter().any(|a| a.starts_with("--controller")) {
+        rest.extend(["--controller".to_string(), "5".to_string()]);
+    }
     let cmd = parse(&rest)?;
     match desc.joints.len() {
         6 => own_n::<6, 66>(flags, &desc, cmd),

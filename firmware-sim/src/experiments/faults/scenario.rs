@@ -4,20 +4,21 @@
 //!
 //! Two stimuli are chosen so that they reach every controller they can apply to:
 //! - The saturation demand is 1000 m/s^2. A demand of 300 m/s^2 leaves the operational-space
-//!   and decoupling laws (controllers 6-8) within the limits on the built-in arm (at most
-//!   0.83 of `tau_max` during the demand): they realise the acceleration through the
-//!   task-space inertia `Lambda = (J M^-1 J^T)^-1`, which the light distal joints make small,
-//!   so nothing is clamped and rightly nothing is flagged. The velocity-based controllers 1-2
-//!   never see an acceleration demand (their reference is `p_d`, `pdot_d`): not applicable.
+//!   and decoupling laws (controllers 6-8) within the torque limits on the built-in arm: they
+//!   realise the acceleration through the task-space inertia `Lambda = (J M^-1 J^T)^-1`,
+//!   which the light distal joints make small, so nothing is clamped and rightly nothing is
+//!   flagged on the tick it starts. The velocity-based controllers 1-2 never see an
+//!   acceleration demand (their reference is `p_d`, `pdot_d`): not applicable.
 //! - The joint-limit approach moves the rest posture of the joint with the most null-space
 //!   freedom at the start posture (the largest diagonal entry of `I - J+ J`, see
 //!   [`super::inject::freest_joint`]; the built-in arm: joint 5, the wrist rotation, which
-//!   does not move the hand there). The last joint would not do for controller 8: it moves
-//!   the hand through a 0.086 m lever, and the dynamically consistent projector `I - Jbar J`
-//!   (`Jbar = M^-1 J^T Lambda`) keeps 2 % of its null-space acceleration (diagonal entry
-//!   0.022) because the light joint is the one that compensates the task; moved 0.24 rad of
-//!   the 0.65 rad to its limit zone in 2 s, it was never flagged. That is the law, not a
-//!   fault of it.
+//!   does not move the hand there, so that every projector leaves it free). The last joint
+//!   would not do for controller 8: it moves the hand, and the dynamically consistent
+//!   projector `I - Jbar J` (`Jbar = M^-1 J^T Lambda`) keeps 2 % of its null-space
+//!   acceleration (diagonal entry 0.022) because the light joint is the one that compensates
+//!   the task; it did not reach its limit zone within 2 s. That is the law, not a fault of it.
+//!
+//! `firmware-sim/tests/faults.rs` checks both reasons.
 use crate::emulator::config::SimConfig;
 use taskspace_control::ControllerKind;
 use taskspace_servo::{Flags, Watchdog};
