@@ -118,6 +118,7 @@ fn every_controller_meets_every_scenario_as_the_command_runs_it() {
 }
 
 #[test]
+#[allow(non_snake_case)]
 fn the_stimuli_reach_the_controllers_for_the_documented_reasons() {
     let mut cfg = SimConfig::builtin();
     cfg.settle_time = 0.1;

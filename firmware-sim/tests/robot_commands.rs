@@ -179,7 +179,7 @@ fn faults() {
             let ratio = number(cells[6]);
             assert!(ratio > 0.0 && ratio <= 1.0, "{}: {r}", arm.0);
         }
-        let none = row(&md, "none");
+        let none = row(md, "none");
         let error = number(none[7]) * 1e-3;
         let still = still_hand(&stdout);
         assert!(error < TRACKING * still, "{}: fault-free peak error {error} m", arm.0);

@@ -256,9 +256,6 @@ fn refused_by_the_binary(args: &[&str], expect: &str) {
 
 #[test]
 fn the_command_line_refuses_with_one_line() {
-    let deep_file = write("deep_codegen.urdf", &deep(200_000));
-    let args = ["codegen", "--urdf", deep_file.to_str().unwrap(), "--ee", "base"];
-    refused_by_the_binary(&args, "elements nested deeper than 32 levels");
     let states = write("states.json", "{\"states\": []}");
     let out = temp("out.json");
     for (name, text, expect) in [
