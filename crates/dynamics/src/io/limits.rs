@@ -10,10 +10,10 @@
 //! |---|---|---|
 //! | file size | [`MAX_FILE_BYTES`] = 8 MiB | reading, parsing and storing a file of any size (at most `MAX_FILE_BYTES + 1` bytes are read) |
 //! | URDF element nesting | [`MAX_DEPTH`] = 32 | urdf-rs's parsers recurse once per level: 100,000 levels overflow the stack (an abort, or a segmentation fault under Python), 200,000 took 2 min first |
-//! | URDF name, attribute value, text run | [`MAX_VALUE_BYTES`] = 4 KiB | a 50 MB attribute cost 340 MB and 2.4 s before any check, and came back whole in the error message |
-//! | URDF attributes of one element | [`MAX_ATTRIBUTES`] = 64 | storing millions of attributes |
+//! | URDF name, attribute value, text run | [`MAX_VALUE_BYTES`] = 4 KiB | a 50 MB attribute cost 345 MB and 1.8 s of CPU before any check, and came back whole in the error message |
+//! | URDF attributes of one element | [`MAX_ATTRIBUTES`] = 64 | storing a million attributes (10 MB of them: 290 MB) |
 //! | URDF `<link>`s and `<joint>`s | [`MAX_LINKS`] = [`MAX_JOINTS`] = 1024 each, children of `<robot>` | building a tree of 100,000 links (1.4 GB) before the chain's size is known |
-//! | URDF elements | [`MAX_ELEMENTS`] = 65,536 | storing millions of small elements |
+//! | URDF elements | [`MAX_ELEMENTS`] = 65,536 | storing millions of small elements (2,000,000 `<a/>`, 8 MB: 1.2 GB) |
 //! | URDF document type declaration | refused | entity expansion (`<!ENTITY>`, the billion laughs): a URDF has no DTD, so none is read and no entity is declared |
 //! | JSON model joints | [`MAX_JOINTS`] | the same tree as a list |
 //! | JSON names | [`MAX_VALUE_BYTES`] | megabytes of name in every error message |
@@ -22,8 +22,8 @@
 //! recursing, and every known value has a fixed shape, so an array where a number or an
 //! object belongs is a parse error at once (both at 100,000 levels are tested).
 //!
-//! Real arms are far inside: the Panda's URDF is 15 KB, 5 levels deep, 13 links; a humanoid
-//! with hands has about a hundred links. The URDF limits are checked by one streaming pass
+//! Real arms are far inside: the Panda's URDF is 15 KB, 5 levels deep, 13 links and 12
+//! joints. The URDF limits are checked by one streaming pass
 //! over the bytes ([`check_urdf`], in `prepass.rs`); the JSON ones while serde_json reads
 //! (the joint list stops at its `MAX_JOINTS + 1`-th entry, names are measured as they come).
 pub use super::prepass::check_urdf;
