@@ -24,7 +24,7 @@
 //!   `lambda_max = 0.05`.
 //! - **Differentiation** (controllers 1-3): no low-pass by default (`cutoff_hz = None`);
 //!   analytic `Jdot` and `d/dt(J+)` for controller 3.
-use crate::derive::{derive, inertia_diagonal};
+use crate::derive::{derive, inertia_diagonal, Derivation};
 use crate::margin::LoopTiming;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
@@ -200,14 +200,12 @@ pub fn joint_inertia<T: Real, const N: usize>(
 
 impl<T: Real, const N: usize> Config<T, N> {
     fn with_task(
-        model: &impl Dynamics<T, N>,
+        derived: &Derivation<T, N>,
         q_rest: &SVector<T, N>,
-        timing: &LoopTiming<T>,
         vel: VelocityGains<T>,
         acc: AccelGains<T>,
         hhs: AccelGains<T>,
     ) -> Self {
-        let derived = derive(model, q_rest, timing);
         Self {
             vel,
             acc,
@@ -238,11 +236,17 @@ impl<T: Real, const N: usize> Config<T, N> {
         q_rest: &SVector<T, N>,
         timing: &LoopTiming<T>,
     ) -> Self {
+        Self::high_from(&derive(model, q_rest, timing), q_rest)
+    }
+
+    /// [`Self::high`] with the joint and null-space gains of a [`Derivation`] already made
+    /// for `q_rest`, so that a caller who needs both settings, or reports the derivation,
+    /// derives once.
+    pub fn high_from(derived: &Derivation<T, N>, q_rest: &SVector<T, N>) -> Self {
         let kd = T::c(50.0).root();
         Self::with_task(
-            model,
+            derived,
             q_rest,
-            timing,
             VelocityGains { kp: T::c(10.0), ko: T::c(50.0) },
             AccelGains { kp: T::c(50.0), kd, ko: T::c(1000.0), kwo: T::c(1000.0).root() },
             AccelGains { kp: T::c(50.0), kd, ko: T::c(400.0), kwo: T::c(20.0) },
@@ -256,10 +260,15 @@ impl<T: Real, const N: usize> Config<T, N> {
         q_rest: &SVector<T, N>,
         timing: &LoopTiming<T>,
     ) -> Self {
+        Self::low_from(&derive(model, q_rest, timing), q_rest)
+    }
+
+    /// [`Self::low`] with a [`Derivation`] already made, as [`Self::high_from`].
+    pub fn low_from(derived: &Derivation<T, N>, q_rest: &SVector<T, N>) -> Self {
         let acc =
             AccelGains { kp: T::c(25.0), kd: T::c(5.0), ko: T::c(500.0), kwo: T::c(500.0).root() };
         let vel = VelocityGains { kp: T::c(5.0), ko: T::c(25.0) };
-        Self::with_task(model, q_rest, timing, vel, acc, acc)
+        Self::with_task(derived, q_rest, vel, acc, acc)
     }
 
     /// Checks that every number is finite and every gain non-negative (`eps` positive).

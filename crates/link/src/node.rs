@@ -1,7 +1,9 @@
 //! [`Node`]: one bus cycle in, one servo tick, one command frame out (see the crate docs).
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
-use taskspace_control::{check, Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
+use taskspace_control::{
+    check, derive, Config, ControllerKind, Desired, LoopTiming, Quat, TaskController,
+};
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{
@@ -54,6 +56,11 @@ type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f3
 /// The joint controller's end of the link, at task dimension `M`.
 pub struct Node<const N: usize, const M: usize> {
     config: NodeConfig<N>,
+    /// The high gains, derived and checked once, at construction (`None`: outside the
+    /// stability margin), so that no servo tick runs the derivation.
+    high: Option<Config<f32, N>>,
+    /// The low gains, as `high`.
+    low: Option<Config<f32, N>>,
     servo: Option<(u8, Servo<N, M>)>,
     desired: Option<Desired<f32>>,
     rx: Deframer<MAX_WIRE>,
@@ -105,10 +112,22 @@ fn desired(s: &SetpointFrame) -> Option<Desired<f32>> {
 }
 
 impl<const N: usize, const M: usize> Node<N, M> {
-    /// A node with no controller yet (the first valid setpoint selects it).
+    /// A node with no controller yet (the first valid setpoint selects it). Derives both
+    /// gain settings for the model at `q_rest` and checks them ([`taskspace_control::check()`]):
+    /// the one setup of the node, here and not at the first setpoint, which arrives inside a
+    /// servo cycle.
     pub fn new(config: NodeConfig<N>) -> Self {
+        let q_rest = SVector::from(config.q_rest);
+        let timing = config.timing();
+        let derived = derive(&config.model, &q_rest, &timing);
+        // A configuration outside the stability margin is refused like an invalid one.
+        let checked = |gains: Config<f32, N>| {
+            check(&gains, &config.model, &q_rest, &timing).ok().map(|_| gains)
+        };
         Self {
             config,
+            high: checked(Config::high_from(&derived, &q_rest)),
+            low: checked(Config::low_from(&derived, &q_rest)),
             servo: None,
             desired: None,
             rx: Deframer::new(),
@@ -214,17 +233,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
             return;
         }
         let c = &self.config;
-        let q_rest = SVector::from(c.q_rest);
-        let timing = c.timing();
-        let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 {
-            Config::low(&c.model, &q_rest, &timing)
-        } else {
-            Config::high(&c.model, &q_rest, &timing)
-        };
-        // A configuration outside the stability margin is refused like an invalid one.
-        let servo = check(&gains, &c.model, &q_rest, &timing)
-            .ok()
-            .and_then(|_| TaskController::<f32, N, M>::new(kind, gains).ok())
+        let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 { &self.low } else { &self.high };
+        let servo = gains
+            .and_then(|gains| TaskController::<f32, N, M>::new(kind, gains).ok())
             .and_then(|law| ServoLoop::new(c.model, law, c.servo).ok());
         self.servo = match servo {
             Some(mut servo) => {

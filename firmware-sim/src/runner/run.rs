@@ -325,7 +325,7 @@ pub fn describe_gains<const N: usize>(
         d.null_inertia,
         deg(d.null_fit.margin),
     );
-    let ccfg = Config::high(model, q0, &timing);
+    let ccfg = Config::high_from(&d, q0);
     let margin = match check(&ccfg, model, q0, &timing) {
         Ok(m) => match m.least() {
             Some(l) => format!(
