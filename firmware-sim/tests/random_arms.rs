@@ -32,7 +32,7 @@ const REFUSED: &str = "controller setup refused";
 /// Tasks run.
 const TASKS: [u8; 2] = [1, 7];
 /// The controllers whose bounds are asserted (module docs).
-const ASSERTED: [u8; 4] = [3, 4, 5, 8];
+const ASSERTED: [u8; 6] = [3, 4, 5, 6, 7, 8];
 /// Worker threads (the test machine's cores).
 const JOBS: usize = 2;
 

@@ -71,6 +71,8 @@ pub fn from_py<T: Real + Element, const N: usize>(c: &Bound<'_, PyAny>) -> PyRes
             kn: f(&null, "kn")?,
             kqd: v(&null, "kqd")?,
             inertia: v(&null, "inertia")?,
+            osc_inertia: v(&null, "osc_inertia")?,
+            kinematic_inertia: f(&null, "kinematic_inertia")?,
         },
         damping: Damping { eps: f(&damping, "eps")?, lambda_max: f(&damping, "lambda_max")? },
         cutoff_hz: if cutoff.is_none() { None } else { Some(f(c, "cutoff_hz")?) },
@@ -130,6 +132,8 @@ pub fn to_dict<'py, T: Real + Element, const N: usize>(
             ("kn", num(n.kn)?),
             ("kqd", arr(&n.kqd)),
             ("inertia", arr(&n.inertia)),
+            ("osc_inertia", arr(&n.osc_inertia)),
+            ("kinematic_inertia", num(n.kinematic_inertia)?),
         ])?,
     )?;
     out.set_item(

@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rbd_dynamics::{Data, Model as RsModel, Real};
 use taskspace_control::{
-    check, Config, ControllerKind, LoopTiming, Status, TaskController, TickInput,
+    margins, Config, ControllerKind, LoopTiming, MarginError, Status, TaskController, TickInput,
 };
 
 /// A precision the controllers run in, with the model and workspace of that precision.
@@ -255,9 +255,12 @@ impl Controller {
 /// around the rest posture `q_rest`, as nested dicts, its model-dependent gains derived for
 /// the loop (servo period `dt`, one tick of delay, torque loops of `actuator_hz` with
 /// `zeta = 1/sqrt 2`, the velocity low-pass; defaults: the built-in arm's) and checked at
-/// setup (`ValueError` outside the stability margin).
+/// setup (`ValueError` outside the stability margin) for `controller` (1-8), or, without
+/// one, for every controller but 6, whose null space's sag under gravity is judged only
+/// when it is asked for.
 #[pyfunction]
-#[pyo3(signature = (model, q_rest, gains="high", dt=0.002, actuator_hz=60.0, velocity_cutoff_hz=Some(40.0)))]
+#[pyo3(signature = (model, q_rest, gains="high", dt=0.002, actuator_hz=60.0, velocity_cutoff_hz=Some(40.0), controller=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn default_config<'py>(
     py: Python<'py>,
     model: &Model,
@@ -266,7 +269,13 @@ pub fn default_config<'py>(
     dt: f64,
     actuator_hz: f64,
     velocity_cutoff_hz: Option<f64>,
+    controller: Option<u8>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let kinds: Vec<ControllerKind> = match controller {
+        Some(n) => vec![ControllerKind::from_number(n)
+            .ok_or_else(|| value_error(format!("controller {n}: expected 1-8")))?],
+        None => ControllerKind::ALL.into_iter().filter(|k| *k != ControllerKind::C6).collect(),
+    };
     let timing = LoopTiming {
         dt,
         delay_ticks: 1.0,
@@ -281,8 +290,9 @@ pub fn default_config<'py>(
             "low" => Config::low(&a.m64, &q, &timing),
             other => return Err(value_error(format!("gains `{other}`: expected `high` or `low`"))),
         };
-        check(&cfg, &a.m64, &q, &timing)
-            .map_err(|e| value_error(format!("controller setup refused: {e}")))?;
+        let refused = |e: MarginError<f64>| value_error(format!("controller setup refused: {e}"));
+        let m = margins(&cfg, &a.m64, &q, &timing).map_err(refused)?;
+        kinds.iter().try_for_each(|k| m.verdict(*k)).map_err(refused)?;
         to_dict(py, &cfg)
     })
 }

@@ -52,6 +52,8 @@ class NullSpace:
     kn: float
     kqd: np.ndarray
     inertia: np.ndarray
+    osc_inertia: np.ndarray
+    kinematic_inertia: float
 
 
 @dataclass

@@ -8,9 +8,10 @@ use rbd_dynamics::io::urdf;
 use rbd_dynamics::{crba, robots::SARCOS_MASTER_ARM, Data, Dynamics, Model};
 use std::path::PathBuf;
 use taskspace_control::margin::{phase_margin, required_margin};
+use taskspace_control::sag::null_sag;
 use taskspace_control::{
-    check, derive, joint_inertia, modes, Config, LoopTiming, MarginError, ALPHA,
-    JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD,
+    check, derive, joint_inertia, margins, modes, Config, ControllerKind, LoopTiming, MarginError,
+    ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_INERTIA_FRACTION, NULL_KD, SAFE_KD,
 };
 
 type M7 = SMatrix<f64, 7, 7>;
@@ -51,8 +52,11 @@ fn modes_match_the_eigenvalues() {
         let P = M7::identity() - Jp.transpose() * (Jp * Jp.transpose()).try_inverse().unwrap() * Jp;
         let X = Minv * Jp.transpose();
         let dynamic = Minv - X * (Jp * X).try_inverse().unwrap() * X.transpose();
-        let exact = lambda_max(&(P * Minv * P)).max(lambda_max(&dynamic));
-        let mu = modes::null(&M, &Jp).unwrap().mu;
+        let exact = lambda_max(&(P * Minv * P));
+        let mu = modes::null_kinematic(&M, &Jp).unwrap().mu;
+        assert!((mu - exact).abs() < 1e-7 * exact, "{mu} {exact}");
+        let exact = lambda_max(&(dynamic * M7::from_diagonal(&d)));
+        let mu = modes::null_consistent(&M, &Jp, &d).unwrap().mu;
         assert!((mu - exact).abs() < 1e-7 * exact, "{mu} {exact}");
     }
 }
@@ -92,17 +96,79 @@ fn the_built_in_arm_keeps_its_joint_gains_and_the_panda_is_scaled_to_the_margin(
 }
 
 #[test]
-fn the_null_space_inertia_is_the_stiffest_within_the_margin() {
+fn the_null_space_inertias_are_the_stiffest_within_the_margin() {
     let timing = LoopTiming::builtin_hydraulic();
     let req = required_margin::<f64>();
     for (model, q) in [sarcos(), panda()] {
         let g = derive(&model, &q, &timing);
         let M = mass(&model, &q);
         let Jp = model.jacobian(&mut Data::new(), &q).fixed_rows::<3>(0).into_owned();
-        let mu = modes::null(&M, &Jp).unwrap().mu;
+        // Controller 5: the scalar `d` exactly at the margin.
+        let mu = modes::null_kinematic(&M, &Jp).unwrap().mu;
         let at = |d: f64| phase_margin(d * mu, ALPHA, NULL_KD, &timing).unwrap();
-        assert!(at(g.null_inertia) >= req - 1e-12, "{}", at(g.null_inertia));
-        assert!(at(1.001 * g.null_inertia) < req);
+        let d5 = g.kinematic_inertia;
+        assert!(at(d5) >= req - 1e-12, "{}", at(d5));
+        assert!(at(1.001 * d5) < req);
+        // Controller 7: its share of each joint's inertia (and at least `d`), scaled to the
+        // margin only where that share would leave it.
+        let d = joint_inertia(&model, &q);
+        let share = d.map(|x| (x * NULL_INERTIA_FRACTION).max(d5));
+        let s = g.decoupled_fit.scale.unwrap();
+        assert!((g.decoupled_inertia - share * s).norm() <= 1e-12 * share.norm());
+        let pm = |dn: &V7| {
+            let mu = modes::null_consistent(&M, &Jp, dn).unwrap().mu;
+            phase_margin(mu, ALPHA, NULL_KD, &timing).unwrap()
+        };
+        assert!(pm(&g.decoupled_inertia) >= req - 1e-9);
+        assert!(s == 1.0 || pm(&(g.decoupled_inertia * 1.001)) < req, "{s}");
+        // Controller 6: at least controller 7's before scaling, and within the margin.
+        assert!(pm(&g.osc_inertia) >= req - 1e-9);
+    }
+}
+
+#[test]
+fn the_sag_solves_the_linearised_balance_of_controller_6() {
+    // `P (alpha D_n t dq + g(q + t dq)) = (1 - t) P g(q) + O(t^2)`.
+    for (model, q) in [sarcos(), panda()] {
+        let g = derive(&model, &q, &LoopTiming::builtin_hydraulic());
+        let Jp = model.jacobian(&mut Data::new(), &q).fixed_rows::<3>(0).into_owned();
+        let kw = V7::repeat(1.0);
+        let dq = null_sag(&model, &q, &Jp, ALPHA, &kw, &g.osc_inertia).unwrap();
+        let P = M7::identity() - Jp.transpose() * (Jp * Jp.transpose()).try_inverse().unwrap() * Jp;
+        assert!((Jp * dq).norm() < 1e-9 * dq.norm(), "the sag moves the hand");
+        let grav = |x: &V7| *Dynamics::gravity(&model, &mut Data::new(), x);
+        let base = (P * grav(&q)).norm();
+        for t in [1e-3, 1e-2] {
+            let x = q + dq * t;
+            let r = P * (g.osc_inertia.component_mul(&(dq * t)) * ALPHA + grav(&x));
+            let err = (r.norm() - (1.0 - t) * base).abs();
+            assert!(err < 20.0 * t * t * base + 1e-9, "{t}: {err} of {base}");
+        }
+    }
+}
+
+#[test]
+fn controller_6_is_refused_where_gravity_sinks_its_null_space_into_a_limit() {
+    let timing = LoopTiming::builtin_hydraulic();
+    let (model, q) = sarcos();
+    let cfg = Config::high(&model, &q, &timing);
+    assert!(check(&cfg, &model, &q, &timing, ControllerKind::C6).is_ok());
+    // The same arm with every joint's range cut to 10 mrad around the start posture: the
+    // sag (tens of mrad on some joint) reaches a limit.
+    let mut spec = SARCOS_MASTER_ARM;
+    for (j, qi) in spec.joints.iter_mut().zip(q.iter()) {
+        (j.q_min, j.q_max) = (qi - 0.01, qi + 0.01);
+    }
+    let tight = Model::<f64, 7>::new(&spec).unwrap();
+    let soft = Config::high(&tight, &q, &timing);
+    let err = check(&soft, &tight, &q, &timing, ControllerKind::C6).unwrap_err();
+    let text = err.to_string();
+    assert!(text.starts_with("the null space of controller 6"), "{text}");
+    assert!(text.contains("into the limit of joint"), "{text}");
+    let model = tight;
+    // The other controllers do not run that null space.
+    for kind in ControllerKind::ALL.into_iter().filter(|k| *k != ControllerKind::C6) {
+        assert!(check(&soft, &model, &q, &timing, kind).is_ok(), "{kind:?}");
     }
 }
 
@@ -117,13 +183,15 @@ fn a_lighter_wrist_gets_a_softer_null_space() {
     let light = Model::<f64, 7>::new(&spec).unwrap();
     let (heavy, soft) = (derive(&model, &q, &timing), derive(&light, &q, &timing));
     assert!(
-        soft.null_inertia < 0.5 * heavy.null_inertia,
+        soft.kinematic_inertia < 0.5 * heavy.kinematic_inertia,
         "{} {}",
-        soft.null_inertia,
-        heavy.null_inertia
+        soft.kinematic_inertia,
+        heavy.kinematic_inertia
     );
     let cfg = Config::high(&light, &q, &timing);
-    assert!(check(&cfg, &light, &q, &timing).is_ok());
+    for kind in ControllerKind::ALL {
+        assert!(check(&cfg, &light, &q, &timing, kind).is_ok(), "{kind:?}");
+    }
 }
 
 #[test]
@@ -131,26 +199,30 @@ fn setup_refuses_a_loop_outside_the_margin_and_names_it() {
     let timing = LoopTiming::builtin_hydraulic();
     let (model, q) = sarcos();
     for cfg in [Config::high(&model, &q, &timing), Config::low(&model, &q, &timing)] {
-        let m = check(&cfg, &model, &q, &timing).unwrap();
-        assert!(m.least().unwrap().margin >= 25f64.to_radians());
+        for kind in ControllerKind::ALL {
+            let m = check(&cfg, &model, &q, &timing, kind).unwrap();
+            assert!(m.least(kind).unwrap().margin >= 25f64.to_radians());
+        }
     }
     let mut stiff = Config::high(&model, &q, &timing);
     stiff.joint.kqd *= 4.0;
     stiff.joint.kqp *= 4.0;
-    let err = check(&stiff, &model, &q, &timing).unwrap_err();
+    let err = check(&stiff, &model, &q, &timing, ControllerKind::C1).unwrap_err();
     let text = err.to_string();
     assert!(
         text.starts_with("joint loop (controllers 1, 2) is outside the stability margin"),
         "{text}"
     );
     assert!(text.contains("mostly joint 6") && text.contains("25 deg are required"), "{text}");
+    // Controllers 3-8 do not run the joint loop.
+    assert!(check(&stiff, &model, &q, &timing, ControllerKind::C5).is_ok());
     let mut fast = Config::high(&model, &q, &timing);
-    fast.null.inertia *= 3.0;
-    let err = check(&fast, &model, &q, &timing).unwrap_err().to_string();
-    assert!(err.starts_with("null space (controllers 5-7)"), "{err}");
+    fast.null.inertia *= 30.0;
+    let err = check(&fast, &model, &q, &timing, ControllerKind::C7).unwrap_err().to_string();
+    assert!(err.starts_with("null space (controller 7)"), "{err}");
     let bad = LoopTiming { actuator_hz: f64::NAN, ..timing };
     assert_eq!(
-        check(&Config::high(&model, &q, &timing), &model, &q, &bad),
+        margins(&Config::high(&model, &q, &timing), &model, &q, &bad),
         Err(MarginError::Unusable)
     );
 }
@@ -167,6 +239,6 @@ fn an_indefinite_model_is_left_to_the_mass_check() {
     );
     let bad = model.with_inertias_unchecked(inertias);
     let cfg = Config::high(&model, &q, &timing);
-    let m = check(&cfg, &bad, &q, &timing).unwrap();
-    assert!(m.loops[0].is_none() && m.loops[2].is_none() && m.loops[5].is_some());
+    let m = margins(&cfg, &bad, &q, &timing).unwrap();
+    assert!(m.loops[..5].iter().all(Option::is_none) && m.loops[7].is_some());
 }

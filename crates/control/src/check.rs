@@ -1,38 +1,48 @@
-//! The stability criterion at setup: every joint-space, null-space and task loop of a
-//! configuration keeps, at its fastest mode at the start posture, at least
-//! [`accepted_margin`] of phase margin behind the loop's timing ([`crate::margin`]).
+//! The stability criterion at setup: every joint-space, null-space and task loop a
+//! controller runs keeps, at its fastest mode at the start posture, at least
+//! [`accepted_margin`] of phase margin behind the loop's timing ([`crate::margin`]), and
+//! controller 6's null space holds against gravity.
 //!
-//! In: a [`Config`], the model, the start posture `q0` (N, rad), the [`LoopTiming`]. Out:
-//! [`Margins`] (each loop's fastest mode and margin), or a [`MarginError`] naming the first
-//! loop outside, its joint and the numbers. Run once at setup, never per tick.
+//! In: a [`Config`], the model, the start posture `q0` (N, rad), the [`LoopTiming`] and, for
+//! the verdict, the controller. Out: [`Margins`] (each loop's fastest mode and margin, and
+//! controller 6's sag), or a [`MarginError`] naming the first loop of that controller outside,
+//! its joint and the numbers. Run once at setup, never per tick: [`margins`] measures every
+//! loop, [`Margins::verdict`] judges one controller (cheap, so that a node that measured
+//! once can switch controllers without measuring again), [`check()`] does both.
 //!
-//! | loop | mode `mu` | `(k_p, k_d)` |
-//! |---|---|---|
-//! | joint, controllers 1, 2 | `lambda_max(M^-1 K_qd)` | `(max_i K_qp_i / K_qd_i, 1)` |
-//! | safe torque | `lambda_max(M^-1 K_safe)` | `(0, 1)` |
-//! | null space, controllers 5-7 | `max_i D_n,i` times [`modes::null`] | `(alpha max K_w, max K_qd)` |
-//! | null space, controllers 4, 8 (through `M`) | 1 | `(alpha max K_w, max K_qd)` |
-//! | null space, controller 3 (through `M`) | 1 | `(0, K_N)` |
-//! | task, controllers 4-8 and 3 (through `M`) | 1 | `(K_p, K_d)`, `(K_o, K_w_o)` |
+//! | loop | controllers | mode `mu` | `(k_p, k_d)` |
+//! |---|---|---|---|
+//! | joint | 1, 2 | `lambda_max(M^-1 K_qd)` | `(max_i K_qp_i / K_qd_i, 1)` |
+//! | safe torque | all | `lambda_max(M^-1 K_safe)` | `(0, 1)` |
+//! | null space | 5 | `d` times [`modes::null_kinematic`] | `(alpha max K_w, max K_qd)` |
+//! | null space | 6, 7 | [`modes::null_consistent`] with its `D_n` | `(alpha max K_w, max K_qd)` |
+//! | null space (through `M`) | 4, 8 | 1 | `(alpha max K_w, max K_qd)` |
+//! | null space (through `M`) | 3 | 1 | `(0, K_N)` |
+//! | task (through `M`) | 4-8; 3 | 1 | `(K_p, K_d)`, `(K_o, K_w_o)` |
 //!
 //! The velocity-level task gains of controllers 1, 2 act through their joint loop, which is
-//! checked; with the model, the task loops of 3-8 are decoupled (`mu = 1`). Where `M(q0)`
-//! is not positive definite the three loops whose modes need it are not checked: that model
-//! is the controllers' own mass check's to refuse, at their first tick
-//! ([`crate::config::MassCheck`]).
+//! checked; with the model, the task loops of 3-8 are decoupled (`mu = 1`). Controller 6's
+//! null space must have an equilibrium under gravity near the start posture, and its sag
+//! there ([`crate::sag`]) must stop short of every joint limit. Where `M(q0)` is not positive definite the
+//! loops whose modes need it are not checked: that model is the controllers' own mass
+//! check's to refuse, at their first tick ([`crate::config::MassCheck`]).
 use crate::config::Config;
+use crate::kind::ControllerKind;
 use crate::margin::{accepted_margin, phase_margin, LoopTiming};
 use crate::modes::{self, Mode};
+use crate::sag::{null_sag, Sag};
 use core::fmt;
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::{Data, Dynamics};
 
 /// The loops of the table, in its order.
-pub const LOOPS: [&str; 9] = [
+pub const LOOPS: [&str; 11] = [
     "joint loop (controllers 1, 2)",
     "safe torque",
-    "null space (controllers 5-7)",
+    "null space (controller 5)",
+    "null space (controller 6)",
+    "null space (controller 7)",
     "null space (controllers 4, 8)",
     "null space (controller 3)",
     "task position (controllers 4-8)",
@@ -40,6 +50,21 @@ pub const LOOPS: [&str; 9] = [
     "task position (controller 3)",
     "task orientation (controller 3)",
 ];
+
+/// Whether loop `k` of [`LOOPS`] runs in controller `kind`.
+fn runs_in(k: usize, kind: ControllerKind) -> bool {
+    use ControllerKind as K;
+    match k {
+        0 => matches!(kind, K::C1 | K::C2),
+        1 => true,
+        2 => kind == K::C5,
+        3 => kind == K::C6,
+        4 => kind == K::C7,
+        5 => matches!(kind, K::C4 | K::C8),
+        6 | 9 | 10 => kind == K::C3,
+        _ => matches!(kind, K::C4 | K::C5 | K::C6 | K::C7 | K::C8),
+    }
+}
 
 /// One loop's fastest mode and its margin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,18 +79,39 @@ pub struct LoopMargin<T> {
     pub margin: T,
 }
 
-/// The loops of a configuration that has passed ([`LOOPS`] order; `None`: a loop with zero
-/// gains, or not checked for an `M(q0)` that is not positive definite).
+/// The loops of a configuration ([`LOOPS`] order; `None`: a loop with zero gains, or not
+/// checked for an `M(q0)` that is not positive definite) and controller 6's sag.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Margins<T> {
     /// One per loop.
-    pub loops: [Option<LoopMargin<T>>; 9],
+    pub loops: [Option<LoopMargin<T>>; 11],
+    /// Controller 6's static null-space sag under gravity.
+    pub sag: Sag<T>,
 }
 
 impl<T: Real> Margins<T> {
-    /// The loop with the least margin.
-    pub fn least(&self) -> Option<LoopMargin<T>> {
-        self.loops.iter().flatten().copied().reduce(|a, b| if b.margin < a.margin { b } else { a })
+    /// The loop of `kind` with the least margin.
+    pub fn least(&self, kind: ControllerKind) -> Option<LoopMargin<T>> {
+        let ran = self.loops.iter().enumerate().filter(|(k, _)| runs_in(*k, kind));
+        ran.filter_map(|(_, l)| *l).reduce(|a, b| if b.margin < a.margin { b } else { a })
+    }
+
+    /// Whether `kind`'s loops keep the accepted margin (and, for controller 6, its null
+    /// space the accepted sag); the first loop outside otherwise.
+    pub fn verdict(&self, kind: ControllerKind) -> Result<(), MarginError<T>> {
+        let accepted = accepted_margin::<T>();
+        for (k, l) in self.loops.iter().enumerate() {
+            match l {
+                Some(at) if runs_in(k, kind) && !(at.margin >= accepted) => {
+                    return Err(MarginError::Loop { at: *at, accepted });
+                }
+                _ => {}
+            }
+        }
+        if kind == ControllerKind::C6 && !self.sag.holds() {
+            return Err(MarginError::Sag { sag: self.sag });
+        }
+        Ok(())
     }
 }
 
@@ -80,6 +126,12 @@ pub enum MarginError<T> {
         at: LoopMargin<T>,
         /// The accepted margin (rad).
         accepted: T,
+    },
+    /// Controller 6's null space sags under gravity by more than the accepted sag, or has
+    /// no equilibrium near the start posture.
+    Sag {
+        /// The sag, its joint and the room to that joint's limit.
+        sag: Sag<T>,
     },
 }
 
@@ -98,6 +150,17 @@ impl<T: Real + fmt::Display> fmt::Display for MarginError<T> {
                 at.joint + 1,
                 deg(at.margin),
                 deg(*accepted)
+            ),
+            Self::Sag { sag: Sag { sag: Some(s), joint, room } } => write!(
+                f,
+                "the null space of controller 6 (gravity compensated only through the task) sags under gravity into the limit of joint {}: by {:.3} rad, {:.3} rad from the start posture",
+                joint + 1,
+                s,
+                room
+            ),
+            Self::Sag { sag: Sag { sag: None, .. }, .. } => write!(
+                f,
+                "the null space of controller 6 (gravity compensated only through the task) has no stable equilibrium near the start posture: gravity outweighs its posture spring"
             ),
         }
     }
@@ -119,8 +182,9 @@ fn ratio<T: Real, const N: usize>(kqp: &SVector<T, N>, kqd: &SVector<T, N>) -> T
     r
 }
 
-/// Checks every loop of `cfg` (module docs).
-pub fn check<T: Real, const N: usize>(
+/// Measures every loop of `cfg` and controller 6's sag (module docs); `Err` only for a
+/// timing that is not usable.
+pub fn margins<T: Real, const N: usize>(
     cfg: &Config<T, N>,
     model: &impl Dynamics<T, N>,
     q0: &SVector<T, N>,
@@ -135,14 +199,16 @@ pub fn check<T: Real, const N: usize>(
     let Jp = model.jacobian(&mut data, q0).fixed_rows::<3>(0).into_owned();
     let unit = Some(Mode { mu: T::one(), joint: 0 });
     let (j, n) = (&cfg.joint, &cfg.null);
-    let null_inertia = largest(&n.inertia);
     let (alpha, kqd) = (n.alpha * largest(&n.kw), largest(&n.kqd));
     // `None` where `M` (or `J J^T`) is not positive definite: not checked (module docs).
-    let null = modes::null(&M, &Jp).map(|m| Mode { mu: m.mu * null_inertia, ..m });
-    let loops: [(Option<Mode<T>>, T, T); 9] = [
+    let kinematic =
+        modes::null_kinematic(&M, &Jp).map(|m| Mode { mu: m.mu * n.kinematic_inertia, ..m });
+    let loops: [(Option<Mode<T>>, T, T); 11] = [
         (modes::joint(&M, &j.kqd), ratio(&j.kqp, &j.kqd), T::one()),
         (modes::joint(&M, &j.ksafe), T::zero(), T::one()),
-        (null, alpha, kqd),
+        (kinematic, alpha, kqd),
+        (modes::null_consistent(&M, &Jp, &n.osc_inertia), alpha, kqd),
+        (modes::null_consistent(&M, &Jp, &n.inertia), alpha, kqd),
         (unit, alpha, kqd),
         (unit, T::zero(), n.kn),
         (unit, cfg.acc.kp, cfg.acc.kd),
@@ -150,16 +216,26 @@ pub fn check<T: Real, const N: usize>(
         (unit, cfg.hhs.kp, cfg.hhs.kd),
         (unit, cfg.hhs.ko, cfg.hhs.kwo),
     ];
-    let accepted = accepted_margin::<T>();
-    let mut out = Margins { loops: [None; 9] };
-    for (k, (mode, kp, kd)) in loops.iter().enumerate() {
+    let dq = null_sag(model, q0, &Jp, n.alpha, &n.kw, &n.osc_inertia);
+    let sag = Sag::of(&dq, q0, model.model().q_min(), model.model().q_max());
+    let mut out = Margins { loops: [None; 11], sag };
+    for (((mode, kp, kd), name), slot) in loops.iter().zip(LOOPS).zip(out.loops.iter_mut()) {
         let Some(mode) = mode else { continue };
         let Some(margin) = phase_margin(mode.mu, *kp, *kd, timing) else { continue };
-        let at = LoopMargin { name: LOOPS[k], mu: mode.mu, joint: mode.joint, margin };
-        if !(margin >= accepted) {
-            return Err(MarginError::Loop { at, accepted });
-        }
-        out.loops[k] = Some(at);
+        *slot = Some(LoopMargin { name, mu: mode.mu, joint: mode.joint, margin });
     }
     Ok(out)
+}
+
+/// Checks the loops of controller `kind` on `cfg` (module docs).
+pub fn check<T: Real, const N: usize>(
+    cfg: &Config<T, N>,
+    model: &impl Dynamics<T, N>,
+    q0: &SVector<T, N>,
+    timing: &LoopTiming<T>,
+    kind: ControllerKind,
+) -> Result<Margins<T>, MarginError<T>> {
+    let m = margins(cfg, model, q0, timing)?;
+    m.verdict(kind)?;
+    Ok(m)
 }

@@ -10,7 +10,8 @@
 //!   inertia** `D_n` of controllers 5-7 come from the arm and the loop's timing by the rule
 //!   of [`crate::derive()`]: as designed (`K_qp = 100 D`, `K_qd = 20 D`, `K_safe = 10 D` with
 //!   `D = diag M_ii(q_rest)`), scaled down where the fastest mode would keep less than the
-//!   required phase margin; `D_n = d I` with `d` the stiffest the margin allows.
+//!   required phase margin; the null-space inertias `D_n` of controllers 5-7 the stiffest
+//!   the margin allows ([`crate::null_inertia`]).
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
 //!   (controllers 1-3), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
 //!   `(I - J+ J) d/dt e_N = -K_N e_N`).
@@ -41,6 +42,15 @@ pub const JOINT_COUPLING_MAX: f64 = 4.0;
 pub const SAFE_KD: f64 = 10.0;
 /// Null-space damping rate `K_qd` of `xi_2` (1/s, every joint).
 pub const NULL_KD: f64 = 7.0;
+/// The static null-space sag under gravity (rad, every joint) that controller 6's null-space
+/// inertia is raised to hold ([`crate::null_inertia`]): small against the joints' ranges,
+/// large enough that an arm whose null space already holds keeps controller 7's inertia.
+pub const GRAVITY_SAG: f64 = 0.3;
+/// The share of each joint's own inertia in controller 7's (and 6's) null-space inertia
+/// ([`crate::null_inertia`]): a soft posture loop (`sqrt(50 x 0.1)` = 2.2 rad/s on the
+/// joint's own inertia), stiff enough that the null space does not drift under a cyclic
+/// task and soft enough not to fight the joints' Coulomb friction.
+pub const NULL_INERTIA_FRACTION: f64 = 0.1;
 /// `alpha` of `h = -alpha grad G` (with `K_w = I`: 1/s at the velocity level, 1/s^2 in
 /// `xi_2`).
 pub const ALPHA: f64 = 50.0;
@@ -93,9 +103,15 @@ pub struct NullSpace<T: Real, const N: usize> {
     /// Null-space damping `K_qd` of `xi_2 = qdd_0 = -K_qd qd - alpha grad G` at the
     /// acceleration level (1/s, per joint); see the module docs.
     pub kqd: SVector<T, N>,
-    /// `D_n` (kg m^2, per joint): converts the acceleration `xi_2` into the null-space
-    /// torque `tau_null = D_n xi_2` of controllers 5-7 (derived: `d I`, [`crate::derive()`]).
+    /// `D_n` of controller 7 (kg m^2, per joint): converts the acceleration `xi_2` into its
+    /// null-space torque `tau_null = D_n xi_2` ([`crate::null_inertia`]).
     pub inertia: SVector<T, N>,
+    /// `D_n` of controller 6 (kg m^2, per joint): controller 7's, raised where the null space
+    /// must hold the gravity controller 6 leaves uncompensated ([`crate::null_inertia`]).
+    pub osc_inertia: SVector<T, N>,
+    /// `d` of controller 5's `D_n = d I` (kg m^2): a scalar, so that its kinematically
+    /// projected torque `(I - J+ J) d xi_2` stays passive ([`crate::derive()`]).
+    pub kinematic_inertia: T,
 }
 
 /// Damping of the pseudo-inverses near singular postures (SPEC sec. 6), see [`crate::pinv`].
@@ -217,7 +233,9 @@ impl<T: Real, const N: usize> Config<T, N> {
                 q_rest: *q_rest,
                 kn: T::c(10.0),
                 kqd: SVector::repeat(T::c(NULL_KD)),
-                inertia: SVector::repeat(derived.null_inertia),
+                inertia: derived.decoupled_inertia,
+                osc_inertia: derived.osc_inertia,
+                kinematic_inertia: derived.kinematic_inertia,
             },
             damping: Damping { eps: T::c(0.02), lambda_max: T::c(0.05) },
             cutoff_hz: None,
@@ -287,6 +305,8 @@ impl<T: Real, const N: usize> Config<T, N> {
             && vec_ok(&self.null.kw)
             && vec_ok(&self.null.kqd)
             && vec_ok(&self.null.inertia)
+            && vec_ok(&self.null.osc_inertia)
+            && ok(self.null.kinematic_inertia)
             && self.null.q_rest.iter().all(|x| x.finite())
             && ok(self.null.kn)
             && ok(self.damping.eps)

@@ -18,17 +18,17 @@
 //!   loops of controllers 1 and 2, whose phase the single-loop margin leaves out, and with
 //!   the margin alone controller 2 diverged on the Panda (`s mu_J = 5.1`, 30 deg) where the
 //!   bound (4, 41 deg there) holds.
-//! - **Null-space torque inertia** `D_n = d I` (controllers 5-7, `tau_null = d xi_2`): a
-//!   multiple of `I`, so that controller 5's kinematically projected torque stays passive.
-//!   `d` is the largest value up to `max_i M_ii` whose fastest null-space mode
-//!   `d mu_N (NULL_KD s + ALPHA) / s^2`, `mu_N` of [`modes::null`], keeps the margin: the
-//!   stiffest posture control the loop's lags allow, which on a light wrist is soft.
+//! - **Null-space torque inertias** `D_n` of controllers 5, 6 and 7: [`crate::null_inertia`],
+//!   each the stiffest posture control its loop's margin allows, with controller 6's also
+//!   holding the null space against gravity.
 //!
 //! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
 //! smallest tried (`2^-64`) is used and [`crate::check()`] refuses the configuration.
 use crate::config::{JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
 use crate::margin::{largest_scale, phase_margin, required_margin, LoopTiming};
 use crate::modes;
+use crate::null_inertia::{self, Fit};
+use crate::sag::Sag;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{Data, Dynamics};
@@ -54,10 +54,21 @@ pub struct Derivation<T: Real, const N: usize> {
     pub joint: JointGains<T, N>,
     /// The joint loop (`mu_J`, the factor on `D`).
     pub joint_fit: LoopFit<T>,
-    /// `d` of `D_n = d I` (kg m^2).
-    pub null_inertia: T,
-    /// The null-space loop (`mu_N max_i M_ii`, the factor on `max_i M_ii` that gives `d`).
-    pub null_fit: LoopFit<T>,
+    /// `d` of controller 5's `D_n = d I` (kg m^2).
+    pub kinematic_inertia: T,
+    /// Controller 5's null-space loop (`mu_5 max_i M_ii`, the factor on `max_i M_ii` that
+    /// gives `d`).
+    pub kinematic_fit: LoopFit<T>,
+    /// `D_n` of controller 7 (kg m^2, per joint).
+    pub decoupled_inertia: SVector<T, N>,
+    /// Its null-space loop (the mode before scaling, the factor).
+    pub decoupled_fit: LoopFit<T>,
+    /// `D_n` of controller 6 (kg m^2, per joint).
+    pub osc_inertia: SVector<T, N>,
+    /// Its null-space loop.
+    pub osc_fit: LoopFit<T>,
+    /// Its null space's static sag under gravity with that `D_n` ([`crate::sag`]).
+    pub osc_sag: Sag<T>,
 }
 
 /// The floored inertia diagonal `D` from `M` (1 everywhere if `M` has no positive finite
@@ -112,18 +123,27 @@ pub fn derive<T: Real, const N: usize>(
         LoopFit { mu: mu_j, scale: scale_j, margin: phase_margin(s * mu_j, kp, kd, timing) };
     let m = d * s;
 
-    let d_max = d.max();
-    let mu_n = modes::null(&M, &Jp).map_or(T::zero(), |m| m.mu) * d_max;
     let (alpha, kn) = (T::c(ALPHA), T::c(NULL_KD));
-    let scale_n = largest_scale(mu_n, alpha, kn, timing, required);
-    let sn = scale_n.unwrap_or(T::c(TINY));
-    let null_fit =
-        LoopFit { mu: mu_n, scale: scale_n, margin: phase_margin(sn * mu_n, alpha, kn, timing) };
+    let null_fit = |mu: T| {
+        let scale = largest_scale(mu, alpha, kn, timing, required);
+        let s = scale.unwrap_or(T::c(TINY));
+        (s, LoopFit { mu, scale, margin: phase_margin(s * mu, alpha, kn, timing) })
+    };
+    let fit: Fit<'_, T> = &null_fit;
+    let (d5, kinematic_fit) = null_inertia::kinematic(&M, &Jp, &d, fit);
+    let (d7, decoupled_fit) = null_inertia::decoupled(&M, &Jp, &d, d5, fit);
+    let (d6, osc_fit, osc_sag) =
+        null_inertia::gravity_held(model, q_rest, &M, &Jp, &d7, alpha, fit);
 
     Derivation {
         joint: JointGains { kqp: m * kp, kqd: m * kd, ksafe: m * ks },
         joint_fit,
-        null_inertia: sn * d_max,
-        null_fit,
+        kinematic_inertia: d5,
+        kinematic_fit,
+        decoupled_inertia: d7,
+        decoupled_fit,
+        osc_inertia: d6,
+        osc_fit,
+        osc_sag,
     }
 }

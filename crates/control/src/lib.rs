@@ -48,20 +48,22 @@ pub mod kind;
 mod law;
 pub mod margin;
 pub mod modes;
+pub mod null_inertia;
 pub mod nullspace;
 mod osc;
 pub mod pinv;
 pub mod safe;
+pub mod sag;
 mod simplified;
 pub mod status;
 pub mod task;
 mod velocity;
 
-pub use check::{check, LoopMargin, MarginError, Margins};
+pub use check::{check, margins, LoopMargin, MarginError, Margins};
 pub use config::{
     joint_inertia, mass_matrix, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains,
-    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
-    SAFE_KD,
+    MassCheck, NullSpace, VelocityGains, ALPHA, GRAVITY_SAG, JOINT_COUPLING_MAX, JOINT_KD,
+    JOINT_KP, NULL_INERTIA_FRACTION, NULL_KD, SAFE_KD,
 };
 pub use controller::{TaskController, TickInput, TickOutput};
 pub use deriv::Differentiator;

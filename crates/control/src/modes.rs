@@ -6,16 +6,18 @@
 //! joint that moves most in it:
 //! - [`joint`]: `lambda_max(M^-1 D)` (dimensionless), the loop `tau = -D (...)` of
 //!   controllers 1, 2 and of the safe torque;
-//! - [`null`]: the larger of `lambda_max(M^-1 (I - J+ J))` (controller 5's kinematic
-//!   projection) and `lambda_max(M^-1 - X B^-1 X^T)`, `X = M^-1 J^T`, `B = J X` (controllers
-//!   6, 7: the dynamically consistent one) (1/kg m^2), with the position rows, whose null
-//!   space contains that of the full task: the null-space torque `d xi_2` of 5-7 has the
-//!   modes `d mu`;
+//! - [`null_kinematic`]: `lambda_max(P M^-1 P)`, `P = I - J+ J` (1/kg m^2), the null-space
+//!   torque `d P xi_2` of controller 5 (modes `d mu`);
+//! - [`null_consistent`]: `lambda_max((M^-1 - X B^-1 X^T) D)`, `X = M^-1 J^T`, `B = J X`
+//!   (dimensionless for a gain inertia `D`), the dynamically consistent null-space torque
+//!   `(I - J^T Jbar^T) D xi_2` of controllers 6 and 7, whose joint accelerations are
+//!   `(M^-1 - X B^-1 X^T) D xi_2`.
 //!
-//! Each `lambda_max` is a power iteration on a matrix similar to a symmetric positive
-//! semi-definite one (`D^1/2 M^-1 D^1/2`, `P M^-1 P`), so its eigenvalues are real and
-//! non-negative; 200 steps from the all-ones vector. `None` where `M` (or `J J^T`) is not
-//! positive definite or the iteration gives no finite number.
+//! Both use the position rows, whose null space contains that of the full task. Each
+//! `lambda_max` is a power iteration on a matrix similar to a symmetric positive
+//! semi-definite one (`D^1/2 M^-1 D^1/2`, `P M^-1 P`, `D^1/2 (M^-1 - X B^-1 X^T) D^1/2`), so
+//! its eigenvalues are real and non-negative; 200 steps from the all-ones vector. `None`
+//! where `M` (or `J J^T`) is not positive definite or the iteration gives no finite number.
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::Cholesky;
@@ -57,17 +59,28 @@ pub fn joint<T: Real, const N: usize>(M: &SMatrix<T, N, N>, d: &SVector<T, N>) -
     power(|x| chol.solve(&d.component_mul(x)))
 }
 
-/// The null-space mode of controllers 5-7 (module docs).
-pub fn null<T: Real, const N: usize>(
+/// The null-space mode of controller 5 (module docs).
+pub fn null_kinematic<T: Real, const N: usize>(
     M: &SMatrix<T, N, N>,
     Jp: &SMatrix<T, 3, N>,
 ) -> Option<Mode<T>> {
     let chol = Cholesky::factor(M).ok()?;
     let A = Cholesky::factor(&(Jp * Jp.transpose())).ok()?;
     let project = |x: &SVector<T, N>| x - Jp.transpose() * A.solve(&(Jp * x));
-    let kinematic = power(|x| project(&chol.solve(&project(x))))?;
+    power(|x| project(&chol.solve(&project(x))))
+}
+
+/// The null-space mode of controllers 6 and 7 with the gain inertia `d` (module docs).
+pub fn null_consistent<T: Real, const N: usize>(
+    M: &SMatrix<T, N, N>,
+    Jp: &SMatrix<T, 3, N>,
+    d: &SVector<T, N>,
+) -> Option<Mode<T>> {
+    let chol = Cholesky::factor(M).ok()?;
     let X = chol.solve_mat(&Jp.transpose());
     let B = Cholesky::factor(&(Jp * X)).ok()?;
-    let consistent = power(|x| chol.solve(x) - X * B.solve(&(X.transpose() * x)))?;
-    Some(if consistent.mu > kinematic.mu { consistent } else { kinematic })
+    power(|x| {
+        let t = d.component_mul(x);
+        chol.solve(&t) - X * B.solve(&(X.transpose() * t))
+    })
 }

@@ -3,7 +3,8 @@
 //!
 //! - `grad G = K_w (q - q_rest)`, `h = -alpha grad G`, `hdot = -alpha K_w qd` (SPEC eq. 5),
 //!   `xi_2 = qdd_0 = -K_qd qd - alpha grad G` (an acceleration, controllers 4 and 8) and
-//!   `tau_null = D_n xi_2` (a torque, controllers 5-7; see [`crate::config`]).
+//!   `tau_null = D_n xi_2` (a torque: `D_n = d I` for controller 5, per joint for 6 and 7;
+//!   see [`crate::config`]).
 //! - `(I - J+ J) x = x - J^T A^-1 (J x)` with `A = J J^T` (kinematic projector).
 //! - `(I - Jbar J) x = x - X B^-1 (J x)` and `(I - J^T Jbar^T) t = t - J^T B^-1 (X^T t)`
 //!   with `X = M^-1 J^T` (N x M) and `B = J X = J M^-1 J^T` (dynamically consistent
@@ -44,14 +45,26 @@ pub fn xi2<T: Real, const N: usize>(
     -cfg.null.kqd.component_mul(qd) - grad_G(&cfg.null, q) * cfg.null.alpha
 }
 
-/// `tau_null = D_n xi_2` (a torque, controllers 5-7), `D_n` = `cfg.null.inertia`.
+/// `tau_null = D_n xi_2` of controller 6 (`D_n` = `cfg.null.osc_inertia`) or 7
+/// (`cfg.null.inertia`).
 #[inline]
 pub fn tau_null<T: Real, const N: usize>(
+    inertia: &SVector<T, N>,
     cfg: &Config<T, N>,
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
 ) -> SVector<T, N> {
-    cfg.null.inertia.component_mul(&xi2(cfg, q, qd))
+    inertia.component_mul(&xi2(cfg, q, qd))
+}
+
+/// `tau_null = d xi_2` of controller 5, `d` = `cfg.null.kinematic_inertia`.
+#[inline]
+pub fn tau_null_kinematic<T: Real, const N: usize>(
+    cfg: &Config<T, N>,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+) -> SVector<T, N> {
+    xi2(cfg, q, qd) * cfg.null.kinematic_inertia
 }
 
 /// `(I - J+ J) x`.
@@ -103,6 +116,8 @@ mod tests {
             kn: 1.0,
             kqd: Vector3::repeat(1.0),
             inertia: Vector3::repeat(1.0),
+            osc_inertia: Vector3::repeat(1.0),
+            kinematic_inertia: 1.0,
         };
         let q = Vector3::new(1.0, 1.0, 1.0);
         assert_eq!(grad_G(&ns, &q), Vector3::new(0.5, 2.0, 6.0));

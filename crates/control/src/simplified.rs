@@ -4,7 +4,7 @@
 //! `C + g` (in `data`), `q, qd`. Out: joint torques (N).
 //!
 //! With the acceleration `xi_2 = -K_qd qd - alpha grad G` and, where the law uses it as a
-//! torque, `t = D_n xi_2` (units, see [`crate::config`]):
+//! torque, `t = d xi_2` (units, see [`crate::config`]):
 //! 4. `tau = M (J+ y + (I - J+ J) xi_2) + C + g = M (J^T A^-1 (y - J xi_2) + xi_2) + C + g`
 //! 5. `tau = M J+ y + C + g + (I - J+ J) t = M J^T A^-1 y + C + g + t - J^T A^-1 J t`
 //!
@@ -12,7 +12,7 @@
 //! its price is the task-space leak `J M^-1 (I - J+ J) t` of the null-space torque.
 use crate::joint;
 use crate::law::LawInput;
-use crate::nullspace::{tau_null, xi2};
+use crate::nullspace::{tau_null_kinematic, xi2};
 use crate::pinv::pinv_mul;
 use fpu_real::Real;
 use nalgebra::SVector;
@@ -34,7 +34,7 @@ pub(crate) fn c5<T: Real, const N: usize, const M: usize>(
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
-    let xi = tau_null(cfg, q, qd);
+    let xi = tau_null_kinematic(cfg, q, qd);
     let qdd = pinv_mul(J, A, y);
     joint::torque(x.data, &qdd) + xi - pinv_mul(J, A, &(J * xi))
 }

@@ -102,9 +102,9 @@ fn xi2(c: &Case) -> V7 {
         - c.cfg.null.kw.component_mul(&(c.q - c.cfg.null.q_rest)) * c.cfg.null.alpha
 }
 
-/// The torque `tau_null = D_n xi_2` of controllers 5-7.
-fn tau_null(c: &Case) -> V7 {
-    c.cfg.null.inertia.component_mul(&xi2(c))
+/// The torque `tau_null = d xi_2` of controller 5.
+fn tau_null_5(c: &Case) -> V7 {
+    xi2(c) * c.cfg.null.kinematic_inertia
 }
 
 /// Controllers 3, 4, 6, 7, 8: `J qdd + Jdot qd = xdd_r`; the reported reference is `xdd_r`.
@@ -139,7 +139,7 @@ fn c5_leak<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
     prop_assume!(!out.status.contains(Status::DAMPED));
     let xdd_r = D.xdd_r(&c.d, c.cfg.acc.kp, c.cfg.acc.kd, c.cfg.acc.ko, c.cfg.acc.kwo);
     let err = task_acc(&model, c, &D, &out.tau) - xdd_r;
-    let leak = D.J * D.Minv * D.P() * tau_null(c);
+    let leak = D.J * D.Minv * D.P() * tau_null_5(c);
     prop_assert!((err - leak).norm() <= 1e-9 * xdd_r.norm().max(1.0), "{err} vs {leak}");
     Ok(())
 }

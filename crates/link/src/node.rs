@@ -2,7 +2,7 @@
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
 use taskspace_control::{
-    check, derive, Config, ControllerKind, Desired, LoopTiming, Quat, TaskController,
+    derive, margins, Config, ControllerKind, Desired, LoopTiming, Margins, Quat, TaskController,
 };
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
@@ -56,11 +56,11 @@ type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f3
 /// The joint controller's end of the link, at task dimension `M`.
 pub struct Node<const N: usize, const M: usize> {
     config: NodeConfig<N>,
-    /// The high gains, derived and checked once, at construction (`None`: outside the
-    /// stability margin), so that no servo tick runs the derivation.
-    high: Option<Config<f32, N>>,
+    /// The high gains and their loops' margins, derived and measured once, at construction,
+    /// so that no servo tick runs the derivation (`None`: the timing is not usable).
+    high: Option<(Config<f32, N>, Margins<f32>)>,
     /// The low gains, as `high`.
-    low: Option<Config<f32, N>>,
+    low: Option<(Config<f32, N>, Margins<f32>)>,
     servo: Option<(u8, Servo<N, M>)>,
     desired: Option<Desired<f32>>,
     rx: Deframer<MAX_WIRE>,
@@ -113,21 +113,21 @@ fn desired(s: &SetpointFrame) -> Option<Desired<f32>> {
 
 impl<const N: usize, const M: usize> Node<N, M> {
     /// A node with no controller yet (the first valid setpoint selects it). Derives both
-    /// gain settings for the model at `q_rest` and checks them ([`taskspace_control::check()`]):
-    /// the one setup of the node, here and not at the first setpoint, which arrives inside a
-    /// servo cycle.
+    /// gain settings for the model at `q_rest` and measures their loops
+    /// ([`taskspace_control::margins`]): the one setup of the node, here and not at the first
+    /// setpoint, which arrives inside a servo cycle; the setpoint's controller is then
+    /// judged on these ([`Margins::verdict`]).
     pub fn new(config: NodeConfig<N>) -> Self {
         let q_rest = SVector::from(config.q_rest);
         let timing = config.timing();
         let derived = derive(&config.model, &q_rest, &timing);
-        // A configuration outside the stability margin is refused like an invalid one.
-        let checked = |gains: Config<f32, N>| {
-            check(&gains, &config.model, &q_rest, &timing).ok().map(|_| gains)
+        let measured = |gains: Config<f32, N>| {
+            margins(&gains, &config.model, &q_rest, &timing).ok().map(|m| (gains, m))
         };
         Self {
             config,
-            high: checked(Config::high_from(&derived, &q_rest)),
-            low: checked(Config::low_from(&derived, &q_rest)),
+            high: measured(Config::high_from(&derived, &q_rest)),
+            low: measured(Config::low_from(&derived, &q_rest)),
             servo: None,
             desired: None,
             rx: Deframer::new(),
@@ -234,8 +234,11 @@ impl<const N: usize, const M: usize> Node<N, M> {
         }
         let c = &self.config;
         let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 { &self.low } else { &self.high };
+        // A controller outside the stability margin is refused like an invalid one.
         let servo = gains
-            .and_then(|gains| TaskController::<f32, N, M>::new(kind, gains).ok())
+            .as_ref()
+            .filter(|(_, margins)| margins.verdict(kind).is_ok())
+            .and_then(|(gains, _)| TaskController::<f32, N, M>::new(kind, *gains).ok())
             .and_then(|law| ServoLoop::new(c.model, law, c.servo).ok());
         self.servo = match servo {
             Some(mut servo) => {

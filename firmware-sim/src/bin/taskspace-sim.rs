@@ -9,6 +9,7 @@ use rbd_dynamics::io::DynDescription;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
+use taskspace_control::ControllerKind;
 use taskspace_sim::arm::file::{load_robot, tag};
 use taskspace_sim::arm::ready::{ready, Ready};
 use taskspace_sim::arm::setup::Drives;
@@ -67,7 +68,9 @@ fn sim_on<const N: usize>(
         record: Record { log: true, path: true, trace: false },
         max_time: o.max_time,
     };
-    for line in describe_gains(&model.model, &arm.q0, cfg) {
+    let kind = ControllerKind::from_number(o.controller)
+        .ok_or_else(|| format!("controller {}: expected 1-8", o.controller))?;
+    for line in describe_gains(&model.model, &arm.q0, cfg, kind) {
         println!("{line}");
     }
     let r = run(&spec, cfg, arm)?;

@@ -280,9 +280,9 @@ impl<const N: usize, const M: usize> Hook<N, TaskController<f64, N, M>> for Benc
     }
 }
 
-/// The controllers' configuration for the model at the start posture `q0` and the rig's
+/// Controller `kind`'s configuration for the model at the start posture `q0` and the rig's
 /// loop ([`SimConfig::loop_timing`]): the derived gains, refused with the setup check's
-/// message where a loop is outside the stability margin (unless
+/// message where a loop of `kind` is outside the stability margin (unless
 /// [`SimConfig::refuse_outside_margin`] is off). Every experiment builds its controllers
 /// with this.
 pub fn controller_config<const N: usize>(
@@ -290,6 +290,7 @@ pub fn controller_config<const N: usize>(
     q0: &SVector<f64, N>,
     gains: Gains,
     cfg: &SimConfig<N>,
+    kind: ControllerKind,
 ) -> Result<Config<f64, N>, String> {
     let timing = cfg.loop_timing();
     let ccfg = match gains {
@@ -297,17 +298,20 @@ pub fn controller_config<const N: usize>(
         Gains::Low => Config::low(model, q0, &timing),
     };
     if cfg.refuse_outside_margin {
-        check(&ccfg, model, q0, &timing).map_err(|e| format!("controller setup refused: {e}"))?;
+        check(&ccfg, model, q0, &timing, kind)
+            .map_err(|e| format!("controller setup refused: {e}"))?;
     }
     Ok(ccfg)
 }
 
 /// Two lines for a person: the derived gains with their factors, and the margins the setup
-/// check found (`sim` prints them, so that a user sees why an arm is slow or refused).
+/// check found for controller `kind` (`sim` prints them, so that a user sees why an arm is
+/// slow or refused).
 pub fn describe_gains<const N: usize>(
     model: &Model<f64, N>,
     q0: &SVector<f64, N>,
     cfg: &SimConfig<N>,
+    kind: ControllerKind,
 ) -> [String; 2] {
     let timing = cfg.loop_timing();
     let d = derive(model, q0, &timing);
@@ -315,19 +319,29 @@ pub fn describe_gains<const N: usize>(
     let list =
         |v: &SVector<f64, N>| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ");
     let factor = |f: Option<f64>| f.map_or("none holds".into(), |s| format!("{s:.3}"));
+    let sag = d.osc_sag.sag.map_or("no equilibrium".into(), |s| {
+        format!("sag {s:.3} rad at joint {}", d.osc_sag.joint + 1)
+    });
     let gains = format!(
         "gains: K_qd = [{}] N m s/rad (D x {}, fastest joint mode {:.2}, margin {}); \
-         null-space inertia d = {:.4} kg m^2 (margin {})",
+         null-space inertia: controller 5 d = {:.4} kg m^2 (margin {}), controller 7 \
+         D_n = [{}] (x {}, margin {}), controller 6 D_n = [{}] (x {}, margin {}, {sag})",
         list(&d.joint.kqd),
         factor(d.joint_fit.scale),
         d.joint_fit.mu,
         deg(d.joint_fit.margin),
-        d.null_inertia,
-        deg(d.null_fit.margin),
+        d.kinematic_inertia,
+        deg(d.kinematic_fit.margin),
+        list(&d.decoupled_inertia),
+        factor(d.decoupled_fit.scale),
+        deg(d.decoupled_fit.margin),
+        list(&d.osc_inertia),
+        factor(d.osc_fit.scale),
+        deg(d.osc_fit.margin),
     );
     let ccfg = Config::high_from(&d, q0);
-    let margin = match check(&ccfg, model, q0, &timing) {
-        Ok(m) => match m.least() {
+    let margin = match check(&ccfg, model, q0, &timing, kind) {
+        Ok(m) => match m.least(kind) {
             Some(l) => format!(
                 "margin: least {} in the {} (accepted from {}; {:.0} Hz servo, {:.0} Hz torque loops)",
                 deg(Some(l.margin)),
@@ -350,7 +364,7 @@ fn run_m<const N: usize, const M: usize>(
     task: &Task,
     kind: ControllerKind,
 ) -> Result<RunResult<N>, String> {
-    let mut ccfg = controller_config(&spec.model, &arm.q0, task.gains, cfg)?;
+    let mut ccfg = controller_config(&spec.model, &arm.q0, task.gains, cfg, kind)?;
     scale_task_gains(&mut ccfg, cfg.task_gain_scale);
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;

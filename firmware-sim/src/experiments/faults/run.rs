@@ -47,7 +47,7 @@ fn run_m<const N: usize, const M: usize>(
     baseline_peak: f64,
 ) -> Result<Outcome, String> {
     let model = arm.truth;
-    let ccfg = controller_config(&model, &arm.q0, task.gains, cfg)?;
+    let ccfg = controller_config(&model, &arm.q0, task.gains, cfg, kind)?;
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
     let payload = if let Injection::Payload(kg) = sc.injection { kg } else { 0.0 };
