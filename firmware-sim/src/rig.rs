@@ -24,7 +24,7 @@ use crate::emulator::sensors::{SimActuators, SimSensors};
 use core::cell::Cell;
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
-use taskspace_hal::{Clock, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{Clock, SensorError, SensorReading, Sensors};
 use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 pub mod probe;
@@ -65,9 +65,9 @@ pub struct Timing {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Delivery<const N: usize> {
     /// The frame sampled before this tick's (for a bus that repeats itself).
-    pub previous: SensorFrame<f64, N>,
+    pub previous: SensorReading<f64, N>,
     /// Deliver this frame instead of the sensors' one.
-    pub replay: Option<SensorFrame<f64, N>>,
+    pub replay: Option<SensorReading<f64, N>>,
     /// Fail the read with this error.
     pub error: Option<SensorError>,
     /// The clock of a timed rig (`None`: the servo ticks without one).
@@ -81,7 +81,8 @@ pub trait Hook<const N: usize, L: ControlLaw<f64, N>> {
     fn reference(&mut self, k: u64, rig: &mut Rig<N, L>) -> Result<L::Reference, String>;
 
     /// Changes the sampled `frame` or the `delivery` of tick `k`.
-    fn inject(&mut self, _k: u64, _frame: &mut SensorFrame<f64, N>, _delivery: &mut Delivery<N>) {}
+    fn inject(&mut self, _k: u64, _frame: &mut SensorReading<f64, N>, _delivery: &mut Delivery<N>) {
+    }
 
     /// Sees tick `k`'s outcome; [`Flow::Stop`] ends the run before the plant steps.
     fn observe(
@@ -222,7 +223,7 @@ struct Bus<'a, const N: usize> {
 }
 
 impl<const N: usize> Sensors<f64, N> for Bus<'_, N> {
-    fn read(&mut self) -> Result<SensorFrame<f64, N>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, N>, SensorError> {
         if let Some(e) = self.delivery.error {
             return Err(e);
         }

@@ -8,19 +8,19 @@ use nalgebra::SVector;
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
 use taskspace_fuzz::Bytes;
-use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorReading, Sensors};
 use taskspace_servo::{ServoConfig, ServoLoop};
 
 const N: usize = 7;
 
 struct Bus<'a, 'b> {
     b: &'a mut Bytes<'b>,
-    frame: SensorFrame<f64, N>,
+    frame: SensorReading<f64, N>,
     now: u64,
 }
 
 impl Sensors<f64, N> for Bus<'_, '_> {
-    fn read(&mut self) -> Result<SensorFrame<f64, N>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, N>, SensorError> {
         let op = self.b.byte();
         match op % 16 {
             0 => return Err(SensorError::Timeout),
@@ -97,7 +97,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(mut servo) = ServoLoop::new(model, law, cfg) else { return };
     let mut drive = Drive { fail: false, limit: *model.tau_max() };
     let mut clock = Time(0);
-    let mut frame = SensorFrame::<f64, N>::default();
+    let mut frame = SensorReading::<f64, N>::default();
     frame.valid = [true; N];
     let p = nalgebra::Vector3::new(0.3, 0.2, -0.2);
     for _ in 0..256 {

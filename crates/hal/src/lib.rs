@@ -4,11 +4,16 @@
 //!
 //! What the servo loop needs from the hardware, and nothing else:
 //!
-//! - [`Sensors`]: one [`SensorFrame`] per servo tick: joint positions `q` (N, rad or m),
+//! - [`Sensors`]: one [`SensorReading`] per servo tick: joint positions `q` (N, rad or m),
 //!   optionally measured joint torques (load cells, N m or N), a sequence number and a
 //!   timestamp (µs) so that stale frames can be detected, and a per-joint validity flag.
 //! - [`Actuators`]: writes one joint-torque command `[T; N]` per tick.
 //! - [`Clock`]: a monotonic microsecond counter.
+//!
+//! With the feature `testing`, the module `testing` adds the two doubles that replay recorded joint
+//! positions into a consumer of these traits and capture what it commands (`no_std`,
+//! allocation-free): the firmware's replay images and the host generator of their test
+//! vector both use them, so the two feed the servo loop the same readings.
 //!
 //! Plain arrays (`[T; N]`, `T: Copy`) rather than a linear-algebra type keep this crate
 //! dependency-free and make it trivial to implement on top of a DMA buffer or a register
@@ -17,9 +22,13 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-/// One reading of every joint sensor, taken at one instant.
+/// What the joint sensors read in one tick: every joint sensor, sampled at one instant.
+///
+/// The sensor side of the servo tick, in physical units. Not a wire format: a link
+/// delivers it as an encoded message (e.g. `taskspace_wire::SensorFrame`, encoder counts),
+/// which its node converts into this.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorFrame<T: Copy, const N: usize> {
+pub struct SensorReading<T: Copy, const N: usize> {
     /// Joint positions (rad for revolute joints).
     pub q: [T; N],
     /// Measured joint torques (load cells); meaningful only where `has_torque` is set.
@@ -34,7 +43,7 @@ pub struct SensorFrame<T: Copy, const N: usize> {
     pub valid: [bool; N],
 }
 
-impl<T: Copy + Default, const N: usize> Default for SensorFrame<T, N> {
+impl<T: Copy + Default, const N: usize> Default for SensorReading<T, N> {
     fn default() -> Self {
         Self {
             q: [T::default(); N],
@@ -47,7 +56,7 @@ impl<T: Copy + Default, const N: usize> Default for SensorFrame<T, N> {
     }
 }
 
-impl<T: Copy, const N: usize> SensorFrame<T, N> {
+impl<T: Copy, const N: usize> SensorReading<T, N> {
     /// Whether every joint is flagged valid.
     pub fn all_valid(&self) -> bool {
         self.valid.iter().all(|&v| v)
@@ -79,7 +88,7 @@ pub enum ActuatorError {
 /// Source of joint sensor frames.
 pub trait Sensors<T: Copy, const N: usize> {
     /// Reads the latest frame; called once per servo tick.
-    fn read(&mut self) -> Result<SensorFrame<T, N>, SensorError>;
+    fn read(&mut self) -> Result<SensorReading<T, N>, SensorError>;
 }
 
 /// Sink of joint torque commands.
@@ -94,26 +103,29 @@ pub trait Clock {
     fn now_us(&self) -> u64;
 }
 
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn default_frame_is_invalid_and_has_no_torque() {
-        let f = SensorFrame::<f64, 3>::default();
+    fn a_default_reading_is_invalid_and_has_no_torque() {
+        let f = SensorReading::<f64, 3>::default();
         assert!(!f.all_valid());
         assert!(!f.has_torque);
         assert_eq!(f.q, [0.0; 3]);
     }
 
     #[test]
-    fn a_frame_is_valid_only_if_every_joint_is() {
-        let frame = |valid| SensorFrame::<f32, 3> { valid, ..SensorFrame::default() };
-        assert!(frame([true; 3]).all_valid());
+    fn a_reading_is_valid_only_if_every_joint_is() {
+        let reading = |valid| SensorReading::<f32, 3> { valid, ..SensorReading::default() };
+        assert!(reading([true; 3]).all_valid());
         for joint in 0..3 {
             let mut valid = [true; 3];
             valid[joint] = false;
-            assert!(!frame(valid).all_valid(), "joint {joint} invalid");
+            assert!(!reading(valid).all_valid(), "joint {joint} invalid");
         }
     }
 }

@@ -69,10 +69,10 @@ pub struct Node<const N: usize, const M: usize> {
 }
 
 /// The servo loop's sensor bus for one tick: the cycle's decoded frame or why there is none.
-struct Slot<const N: usize>(Result<hal::SensorFrame<f32, N>, SensorError>);
+struct Slot<const N: usize>(Result<hal::SensorReading<f32, N>, SensorError>);
 
 impl<const N: usize> Sensors<f32, N> for Slot<N> {
-    fn read(&mut self) -> Result<hal::SensorFrame<f32, N>, SensorError> {
+    fn read(&mut self) -> Result<hal::SensorReading<f32, N>, SensorError> {
         self.0
     }
 }
@@ -242,9 +242,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
     }
 
     /// The servo loop's reading of a valid sensor frame.
-    fn reading(&self, f: &SensorFrame<N>) -> hal::SensorFrame<f32, N> {
+    fn reading(&self, f: &SensorFrame<N>) -> hal::SensorReading<f32, N> {
         let k = self.config.rad_per_count;
-        hal::SensorFrame {
+        hal::SensorReading {
             q: core::array::from_fn(|i| f.counts[i] as f32 * k),
             tau_measured: f.tau,
             has_torque: f.status & SensorFrame::<N>::TORQUE_VALID != 0,

@@ -40,8 +40,8 @@ fn wire(payload: &[u8]) -> Vec<u8> {
 
 struct Bus(SensorFrame<N>);
 impl Sensors<f32, N> for Bus {
-    fn read(&mut self) -> Result<taskspace_hal::SensorFrame<f32, N>, SensorError> {
-        Ok(taskspace_hal::SensorFrame {
+    fn read(&mut self) -> Result<taskspace_hal::SensorReading<f32, N>, SensorError> {
+        Ok(taskspace_hal::SensorReading {
             q: self.0.counts.map(|c| c as f32 * RES),
             tau_measured: self.0.tau,
             has_torque: false,
@@ -126,7 +126,7 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
             // The direct loop sees a failed read; the node must do exactly that.
             struct Fail;
             impl Sensors<f32, N> for Fail {
-                fn read(&mut self) -> Result<taskspace_hal::SensorFrame<f32, N>, SensorError> {
+                fn read(&mut self) -> Result<taskspace_hal::SensorReading<f32, N>, SensorError> {
                     Err(SensorError::Bus)
                 }
             }

@@ -18,7 +18,7 @@ use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
 use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{mass_matrix, Differentiator};
-use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
+use taskspace_hal::{Actuators, Clock, SensorReading, Sensors};
 
 /// Which torque the loop wrote in a tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -225,7 +225,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     /// Checks a frame; `Ok(q)` when it may be used. `now`: the tick start, with a clock.
     fn check(
         &mut self,
-        frame: &SensorFrame<T, N>,
+        frame: &SensorReading<T, N>,
         now: Option<u64>,
     ) -> Result<SVector<T, N>, FrameFault> {
         if self.last_sequence == Some(frame.sequence)

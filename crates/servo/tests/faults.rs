@@ -8,18 +8,18 @@ use rbd_dynamics::{kinematics, rnea, Data, Model};
 use spatial_algebra::{Inertia, Mat3, Vec3};
 use std::cell::Cell;
 use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
-use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorReading, Sensors};
 use taskspace_servo::{Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState};
 
 type Law = TaskController<f64, 7, 3>;
 
 struct Bus {
-    frame: SensorFrame<f64, 7>,
+    frame: SensorReading<f64, 7>,
     error: Option<SensorError>,
 }
 
 impl Sensors<f64, 7> for Bus {
-    fn read(&mut self) -> Result<SensorFrame<f64, 7>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, 7>, SensorError> {
         self.error.map_or(Ok(self.frame), Err)
     }
 }
@@ -88,7 +88,7 @@ impl Rig {
         let mut data = Data::new();
         kinematics::forward_kinematics(&model, &mut data, &SVector::from(q));
         let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
-        let frame = SensorFrame { q, valid: [true; 7], sequence: 0, ..SensorFrame::default() };
+        let frame = SensorReading { q, valid: [true; 7], sequence: 0, ..SensorReading::default() };
         Rig {
             servo: ServoLoop::new(model, law, cfg).unwrap(),
             bus: Bus { frame, error: None },

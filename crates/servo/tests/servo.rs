@@ -5,7 +5,7 @@
 use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
-use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorReading, Sensors};
 use taskspace_servo::{
     ControlLaw, Fault, FrameFault, ServoConfig, ServoConfigError, ServoLoop, ServoState,
 };
@@ -42,12 +42,12 @@ impl ControlLaw<f64, 7> for Pd {
 }
 
 struct FakeSensors {
-    frame: SensorFrame<f64, 7>,
+    frame: SensorReading<f64, 7>,
     error: Option<SensorError>,
 }
 
 impl Sensors<f64, 7> for FakeSensors {
-    fn read(&mut self) -> Result<SensorFrame<f64, 7>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, 7>, SensorError> {
         match self.error {
             Some(e) => Err(e),
             None => Ok(self.frame),
@@ -83,7 +83,7 @@ fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7
     };
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
     let frame =
-        SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
+        SensorReading { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorReading::default() };
     let servo =
         ServoLoop::new(model, Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false }, cfg).unwrap();
     (servo, FakeSensors { frame, error: None }, FakeActuators::default(), q0)
@@ -239,7 +239,7 @@ fn task_controller_runs_in_the_loop() {
     rbd_dynamics::kinematics::forward_kinematics(&model, &mut data, &q0);
     let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
     let frame =
-        SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
+        SensorReading { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorReading::default() };
     let mut sen = FakeSensors { frame, error: None };
     let mut act = FakeActuators::default();
     let r = s.tick(&mut sen, &mut act, &desired);

@@ -6,7 +6,7 @@
 use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
-use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorReading, Sensors};
 use taskspace_servo::{
     ControlLaw, Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState, Watchdog,
 };
@@ -42,12 +42,12 @@ impl ControlLaw<f64, 7> for Pd {
 }
 
 struct Bus {
-    frame: SensorFrame<f64, 7>,
+    frame: SensorReading<f64, 7>,
     up: bool,
 }
 
 impl Sensors<f64, 7> for Bus {
-    fn read(&mut self) -> Result<SensorFrame<f64, 7>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, 7>, SensorError> {
         self.frame.sequence += 1;
         if self.up {
             Ok(self.frame)
@@ -81,7 +81,7 @@ fn rig() -> (ServoLoop<f64, 7, Pd>, Bus, SVector<f64, 7>) {
     faults.torque_rate = Some(SVector::repeat(RATE));
     servo.set_faults(faults);
     let q0 = SVector::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
-    let frame = SensorFrame {
+    let frame = SensorReading {
         q: q0.into(),
         tau_measured: [0.0; 7],
         has_torque: false,

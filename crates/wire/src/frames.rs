@@ -28,7 +28,9 @@ fn joints(n: usize) -> Result<(), FrameError> {
     }
 }
 
-/// One reading of the arm's joint sensors (arm -> controller).
+/// The encoded message of one reading of the arm's joint sensors (arm -> controller): joint
+/// positions in encoder counts, as the bus carries them (the link's node turns it into the
+/// servo loop's `taskspace_hal::SensorReading`, in radians).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorFrame<const N: usize> {
     /// Frame counter (+1 per frame, wrapping).

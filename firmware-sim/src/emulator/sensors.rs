@@ -7,7 +7,7 @@
 //! deviation of zero switches that effect off. Noise comes from the seeded streams of
 //! [`crate::emulator::noise`], so one seed fixes every sample.
 use crate::emulator::noise::{Rng, Stream};
-use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, Clock, SensorError, SensorReading, Sensors};
 
 /// Sensor parameters (the same for every joint).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,7 +29,7 @@ pub struct SimSensors<const N: usize> {
     pub params: SensorParams,
     rng_q: Rng,
     rng_tau: Rng,
-    frame: SensorFrame<f64, N>,
+    frame: SensorReading<f64, N>,
 }
 
 impl<const N: usize> SimSensors<N> {
@@ -39,7 +39,7 @@ impl<const N: usize> SimSensors<N> {
             params,
             rng_q: Rng::stream(seed, Stream::Position),
             rng_tau: Rng::stream(seed, Stream::Torque),
-            frame: SensorFrame::default(),
+            frame: SensorReading::default(),
         }
     }
 
@@ -59,12 +59,12 @@ impl<const N: usize> SimSensors<N> {
     }
 
     /// The latest frame (what the next read returns).
-    pub fn frame(&self) -> &SensorFrame<f64, N> {
+    pub fn frame(&self) -> &SensorReading<f64, N> {
         &self.frame
     }
 
     /// Mutable access to the latest frame, for fault-injection tests.
-    pub fn frame_mut(&mut self) -> &mut SensorFrame<f64, N> {
+    pub fn frame_mut(&mut self) -> &mut SensorReading<f64, N> {
         &mut self.frame
     }
 }
@@ -79,7 +79,7 @@ pub fn quantise(x: f64, res: f64) -> f64 {
 }
 
 impl<const N: usize> Sensors<f64, N> for SimSensors<N> {
-    fn read(&mut self) -> Result<SensorFrame<f64, N>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, N>, SensorError> {
         if self.frame.sequence == 0 {
             Err(SensorError::NotReady)
         } else {

@@ -12,7 +12,7 @@ use crate::runner::trajectory::{Plane, Vec3};
 use rbd_dynamics::Model;
 use spatial_algebra::{Inertia, Mat3};
 use taskspace_control::{Desired, Quat, Status, TaskController};
-use taskspace_hal::{SensorError, SensorFrame};
+use taskspace_hal::{SensorError, SensorReading};
 use taskspace_servo::{Flags, ServoState, TickReport};
 
 /// Per-tick record for the measures.
@@ -37,7 +37,7 @@ pub(super) struct Inject<'a, const N: usize> {
     bad_model: Model<f64, N>,
     /// The target of the out-of-reach scenario.
     o_far: Vec3,
-    frozen: Option<SensorFrame<f64, N>>,
+    frozen: Option<SensorReading<f64, N>>,
     /// The reading a stuck encoder repeats.
     stuck: Option<f64>,
     /// This tick's error, measured before the sensors sample.
@@ -133,7 +133,7 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
         Ok(desired)
     }
 
-    fn inject(&mut self, k: u64, frame: &mut SensorFrame<f64, N>, delivery: &mut Delivery<N>) {
+    fn inject(&mut self, k: u64, frame: &mut SensorReading<f64, N>, delivery: &mut Delivery<N>) {
         if !self.active(k) {
             return;
         }
