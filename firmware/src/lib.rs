@@ -7,7 +7,7 @@
 //! | [`app`] | one image's run: every case, one line each, the verdict |
 //! | [`frames`] | generated: sensor frames, desired states, the host's `f32` torques |
 //! | `robot_arm` | generated: another arm's kinematics and dynamics (`cargo xtask firmware --robot`) |
-//! | [`replay`] | the HAL implementations, one case (controller, `M`) through a `ServoLoop` |
+//! | [`replay`] | one case (controller, `M`) through a `ServoLoop` on the `taskspace-hal` test doubles |
 //! | [`single`] | one controller fixed at compile time (the single-controller image) |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |

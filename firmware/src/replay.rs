@@ -5,7 +5,9 @@
 //! vector (the built-in one, or that of `cargo xtask firmware --robot`), the controller
 //! configuration and servo settings of [`frames`] (what the host generator used: its
 //! `Config::high` at the rest posture); a [`Replay`] sensor bus delivering [`frames::Q`]
-//! with increasing sequence numbers; a [`Capture`] actuator keeping the last command. Each tick runs between
+//! with increasing sequence numbers; a [`Capture`] actuator keeping the last command (the
+//! `taskspace-hal` test doubles, which the host generator of [`frames`] ran too, so both
+//! feed the loop the same readings). Each tick runs between
 //! the probe markers, with the stack below it freshly painted. A tick's torques match when
 //! `max_i |tau_i - tau_host_i| <= TOLERANCE * max(max_i |tau_host_i|, TAU_FLOOR)` (relative
 //! to the tick's largest torque); a tick is exact when every torque has the host's bits
@@ -15,7 +17,7 @@ use core::mem::MaybeUninit;
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
-use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_hal::testing::{Capture, Replay};
 use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 /// Joints of the arm (of the test vector's model).
@@ -41,34 +43,6 @@ pub type Arm = Model<f32, N>;
 
 /// The servo loop of one case.
 pub type Servo<const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>, Arm>;
-
-/// Sensor bus replaying [`frames::Q`].
-pub struct Replay {
-    next: usize,
-}
-
-impl Sensors<f32, N> for Replay {
-    fn read(&mut self) -> Result<SensorFrame<f32, N>, SensorError> {
-        let q = *frames::Q.get(self.next).ok_or(SensorError::NotReady)?;
-        self.next += 1;
-        Ok(SensorFrame {
-            q,
-            sequence: self.next as u32,
-            valid: [true; N],
-            ..SensorFrame::default()
-        })
-    }
-}
-
-/// Actuator bus keeping the last command.
-pub struct Capture(pub [f32; N]);
-
-impl Actuators<f32, N> for Capture {
-    fn write(&mut self, tau: &[f32; N]) -> Result<(), ActuatorError> {
-        self.0 = *tau;
-        Ok(())
-    }
-}
 
 /// What one case measured.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -136,10 +110,10 @@ pub fn exact(tau: &[f32; N], host: &[f32; N]) -> bool {
 pub struct Bench {
     /// The reference of the tick.
     pub desired: Desired<f32>,
-    /// The sensor bus.
-    pub sensors: Replay,
+    /// The sensor bus, replaying [`frames::Q`].
+    pub sensors: Replay<'static, f32, N>,
     /// The actuator bus.
-    pub act: Capture,
+    pub act: Capture<f32, N>,
 }
 
 /// One servo tick, kept out of line so that its stack frame is measured.
@@ -189,8 +163,8 @@ where
     // single-controller image 1.3 KB of flash and its tick some 190 instructions.
     let servo = core::hint::black_box(slot).write(built);
     let mut bench = Bench {
-        sensors: Replay { next: 0 },
-        act: Capture([0.0; N]),
+        sensors: Replay::new(&frames::Q),
+        act: Capture::default(),
         desired: Desired::hold(Vector3::zeros(), Quat::identity()),
     };
     let mut worst = 0.0_f32;
@@ -205,12 +179,12 @@ where
         let status: Status = report.law.unwrap_or(Status::MODEL_FAULT);
         res.status |= status.bits();
         res.healthy &= !status.is_safe_torque();
-        let e = rel_diff(&act.0, expected);
+        let e = rel_diff(&act.tau, expected);
         let within = e <= TOLERANCE;
         if !within {
             res.mismatches += 1;
         }
-        if !exact(&act.0, expected) {
+        if !exact(&act.tau, expected) {
             res.inexact += 1;
         }
         worst = if e.is_finite() { worst.max(e) } else { f32::INFINITY };

@@ -84,14 +84,15 @@ pub fn cargo_test(args: &[&str]) -> Result<TestCounts, String> {
     }
 }
 
-/// Runs binary `bin` of package `pkg` in release with `features`, passing `sub` and `rest`.
+/// Runs binary `bin` of package `pkg` in release with `features`, passing `sub` (its
+/// subcommand, if it has them) and `rest`.
 /// The binary reports its own errors (one `error: ...` line), so when it fails the task
 /// runner exits with its status and adds nothing.
 pub fn run_bin(
     pkg: &str,
     bin: &str,
     features: &[&str],
-    sub: &str,
+    sub: &[&str],
     rest: &[String],
 ) -> Result<(), String> {
     let feats = features.join(",");
@@ -100,7 +101,7 @@ pub fn run_bin(
         args.extend(["--features", feats.as_str()]);
     }
     args.push("--");
-    args.push(sub);
+    args.extend(sub);
     args.extend(rest.iter().map(String::as_str));
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)

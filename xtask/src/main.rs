@@ -10,7 +10,7 @@
 //!   sweeps (`taskspace-sim` of `firmware-sim`).
 //! - `bench dynamics|controllers|sweep|plant`: timing harnesses of the `tests` package.
 //! - `codegen-model`: const Rust model from a URDF, or (`--dynamics`) the robot's generated
-//!   kinematics and dynamics (`rbd-model` of `rbd-dynamics`).
+//!   kinematics and dynamics (`codegen-model` of `taskspace-codegen`, `tools/codegen`).
 //! - `dynamics`: RNEA, CRBA, ABA, kinematics and Jacobians of a robot file for given states,
 //!   in the fixtures' format (`rbd-model` of `rbd-dynamics`).
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
@@ -73,10 +73,10 @@ fn main() -> ExitCode {
     let result = match cmd.as_str() {
         "test" => test::run(rest),
         "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" => {
-            cargo::run_bin("taskspace-sim", "taskspace-sim", &[], cmd, rest)
+            cargo::run_bin("taskspace-sim", "taskspace-sim", &[], &[cmd.as_str()], rest)
         }
-        "codegen-model" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "codegen", rest),
-        "dynamics" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], "dynamics", rest),
+        "codegen-model" => cargo::run_bin("taskspace-codegen", "codegen-model", &[], &[], rest),
+        "dynamics" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], &["dynamics"], rest),
         "bench" => bench(rest),
         "firmware" => firmware::run(rest),
         "pil" => pil::run(rest),

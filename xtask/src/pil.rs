@@ -18,5 +18,5 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ));
     }
     build_images(&root().join("firmware"))?;
-    run_bin("taskspace-pil", "taskspace-pil", &[], "pil", args)
+    run_bin("taskspace-pil", "taskspace-pil", &[], &["pil"], args)
 }

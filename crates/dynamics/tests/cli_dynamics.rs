@@ -4,8 +4,8 @@
 //!   `|x - ref| <= 1e-10 max(1, |ref|)`;
 //! - for chains of 1 to 6 joints (the iiwa's first joints, and `testarm6.urdf`) its output is self-consistent:
 //!   `M a + nle = tau`, `M qdd + nle = tau_rand`, `J v = ee_vel_lwa`;
-//! - bad flags, files and states give exit status 2 and one line `error: ...` naming the
-//!   problem.
+//! - bad flags, files and states, or a missing subcommand, give exit status 2 and one line
+//!   `error: ...` naming the problem.
 #![cfg(feature = "std")]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -243,4 +243,15 @@ fn bad_flags_files_and_states() {
     let eight = write("eight.json", &v.to_string());
     let e = fails(&["--model", &eight, "--states", json, "--out", out]);
     assert!(e.contains("8 moving joints") && e.contains("1 to 7"), "{e}");
+}
+
+#[test]
+fn a_missing_or_unknown_subcommand_names_the_one_there_is() {
+    // The code generator is `taskspace-codegen`'s `codegen-model`, not a subcommand here.
+    for args in [&[][..], &["codegen"][..]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_rbd-model")).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim(), "error: expected the subcommand `dynamics` (see --help)");
+    }
 }

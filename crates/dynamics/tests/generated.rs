@@ -1,6 +1,7 @@
 //! The generated robot-specialised code (`rbd_dynamics::generated`) equals the generic
 //! algorithms to 1e-12 relative (`f64`) on 1,000 seeded random states per arm, for every
-//! quantity of the [`Dynamics`] seam, and is up to date with its generator byte for byte.
+//! quantity of the [`Dynamics`] seam (that it is up to date with its generator, byte for byte,
+//! is a test of `taskspace-codegen`).
 //!
 //! Error of a quantity: `max_k |gen_k - generic_k| / max_k |generic_k|` (the infinity norm
 //! of the difference relative to that of the value). States: `q` uniform within the joint

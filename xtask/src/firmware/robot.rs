@@ -2,10 +2,11 @@
 //! of one's own (a 6- or 7-DOF URDF, `--ee` required; PATH relative to the workspace root).
 //!
 //! Steps: (1) `codegen-model --urdf PATH --ee FRAME --dynamics --name ROBOT_ARM --out
-//! firmware/target/robot/arm.rs` (`rbd-model` of `rbd-dynamics`): the arm's kinematics and
-//! dynamics unrolled with its numbers, as the built-in arm's `generated/sarcos.rs`; (2)
-//! `gen-firmware-frames --robot PATH --ee FRAME --out firmware/target/robot/frames.rs`
-//! (package `taskspace-tests`, built with that code, `TASKSPACE_FIRMWARE_ROBOT=1`): first
+//! firmware/target/robot/arm.rs` (package `taskspace-codegen`, built without the arm's code,
+//! which it is about to write): the arm's kinematics and dynamics unrolled with its numbers,
+//! as the built-in arm's `generated/sarcos.rs`; (2) `gen-firmware-frames --robot PATH --ee
+//! FRAME --out firmware/target/robot/frames.rs` (the same package, built with that code,
+//! `TASKSPACE_FIRMWARE_ROBOT=1`): first
 //! the generated code against the generic algorithms on seeded random states (an error if
 //! any quantity differs by more than 1e-9 relative), then that arm's `f32` model, sensor
 //! frames of a `taskspace-sim --robot` run (task 7, electric drives, the automatic start
@@ -36,16 +37,19 @@ const CODE: &str = "firmware/target/robot/arm.rs";
 /// The images built for another arm: binary and task dimension.
 const IMAGES: [(&str, u64); 2] = [("taskspace-firmware-m3", 3), ("taskspace-firmware-m6", 6)];
 
-/// `cargo ARGS` in the workspace root, `TASKSPACE_FIRMWARE_ROBOT=1`; its stdout. A failure
-/// comes back as the tool's own `error: ...` line, else whatever cargo said.
-fn cargo_run(args: &[&str]) -> Result<String, String> {
+/// `cargo ARGS` in the workspace root, `TASKSPACE_FIRMWARE_ROBOT=1` if `robot` (else unset);
+/// its stdout. A failure comes back as the tool's own `error: ...` line, else whatever cargo
+/// said.
+fn cargo_run(args: &[&str], robot: bool) -> Result<String, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let done = Command::new(&cargo)
-        .args(args)
-        .current_dir(root())
-        .env(ROBOT_ENV, "1")
-        .output()
-        .map_err(|e| format!("could not start `{cargo}`: {e}"))?;
+    let mut command = Command::new(&cargo);
+    command.args(args).current_dir(root());
+    if robot {
+        command.env(ROBOT_ENV, "1");
+    } else {
+        command.env_remove(ROBOT_ENV);
+    }
+    let done = command.output().map_err(|e| format!("could not start `{cargo}`: {e}"))?;
     let (stdout, stderr) =
         (String::from_utf8_lossy(&done.stdout), String::from_utf8_lossy(&done.stderr));
     if !done.status.success() {
@@ -63,10 +67,14 @@ fn codegen(robot: &str, ee: Option<&str>) -> Result<(), String> {
     if let Some(dir) = dir.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let mut args = vec!["run", "--quiet", "--release", "-p", "rbd-dynamics", "--features", "std"];
-    args.extend(["--bin", "rbd-model", "--", "codegen", "--urdf", robot, "--ee", ee]);
+    let mut args = vec!["run", "--quiet", "--release", "-p", "taskspace-codegen"];
+    args.extend(["--bin", "codegen-model", "--", "--urdf", robot, "--ee", ee]);
     args.extend(["--dynamics", "--name", "ROBOT_ARM", "--out", CODE]);
-    cargo_run(&args).map(drop).map_err(|e| format!("the arm's generated code (URDF only): {e}"))
+    // Without the arm's code compiled in: this writes it (the build script would read a
+    // missing or previous arm's file).
+    cargo_run(&args, false)
+        .map(drop)
+        .map_err(|e| format!("the arm's generated code (URDF only): {e}"))
 }
 
 /// What the frame generator reported: the arm's tag and the generated code's worst relative
@@ -74,12 +82,12 @@ fn codegen(robot: &str, ee: Option<&str>) -> Result<(), String> {
 fn generate(robot: &str, ee: Option<&str>) -> Result<(String, String), String> {
     let out = root().join("firmware").join(FRAMES);
     let out_arg = out.display().to_string();
-    let mut args = vec!["run", "--quiet", "--release", "-p", "taskspace-tests"];
+    let mut args = vec!["run", "--quiet", "--release", "-p", "taskspace-codegen"];
     args.extend(["--bin", "gen-firmware-frames", "--", "--robot", robot, "--out", &out_arg]);
     if let Some(ee) = ee {
         args.extend(["--ee", ee]);
     }
-    let stdout = cargo_run(&args)?;
+    let stdout = cargo_run(&args, true)?;
     let line = |prefix: &str| {
         stdout
             .lines()

@@ -1,5 +1,5 @@
 //! Host-side robot description I/O (feature `std`): JSON and URDF loaders, a JSON writer and
-//! a generator of `const` Rust models for firmware.
+//! the fixtures' quantities for a robot file (the code generators are `taskspace-codegen`).
 //!
 //! Every loader returns a [`RobotDescription<N>`]: the plain-`f64` [`ModelSpec<N>`] the
 //! algorithms are built from, plus the names a human needs (robot, joints, end-effector
@@ -23,10 +23,8 @@
 //! `placement` = `X_parent_joint` at `q = 0` (`p_parent = R p_joint + xyz`), URDF `rpy` =
 //! `Rz(yaw) Ry(pitch) Rx(roll)`. Missing limits become [`UNLIMITED`].
 
-pub mod codegen;
 pub mod evaluate;
 pub mod file;
-mod gen;
 pub mod json;
 pub mod urdf;
 

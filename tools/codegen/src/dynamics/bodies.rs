@@ -9,9 +9,6 @@ use super::kinematics::{
 use super::rnea::{backward, base_acceleration, body_force, forward, Inputs};
 use super::spatial::{Fo, Mo, Xf};
 use super::sym::Sym;
-use std::format;
-use std::vec;
-use std::vec::Vec;
 
 struct Kin {
     X: Vec<Xf>,

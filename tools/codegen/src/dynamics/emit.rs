@@ -8,9 +8,6 @@
 //! the joints that still have code.
 use super::sym::{deps_of, Prec, Sym};
 use std::collections::BTreeSet;
-use std::string::String;
-use std::vec::Vec;
-use std::{format, vec};
 
 enum Stmt {
     /// A comment; `always`: shown even when no code follows (a joint's heading).

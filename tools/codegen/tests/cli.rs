@@ -1,7 +1,6 @@
-//! `rbd-model` (the codegen binary) on bad input: bad flags, missing files and malformed,
-//! truncated or inconsistent URDFs each give exit status 2 and exactly one error line on
-//! standard error naming the problem, never a panic or a backtrace.
-#![cfg(feature = "std")]
+//! `codegen-model` (what `cargo xtask codegen-model` runs) on bad input: bad flags, missing
+//! files and malformed, truncated or inconsistent URDFs each give exit status 2 and exactly one
+//! error line on standard error naming the problem, never a panic or a backtrace.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::PathBuf;
@@ -14,16 +13,16 @@ fn panda() -> String {
 
 /// Writes `text` to a fresh temporary file named after `tag`.
 fn temp(tag: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rbd-model-cli-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("codegen-model-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(format!("{tag}.urdf"));
     std::fs::write(&p, text).unwrap();
     p
 }
 
-/// Runs `rbd-model` with `args`; asserts the failure shape and returns the error line.
+/// Runs `codegen-model` with `args`; asserts the failure shape and returns the error line.
 fn fails(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rbd-model"))
+    let out = Command::new(env!("CARGO_BIN_EXE_codegen-model"))
         .args(args)
         .env("RUST_BACKTRACE", "1")
         .output()
@@ -39,22 +38,22 @@ fn fails(args: &[&str]) -> String {
 }
 
 fn codegen(urdf: &std::path::Path, ee: &str) -> String {
-    fails(&["codegen", "--urdf", urdf.to_str().unwrap(), "--ee", ee])
+    fails(&["--urdf", urdf.to_str().unwrap(), "--ee", ee])
 }
 
 #[test]
 fn bad_flags_and_missing_files() {
-    assert!(fails(&[]).contains("codegen"));
-    assert!(fails(&["generate"]).contains("codegen"));
-    assert!(fails(&["codegen", "--bogus"]).contains("unknown flag `--bogus`"));
-    assert!(fails(&["codegen", "--urdf"]).contains("`--urdf` needs a value"));
-    assert!(fails(&["codegen", "--urdf", "x.urdf"]).contains("required"));
-    let e = fails(&["codegen", "--urdf", "/nonexistent/arm.urdf", "--ee", "hand"]);
+    assert!(fails(&[]).contains("required"));
+    assert!(fails(&["codegen"]).contains("unknown flag `codegen`"));
+    assert!(fails(&["--bogus"]).contains("unknown flag `--bogus`"));
+    assert!(fails(&["--urdf"]).contains("`--urdf` needs a value"));
+    assert!(fails(&["--urdf", "x.urdf"]).contains("required"));
+    let e = fails(&["--urdf", "/nonexistent/arm.urdf", "--ee", "hand"]);
     assert!(e.contains("file not found") && e.contains("/nonexistent/arm.urdf"), "{e}");
     let p = temp("good", &panda());
-    let e = fails(&["codegen", "--urdf", p.to_str().unwrap(), "--ee", "x", "--name", "lower"]);
+    let e = fails(&["--urdf", p.to_str().unwrap(), "--ee", "x", "--name", "lower"]);
     assert!(e.contains("--name lower"), "{e}");
-    let e = fails(&["codegen", "--urdf", p.to_str().unwrap(), "--ee", "x", "--lock", "j=abc"]);
+    let e = fails(&["--urdf", p.to_str().unwrap(), "--ee", "x", "--lock", "j=abc"]);
     assert!(e.contains("not a number"), "{e}");
 }
 

@@ -1,5 +1,5 @@
 //! The host half of `cargo xtask firmware --robot PATH --ee FRAME`, without QEMU: the
-//! `gen-firmware-frames` call that `xtask/src/firmware_robot.rs` makes (the same arguments,
+//! `gen-firmware-frames` call that `xtask/src/firmware/robot.rs` makes (the same arguments,
 //! in the workspace root), on every arm of [`ARMS`]. It must exit 0, name the arm on an
 //! `arm TAG` line (xtask reads it) and write a test vector for that many joints whose
 //! numbers are all finite, with the arm in motion over the frames. Building and running the
@@ -16,7 +16,7 @@ const ARMS: &[(&str, &str)] =
 
 #[test]
 fn frames_for_every_arm() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let dir = std::env::temp_dir().join(format!("firmware-robot-frames-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for &(robot, ee) in ARMS {

@@ -1,12 +1,13 @@
 //! With `TASKSPACE_FIRMWARE_ROBOT=1` in the environment (set by `cargo xtask firmware
-//! --robot`), `gen-firmware-frames` compiles in the arm's generated kinematics and dynamics,
-//! `firmware/target/robot/arm.rs` (cfg `robot_code`, its joint count in cfg `robot_joints`):
-//! the host's torques must come from the code the images run, and the code is checked against
-//! the generic algorithms before they do.
+//! --robot` for `gen-firmware-frames`, not for `codegen-model`, which writes that code), the
+//! firmware frame generator (`src/frames/`) compiles in the arm's generated kinematics and
+//! dynamics, `firmware/target/robot/arm.rs` (cfg `robot_code`, its joint count in cfg
+//! `robot_joints`): the host's torques must come from the code the images run, and the code
+//! is checked against the generic algorithms before they do.
 
 /// The arm's generated code, relative to the package (as `cargo xtask firmware --robot`
 /// writes it).
-const ARM: &str = "../firmware/target/robot/arm.rs";
+const ARM: &str = "../../firmware/target/robot/arm.rs";
 
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(robot_code)");

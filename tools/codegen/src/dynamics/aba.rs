@@ -13,8 +13,6 @@ use super::rnea::{base_acceleration, momentum};
 use super::spatial::{mm, mm_t, skew, Fo, Mo, Xf, M3};
 use super::sym::{dot, Sym};
 use spatial_algebra::JointType;
-use std::format;
-use std::vec::Vec;
 
 type M6 = [[Sym; 6]; 6];
 

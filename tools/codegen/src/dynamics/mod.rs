@@ -5,9 +5,10 @@
 //! named and pruned). One file per algorithm family; [`bodies`] composes them per function
 //! and [`module`] writes the file.
 //!
-//! The algorithms are the generic ones of this crate run over symbolic scalars, so the
+//! The algorithms are the generic ones of `rbd-dynamics` run over symbolic scalars, so the
 //! generated code computes the same quantities in the same order, minus the operations on
-//! known zeros and ones; tests check generated against generic to 1e-12 relative.
+//! known zeros and ones; `rbd-dynamics`' tests check generated against generic to 1e-12
+//! relative.
 mod aba;
 mod bodies;
 mod crba;
@@ -19,17 +20,15 @@ mod rnea;
 mod spatial;
 mod sym;
 
-use super::{DynDescription, LoadError};
 use joint::GenRobot;
 use module::{module, Header};
-use std::format;
-use std::string::{String, ToString};
+use rbd_dynamics::io::{DynDescription, LoadError, RobotDescription};
 
 /// A built-in robot as a description.
 pub(crate) fn builtin(name: &str) -> Result<DynDescription, LoadError> {
-    let b = crate::robots::by_name(name)
+    let b = rbd_dynamics::robots::by_name(name)
         .ok_or_else(|| LoadError::NotFound { path: format!("built-in robot `{name}`") })?;
-    let d = super::RobotDescription {
+    let d = RobotDescription {
         name: b.name.to_string(),
         joint_names: b.joint_names.iter().map(|s| s.to_string()).collect(),
         ee_name: b.ee_name.to_string(),
@@ -38,13 +37,13 @@ pub(crate) fn builtin(name: &str) -> Result<DynDescription, LoadError> {
     Ok(d.to_dyn())
 }
 
-/// The specialised module of a description with `N` joints (see [`super::gen`]).
+/// The specialised module of a description with `N` joints (see [`crate::dynamics`]).
 fn dynamics_fixed<const N: usize>(
     desc: &DynDescription,
     header: &Header<'_>,
 ) -> Result<String, LoadError> {
     let fixed = desc.to_fixed::<N>()?;
-    let model = crate::Model::<f64, N>::new(&fixed.spec).map_err(LoadError::Invalid)?;
+    let model = rbd_dynamics::Model::<f64, N>::new(&fixed.spec).map_err(LoadError::Invalid)?;
     let robot = GenRobot::from_model(&model, &fixed.joint_names);
     Ok(module(&robot, header))
 }

@@ -4,11 +4,8 @@
 use super::emit::Emitter;
 use super::spatial::{k3, In, Mo, Xf, M3, V3};
 use super::sym::Sym;
-use crate::Model;
+use rbd_dynamics::Model;
 use spatial_algebra::{Axis, JointType};
-use std::string::String;
-use std::vec::Vec;
-use std::{format, vec};
 
 /// One joint: kind, unit axis, parent, placement `X_p_i(0)`, body inertia about its origin.
 #[derive(Clone, Debug)]

@@ -8,8 +8,6 @@ use super::joint::{joint_pose, GenRobot};
 use super::kinematics::{acceleration, velocity};
 use super::spatial::{k3, Fo, In, Mo, Xf};
 use super::sym::Sym;
-use std::format;
-use std::vec::Vec;
 
 /// The state inputs of one RNEA variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,7 +44,7 @@ pub(crate) fn base_acceleration(r: &GenRobot) -> Mo {
 pub(crate) fn backward(em: &mut Emitter, r: &GenRobot, X: &[Xf], f: Vec<Fo>) -> Vec<Sym> {
     let n = r.n();
     let mut ft = f;
-    let mut tau = std::vec![Sym::K(0.0); n];
+    let mut tau = vec![Sym::K(0.0); n];
     for i in (0..n).rev() {
         em.comment(&format!("body {i}: the force of joint {i}"));
         let t = Fo { n: em.bind3(&format!("ft{i}n"), ft[i].n.clone()), f: ft[i].f.clone() };

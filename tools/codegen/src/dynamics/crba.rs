@@ -10,8 +10,6 @@ use super::emit::Emitter;
 use super::joint::GenRobot;
 use super::spatial::{add, mm, mm_t, mul, scale, skew, Fo, In, Xf, M3};
 use super::sym::Sym;
-use std::format;
-use std::vec::Vec;
 
 /// Binds a symmetric matrix's upper triangle as `name_rc` and mirrors it.
 pub(crate) fn bind_sym(em: &mut Emitter, name: &str, A: M3) -> M3 {
@@ -43,7 +41,7 @@ pub(crate) fn transformed(em: &mut Emitter, i: usize, I: &In, X: &Xf) -> In {
 /// `M(q)` from the joint poses `X_p_i`, row by row (`M[r][c]`).
 pub(crate) fn crba(em: &mut Emitter, r: &GenRobot, X: &[Xf]) -> Vec<Vec<Sym>> {
     let n = r.n();
-    let mut M = std::vec![std::vec![Sym::K(0.0); n]; n];
+    let mut M = vec![vec![Sym::K(0.0); n]; n];
     let mut Ic: Vec<In> = r.joints.iter().map(|j| j.inertia()).collect();
     for i in (0..n).rev() {
         let j = &r.joints[i];

@@ -11,8 +11,6 @@
 //! `0 x = 0`, `x - x = 0` and `x / x = 1` are exact for finite (non-zero) `x` only; a non-finite joint state still reaches every
 //! output through the entries that depend on it, and the callers check inputs anyway.
 use std::collections::BTreeSet;
-use std::string::String;
-use std::{format, vec::Vec};
 
 /// Operator precedence of an expression's text (for parentheses).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]

@@ -8,8 +8,6 @@ use super::emit::Emitter;
 use super::joint::{GenJoint, GenRobot};
 use super::spatial::{add, cross, mm, mul, sub, zero3, Mo, Xf};
 use super::sym::Sym;
-use std::format;
-use std::vec::Vec;
 
 /// `oX_i = oX_p X_p_i`, bound as `oR{i}`, `op{i}`.
 pub(crate) fn world_pose(em: &mut Emitter, i: usize, oX_p: Option<&Xf>, X: &Xf) -> Xf {
@@ -70,7 +68,7 @@ pub(crate) fn ee_pose(em: &mut Emitter, r: &GenRobot, oX_b: &Xf) -> Xf {
 
 /// Whether joint i supports the end effector (its Jacobian column is not zero).
 pub(crate) fn support(r: &GenRobot) -> Vec<bool> {
-    let mut on = std::vec![false; r.n()];
+    let mut on = vec![false; r.n()];
     let mut k = Some(r.ee_parent);
     while let Some(i) = k.filter(|&i| i < r.n()) {
         on[i] = true;
@@ -134,8 +132,8 @@ pub(crate) fn classical_bias(
 
 /// `target = Transform::new(..)` of a symbolic transform.
 pub(crate) fn store_transform(em: &mut Emitter, target: &str, X: &Xf) {
-    let rot: Vec<std::string::String> = X.R.iter().flatten().map(Sym::code).collect();
-    let p: Vec<std::string::String> = X.p.iter().map(Sym::code).collect();
+    let rot: Vec<String> = X.R.iter().flatten().map(Sym::code).collect();
+    let p: Vec<String> = X.p.iter().map(Sym::code).collect();
     let deps = super::sym::deps_of(X.R.iter().flatten().chain(&X.p));
     em.raw(
         format!(

@@ -1,5 +1,5 @@
 //! Assembles the generated module of one robot: header, the type implementing
-//! [`crate::Dynamics`] and one function per quantity (bodies from [`super::bodies`]).
+//! [`rbd_dynamics::Dynamics`] and one function per quantity (bodies from [`super::bodies`]).
 use super::bodies::{
     body_aba, body_compute_all, body_crba, body_forward_kinematics, body_jacobian,
     body_jacobian_bias, body_rnea,
@@ -8,8 +8,6 @@ use super::emit::Emitter;
 use super::joint::GenRobot;
 use super::rnea::Inputs;
 use core::fmt::Write;
-use std::format;
-use std::string::String;
 
 const IN: &str = "    ";
 
