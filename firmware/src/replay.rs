@@ -44,6 +44,17 @@ pub type Arm = Model<f32, N>;
 /// The servo loop of one case.
 pub type Servo<const M: usize> = ServoLoop<f32, N, TaskController<f32, N, M>, Arm>;
 
+/// The recording [`Replay`] delivers: [`frames::Q`], by a zero-sized handle, so that a tick
+/// reads the frames at the static's address, known at link time, instead of loading it.
+#[derive(Clone, Copy, Debug)]
+pub struct RecordedQ;
+
+impl AsRef<[[f32; N]]> for RecordedQ {
+    fn as_ref(&self) -> &[[f32; N]] {
+        &frames::Q
+    }
+}
+
 /// What one case measured.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CaseResult {
@@ -111,7 +122,7 @@ pub struct Bench {
     /// The reference of the tick.
     pub desired: Desired<f32>,
     /// The sensor bus, replaying [`frames::Q`].
-    pub sensors: Replay<'static, f32, N>,
+    pub sensors: Replay<RecordedQ>,
     /// The actuator bus.
     pub act: Capture<f32, N>,
 }
@@ -163,7 +174,7 @@ where
     // single-controller image 1.3 KB of flash and its tick some 190 instructions.
     let servo = core::hint::black_box(slot).write(built);
     let mut bench = Bench {
-        sensors: Replay::new(&frames::Q),
+        sensors: Replay::new(RecordedQ),
         act: Capture::default(),
         desired: Desired::hold(Vector3::zeros(), Quat::identity()),
     };

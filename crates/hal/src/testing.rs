@@ -31,24 +31,29 @@
 use crate::{ActuatorError, Actuators, SensorError, SensorReading, Sensors};
 
 /// A sensor bus replaying recorded joint positions, one per read (see the module docs).
+///
+/// `Q` is the recording: anything that views as a slice of positions, `AsRef<[[T; N]]>` (a
+/// slice, an array, a `Vec`, a reference to one), or a zero-sized handle that returns a
+/// `static`'s contents, whose address and length a firmware image then knows at compile time
+/// instead of loading them per read.
 #[derive(Clone, Copy, Debug)]
-pub struct Replay<'a, T, const N: usize> {
+pub struct Replay<Q> {
     /// The recording.
-    q: &'a [[T; N]],
+    q: Q,
     /// Index of the next position to deliver.
     next: usize,
 }
 
-impl<'a, T, const N: usize> Replay<'a, T, N> {
+impl<Q> Replay<Q> {
     /// A bus that will deliver `q` from its first position on.
-    pub const fn new(q: &'a [[T; N]]) -> Self {
+    pub const fn new(q: Q) -> Self {
         Self { q, next: 0 }
     }
 }
 
-impl<T: Copy + Default, const N: usize> Sensors<T, N> for Replay<'_, T, N> {
+impl<T: Copy + Default, const N: usize, Q: AsRef<[[T; N]]>> Sensors<T, N> for Replay<Q> {
     fn read(&mut self) -> Result<SensorReading<T, N>, SensorError> {
-        let q = *self.q.get(self.next).ok_or(SensorError::NotReady)?;
+        let q = *self.q.as_ref().get(self.next).ok_or(SensorError::NotReady)?;
         self.next += 1;
         Ok(SensorReading {
             q,
@@ -106,7 +111,7 @@ mod tests {
 
     #[test]
     fn an_empty_replay_is_never_ready() {
-        let mut bus = Replay::<f64, 3>::new(&[]);
+        let mut bus = Replay::new([[0.0_f64; 3]; 0]);
         assert_eq!(bus.read(), Err(SensorError::NotReady));
     }
 

@@ -17,7 +17,7 @@
 //!    images take their gains from it, as a firmware takes them from flash, instead of
 //!    linking the setup code that computes them (2.3 KB on a Cortex-M4F).
 //!
-//! `cargo run -p taskspace-codegen --bin gen-firmware-frames` rewrites the file (`--check`: exit 1
+//! `cargo run -p taskspace-codegen --bin gen-firmware-frames` rewrites the file (`--check`: exit
 //! if it is stale instead); a unit test of this module fails while the committed file is stale,
 //! e.g. after a change to the simulator or the controllers.
 //!
