@@ -5,11 +5,11 @@
 //! |---|---|---|
 //! | [`request`] | the command line of `codegen-model`: a URDF or built-in robot to one of the two below | `cargo xtask codegen-model` |
 //! | [`model`] | a `const` Rust model (`ModelSpec`) of a URDF chain, for firmware that cannot parse files | `cargo xtask codegen-model --urdf FILE --ee FRAME` |
-//! | [`dynamics`] | robot-specialised kinematics and dynamics (a type implementing `rbd_dynamics::Dynamics`) | `cargo xtask codegen-model ... --dynamics` |
+//! | `dynamics` | robot-specialised kinematics and dynamics (a type implementing `rbd_dynamics::Dynamics`) | `cargo xtask codegen-model ... --dynamics` |
 //! | [`frames`] | the firmware's test vector: recorded sensor frames and the host's torques | `cargo run -p taskspace-codegen --bin gen-firmware-frames` |
 //!
 //! What they write and where it is committed: `crates/dynamics/src/robots/{panda,iiwa}.rs`
-//! ([`model`]), `crates/dynamics/src/generated/*.rs` ([`dynamics`]), `firmware/src/frames.rs`
+//! ([`model`]), `crates/dynamics/src/generated/*.rs` (`dynamics`), `firmware/src/frames.rs`
 //! ([`frames`]); for `cargo xtask firmware --robot` also `firmware/target/robot/{arm,frames}.rs`,
 //! never committed. This crate's tests regenerate every committed file and fail when one
 //! differs from its generator's output by a byte.
@@ -21,7 +21,7 @@
 // `rbd-dynamics`, whose algorithms the generator mirrors.
 #![allow(non_snake_case)]
 
-pub mod dynamics;
+mod dynamics;
 pub mod frames;
 pub mod model;
 pub mod request;

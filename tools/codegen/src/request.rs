@@ -1,7 +1,7 @@
 //! The command line of `cargo xtask codegen-model` (which runs the `codegen-model` binary of
 //! this crate): [`USAGE`] documents it, [`Request::from_args`] parses it,
 //! [`Request::generate`] reads the URDF (or takes the built-in robot) and writes the `const`
-//! model ([`crate::model`]) or the robot-specialised code ([`crate::dynamics`]), and
+//! model ([`crate::model`]) or the robot-specialised code (`crate::dynamics`), and
 //! [`Request::command`] is the canonical command quoted in a generated file's header.
 use crate::model::{const_name_for, is_const_name, rust_source, Options};
 use core::fmt::Write;

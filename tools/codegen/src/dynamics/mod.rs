@@ -37,7 +37,7 @@ pub(crate) fn builtin(name: &str) -> Result<DynDescription, LoadError> {
     Ok(d.to_dyn())
 }
 
-/// The specialised module of a description with `N` joints (see [`crate::dynamics`]).
+/// The specialised module of a description with `N` joints (see the module docs).
 fn dynamics_fixed<const N: usize>(
     desc: &DynDescription,
     header: &Header<'_>,

@@ -3,7 +3,7 @@
 //!
 //! 1. A `taskspace-sim` run (controller 6, task 7: figure 8 with orientation held, seed 1,
 //!    the true model, sensor noise and quantisation on) logs every servo tick; the measured
-//!    joint positions of [`FRAMES`] consecutive ticks from [`FIRST_TICK`] on (the arm in
+//!    joint positions of `FRAMES` (8) consecutive ticks from `FIRST_TICK` (1500) on (the arm in
 //!    motion) become the sensor frames, and the desired task state of those
 //!    ticks (figure-8 point, its velocity and acceleration, the start orientation) the
 //!    references.
@@ -17,19 +17,20 @@
 //!    images take their gains from it, as a firmware takes them from flash, instead of
 //!    linking the setup code that computes them (2.3 KB on a Cortex-M4F).
 //!
-//! `cargo run -p taskspace-codegen --bin gen-firmware-frames` rewrites the file (`--check`: exit
-//! if it is stale instead); a unit test of this module fails while the committed file is stale,
-//! e.g. after a change to the simulator or the controllers.
+//! `cargo run -p taskspace-codegen --bin gen-firmware-frames` rewrites the file (`--check`:
+//! exit status 2 if it is stale, instead); a unit test of this module fails while the
+//! committed file is stale, e.g. after a change to the simulator or the controllers.
 //!
 //! `--robot PATH --ee FRAME --out FILE`: the same for an arm of one's own (a 6- or 7-DOF URDF
 //! or JSON model, as `taskspace-sim --robot`: electric drives, the automatic start posture,
 //! task 7 placed in its workspace), written to `FILE` (`cargo xtask firmware --robot` writes
 //! it under `firmware/target/` and builds the images with it). Built with the arm's generated
-//! kinematics and dynamics (`TASKSPACE_FIRMWARE_ROBOT=1`, see this crate's `build.rs`; `cargo xtask
-//! firmware --robot` generates them first), the host's torques and configuration come through
-//! that code as the images run it, after it has matched the generic algorithms on 1,000
-//! seeded random states (`f64`, relative error at most 1e-9 in every quantity of the
-//! `Dynamics` seam). A bad flag or arm, or generated code that disagrees: one
+//! kinematics and dynamics (`TASKSPACE_FIRMWARE_ROBOT=1`, see this crate's `build.rs`;
+//! `cargo xtask firmware --robot` generates them first), the host's torques and configuration
+//! come through that code as the images run it, after it has matched the generic algorithms
+//! on 1,000 seeded random states (`f64`, relative error at most 1e-9 in every quantity of the
+//! `Dynamics` seam). A bad flag or arm, or generated code that disagrees: one line
+//! `error: ...` and exit status 2.
 //!
 //! | module | job |
 //! |---|---|
