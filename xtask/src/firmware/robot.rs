@@ -31,7 +31,7 @@ use std::process::Command;
 /// expects it).
 const FRAMES: &str = "target/robot/frames.rs";
 /// Where the arm's generated code goes, relative to the workspace root (as `firmware/build.rs`
-/// and `tests/build.rs` expect it).
+/// and `tools/codegen/build.rs` expect it).
 const CODE: &str = "firmware/target/robot/arm.rs";
 
 /// The images built for another arm: binary and task dimension.
