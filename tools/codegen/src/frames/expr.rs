@@ -102,7 +102,8 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
         "Config {{\n    vel: VelocityGains {{ kp: {:?}, ko: {:?} }},\n    acc: {},\n    hhs: {},\n    \
          joint: JointGains {{\n        kqp: {},\n        kqd: {},\n        ksafe: {},\n    }},\n    \
          null: NullSpace {{\n        alpha: {:?},\n        kw: {},\n        q_rest: {},\n        \
-         kn: {:?},\n        kqd: {},\n        inertia: {},\n    }},\n    \
+         kn: {:?},\n        kqd: {},\n        inertia: {},\n        osc_inertia: {},\n        \
+         kinematic_inertia: {:?},\n    }},\n    \
          damping: Damping {{ eps: {:?}, lambda_max: {:?} }},\n    cutoff_hz: {:?},\n    \
          hhs_derivatives: Derivatives::{derivatives},\n    mass_check: MassCheck::{:?},\n    \
          shortest_path: {},\n}}",
@@ -119,6 +120,8 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
         n.kn,
         svec(&n.kqd),
         svec(&n.inertia),
+        svec(&n.osc_inertia),
+        n.kinematic_inertia,
         c.damping.eps,
         c.damping.lambda_max,
         c.cutoff_hz,
