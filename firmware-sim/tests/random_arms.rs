@@ -11,10 +11,10 @@
 //! setup cannot use (no start posture, a task out of reach) is a generator bug and fails.
 //!
 //! Asserted for the controllers of [`ASSERTED`], whose gains the derivation makes hold on
-//! every arm (controller 5 failed on 30 of the 32 arms with the former constant null-space
-//! inertia); the others are run and reported, one `OPEN` line per run out of bounds, until
-//! their rules hold too: the velocity-level loops of controllers 1 and 2 through their joint
-//! loop, and the null space of controllers 6 and 7 against gravity.
+//! every arm (with the former constant null-space inertia controller 5 failed on 30 of the
+//! 32 arms, 6 on nearly all, 7 on 15 runs); controllers 1 and 2 are run and reported, one
+//! `OPEN` line per run out of bounds, until the rule for their velocity-level loops through
+//! the joint loop holds too.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use rbd_dynamics::io::DynDescription;
