@@ -29,7 +29,7 @@ fn input<T: Real>(b: &mut Bytes<'_>) -> (TickInput<T, N>, T) {
         w_dot: v3([d[16], d[17], d[18]]),
     };
     let dt = T::c(b.real(1e-5));
-    (TickInput { q, qd, desired }, dt)
+    (TickInput { q, qd, reference: desired }, dt)
 }
 
 fn run<T: Real, const M: usize>(kind: ControllerKind, low: bool, data: &[u8]) {

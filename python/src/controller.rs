@@ -137,7 +137,7 @@ fn tick<'py, T: Precision, const N: usize, const M: usize>(
     dt: f64,
 ) -> PyResult<(Bound<'py, PyArray1<T>>, u16)> {
     let input =
-        TickInput { q: vector_any(q, "q")?, qd: vector_any(qd, "qd")?, desired: desired.cast() };
+        TickInput { q: vector_any(q, "q")?, qd: vector_any(qd, "qd")?, reference: desired.cast() };
     if c.engage_next {
         c.law.engage(&input.q, &input.qd);
         c.engage_next = false;

@@ -65,7 +65,7 @@ fn inputs<T: Real>(spec: &ModelSpec<N>, model: &Model<T, N>) -> Vec<TickInput<T,
                 w: v3(0.5),
                 w_dot: v3(2.0),
             };
-            TickInput { q, qd, desired }
+            TickInput { q, qd, reference: desired }
         })
         .collect()
 }

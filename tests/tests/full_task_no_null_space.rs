@@ -65,9 +65,9 @@ fn tick(
     let mut c = TaskController::<f64, 6, 6>::new(kind, cfg).unwrap();
     c.engage(q, qd);
     let mut d = Data::new();
-    let input = TickInput { q: *q, qd: *qd, desired: desired(model, q) };
+    let input = TickInput { q: *q, qd: *qd, reference: desired(model, q) };
     let out = c.tick(model, &mut d, &input, 0.002);
-    (out.tau, out.status, out.reference)
+    (out.tau, out.status, out.detail.reference)
 }
 
 #[test]

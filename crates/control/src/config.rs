@@ -27,8 +27,8 @@
 use crate::derive::{derive, inertia_diagonal};
 use crate::margin::LoopTiming;
 use fpu_real::Real;
-use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Data, Dynamics};
+use nalgebra::SVector;
+use rbd_dynamics::{mass_matrix, Data, Dynamics};
 
 /// Joint stiffness rate of controller 1: `K_qp = JOINT_KP D` (1/s^2).
 pub const JOINT_KP: f64 = 100.0;
@@ -175,18 +175,6 @@ fn non_negative<T: Real>(x: T) -> bool {
 /// A configuration value is not finite, or a gain is negative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigError;
-
-/// `M(q)` for setup code: [`Dynamics::compute_all`] at `qd = 0`, whose `M` is
-/// [`Dynamics::crba`]'s bit for bit (tested for the built-in robots), so that firmware links
-/// no CRBA besides the tick's `compute_all`.
-pub fn mass_matrix<'a, T: Real, const N: usize>(
-    model: &impl Dynamics<T, N>,
-    data: &'a mut Data<T, N>,
-    q: &SVector<T, N>,
-) -> &'a SMatrix<T, N, N> {
-    model.compute_all(data, q, &SVector::zeros());
-    &data.M
-}
 
 /// `m_i = M_ii(q_rest)` of `model`, floored at `1e-3 max_j M_jj` (and `1` if `M` is
 /// unusable there): the joint-inertia diagonal `D` that scales every joint-space gain.

@@ -1,10 +1,12 @@
 //! The common interface of the eight controllers: one [`TaskController::tick`] per servo
-//! period.
+//! period, the signature of [`taskspace_law::ControlLaw::tick`] (which the controller
+//! implements with it, [`crate::control_law`]).
 //!
 //! In per tick ([`TickInput`]): measured `q, qd` (N), the desired task state
-//! ([`Desired`], world frame), the controller's model and workspace, the period `dt`.
-//! Out ([`TickOutput`]): joint torques (N), a [`Status`], the task error and the task
-//! reference (`xd_r` for controllers 1-2, `xdd_r` for 3-8; M rows).
+//! ([`Desired`], world frame) as the reference, the controller's model and workspace, the
+//! period `dt`. Out ([`TickOutput`]): joint torques (N), a [`Status`] and the
+//! [`TaskDetail`]: the task error and the task reference (`xd_r` for controllers 1-2,
+//! `xdd_r` for 3-8; M rows).
 //!
 //! One tick: check the inputs; `compute_all` at the measured state (poses, `J`, `Jdot qd`,
 //! `M`, `C + g` in one pass); factor `M` (a fault if it is not positive definite, see
@@ -39,28 +41,22 @@ use fpu_real::{all_finite, Real};
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{Cholesky, Data, Dynamics};
 
-/// What a tick reads besides the model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TickInput<T: Real, const N: usize> {
-    /// Measured joint positions.
-    pub q: SVector<T, N>,
-    /// Measured (filtered) joint velocities.
-    pub qd: SVector<T, N>,
-    /// Desired task state; the orientation parts are ignored (not even checked) when `M = 3`.
-    pub desired: Desired<T>,
-}
+/// What a tick reads besides the model: measured `q`, `qd` and the desired task state as
+/// the reference (its orientation parts are ignored, not even checked, when `M = 3`).
+pub type TickInput<T, const N: usize> = taskspace_law::TickInput<T, N, Desired<T>>;
 
-/// What a tick returns.
+/// What a tick returns: joint torques, always finite and within the model's limits, how
+/// they were obtained ([`Status`]), and the [`TaskDetail`].
+pub type TickOutput<T, const N: usize, const M: usize> =
+    taskspace_law::TickOutput<T, N, Status, TaskDetail<T, M>>;
+
+/// What a tick reports besides torques and status (zero when the controller did not run:
+/// fault, not engaged).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TickOutput<T: Real, const N: usize, const M: usize> {
-    /// Joint torques, always finite and within the model's limits.
-    pub tau: SVector<T, N>,
-    /// How `tau` was obtained.
-    pub status: Status,
-    /// Task errors (zero when the controller did not run: fault, not engaged).
+pub struct TaskDetail<T: Real, const M: usize> {
+    /// Task errors.
     pub error: TaskError<T>,
-    /// `xd_r` (controllers 1-2) or `xdd_r` (3-8), rows `[linear; angular]` (zero when the
-    /// controller did not run).
+    /// `xd_r` (controllers 1-2) or `xdd_r` (3-8), rows `[linear; angular]`.
     pub reference: SVector<T, M>,
 }
 
@@ -207,7 +203,8 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         if sat {
             status |= Status::SATURATED;
         }
-        TickOutput { tau, status, error: TaskError::default(), reference: SVector::zeros() }
+        let detail = TaskDetail { error: TaskError::default(), reference: SVector::zeros() };
+        TickOutput { tau, status, detail }
     }
 
     /// One control period: torques for the measured state and the desired task state.
@@ -257,7 +254,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             && dt > T::zero()
             && finite(q)
             && finite(qd)
-            && input.desired.is_valid(M == 6))
+            && input.reference.is_valid(M == 6))
         {
             return self.fallback(dynamics, data, input, Status::INPUT_FAULT);
         }
@@ -281,7 +278,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
                 if saturate(&mut tau, model.tau_max()) {
                     status |= Status::SATURATED;
                 }
-                TickOutput { tau, status, error, reference }
+                TickOutput { tau, status, detail: TaskDetail { error, reference } }
             }
             _ => self.fallback(dynamics, data, input, status | Status::MODEL_FAULT),
         }
@@ -326,8 +323,8 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
             return None;
         }
         let error =
-            TaskError::new(&Measured::from_data(data, qd), &input.desired, cfg.shortest_path);
-        let d = &input.desired;
+            TaskError::new(&Measured::from_data(data, qd), &input.reference, cfg.shortest_path);
+        let d = &input.reference;
         use ControllerKind as K;
         let reference: SVector<T, M> = match kind {
             K::C1 | K::C2 => velocity_reference(d, &error, &cfg.vel),
@@ -338,16 +335,31 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         let y = reference - top_rows::<T, 6, M, 1>(&data.ee_bias);
         let ws = &self.ws;
         let damped = if kind.inverts_mass() { ws.W.B.is_damped() } else { ws.A.is_damped() };
-        let mut x = LawInput { cfg, data, J: &ws.J, A: &ws.A, mass: &ws.mass, W: &ws.W, q, qd, dt };
+        let mut x = LawInput {
+            cfg,
+            dynamics,
+            data,
+            J: &ws.J,
+            A: &ws.A,
+            mass: &ws.mass,
+            W: &ws.W,
+            q,
+            qd,
+            dt,
+            vel: &mut self.vel,
+            hhs: &mut self.hhs,
+        };
+        // One shape for all eight: the law's input and its task reference (`xd_r` for 1-2,
+        // `y` for 3-8).
         let tau = match kind {
-            K::C1 => c1(&mut x, &reference, &mut self.vel, dynamics),
-            K::C2 => c2(&x, &reference, &mut self.vel),
-            K::C3 => c3(&mut x, &y, &mut self.hhs, dynamics),
-            K::C4 => c4(&x, &y),
-            K::C5 => c5(&x, &y),
-            K::C6 => c6(&x, &y),
-            K::C7 => c7(&x, &y),
-            K::C8 => c8(&x, &y),
+            K::C1 => c1(&mut x, &reference),
+            K::C2 => c2(&mut x, &reference),
+            K::C3 => c3(&mut x, &y),
+            K::C4 => c4(&mut x, &y),
+            K::C5 => c5(&mut x, &y),
+            K::C6 => c6(&mut x, &y),
+            K::C7 => c7(&mut x, &y),
+            K::C8 => c8(&mut x, &y),
         };
         Some(LawOutput { tau, error, reference, damped })
     }

@@ -22,8 +22,6 @@
 //! `Derivatives::Numerical` (feature `numerical-derivatives`), `Jdot` and `d/dt(J+)` are
 //! causal differences of `J` and `J+` over one tick, as in the original experiments.
 use crate::config::Derivatives;
-#[cfg(feature = "numerical-derivatives")]
-use crate::deriv::Differentiator;
 use crate::joint;
 use crate::law::LawInput;
 use crate::nullspace::{h, h_dot, project};
@@ -31,6 +29,8 @@ use crate::nullspace::{h, h_dot, project};
 use crate::pinv::pinv;
 use crate::pinv::pinv_mul;
 use crate::task::top_rows;
+#[cfg(feature = "numerical-derivatives")]
+use fpu_real::Differentiator;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::Dynamics;
@@ -61,12 +61,11 @@ impl<T: Real, const N: usize, const M: usize> HhsState<T, N, M> {
 
 /// Controller 3.
 #[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
-pub(crate) fn c3<T: Real, const N: usize, const M: usize>(
-    x: &mut LawInput<T, N, M>,
+pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
+    x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
-    s: &mut HhsState<T, N, M>,
-    dynamics: &impl Dynamics<T, N>,
 ) -> SVector<T, N> {
+    let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     let ns = &cfg.null;
     let r = h(ns, q) - qd;

@@ -5,7 +5,10 @@
 //! The controllers are those of SPEC sec. 3 (null space and orientation: SPEC sec. 4).
 //! A servo loop owns a [`TaskController`] per arm, [`engage`](TaskController::engage)s it
 //! at the measured state and calls [`tick`](TaskController::tick) once per period with
-//! the measured `q, qd` and the desired task state; it gets torques and a [`Status`].
+//! the measured `q, qd` and the desired task state; it gets torques, a [`Status`] and the
+//! task error. That is the signature of the servo loop's interface [`ControlLaw`](taskspace_law::ControlLaw) (crate
+//! `taskspace-law`, which the controller implements with it: [`control_law`]), so any
+//! loop that runs a `ControlLaw`, `taskspace-servo`'s among them, runs these controllers.
 //!
 //! | # | controller | module |
 //! |---|---|---|
@@ -38,9 +41,9 @@
 
 pub mod check;
 pub mod config;
+pub mod control_law;
 pub mod controller;
 mod decoupling;
-pub mod deriv;
 pub mod derive;
 mod hhs;
 mod joint;
@@ -59,12 +62,10 @@ mod velocity;
 
 pub use check::{check, LoopMargin, MarginError, Margins};
 pub use config::{
-    joint_inertia, mass_matrix, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains,
-    MassCheck, NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD,
-    SAFE_KD,
+    joint_inertia, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains, MassCheck,
+    NullSpace, VelocityGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD,
 };
-pub use controller::{TaskController, TickInput, TickOutput};
-pub use deriv::Differentiator;
+pub use controller::{TaskController, TaskDetail, TickInput, TickOutput};
 pub use derive::{derive, Derivation, LoopFit};
 pub use hamilton_quat::Quat;
 pub use kind::ControllerKind;

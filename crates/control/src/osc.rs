@@ -16,8 +16,8 @@ use fpu_real::Real;
 use nalgebra::SVector;
 
 /// Controller 6.
-pub(crate) fn c6<T: Real, const N: usize, const M: usize>(
-    x: &LawInput<T, N, M>,
+pub(crate) fn c6<T: Real, const N: usize, const M: usize, D>(
+    x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (J, W) = (x.J, x.W);

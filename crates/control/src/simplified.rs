@@ -18,8 +18,8 @@ use fpu_real::Real;
 use nalgebra::SVector;
 
 /// Controller 4.
-pub(crate) fn c4<T: Real, const N: usize, const M: usize>(
-    x: &LawInput<T, N, M>,
+pub(crate) fn c4<T: Real, const N: usize, const M: usize, D>(
+    x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
@@ -29,8 +29,8 @@ pub(crate) fn c4<T: Real, const N: usize, const M: usize>(
 }
 
 /// Controller 5.
-pub(crate) fn c5<T: Real, const N: usize, const M: usize>(
-    x: &LawInput<T, N, M>,
+pub(crate) fn c5<T: Real, const N: usize, const M: usize, D>(
+    x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);

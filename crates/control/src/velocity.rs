@@ -5,7 +5,7 @@
 //!
 //! `qd_r = J+ xd_r - alpha (I - J+ J) grad G`, computed as
 //! `J^T A^-1 (xd_r + alpha J grad G) - alpha grad G` (one solve). `qdd_r` is the causal
-//! numerical derivative of `qd_r` ([`crate::deriv`]).
+//! numerical derivative of `qd_r` ([`fpu_real::deriv`]).
 //!
 //! 1. With joint velocity integration: `q_r += qd_r dt` (`q_r` starts at the measured `q`),
 //!    `tau = M(q_r) qdd_r + C(q_r, qd_r) + g(q_r) + K_qd (qd_r - qd) + K_qp (q_r - q)`, the
@@ -15,11 +15,11 @@
 //! `J`, `x` and `grad G` are evaluated at the measured `q` in both (the feedback acts on the
 //! measured task error; `q_r` only carries the integrated reference).
 use crate::config::Config;
-use crate::deriv::Differentiator;
 use crate::joint;
 use crate::law::LawInput;
 use crate::nullspace::grad_G;
 use crate::pinv::{pinv_mul, DampedCholesky};
+use fpu_real::Differentiator;
 use fpu_real::Real;
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::Dynamics;
@@ -50,13 +50,12 @@ pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
     pinv_mul(J, A, &(xd_r + J * g)) - g
 }
 
-/// Controller 1; advances `s` (`q_r`, `qd_r`, the differentiator).
-pub(crate) fn c1<T: Real, const N: usize, const M: usize>(
-    x: &mut LawInput<T, N, M>,
+/// Controller 1; advances `x.vel` (`q_r`, `qd_r`, the differentiator).
+pub(crate) fn c1<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
+    x: &mut LawInput<T, N, M, D>,
     xd_r: &SVector<T, M>,
-    s: &mut VelocityState<T, N>,
-    dynamics: &impl Dynamics<T, N>,
 ) -> SVector<T, N> {
+    let (s, dynamics) = (&mut *x.vel, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
@@ -65,13 +64,13 @@ pub(crate) fn c1<T: Real, const N: usize, const M: usize>(
     tau_ff + cfg.joint.kqd.component_mul(&(s.qd_r - qd)) + cfg.joint.kqp.component_mul(&(s.q_r - q))
 }
 
-/// Controller 2; advances `s` (`qd_r`, the differentiator). `data` holds `M(q)` and
+/// Controller 2; advances `x.vel` (`qd_r`, the differentiator). `data` holds `M(q)` and
 /// `C + g` of the measured state.
-pub(crate) fn c2<T: Real, const N: usize, const M: usize>(
-    x: &LawInput<T, N, M>,
+pub(crate) fn c2<T: Real, const N: usize, const M: usize, D>(
+    x: &mut LawInput<T, N, M, D>,
     xd_r: &SVector<T, M>,
-    s: &mut VelocityState<T, N>,
 ) -> SVector<T, N> {
+    let s = &mut *x.vel;
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);

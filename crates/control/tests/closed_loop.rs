@@ -172,7 +172,7 @@ fn figure8_tracking_f32() {
             let out = c.tick(
                 &model32,
                 &mut data,
-                &TickInput { q: to32(&qs), qd: to32(&qds), desired: d32 },
+                &TickInput { q: to32(&qs), qd: to32(&qds), reference: d32 },
                 1e-3,
             );
             assert!(k == 0 || out.status == Status::OK, "{kind:?}: {:?}", out.status);

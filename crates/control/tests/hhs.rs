@@ -66,7 +66,7 @@ fn law_and_parts<const M: usize>(s: &Setup) -> (V7, V7, V7, Status) {
     let mut c = TaskController::<f64, 7, M>::new(ControllerKind::C3, s.cfg).unwrap();
     c.engage(&s.q, &s.qd);
     let out =
-        c.tick(&s.model, &mut Data::new(), &TickInput { q: s.q, qd: s.qd, desired: s.d }, 1e-3);
+        c.tick(&s.model, &mut Data::new(), &TickInput { q: s.q, qd: s.qd, reference: s.d }, 1e-3);
     let qdd = qdd_of(&s.model, &s.q, &s.qd, &out.tau);
     let at = |t: f64| Dense::<M>::at(&s.model, &(s.q + s.qd * t + qdd * (t * t / 2.0)), &s.qd);
     let (Dp, Dm, D) = (at(DELTA), at(-DELTA), at(0.0));
@@ -200,7 +200,7 @@ fn numerical_derivatives_approach_the_analytic_ones() {
         let steps = (0.3 / dt) as usize;
         for k in 0..steps {
             let d = figure8(k as f64 * dt, &p0, 0.225, 2.0, a0);
-            let input = TickInput { q: qs, qd: qds, desired: d };
+            let input = TickInput { q: qs, qd: qds, reference: d };
             let oa = ana.tick(&model, &mut da, &input, dt);
             let on = num.tick(&model, &mut dn, &input, dt);
             if k > 5 {

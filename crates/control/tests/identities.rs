@@ -77,7 +77,7 @@ fn tick<const M: usize>(
     let mut ctrl = TaskController::<f64, 7, M>::new(kind, c.cfg).unwrap();
     ctrl.engage(&c.q, &c.qd);
     let out =
-        ctrl.tick(model, &mut Data::new(), &TickInput { q: c.q, qd: c.qd, desired: c.d }, 1e-3);
+        ctrl.tick(model, &mut Data::new(), &TickInput { q: c.q, qd: c.qd, reference: c.d }, 1e-3);
     assert!(!out.status.is_safe_torque(), "{:?}", out.status);
     (out, ctrl)
 }
@@ -124,7 +124,7 @@ fn exact_task<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
         }
         let g = if kind == ControllerKind::C3 { c.cfg.hhs } else { c.cfg.acc };
         let xdd_r = D.xdd_r(&c.d, g.kp, g.kd, g.ko, g.kwo);
-        prop_assert!(close(&out.reference, &xdd_r, 1e-12), "{kind:?} reference");
+        prop_assert!(close(&out.detail.reference, &xdd_r, 1e-12), "{kind:?} reference");
         let acc = task_acc(&model, c, &D, &out.tau);
         prop_assert!(close(&acc, &xdd_r, 1e-9), "{kind:?} m{M}: {} vs {}", acc, xdd_r);
     }
@@ -202,7 +202,7 @@ fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
         if out.status.contains(Status::DAMPED) {
             continue;
         }
-        prop_assert!(close(&out.reference, &xd_r, 1e-12));
+        prop_assert!(close(&out.detail.reference, &xd_r, 1e-12));
         prop_assert!(close(&(D.J * ctrl.qd_r()), &xd_r, 1e-9), "{kind:?}");
         let grad = c.cfg.null.kw.component_mul(&(c.q - c.cfg.null.q_rest));
         let null = -(D.P() * grad) * c.cfg.null.alpha;

@@ -128,7 +128,7 @@ fn all_finite<T: Real, const M: usize>(
         w: c3(&d.w),
         w_dot: c3(&d.w_dot),
     };
-    let input = TickInput { q: conv(q), qd: conv(qd), desired };
+    let input = TickInput { q: conv(q), qd: conv(qd), reference: desired };
     let true_model = estimated::<T>(Estimate::True);
     let mut cfg = Config::high(&true_model, &conv(&q0()), &LoopTiming::builtin_hydraulic());
     cfg.mass_check = check;
@@ -212,7 +212,7 @@ fn healthy_input() -> (Model<f64, 7>, TickInput<f64, 7>) {
     let model = sarcos_limited();
     let q = q0();
     let (p, a) = ee_pose(&model, &q);
-    (model, TickInput { q, qd: V7::repeat(0.1), desired: Desired::hold(p, a) })
+    (model, TickInput { q, qd: V7::repeat(0.1), reference: Desired::hold(p, a) })
 }
 
 #[test]
@@ -244,7 +244,7 @@ fn input_faults_then_restart() {
     // Gravity is dropped with a NaN posture; the damping stays.
     assert!((out.tau + cfg.joint.ksafe.component_mul(&input.qd)).norm() < 1e-12);
     let mut bad = input;
-    bad.desired.quat = Quat::new(0.0, 0.0, 0.0, 0.0);
+    bad.reference.quat = Quat::new(0.0, 0.0, 0.0, 0.0);
     assert!(c.tick(&model, &mut data, &bad, 1e-3).status.contains(Status::INPUT_FAULT));
     for dt in [0.0, -1e-3, f64::INFINITY, f64::NAN] {
         assert!(c.tick(&model, &mut data, &input, dt).status.contains(Status::INPUT_FAULT));
@@ -301,7 +301,7 @@ fn exactly_singular_posture_is_damped() {
     let q = V7::zeros();
     let (p, a) = ee_pose(&model, &q);
     let d = Desired::hold(p + Vec3::new(0.0, 0.0, -0.1), a);
-    let input = TickInput { q, qd: V7::zeros(), desired: d };
+    let input = TickInput { q, qd: V7::zeros(), reference: d };
     let cfg = Config::high(&model, &q0(), &LoopTiming::builtin_hydraulic());
     for kind in ControllerKind::ALL {
         let mut c = TaskController::<f64, 7, 6>::new(kind, cfg).unwrap();
@@ -326,7 +326,7 @@ fn exactly_singular_posture_is_damped() {
 #[test]
 fn saturation_is_reported() {
     let (model, mut input) = healthy_input();
-    input.desired.p += Vec3::new(3.0, 3.0, 3.0);
+    input.reference.p += Vec3::new(3.0, 3.0, 3.0);
     let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut c = TaskController::<f64, 7, 3>::new(ControllerKind::C6, cfg).unwrap();
     c.engage(&input.q, &input.qd);
@@ -375,8 +375,8 @@ fn kinds_and_configs() {
 #[test]
 fn position_task_ignores_orientation_inputs() {
     let (model, mut input) = healthy_input();
-    input.desired.quat = Quat::new(0.0, 0.0, 0.0, 0.0);
-    input.desired.w = Vec3::new(f64::NAN, 0.0, 0.0);
+    input.reference.quat = Quat::new(0.0, 0.0, 0.0, 0.0);
+    input.reference.w = Vec3::new(f64::NAN, 0.0, 0.0);
     let cfg = Config::high(&model, &input.q, &LoopTiming::builtin_hydraulic());
     let mut c3 = TaskController::<f64, 7, 3>::new(ControllerKind::C4, cfg).unwrap();
     c3.engage(&input.q, &input.qd);

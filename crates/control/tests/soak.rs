@@ -62,7 +62,7 @@ fn input<T: Real>(rng: &mut Rng, q0: &[f64; 7]) -> (TickInput<T, 7>, T) {
     let (w, w_dot) = (v3(rng, 1.0), v3(rng, 5.0));
     let desired = Desired { p, p_dot, p_ddot, quat, w, w_dot };
     let dt = if rng.next().is_multiple_of(256) { T::c(rng.real(1.0)) } else { T::c(0.002) };
-    (TickInput { q, qd, desired }, dt)
+    (TickInput { q, qd, reference: desired }, dt)
 }
 
 /// `ticks` ticks spread over the eight controllers; returns how many were safe-torque

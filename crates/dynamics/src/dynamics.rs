@@ -115,6 +115,19 @@ pub trait Dynamics<T: Real, const N: usize> {
     }
 }
 
+/// `M(q)` for setup code (the servo loop's joint inertias, the controllers' gain scales):
+/// [`Dynamics::compute_all`] at `qd = 0`, whose `M` is [`Dynamics::crba`]'s bit for bit
+/// (tested for the built-in robots), so that firmware links no CRBA besides the tick's
+/// `compute_all`.
+pub fn mass_matrix<'a, T: Real, const N: usize>(
+    model: &impl Dynamics<T, N>,
+    data: &'a mut Data<T, N>,
+    q: &SVector<T, N>,
+) -> &'a SMatrix<T, N, N> {
+    model.compute_all(data, q, &SVector::zeros());
+    &data.M
+}
+
 /// The generic algorithms.
 impl<T: Real, const N: usize> Dynamics<T, N> for Model<T, N> {
     #[inline(always)]

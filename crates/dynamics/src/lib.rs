@@ -54,7 +54,7 @@ pub mod state;
 
 pub use cholesky::{Cholesky, NotPositiveDefinite};
 pub use data::Data;
-pub use dynamics::Dynamics;
+pub use dynamics::{mass_matrix, Dynamics};
 pub use fpu_real::Real;
 pub use model::{Joint, JointSpec, Model, ModelError, ModelParts, ModelSpec};
 pub use one_pass::OnePass;

@@ -8,7 +8,7 @@
 //! only adds exact zeros), so nothing changes but the flash (one generated pass fewer) and
 //! the time of that call (a `compute_all`). Everything else is
 //! the wrapped `D`'s; the setup's `M` comes from `compute_all` for every model already
-//! (`taskspace_control::mass_matrix`). Not for the generic [`crate::Model`]: its
+//! ([`crate::mass_matrix`]). Not for the generic [`crate::Model`]: its
 //! `compute_all` sums in another order than its RNEA, so its `nle` at rest differs from
 //! `gravity` in the last bits.
 use crate::{Data, Dynamics, Model};

@@ -1,13 +1,13 @@
-//! `compute_all`'s `M` at `qd = 0` is `crba`'s bit for bit, in `f32` and `f64`, for the
-//! generic algorithms and the generated code of the three built-in arms: the setup code of
-//! the controllers and the servo loop takes `M` from `compute_all` (so that firmware links
-//! no CRBA of its own), and this keeps their gains those of `crba`.
+//! `compute_all`'s `M` at `qd = 0` ([`mass_matrix`]) is `crba`'s bit for bit, in `f32` and
+//! `f64`, for the generic algorithms and the generated code of the three built-in arms: the
+//! setup code of the controllers and the servo loop takes `M` from `mass_matrix` (so that
+//! firmware links no CRBA of its own), and this keeps their gains those of `crba`.
 #![allow(clippy::unwrap_used)]
 
 use nalgebra::SVector;
 use rbd_dynamics::generated::{Iiwa, Panda, SarcosMasterArm};
 use rbd_dynamics::robots::{IIWA, PANDA, SARCOS_MASTER_ARM};
-use rbd_dynamics::{Data, Dynamics, Model, ModelSpec, OnePass};
+use rbd_dynamics::{mass_matrix, Data, Dynamics, Model, ModelSpec, OnePass};
 
 const STATES: usize = 200;
 
@@ -30,11 +30,12 @@ fn differing<T: fpu_real::Real>(d: &impl Dynamics<T, 7>, gravity: bool) -> usize
             let (mut a, mut b) = (Data::new(), Data::new());
             let crba = *d.crba(&mut a, &q);
             let g = *d.gravity(&mut a, &q);
-            d.compute_all(&mut b, &q, &SVector::zeros());
+            // `mass_matrix` is `compute_all` at `qd = 0`, which leaves `C + g = g` in `nle`.
+            let setup = *mass_matrix(d, &mut b, &q);
             // Widening to `f64` is exact, so equal bits of the `f64` values are equal bits.
             let bits = |x: &T| x.f64().to_bits();
             let same = |x: &[T], y: &[T]| x.iter().map(bits).eq(y.iter().map(bits));
-            !same(crba.as_slice(), b.M.as_slice())
+            !same(crba.as_slice(), setup.as_slice())
                 || (gravity && !same(g.as_slice(), b.nle.as_slice()))
         })
         .count()

@@ -14,13 +14,22 @@
 //!
 //! Method names deliberately differ from `RealField`'s (`sincos`, `root`) so that calls are
 //! never ambiguous when both traits are in scope.
+//!
+//! Besides the scalar: [`Differentiator`] ([`deriv`]), the causal numerical derivative with
+//! an optional low-pass on fixed-size matrices of [`Real`]. It lives here, the lowest crate
+//! with nalgebra, because two crates that must not depend on each other use it: the
+//! controllers of `taskspace-control` (their derivatives) and the servo loop of
+//! `taskspace-servo` (its joint velocity estimate).
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod deriv;
 pub mod sqrt;
 pub mod trig;
 pub mod trig64;
+
+pub use deriv::Differentiator;
 
 /// A real scalar: `f32` or `f64`.
 pub trait Real: nalgebra::RealField + Copy + Default + core::fmt::Debug + 'static {

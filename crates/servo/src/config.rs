@@ -2,6 +2,7 @@
 //! ([`FaultConfig`], the thresholds and gains of the tables in [`crate::fault`]).
 use fpu_real::Real;
 use nalgebra::SVector;
+use rbd_dynamics::Model;
 
 /// Configuration of the loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -9,10 +10,14 @@ pub struct ServoConfig<T: Real, const N: usize> {
     /// Servo period (s).
     pub dt: T,
     /// Cut-off of the low-pass of the velocity estimate (Hz,
-    /// [`taskspace_control::Differentiator`]); `None`: the raw difference. A `Some` must be
-    /// a positive finite number ([`ServoConfig::validate`]).
+    /// [`fpu_real::Differentiator`]); `None`: the raw difference. A `Some` must be a
+    /// positive finite number ([`ServoConfig::validate`]).
     pub velocity_cutoff_hz: Option<T>,
-    /// Torque saturation per joint (N m), applied after the law; a limit that is not a
+    /// Torque saturation per joint (N m), applied after the law: the law's model's
+    /// [`Model::tau_max`], the one source of the limits, which the law saturates to as well.
+    /// The loop saturates to its model's limits; this is the configuration's statement of
+    /// them, and [`ServoConfig::validate`] refuses a configuration whose limits are not
+    /// equal to the model's ([`ServoConfigError::TorqueLimit`]). A limit that is not a
     /// positive number gives zero torque on that joint (the meaning of
     /// [`rbd_dynamics::safe`]).
     pub tau_max: SVector<T, N>,
@@ -28,6 +33,8 @@ pub struct ServoConfig<T: Real, const N: usize> {
 pub enum ServoConfigError {
     /// `velocity_cutoff_hz` is `Some` of a number that is not positive and finite.
     VelocityCutoff,
+    /// `tau_max` of this joint (0-based) is not the model's torque limit.
+    TorqueLimit(usize),
 }
 
 impl core::fmt::Display for ServoConfigError {
@@ -36,17 +43,30 @@ impl core::fmt::Display for ServoConfigError {
             Self::VelocityCutoff => f.write_str(
                 "velocity_cutoff_hz must be a positive finite frequency (None: no low-pass)",
             ),
+            Self::TorqueLimit(i) => write!(
+                f,
+                "tau_max of joint {i} is not the model's torque limit (the loop saturates to \
+                 the model's, as the law does)"
+            ),
         }
     }
 }
 
 impl<T: Real, const N: usize> ServoConfig<T, N> {
-    /// Checks the velocity filter's cut-off: `None` or a positive finite frequency (zero or a
-    /// negative number does not mean "no filter"; that is `None`).
-    pub fn validate(&self) -> Result<(), ServoConfigError> {
-        match self.velocity_cutoff_hz {
-            Some(f) if !f.positive_finite() => Err(ServoConfigError::VelocityCutoff),
-            _ => Ok(()),
+    /// Checks the configuration for a loop whose law runs on `model`: the velocity
+    /// filter's cut-off is `None` or a positive finite frequency (zero or a negative number
+    /// does not mean "no filter"; that is `None`), and `tau_max` equals the model's (the
+    /// first joint that differs is named; a NaN equals nothing).
+    pub fn validate(&self, model: &Model<T, N>) -> Result<(), ServoConfigError> {
+        if let Some(f) = self.velocity_cutoff_hz {
+            if !f.positive_finite() {
+                return Err(ServoConfigError::VelocityCutoff);
+            }
+        }
+        let limits = model.tau_max();
+        match (0..N).find(|&i| self.tau_max[i] != limits[i]) {
+            Some(i) => Err(ServoConfigError::TorqueLimit(i)),
+            None => Ok(()),
         }
     }
 }
@@ -155,19 +175,37 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn validate_refuses_a_cutoff_that_is_not_a_positive_frequency() {
-        let cfg = |f| ServoConfig::<f32, 2> {
+    use rbd_dynamics::robots::SARCOS_MASTER_ARM;
+
+    fn cfg(f: Option<f32>, model: &Model<f32, 7>) -> ServoConfig<f32, 7> {
+        ServoConfig {
             dt: 2e-3,
             velocity_cutoff_hz: f,
-            tau_max: SVector::repeat(1.0),
+            tau_max: *model.tau_max(),
             limit_margin: 0.1,
             max_missed: 3,
-        };
-        assert_eq!(cfg(None).validate(), Ok(()));
-        assert_eq!(cfg(Some(40.0)).validate(), Ok(()));
+        }
+    }
+
+    #[test]
+    fn validate_refuses_a_cutoff_that_is_not_a_positive_frequency() {
+        let Ok(model) = Model::new(&SARCOS_MASTER_ARM) else { unreachable!("built-in arm") };
+        assert_eq!(cfg(None, &model).validate(&model), Ok(()));
+        assert_eq!(cfg(Some(40.0), &model).validate(&model), Ok(()));
         for f in [0.0, -1.0, f32::NAN, f32::INFINITY] {
-            assert_eq!(cfg(Some(f)).validate(), Err(ServoConfigError::VelocityCutoff), "{f}");
+            let e = cfg(Some(f), &model).validate(&model);
+            assert_eq!(e, Err(ServoConfigError::VelocityCutoff), "{f}");
+        }
+    }
+
+    #[test]
+    fn validate_names_the_first_joint_whose_torque_limit_is_not_the_models() {
+        let Ok(model) = Model::new(&SARCOS_MASTER_ARM) else { unreachable!("built-in arm") };
+        for (i, x) in [(2, 0.5), (5, 2.0), (6, f32::NAN)] {
+            let mut c = cfg(None, &model);
+            c.tau_max[i] *= x;
+            c.tau_max[6] += if i == 6 { 0.0 } else { 1.0 };
+            assert_eq!(c.validate(&model), Err(ServoConfigError::TorqueLimit(i)));
         }
     }
 }

@@ -4,21 +4,25 @@
 //!
 //! In: a [`Sensors`] frame (`q`, N), the law's reference, optionally a [`Clock`]
 //! ([`ServoLoop::tick_timed`]: overrun and frame-age checks). Out: torques (N, N m) written
-//! to [`Actuators`], always finite and within `+-tau_max`, and a [`TickReport`]. The loop
-//! owns the controller's model and workspace, the law and the velocity filter
-//! ([`taskspace_control::Differentiator`]); it owns no hardware and allocates nothing.
+//! to [`Actuators`], always finite and within `+-tau_max` of the law's model, and a
+//! [`TickReport`]. The loop owns the controller's model and workspace, the law and the
+//! velocity filter ([`fpu_real::Differentiator`]); it owns no hardware and allocates
+//! nothing. The bookkeeping of a tick has its own types, in their own modules: its timing
+//! (`timing`: late starts, the compute budget, the run of overruns) and the acceptance of
+//! its frame (`accept`: the checks, dropped frames, the time since the last accepted one).
+use crate::accept::{Accepted, Frame, FrameGate};
 use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
-use crate::fault::{next, Action, Event, Fault, FrameFault, ServoState};
+use crate::fault::{next, Action, Event, Fault, ServoState};
 use crate::flags::Flags;
-use crate::law::ControlLaw;
 use crate::limits::soft_limit_torque;
 use crate::rate::rate_limit;
-use fpu_real::{all_finite, clamp, Real};
+use crate::timing::Timing;
+use fpu_real::{all_finite, clamp, Differentiator, Real};
 use nalgebra::SVector;
 use rbd_dynamics::safe::{gravity_and_damping, saturate};
-use rbd_dynamics::{Data, Dynamics, Model};
-use taskspace_control::{mass_matrix, Differentiator};
-use taskspace_hal::{Actuators, Clock, SensorFrame, Sensors};
+use rbd_dynamics::{mass_matrix, Data, Dynamics, Model};
+use taskspace_hal::{ActuatorError, Actuators, Clock, Sensors};
+use taskspace_law::{ControlLaw, TickInput};
 
 /// Which torque the loop wrote in a tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,18 +83,13 @@ pub struct ServoLoop<
     estimator: Differentiator<T, N, 1>,
     state: ServoState,
     last_tau: SVector<T, N>,
-    last_sequence: Option<u32>,
-    last_timestamp: Option<u64>,
-    last_start: Option<u64>,
-    /// Ticks since the last accepted frame (0: the previous tick's frame was accepted).
-    since_good: u32,
-    /// Late or long ticks in a row.
-    overruns: u32,
+    /// Frame acceptance: sequence, timestamp, ticks since the last accepted frame, the
+    /// stuck-encoder counts.
+    gate: FrameGate<T, N>,
+    /// The last tick start and the run of late or long ticks.
+    timing: Timing,
     /// Ticks spent in `Faulted`.
     fault_ticks: u32,
-    /// The last fresh reading per joint and how many fresh frames in a row repeated it.
-    last_q: SVector<T, N>,
-    repeats: [u32; N],
     /// The last accepted posture (the watchdog's hold without a frame).
     last_good_q: Option<SVector<T, N>>,
     /// Ticks spent in `Watchdog`.
@@ -101,10 +100,10 @@ pub struct ServoLoop<
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
-    /// A loop in [`ServoState::Init`], or the error of [`ServoConfig::validate`]: an invalid
-    /// configuration builds no loop.
+    /// A loop in [`ServoState::Init`], or the error of [`ServoConfig::validate`] against the
+    /// law's model: an invalid configuration builds no loop.
     pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Result<Self, ServoConfigError> {
-        config.validate()?;
+        config.validate(model.model())?;
         let mut data = Data::new();
         // Joint inertias at the posture nearest zero within the limits.
         let m = model.model();
@@ -120,14 +119,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             faults,
             state: ServoState::Init,
             last_tau: SVector::zeros(),
-            last_sequence: None,
-            last_timestamp: None,
-            last_start: None,
-            since_good: 0,
-            overruns: 0,
+            gate: FrameGate::new(),
+            timing: Timing::default(),
             fault_ticks: 0,
-            last_q: SVector::zeros(),
-            repeats: [0; N],
             last_good_q: None,
             watch_ticks: 0,
             commanded: false,
@@ -155,7 +149,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     }
 
     /// Replaces the controller's model (e.g. a re-identified one, or a fault injection);
-    /// the law keeps its state.
+    /// the law keeps its state. The loop saturates to the new model's torque limits, the
+    /// ones the law saturates to.
     pub fn set_model(&mut self, model: D) {
         self.model = model;
     }
@@ -196,12 +191,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     pub fn reset(&mut self) {
         self.on(Event::Reset);
         self.last_tau = SVector::zeros();
-        self.last_sequence = None;
-        self.last_timestamp = None;
-        self.since_good = 0;
-        self.overruns = 0;
+        self.gate.reset();
+        self.timing.reset();
         self.fault_ticks = 0;
-        self.repeats = [0; N];
         self.last_good_q = None;
         self.watch_ticks = 0;
         self.commanded = false;
@@ -220,54 +212,6 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         }
         self.state = state;
         action
-    }
-
-    /// Checks a frame; `Ok(q)` when it may be used. `now`: the tick start, with a clock.
-    fn check(
-        &mut self,
-        frame: &SensorFrame<T, N>,
-        now: Option<u64>,
-    ) -> Result<SVector<T, N>, FrameFault> {
-        if self.last_sequence == Some(frame.sequence)
-            || self.last_timestamp.is_some_and(|t| frame.timestamp_us < t)
-        {
-            return Err(FrameFault::Stale);
-        }
-        if let Some(now) = now {
-            let age = seconds::<T>(now.saturating_sub(frame.timestamp_us));
-            if age > self.faults.max_age {
-                return Err(FrameFault::Stale);
-            }
-        }
-        let m = self.model.model();
-        let margin = self.config.limit_margin;
-        for i in 0..N {
-            let q = frame.q[i];
-            if !frame.valid[i] {
-                return Err(FrameFault::Invalid(i));
-            }
-            if !q.finite() {
-                return Err(FrameFault::NonFinite(i));
-            }
-            if !(q >= m.q_min()[i] - margin && q <= m.q_max()[i] + margin) {
-                return Err(FrameFault::OutOfRange(i));
-            }
-        }
-        let q = SVector::from(frame.q);
-        if self.faults.stuck_frames > 0 {
-            let mut stuck = None;
-            let limit = self.faults.stuck_frames - 1;
-            for i in 0..N {
-                if repeated(q[i], self.last_q[i], &mut self.repeats[i], limit) && stuck.is_none() {
-                    stuck = Some(i);
-                }
-            }
-            self.last_q = q;
-            if let Some(i) = stuck {
-                return Err(FrameFault::Stuck(i));
-            }
-        }
-        Ok(q)
     }
 
     /// One servo tick without a clock (no overrun or frame-age checks).
@@ -292,6 +236,8 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         self.step(sensors, actuators, Some(clock), reference)
     }
 
+    /// The stages of a tick: timing of the start, frame acceptance, the state machine's
+    /// action and its torque, the written command, timing of the end.
     fn step<S: Sensors<T, N>, A: Actuators<T, N>, C: Clock>(
         &mut self,
         sensors: &mut S,
@@ -306,118 +252,32 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             flags: Flags::NONE,
             output: Output::Off,
         };
-        let dt = self.config.dt;
-        let start = clock.map(|c| c.now_us());
-        let mut interval = None;
-        if let (Some(s), Some(p)) = (start, self.last_start) {
-            let period = seconds::<T>(s.saturating_sub(p));
-            if !(period <= dt + self.faults.overrun_tolerance) {
-                report.flags.insert(Flags::OVERRUN);
-            }
-            interval = Some(period);
+        let (dt, tolerance) = (self.config.dt, self.faults.overrun_tolerance);
+        let start = self.timing.start(clock.map(|c| c.now_us()), dt, tolerance);
+        if start.late.is_some() {
+            report.flags.insert(Flags::OVERRUN);
         }
-        self.last_start = start.or(self.last_start);
-        let checked = match sensors.read() {
-            Ok(frame) => self.check(&frame, start).map(|q| (q, frame)),
-            Err(e) => Err(FrameFault::Read(e)),
-        };
-        let measured = match &checked {
-            Ok((_, f)) if f.has_torque => Some(SVector::from(f.tau_measured)),
-            _ => None,
-        };
-        let accepted = match checked {
-            Ok((q, frame)) => {
-                let advance = self.last_sequence.map_or(1, |s| frame.sequence.wrapping_sub(s));
-                if advance > self.since_good.saturating_add(1) {
-                    report.flags.insert(Flags::DROPPED);
-                }
-                // Time since the last accepted frame: from the timestamps with a clock,
-                // else the gap in ticks (a degraded spell included).
-                let gap = dt * T::from_count(self.since_good.saturating_add(1));
-                let h = match (start, self.last_timestamp) {
-                    (Some(_), Some(t)) if frame.timestamp_us > t => seconds(frame.timestamp_us - t),
-                    _ if report.flags.contains(Flags::OVERRUN) => interval.unwrap_or(gap),
-                    _ => gap,
-                };
-                self.last_sequence = Some(frame.sequence);
-                self.last_timestamp = Some(frame.timestamp_us);
-                self.since_good = 0;
-                Ok((q, h))
-            }
-            Err(reason) => {
-                report.flags.insert(reason.flag());
-                self.since_good = self.since_good.saturating_add(1);
-                Err(reason)
-            }
-        };
-        if let ServoState::Faulted(_) = self.state {
-            self.fault_ticks = self.fault_ticks.saturating_add(1);
+        let (model, margin) = (self.model.model(), self.config.limit_margin);
+        let frame = self.gate.accept(
+            sensors.read(),
+            &start,
+            model,
+            margin,
+            &self.faults,
+            dt,
+            &mut report.flags,
+        );
+        self.count_state_ticks();
+        let event = self.frame_event(&frame.accepted);
+        let action = self.on(event);
+        let tau = self.dispatch(action, frame, reference, &mut report);
+        let written = self.write(&tau, actuators, &mut report);
+        let end = clock.map(|c| c.now_us());
+        if Timing::over_budget(&start, end, self.faults.budget) {
+            report.flags.insert(Flags::OVERRUN);
         }
-        if let ServoState::Watchdog { .. } = self.state {
-            self.watch_ticks = self.watch_ticks.saturating_add(1);
-        }
-        let event = self.frame_event(&accepted);
-        let tau = match (self.on(event), accepted) {
-            (action @ (Action::Engage | Action::Control), Ok((q, h))) => {
-                if action == Action::Engage {
-                    self.estimator.reset_at_rest(&q);
-                    self.law.engage(&self.model, &mut self.data, &q);
-                    if let (false, Some(m)) = (self.commanded, measured) {
-                        self.last_tau = finite_or_zero(m);
-                    }
-                }
-                self.last_good_q = Some(q);
-                let qd = self.estimator.update(&q, h, self.config.velocity_cutoff_hz);
-                self.control(&q, &qd, reference, &mut report)
-            }
-            (Action::Hold, good) => {
-                let state = match good {
-                    Ok((q, h)) => {
-                        self.last_good_q = Some(q);
-                        Some((q, self.estimator.update(&q, h, self.config.velocity_cutoff_hz)))
-                    }
-                    // The watchdog's hold without a frame: the last posture, no velocity.
-                    Err(_) => self.last_good_q.map(|q| (q, SVector::zeros())),
-                };
-                self.hold(state.as_ref(), &mut report)
-            }
-            (Action::Repeat, _) => {
-                report.output = Output::Repeat;
-                self.last_tau
-            }
-            _ => SVector::zeros(),
-        };
-        let tau = finite_or_zero(tau);
-        self.last_tau = match self.faults.torque_rate {
-            Some(rate) => {
-                let (limited, any) = rate_limit(&tau, &self.last_tau, &(rate * dt));
-                if any {
-                    report.flags.insert(Flags::RATE_LIMITED);
-                }
-                limited
-            }
-            None => tau,
-        };
-        if let ServoState::Watchdog { .. } = self.state {
-            report.flags.insert(Flags::WATCHDOG);
-        }
-        self.commanded = true;
-        let written = actuators.write(&self.last_tau.into());
-        if let Some(c) = clock {
-            let end = c.now_us();
-            if let Some(s) = start {
-                if !(seconds::<T>(end.saturating_sub(s)) <= self.faults.budget) {
-                    report.flags.insert(Flags::OVERRUN);
-                }
-            }
-        }
-        if report.flags.contains(Flags::OVERRUN) {
-            self.overruns = self.overruns.saturating_add(1);
-            if self.overruns > self.faults.max_overruns {
-                self.on(Event::Overruns);
-            }
-        } else {
-            self.overruns = 0;
+        if self.timing.count(report.flags.contains(Flags::OVERRUN), self.faults.max_overruns) {
+            self.on(Event::Overruns);
         }
         if let Err(e) = written {
             report.flags.insert(Flags::ACTUATOR);
@@ -430,14 +290,92 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         report
     }
 
+    /// Counts the tick into the time spent in `Faulted` (the hold time) and in `Watchdog`.
+    fn count_state_ticks(&mut self) {
+        if let ServoState::Faulted(_) = self.state {
+            self.fault_ticks = self.fault_ticks.saturating_add(1);
+        }
+        if let ServoState::Watchdog { .. } = self.state {
+            self.watch_ticks = self.watch_ticks.saturating_add(1);
+        }
+    }
+
+    /// The torque of the state machine's `action` on the tick's frame: the law's (engaging
+    /// it first), the hold's, the last command repeated, or zero.
+    fn dispatch(
+        &mut self,
+        action: Action,
+        frame: Frame<T, N>,
+        reference: &L::Reference,
+        report: &mut TickReport<L::Status, N>,
+    ) -> SVector<T, N> {
+        match (action, frame.accepted) {
+            (Action::Engage | Action::Control, Ok((q, h))) => {
+                if action == Action::Engage {
+                    // Engaged at rest: the estimate restarts at `q` with zero velocity.
+                    self.estimator.reset_at_rest(&q);
+                    self.law.engage(&q, self.estimator.value());
+                    if let (false, Some(m)) = (self.commanded, frame.measured) {
+                        self.last_tau = finite_or_zero(m);
+                    }
+                }
+                self.last_good_q = Some(q);
+                let qd = self.estimator.update(&q, h, self.config.velocity_cutoff_hz);
+                self.control(&q, &qd, reference, report)
+            }
+            (Action::Hold, good) => {
+                let state = match good {
+                    Ok((q, h)) => {
+                        self.last_good_q = Some(q);
+                        Some((q, self.estimator.update(&q, h, self.config.velocity_cutoff_hz)))
+                    }
+                    // The watchdog's hold without a frame: the last posture, no velocity.
+                    Err(_) => self.last_good_q.map(|q| (q, SVector::zeros())),
+                };
+                self.hold(state.as_ref(), report)
+            }
+            (Action::Repeat, _) => {
+                report.output = Output::Repeat;
+                self.last_tau
+            }
+            _ => SVector::zeros(),
+        }
+    }
+
+    /// Writes `tau` (non-finite entries zeroed), limited in rate; the write's result.
+    fn write<A: Actuators<T, N>>(
+        &mut self,
+        tau: &SVector<T, N>,
+        actuators: &mut A,
+        report: &mut TickReport<L::Status, N>,
+    ) -> Result<(), ActuatorError> {
+        let tau = finite_or_zero(*tau);
+        self.last_tau = match self.faults.torque_rate {
+            Some(rate) => {
+                let (limited, any) = rate_limit(&tau, &self.last_tau, &(rate * self.config.dt));
+                if any {
+                    report.flags.insert(Flags::RATE_LIMITED);
+                }
+                limited
+            }
+            None => tau,
+        };
+        if let ServoState::Watchdog { .. } = self.state {
+            report.flags.insert(Flags::WATCHDOG);
+        }
+        self.commanded = true;
+        actuators.write(&self.last_tau.into())
+    }
+
     /// The frame's event (module docs of [`crate::fault`]): the `max_missed` rule, or with
     /// the watchdog its time, run and hold limit.
-    fn frame_event(&self, accepted: &Result<(SVector<T, N>, T), FrameFault>) -> Event {
+    fn frame_event(&self, accepted: &Accepted<T, N>) -> Event {
         let watching = matches!(self.state, ServoState::Watchdog { .. });
+        let since_good = self.gate.since_good();
         let Some(w) = self.faults.watchdog else {
             return match accepted {
                 Ok(_) => Event::Frame,
-                Err(r) if self.since_good > self.config.max_missed => Event::Lost(*r),
+                Err(r) if since_good > self.config.max_missed => Event::Lost(*r),
                 Err(r) => Event::Rejected(*r),
             };
         };
@@ -454,7 +392,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             {
                 Event::Lost(*r)
             }
-            (Err(_), _) if !(dt * T::from_count(self.since_good) < w.time) => Event::Silent,
+            (Err(_), _) if !(dt * T::from_count(since_good) < w.time) => Event::Silent,
             (Err(r), _) => Event::Rejected(*r),
         }
     }
@@ -467,8 +405,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         reference: &L::Reference,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        let dt = self.config.dt;
-        let (raw, status) = self.law.tick(&self.model, &mut self.data, q, qd, reference, dt);
+        let input = TickInput { q: *q, qd: *qd, reference: *reference };
+        let out = self.law.tick(&self.model, &mut self.data, &input, self.config.dt);
+        let (raw, status) = (out.tau, out.status);
         report.law = Some(status);
         if L::damped(&status) {
             report.flags.insert(Flags::DAMPED);
@@ -531,35 +470,21 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         self.saturate(&tau, report)
     }
 
-    /// Clamps to `+-tau_max` ([`rbd_dynamics::safe::saturate`]), marking the joints at or
-    /// clipped to their limit.
+    /// Clamps to `+-tau_max` of the law's model ([`rbd_dynamics::safe::saturate`]; the
+    /// limits the law saturates to, which [`ServoConfig::tau_max`] was checked against),
+    /// marking the joints at or clipped to their limit.
     fn saturate(
         &self,
         raw: &SVector<T, N>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
         let mut tau = *raw;
-        report.saturated = saturate(&mut tau, &self.config.tau_max);
+        report.saturated = saturate(&mut tau, self.model.model().tau_max());
         if report.saturated.iter().any(|&s| s) {
             report.flags.insert(Flags::SATURATED);
         }
         tau
     }
-}
-/// Microseconds as seconds.
-fn seconds<T: Real>(us: u64) -> T {
-    // Saturated at u32::MAX us (71 min), far beyond every limit it is compared with, so the
-    // conversion stays a single FPU instruction.
-    T::from_count(u32::try_from(us).unwrap_or(u32::MAX)) * T::c(1e-6)
-}
-
-/// Counts a fresh reading `q` of a joint into `repeats` (the readings in a row bit-identical
-/// to the previous `last`); whether the count reached `limit`. Out of line: one copy for all
-/// joints in firmware (flash), a call per joint, and only with the stuck-encoder check on.
-#[inline(never)]
-fn repeated<T: Real>(q: T, last: T, repeats: &mut u32, limit: u32) -> bool {
-    *repeats = if q == last { repeats.saturating_add(1) } else { 0 };
-    *repeats >= limit
 }
 
 /// `tau` with every non-finite entry replaced by zero.

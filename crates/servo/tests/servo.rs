@@ -1,45 +1,14 @@
 //! The servo loop around a joint-space PD law with fake sensors and actuators: the fault
-//! state machine, one-tick behaviour, saturation, velocity estimate, and the task-space
-//! controller adapter.
+//! state machine, one-tick behaviour, saturation, velocity estimate, and the configurations
+//! it refuses. (The task-space controllers in the loop: `tests/tests/servo_*.rs` of the
+//! workspace's tests crate, which depends on both.)
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
-use taskspace_servo::{
-    ControlLaw, Fault, FrameFault, ServoConfig, ServoConfigError, ServoLoop, ServoState,
-};
-
-/// `tau = g(q) + K_p (q_d - q) - K_d qd` with a switch to report an unhealthy status.
-struct Pd {
-    kp: f64,
-    kd: f64,
-    engaged: u32,
-    fail: bool,
-}
-
-impl ControlLaw<f64, 7> for Pd {
-    type Reference = SVector<f64, 7>;
-    type Status = bool;
-    fn engage(&mut self, _m: &Model<f64, 7>, _d: &mut Data<f64, 7>, _q: &SVector<f64, 7>) {
-        self.engaged += 1;
-    }
-    fn tick(
-        &mut self,
-        m: &Model<f64, 7>,
-        d: &mut Data<f64, 7>,
-        q: &SVector<f64, 7>,
-        qd: &SVector<f64, 7>,
-        q_d: &SVector<f64, 7>,
-        _dt: f64,
-    ) -> (SVector<f64, 7>, bool) {
-        let g = *rnea::gravity(m, d, q);
-        (g + (q_d - q) * self.kp - qd * self.kd, !self.fail)
-    }
-    fn healthy(s: &bool) -> bool {
-        *s
-    }
-}
+use taskspace_servo::testing::Pd;
+use taskspace_servo::{Fault, FrameFault, ServoConfig, ServoConfigError, ServoLoop, ServoState};
 
 struct FakeSensors {
     frame: SensorFrame<f64, 7>,
@@ -72,7 +41,9 @@ impl Actuators<f64, 7> for FakeActuators {
     }
 }
 
-fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7>) {
+/// The loop around `tau = g(q) + K_p (q_d - q) - K_d qd` (a switch reports an unhealthy
+/// status).
+fn setup() -> (ServoLoop<f64, 7, Pd<f64>>, FakeSensors, FakeActuators, SVector<f64, 7>) {
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let cfg = ServoConfig {
         dt: 0.002,
@@ -84,8 +55,7 @@ fn setup() -> (ServoLoop<f64, 7, Pd>, FakeSensors, FakeActuators, SVector<f64, 7
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
     let frame =
         SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
-    let servo =
-        ServoLoop::new(model, Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false }, cfg).unwrap();
+    let servo = ServoLoop::new(model, Pd::new(100.0, 5.0), cfg).unwrap();
     (servo, FakeSensors { frame, error: None }, FakeActuators::default(), q0)
 }
 
@@ -100,13 +70,25 @@ fn an_invalid_configuration_builds_no_loop() {
             limit_margin: 0.1,
             max_missed: 2,
         };
-        let law = Pd { kp: 100.0, kd: 5.0, engaged: 0, fail: false };
+        let law = Pd::new(100.0, 5.0);
         assert_eq!(
             ServoLoop::new(model, law, cfg).err(),
             Some(ServoConfigError::VelocityCutoff),
             "{f}"
         );
     }
+    // Torque limits other than the model's: refused, naming the joint.
+    let mut cfg = ServoConfig {
+        dt: 0.002,
+        velocity_cutoff_hz: None,
+        tau_max: *model.tau_max(),
+        limit_margin: 0.1,
+        max_missed: 2,
+    };
+    cfg.tau_max[3] *= 0.5;
+    let e = ServoLoop::new(model, Pd::new(100.0, 5.0), cfg).err();
+    assert_eq!(e, Some(ServoConfigError::TorqueLimit(3)));
+    assert!(e.is_some_and(|e| e.to_string().contains("joint 3")));
 }
 
 #[test]
@@ -215,39 +197,4 @@ fn saturation_controller_and_actuator_faults() {
         s.tick(&mut sen, &mut act, &q0).state,
         ServoState::Faulted(Fault::Actuator(ActuatorError::Bus))
     );
-}
-
-#[test]
-fn task_controller_runs_in_the_loop() {
-    use taskspace_control::{Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
-    let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
-    let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
-    let law = TaskController::<f64, 7, 3>::new(
-        ControllerKind::C7,
-        Config::high(&model, &q0, &LoopTiming::builtin_hydraulic()),
-    )
-    .unwrap();
-    let cfg = ServoConfig {
-        dt: 0.002,
-        velocity_cutoff_hz: Some(40.0),
-        tau_max: *model.tau_max(),
-        limit_margin: 0.1,
-        max_missed: 2,
-    };
-    let mut s = ServoLoop::new(model, law, cfg).unwrap();
-    let mut data = Data::new();
-    rbd_dynamics::kinematics::forward_kinematics(&model, &mut data, &q0);
-    let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
-    let frame =
-        SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
-    let mut sen = FakeSensors { frame, error: None };
-    let mut act = FakeActuators::default();
-    let r = s.tick(&mut sen, &mut act, &desired);
-    assert_eq!(r.state, ServoState::Running);
-    let g = *rnea::gravity(&model, &mut data, &q0);
-    // Holding still at the desired point and at q_rest: controller 7 (C + g in joint space)
-    // commands exactly the gravity torque.
-    for i in 0..7 {
-        assert!((act.last[i] - g[i]).abs() < 1e-6, "joint {i}: {} vs {}", act.last[i], g[i]);
-    }
 }

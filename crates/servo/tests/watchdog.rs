@@ -7,39 +7,13 @@ use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
 use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_servo::testing::Pd;
 use taskspace_servo::{
-    ControlLaw, Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState, Watchdog,
+    Fault, Flags, FrameFault, Output, ServoConfig, ServoLoop, ServoState, Watchdog,
 };
 
 const DT: f64 = 0.002;
 const RATE: f64 = 1000.0; // N m/s
-
-/// `tau = g(q) + K_p (q_d - q) - K_d qd`, declaring joint damping for the hold.
-struct Pd;
-
-impl ControlLaw<f64, 7> for Pd {
-    type Reference = SVector<f64, 7>;
-    type Status = ();
-    fn engage(&mut self, _m: &Model<f64, 7>, _d: &mut Data<f64, 7>, _q: &SVector<f64, 7>) {}
-    fn tick(
-        &mut self,
-        m: &Model<f64, 7>,
-        d: &mut Data<f64, 7>,
-        q: &SVector<f64, 7>,
-        qd: &SVector<f64, 7>,
-        q_d: &SVector<f64, 7>,
-        _dt: f64,
-    ) -> (SVector<f64, 7>, ()) {
-        let g = *rnea::gravity(m, d, q);
-        (g + (q_d - q) * 400.0 - qd * 20.0, ())
-    }
-    fn healthy(_: &()) -> bool {
-        true
-    }
-    fn joint_damping(&self) -> SVector<f64, 7> {
-        SVector::repeat(5.0)
-    }
-}
 
 struct Bus {
     frame: SensorFrame<f64, 7>,
@@ -66,7 +40,9 @@ impl Actuators<f64, 7> for Drives {
     }
 }
 
-fn rig() -> (ServoLoop<f64, 7, Pd>, Bus, SVector<f64, 7>) {
+/// The loop around `tau = g(q) + K_p (q_d - q) - K_d qd`, declaring joint damping for the
+/// hold.
+fn rig() -> (ServoLoop<f64, 7, Pd<f64>>, Bus, SVector<f64, 7>) {
     let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let config = ServoConfig {
         dt: DT,
@@ -75,7 +51,7 @@ fn rig() -> (ServoLoop<f64, 7, Pd>, Bus, SVector<f64, 7>) {
         limit_margin: 0.2,
         max_missed: 5,
     };
-    let mut servo = ServoLoop::new(model, Pd, config).unwrap();
+    let mut servo = ServoLoop::new(model, Pd::new(400.0, 20.0).with_damping(5.0), config).unwrap();
     let mut faults = *servo.faults();
     faults.watchdog = Some(Watchdog { time: 0.01, recovery_frames: 10 });
     faults.torque_rate = Some(SVector::repeat(RATE));

@@ -129,7 +129,7 @@ pub fn run<const M: usize>(
         let t = k as f64 * dt;
         let d = desired(t);
         let out: TickOutput<f64, 7, M> =
-            ctrl.tick(plant, &mut data, &TickInput { q, qd, desired: d }, dt);
+            ctrl.tick(plant, &mut data, &TickInput { q, qd, reference: d }, dt);
         assert!(out.tau.iter().all(|x| x.is_finite()));
         let (p, a) = ee_pose(plant, &q);
         let e_o = hamilton_quat::orientation_error(&a, &d.quat.same_hemisphere(&a)).norm();

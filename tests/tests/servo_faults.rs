@@ -1,6 +1,7 @@
 //! The fault model of the servo loop (the tables of `taskspace_servo::fault`) with the task-space
 //! controller 5 on the built-in arm: each detection raises its flag on the tick it happens,
-//! each safe behaviour writes the documented torque, and recovery follows the rules.
+//! each safe behaviour writes the documented torque, and recovery follows the rules; and the
+//! controllers through the loop's law interface (`taskspace_law::ControlLaw`).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
@@ -321,5 +322,40 @@ fn a_stuck_encoder_is_rejected_then_latched_and_a_dithering_one_is_not() {
                 assert_eq!(r.drive.last(), SVector::<f64, 7>::zeros());
             }
         }
+    }
+}
+
+#[test]
+fn task_controller_runs_in_the_loop() {
+    let model = Model::new(&SARCOS_MASTER_ARM).unwrap();
+    let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
+    let law = TaskController::<f64, 7, 3>::new(
+        ControllerKind::C7,
+        Config::high(&model, &q0, &LoopTiming::builtin_hydraulic()),
+    )
+    .unwrap();
+    let cfg = ServoConfig {
+        dt: 0.002,
+        velocity_cutoff_hz: Some(40.0),
+        tau_max: *model.tau_max(),
+        limit_margin: 0.1,
+        max_missed: 2,
+    };
+    let mut s = ServoLoop::new(model, law, cfg).unwrap();
+    let mut data = Data::new();
+    kinematics::forward_kinematics(&model, &mut data, &q0);
+    let desired = Desired::hold(data.oX_ee.trans, Quat::identity());
+    let frame =
+        SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
+    let mut bus = Bus { frame, error: None };
+    let mut drive = Drive::default();
+    let r = s.tick(&mut bus, &mut drive, &desired);
+    assert_eq!(r.state, ServoState::Running);
+    let g = *rnea::gravity(&model, &mut data, &q0);
+    // Holding still at the desired point and at q_rest: controller 7 (C + g in joint space)
+    // commands exactly the gravity torque.
+    let tau = drive.last();
+    for i in 0..7 {
+        assert!((tau[i] - g[i]).abs() < 1e-6, "joint {i}: {} vs {}", tau[i], g[i]);
     }
 }

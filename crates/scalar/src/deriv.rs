@@ -1,6 +1,6 @@
 //! Causal numerical differentiation with an optional first-order low-pass (SPEC sec. 6): the
-//! one velocity filter of the workspace, for the controllers' derivatives (1-3) and the servo
-//! loop's joint velocity estimate.
+//! one velocity filter of the workspace, for the derivatives of controllers 1-3
+//! (`taskspace-control`) and the servo loop's joint velocity estimate (`taskspace-servo`).
 //!
 //! In: a sample `x_k` (any fixed-size matrix, `R x C`; the servo's is `N x 1`) per tick, the
 //! time `h > 0` since the previous sample and the cut-off `f_c` (`None`: no low-pass). Out:
@@ -21,10 +21,11 @@
 //!
 //! Bad input: a period `h` that is not a positive finite number leaves the state unchanged
 //! and returns the last output. A cut-off that is not a positive finite number is refused by
-//! the configurations' checks (`Config::validate`, `ServoConfig::validate`); should one reach
+//! the configurations' checks (`taskspace_control::Config::validate`,
+//! `taskspace_servo::ServoConfig::validate`); should one reach
 //! [`Differentiator::update`] anyway, the sample is differentiated without low-pass, the
 //! fallback that stays a true derivative (a held output would not).
-use fpu_real::Real;
+use crate::Real;
 use nalgebra::SMatrix;
 
 /// The state of one differentiator: the previous sample and the filter output.
