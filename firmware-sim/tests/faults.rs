@@ -5,10 +5,9 @@
 //! before the servo replaces them; and `taskspace-sim` refuses bad command lines and missing
 //! or malformed files with one error line naming the file and the reason, and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use nalgebra::SVector;
-use rbd_dynamics::{Data, Model};
 use std::process::Command;
-use taskspace_servo::{ControlLaw, TickReport};
+use taskspace_servo::testing::NanLaw;
+use taskspace_servo::TickReport;
 use taskspace_sim::cli::{parse, Command as Cli};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
@@ -64,32 +63,6 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     let again = run(&strict, &o, &cfg, &arm, base).unwrap();
     assert_eq!(again.detect_time, None, "{}: detected at {t} s", strict.name);
     assert!(!again.passed(), "{}", strict.name);
-}
-
-/// A law whose torque is NaN on every tick.
-struct NanLaw;
-
-impl ControlLaw<f64, 7> for NanLaw {
-    type Reference = ();
-    type Status = ();
-
-    fn engage(&mut self, _: &Model<f64, 7>, _: &mut Data<f64, 7>, _: &SVector<f64, 7>) {}
-
-    fn tick(
-        &mut self,
-        _: &Model<f64, 7>,
-        _: &mut Data<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &(),
-        _: f64,
-    ) -> (SVector<f64, 7>, ()) {
-        (SVector::repeat(f64::NAN), ())
-    }
-
-    fn healthy(_: &()) -> bool {
-        true
-    }
 }
 
 /// Counts the ticks whose written command is finite.

@@ -2,40 +2,13 @@
 //! delay), a hook's external force reaches the plant, and a stop ends the run before the
 //! plant steps.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use nalgebra::SVector;
-use rbd_dynamics::{Data, Model};
-use taskspace_servo::{ControlLaw, TickReport};
+use taskspace_servo::testing::Zero;
+use taskspace_servo::TickReport;
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::emulator::plant::Plant;
 use taskspace_sim::rig::{Flow, Hook, Rig};
 use taskspace_sim::runner::run::{run, Push, Record, RunSpec};
-
-/// Commands zero torque.
-struct Zero;
-
-impl ControlLaw<f64, 7> for Zero {
-    type Reference = ();
-    type Status = ();
-
-    fn engage(&mut self, _: &Model<f64, 7>, _: &mut Data<f64, 7>, _: &SVector<f64, 7>) {}
-
-    fn tick(
-        &mut self,
-        _: &Model<f64, 7>,
-        _: &mut Data<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &(),
-        _: f64,
-    ) -> (SVector<f64, 7>, ()) {
-        (SVector::zeros(), ())
-    }
-
-    fn healthy(_: &()) -> bool {
-        true
-    }
-}
 
 /// Runs every tick; stops after tick `stop_after` if given.
 struct Ticks {

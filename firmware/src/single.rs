@@ -8,7 +8,9 @@
 use crate::replay::{Arm, N};
 use nalgebra::SVector;
 use rbd_dynamics::Data;
-use taskspace_control::{ControllerKind, Desired, Status, TaskController};
+use taskspace_control::{
+    ControllerKind, Desired, Status, TaskController, TaskDetail, TickInput, TickOutput,
+};
 use taskspace_servo::ControlLaw;
 
 /// Controller `C` alone (see the module docs).
@@ -22,23 +24,20 @@ impl<const C: u8, const M: usize> Only<C, M> {
 impl<const C: u8, const M: usize> ControlLaw<f32, N, Arm> for Only<C, M> {
     type Reference = Desired<f32>;
     type Status = Status;
+    type Detail = TaskDetail<f32, M>;
 
-    fn engage(&mut self, model: &Arm, data: &mut Data<f32, N>, q: &SVector<f32, N>) {
-        ControlLaw::engage(&mut self.0, model, data, q);
+    fn engage(&mut self, q: &SVector<f32, N>, qd: &SVector<f32, N>) {
+        self.0.engage(q, qd);
     }
 
     fn tick(
         &mut self,
         model: &Arm,
         data: &mut Data<f32, N>,
-        q: &SVector<f32, N>,
-        qd: &SVector<f32, N>,
-        reference: &Desired<f32>,
+        input: &TickInput<f32, N>,
         dt: f32,
-    ) -> (SVector<f32, N>, Status) {
-        let input = taskspace_control::TickInput { q: *q, qd: *qd, desired: *reference };
-        let out = self.0.tick_fixed::<C>(model, data, &input, dt);
-        (out.tau, out.status)
+    ) -> TickOutput<f32, N, M> {
+        self.0.tick_fixed::<C>(model, data, input, dt)
     }
 
     fn healthy(status: &Status) -> bool {

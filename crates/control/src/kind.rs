@@ -1,4 +1,5 @@
-//! The eight controllers of SPEC sec. 3 by number, and what distinguishes them.
+//! The eight controllers of SPEC sec. 3 by number, their names (the one place that names
+//! them: reports, tables and bindings take the names from here), and what distinguishes them.
 /// The eight controllers of SPEC sec. 3, numbered as there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ControllerKind {
@@ -44,7 +45,8 @@ impl ControllerKind {
         Self::ALL.iter().copied().find(|k| k.number() == n)
     }
 
-    /// A short descriptive name.
+    /// A short descriptive name, for a table cell (the firmware report, the Python
+    /// package); [`Self::description`] is the longer form for a legend.
     pub fn name(self) -> &'static str {
         match self {
             Self::C1 => "velocity, integrated",
@@ -55,6 +57,21 @@ impl ControllerKind {
             Self::C6 => "operational space",
             Self::C7 => "decoupling, torque",
             Self::C8 => "decoupling, acceleration",
+        }
+    }
+
+    /// What the controller is, for a legend (the simulation's tables): [`Self::name`] with
+    /// what tells it from its sibling.
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::C1 => "velocity-based with joint velocity integration",
+            Self::C2 => "velocity-based",
+            Self::C3 => "Hsu-Hauser-Sastry",
+            Self::C4 => "simplified (M in the null space)",
+            Self::C5 => "simplified (null-space torque)",
+            Self::C6 => "operational space (Khatib)",
+            Self::C7 => "dynamical decoupling (null-space torque)",
+            Self::C8 => "dynamical decoupling (null-space acceleration)",
         }
     }
 

@@ -19,6 +19,7 @@ use crate::runner::run::{Record, RunResult, RunSpec};
 use crate::runner::tasks::task;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use taskspace_control::ControllerKind;
 
 /// The exact header of `runs.csv`.
 pub const RUNS_HEADER: &str = "controller,task,seed,rms_position_m,rms_orientation";
@@ -211,7 +212,9 @@ pub fn tables_md<const N: usize>(
         let _ = writeln!(s, "\n## RMS orientation error |e_o| (x 10^-3)\n");
         table(&mut s, results, &opts.controllers, &orient, cfg, |c| c.orientation);
     }
-    let _ = writeln!(s, "\nControllers: 1 velocity-based with joint velocity integration, 2 velocity-based, 3 Hsu-Hauser-Sastry, 4 simplified (M in the null space), 5 simplified (null-space torque), 6 operational space (Khatib), 7 dynamical decoupling (null-space torque), 8 dynamical decoupling (null-space acceleration).");
+    let legend: Vec<String> =
+        ControllerKind::ALL.iter().map(|k| format!("{} {}", k.number(), k.description())).collect();
+    let _ = writeln!(s, "\nControllers: {}.", legend.join(", "));
     let notes: Vec<&RunResult<N>> = results.iter().filter(|r| r.diverged.is_some()).collect();
     if !notes.is_empty() {
         let _ = writeln!(s, "\n## Notes: diverged runs\n");

@@ -8,7 +8,7 @@
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::{Data, Model};
-use taskspace_servo::ControlLaw;
+use taskspace_servo::{ControlLaw, TickInput, TickOutput};
 
 /// `law` and whether any of its ticks returned a non-finite torque.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,23 +29,22 @@ impl<L> Probe<L> {
 impl<T: Real, const N: usize, L: ControlLaw<T, N>> ControlLaw<T, N> for Probe<L> {
     type Reference = L::Reference;
     type Status = L::Status;
+    type Detail = L::Detail;
 
-    fn engage(&mut self, model: &Model<T, N>, data: &mut Data<T, N>, q: &SVector<T, N>) {
-        self.law.engage(model, data, q);
+    fn engage(&mut self, q: &SVector<T, N>, qd: &SVector<T, N>) {
+        self.law.engage(q, qd);
     }
 
     fn tick(
         &mut self,
         model: &Model<T, N>,
         data: &mut Data<T, N>,
-        q: &SVector<T, N>,
-        qd: &SVector<T, N>,
-        reference: &L::Reference,
+        input: &TickInput<T, N, L::Reference>,
         dt: T,
-    ) -> (SVector<T, N>, L::Status) {
-        let (tau, status) = self.law.tick(model, data, q, qd, reference, dt);
-        self.non_finite |= tau.iter().any(|x| !x.finite());
-        (tau, status)
+    ) -> TickOutput<T, N, L::Status, L::Detail> {
+        let out = self.law.tick(model, data, input, dt);
+        self.non_finite |= out.tau.iter().any(|x| !x.finite());
+        out
     }
 
     fn healthy(status: &L::Status) -> bool {

@@ -5,19 +5,15 @@ use super::image::Image;
 use super::qemu::Case;
 use crate::cargo::root;
 use std::path::Path;
+use taskspace_control::ControllerKind;
 
+/// The name of controller `n` (`taskspace_control::ControllerKind::name`); case 0 of an
+/// image is its `compute_all` alone.
 fn controller_name(n: u64) -> &'static str {
-    match n {
-        1 => "velocity, integrated",
-        2 => "velocity",
-        3 => "Hsu-Hauser-Sastry",
-        4 => "simplified, M null space",
-        5 => "simplified",
-        6 => "operational space",
-        7 => "decoupling, torque",
-        8 => "decoupling, acceleration",
-        _ => "compute_all only",
-    }
+    u8::try_from(n)
+        .ok()
+        .and_then(ControllerKind::from_number)
+        .map_or("compute_all only", ControllerKind::name)
 }
 
 /// The controller cases of the eight-controller images, in table order (m = 3, then m = 6).

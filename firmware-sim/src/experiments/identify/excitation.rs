@@ -35,7 +35,7 @@ use crate::rig::{Flow, Hook, Rig};
 use inertial_ident::Fourier;
 use nalgebra::SVector;
 use rbd_dynamics::{crba, rnea, Data, Model};
-use taskspace_servo::{ControlLaw, ServoState, TickReport};
+use taskspace_servo::{ControlLaw, ServoState, TickInput, TickOutput, TickReport};
 
 /// Harmonics per joint.
 pub const HARMONICS: usize = 5;
@@ -129,23 +129,23 @@ pub struct JointPd {
 impl<const N: usize> ControlLaw<f64, N> for JointPd {
     type Reference = JointReference<N>;
     type Status = ();
+    type Detail = ();
 
-    fn engage(&mut self, _model: &Model<f64, N>, _data: &mut Data<f64, N>, _q: &SVector<f64, N>) {}
+    fn engage(&mut self, _q: &SVector<f64, N>, _qd: &SVector<f64, N>) {}
 
     fn tick(
         &mut self,
         model: &Model<f64, N>,
         data: &mut Data<f64, N>,
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        r: &JointReference<N>,
+        input: &TickInput<f64, N, JointReference<N>>,
         _dt: f64,
-    ) -> (SVector<f64, N>, ()) {
+    ) -> TickOutput<f64, N, ()> {
+        let (q, qd, r) = (&input.q, &input.qd, &input.reference);
         let M = *crba::crba(model, data, &r.q);
         let ff =
             *rnea::rnea(model, data, &r.q, &r.qd, &r.qdd) + model.viscous().component_mul(&r.qd);
         let a = (r.q - q) * (self.wn * self.wn) + (r.qd - qd) * (2.0 * self.zeta * self.wn);
-        (ff + M * a, ())
+        TickOutput { tau: ff + M * a, status: (), detail: () }
     }
 
     fn healthy(_status: &()) -> bool {
