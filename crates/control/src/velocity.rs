@@ -74,6 +74,8 @@ pub(crate) fn c2<T: Real, const N: usize, const M: usize, D>(
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
-    s.q_r = *q;
+    // Element by element: `s` and `q` both come through `x`, which the optimiser cannot
+    // tell apart, so a vector assignment links a `memmove` (1.5 KB of firmware flash).
+    s.q_r.copy_from(q);
     joint::torque(x.data, &qdd_r) + cfg.joint.kqd.component_mul(&(s.qd_r - qd))
 }

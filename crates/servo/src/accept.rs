@@ -68,6 +68,7 @@ impl<T: Real, const N: usize> FrameGate<T, N> {
 
     /// Checks and counts the read of a tick that started at `start`; raises `DROPPED` and
     /// a rejected frame's flag in `flags`.
+    #[inline(always)]
     pub fn accept(
         &mut self,
         read: Result<SensorFrame<T, N>, SensorError>,

@@ -291,6 +291,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     }
 
     /// Counts the tick into the time spent in `Faulted` (the hold time) and in `Watchdog`.
+    #[inline(always)]
     fn count_state_ticks(&mut self) {
         if let ServoState::Faulted(_) = self.state {
             self.fault_ticks = self.fault_ticks.saturating_add(1);
@@ -302,6 +303,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
 
     /// The torque of the state machine's `action` on the tick's frame: the law's (engaging
     /// it first), the hold's, the last command repeated, or zero.
+    #[inline(always)]
     fn dispatch(
         &mut self,
         action: Action,
@@ -312,16 +314,17 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         match (action, frame.accepted) {
             (Action::Engage | Action::Control, Ok((q, h))) => {
                 if action == Action::Engage {
-                    // Engaged at rest: the estimate restarts at `q` with zero velocity.
+                    // Engaged at rest: the estimate restarts at `q` with zero velocity (a
+                    // constant, so a law's checks of it fold away).
                     self.estimator.reset_at_rest(&q);
-                    self.law.engage(&q, self.estimator.value());
+                    self.law.engage(&q, &SVector::zeros());
                     if let (false, Some(m)) = (self.commanded, frame.measured) {
                         self.last_tau = finite_or_zero(m);
                     }
                 }
                 self.last_good_q = Some(q);
                 let qd = self.estimator.update(&q, h, self.config.velocity_cutoff_hz);
-                self.control(&q, &qd, reference, report)
+                self.control(&TickInput { q, qd, reference: *reference }, report)
             }
             (Action::Hold, good) => {
                 let state = match good {
@@ -343,6 +346,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     }
 
     /// Writes `tau` (non-finite entries zeroed), limited in rate; the write's result.
+    #[inline(always)]
     fn write<A: Actuators<T, N>>(
         &mut self,
         tau: &SVector<T, N>,
@@ -400,13 +404,11 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
     /// Runs the law on an accepted frame; the torque to write.
     fn control(
         &mut self,
-        q: &SVector<T, N>,
-        qd: &SVector<T, N>,
-        reference: &L::Reference,
+        input: &TickInput<T, N, L::Reference>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        let input = TickInput { q: *q, qd: *qd, reference: *reference };
-        let out = self.law.tick(&self.model, &mut self.data, &input, self.config.dt);
+        let out = self.law.tick(&self.model, &mut self.data, input, self.config.dt);
+        let (q, qd) = (&input.q, &input.qd);
         let (raw, status) = (out.tau, out.status);
         report.law = Some(status);
         if L::damped(&status) {

@@ -31,6 +31,7 @@ pub(crate) struct Timing {
 impl Timing {
     /// A tick starts at `at`: late if more than `dt + tolerance` after the previous start
     /// (or not comparable with it).
+    #[inline(always)]
     pub fn start<T: Real>(&mut self, at: Option<u64>, dt: T, tolerance: T) -> Start<T> {
         let mut late = None;
         if let (Some(s), Some(p)) = (at, self.last_start) {
@@ -45,6 +46,7 @@ impl Timing {
 
     /// Whether a tick that started at `start` and wrote by `end` computed longer than
     /// `budget` (s).
+    #[inline(always)]
     pub fn over_budget<T: Real>(start: &Start<T>, end: Option<u64>, budget: T) -> bool {
         match (start.at, end) {
             (Some(s), Some(e)) => !(seconds::<T>(e.saturating_sub(s)) <= budget),
@@ -54,6 +56,7 @@ impl Timing {
 
     /// Counts a tick into the run of overrunning ticks (an on-time tick ends the run);
     /// whether the run is longer than `max`.
+    #[inline(always)]
     pub fn count(&mut self, overrun: bool, max: u32) -> bool {
         if overrun {
             self.overruns = self.overruns.saturating_add(1);
