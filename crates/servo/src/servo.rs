@@ -10,6 +10,9 @@
 //! nothing. The bookkeeping of a tick has its own types, in their own modules: its timing
 //! (`timing`: late starts, the compute budget, the run of overruns) and the acceptance of
 //! its frame (`accept`: the checks, dropped frames, the time since the last accepted one).
+//! The stages are `#[inline(always)]`, so that the tick stays one function in firmware: out
+//! of line, the stages' results pass through memory (measured: some 15 instructions and
+//! 60 bytes of stack more per tick).
 use crate::accept::{Accepted, Frame, FrameGate};
 use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
 use crate::fault::{next, Action, Event, Fault, ServoState};

@@ -187,8 +187,21 @@ fn saturation_controller_and_actuator_faults() {
     for i in 0..7 {
         assert_eq!(act.last[i].abs(), s.model().tau_max()[i]);
     }
-    s.law_mut().fail = true;
+    // The limits are the model's: a replacement model brings its own.
+    let mut spec = SARCOS_MASTER_ARM;
+    for j in spec.joints.iter_mut() {
+        j.tau_max *= 0.5;
+    }
+    let half = Model::new(&spec).unwrap();
+    s.set_model(half);
     sen.frame.sequence = 2;
+    let r = s.tick(&mut sen, &mut act, &far);
+    assert!(r.saturated.iter().all(|&x| x));
+    for i in 0..7 {
+        assert_eq!(act.last[i].abs(), half.tau_max()[i]);
+    }
+    s.law_mut().fail = true;
+    sen.frame.sequence = 3;
     assert_eq!(s.tick(&mut sen, &mut act, &q0).state, ServoState::Faulted(Fault::Controller));
     assert_eq!(act.last, [0.0; 7]);
     let (mut s, mut sen, mut act, q0) = setup();

@@ -244,6 +244,14 @@ mod tests {
     }
 
     #[test]
+    fn the_names_are_the_controllers_own() {
+        for k in ControllerKind::ALL {
+            assert_eq!(controller_name(u64::from(k.number())), k.name());
+        }
+        assert_eq!(controller_name(0), "compute_all only");
+    }
+
+    #[test]
     fn bit_identity_is_the_bits() {
         let mut images = [Image { run: parse(OUT, ERR).unwrap(), ..Image::default() }];
         let text = host_comparison(&images);
