@@ -1,7 +1,7 @@
 //! Frame acceptance: whether a tick's sensor frame may be used, and the time since the last
 //! one that was (the frame rows of [`crate::fault`]).
 //!
-//! In: the sensor read (a [`SensorFrame`] of N joints, or the [`SensorError`]), the tick's
+//! In: the sensor read (a [`SensorReading`] of N joints, or the [`SensorError`]), the tick's
 //! [`Start`], the model's joint limits with the loop's margin (rad or m), the frame-age limit
 //! and stuck-encoder count ([`FaultConfig`]), the period `dt` (s). Out: the accepted
 //! posture `q` (N) with `h`, the time (s) since the previous accepted frame (the velocity
@@ -15,7 +15,7 @@ use crate::timing::{seconds, Start};
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::Model;
-use taskspace_hal::{SensorError, SensorFrame};
+use taskspace_hal::{SensorError, SensorReading};
 
 /// The accepted posture with the time since the previous accepted frame (s), or why the
 /// frame was rejected.
@@ -71,7 +71,7 @@ impl<T: Real, const N: usize> FrameGate<T, N> {
     #[inline(always)]
     pub fn accept(
         &mut self,
-        read: Result<SensorFrame<T, N>, SensorError>,
+        read: Result<SensorReading<T, N>, SensorError>,
         start: &Start<T>,
         model: &Model<T, N>,
         margin: T,
@@ -117,7 +117,7 @@ impl<T: Real, const N: usize> FrameGate<T, N> {
     /// Checks a frame; `Ok(q)` when it may be used. `now`: the tick start, with a clock.
     fn check(
         &mut self,
-        frame: &SensorFrame<T, N>,
+        frame: &SensorReading<T, N>,
         now: Option<u64>,
         model: &Model<T, N>,
         margin: T,

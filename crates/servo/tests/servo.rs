@@ -6,17 +6,17 @@
 use nalgebra::SVector;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::{rnea, Data, Model};
-use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorFrame, Sensors};
+use taskspace_hal::{ActuatorError, Actuators, SensorError, SensorReading, Sensors};
 use taskspace_servo::testing::Pd;
 use taskspace_servo::{Fault, FrameFault, ServoConfig, ServoConfigError, ServoLoop, ServoState};
 
 struct FakeSensors {
-    frame: SensorFrame<f64, 7>,
+    frame: SensorReading<f64, 7>,
     error: Option<SensorError>,
 }
 
 impl Sensors<f64, 7> for FakeSensors {
-    fn read(&mut self) -> Result<SensorFrame<f64, 7>, SensorError> {
+    fn read(&mut self) -> Result<SensorReading<f64, 7>, SensorError> {
         match self.error {
             Some(e) => Err(e),
             None => Ok(self.frame),
@@ -54,7 +54,7 @@ fn setup() -> (ServoLoop<f64, 7, Pd<f64>>, FakeSensors, FakeActuators, SVector<f
     };
     let q0 = SVector::<f64, 7>::from([0.5, 0.2, 0.0, 1.5, 0.0, 0.0, 0.0]);
     let frame =
-        SensorFrame { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorFrame::default() };
+        SensorReading { q: q0.into(), valid: [true; 7], sequence: 1, ..SensorReading::default() };
     let servo = ServoLoop::new(model, Pd::new(100.0, 5.0), cfg).unwrap();
     (servo, FakeSensors { frame, error: None }, FakeActuators::default(), q0)
 }
