@@ -8,9 +8,10 @@
 //! or malformed files with one error line naming the file and the reason, and a non-zero exit.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use nalgebra::{SMatrix, SVector};
-use rbd_dynamics::{Data, Dynamics, Model};
+use rbd_dynamics::{Data, Dynamics};
 use std::process::Command;
-use taskspace_servo::{ControlLaw, TickReport};
+use taskspace_servo::testing::NanLaw;
+use taskspace_servo::TickReport;
 use taskspace_sim::cli::{parse, Command as Cli};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
@@ -151,32 +152,6 @@ fn the_stimuli_reach_the_controllers_for_the_documented_reasons() {
     let Jbar = X * (J * X).try_inverse().unwrap();
     let kept = 1.0 - (Jbar * J)[(6, 6)];
     assert!(kept > 0.0 && kept < 0.03, "{kept}");
-}
-
-/// A law whose torque is NaN on every tick.
-struct NanLaw;
-
-impl ControlLaw<f64, 7> for NanLaw {
-    type Reference = ();
-    type Status = ();
-
-    fn engage(&mut self, _: &Model<f64, 7>, _: &mut Data<f64, 7>, _: &SVector<f64, 7>) {}
-
-    fn tick(
-        &mut self,
-        _: &Model<f64, 7>,
-        _: &mut Data<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &SVector<f64, 7>,
-        _: &(),
-        _: f64,
-    ) -> (SVector<f64, 7>, ()) {
-        (SVector::repeat(f64::NAN), ())
-    }
-
-    fn healthy(_: &()) -> bool {
-        true
-    }
 }
 
 /// Counts the ticks whose written command is finite.

@@ -1,7 +1,9 @@
 //! [`Node`]: one bus cycle in, one servo tick, one command frame out (see the crate docs).
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
-use taskspace_control::{check, Config, ControllerKind, Desired, LoopTiming, Quat, TaskController};
+use taskspace_control::{
+    derive, margins, Config, ControllerKind, Desired, LoopTiming, Margins, Quat, TaskController,
+};
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
 use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{
@@ -54,6 +56,11 @@ type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f3
 /// The joint controller's end of the link, at task dimension `M`.
 pub struct Node<const N: usize, const M: usize> {
     config: NodeConfig<N>,
+    /// The high gains and their loops' margins, derived and measured once, at construction,
+    /// so that no servo tick runs the derivation (`None`: the timing is not usable).
+    high: Option<(Config<f32, N>, Margins<f32>)>,
+    /// The low gains, as `high`.
+    low: Option<(Config<f32, N>, Margins<f32>)>,
     servo: Option<(u8, Servo<N, M>)>,
     desired: Option<Desired<f32>>,
     rx: Deframer<MAX_WIRE>,
@@ -69,10 +76,10 @@ pub struct Node<const N: usize, const M: usize> {
 }
 
 /// The servo loop's sensor bus for one tick: the cycle's decoded frame or why there is none.
-struct Slot<const N: usize>(Result<hal::SensorFrame<f32, N>, SensorError>);
+struct Slot<const N: usize>(Result<hal::SensorReading<f32, N>, SensorError>);
 
 impl<const N: usize> Sensors<f32, N> for Slot<N> {
-    fn read(&mut self) -> Result<hal::SensorFrame<f32, N>, SensorError> {
+    fn read(&mut self) -> Result<hal::SensorReading<f32, N>, SensorError> {
         self.0
     }
 }
@@ -105,10 +112,22 @@ fn desired(s: &SetpointFrame) -> Option<Desired<f32>> {
 }
 
 impl<const N: usize, const M: usize> Node<N, M> {
-    /// A node with no controller yet (the first valid setpoint selects it).
+    /// A node with no controller yet (the first valid setpoint selects it). Derives both
+    /// gain settings for the model at `q_rest` and measures their loops
+    /// ([`taskspace_control::margins`]): the one setup of the node, here and not at the first
+    /// setpoint, which arrives inside a servo cycle; the setpoint's controller is then
+    /// judged on these ([`Margins::verdict`]).
     pub fn new(config: NodeConfig<N>) -> Self {
+        let q_rest = SVector::from(config.q_rest);
+        let timing = config.timing();
+        let derived = derive(&config.model, &q_rest, &timing);
+        let measured = |gains: Config<f32, N>| {
+            margins(&gains, &config.model, &q_rest, &timing).ok().map(|m| (gains, m))
+        };
         Self {
             config,
+            high: measured(Config::high_from(&derived, &q_rest)),
+            low: measured(Config::low_from(&derived, &q_rest)),
             servo: None,
             desired: None,
             rx: Deframer::new(),
@@ -214,17 +233,12 @@ impl<const N: usize, const M: usize> Node<N, M> {
             return;
         }
         let c = &self.config;
-        let q_rest = SVector::from(c.q_rest);
-        let timing = c.timing();
-        let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 {
-            Config::low(&c.model, &q_rest, &timing)
-        } else {
-            Config::high(&c.model, &q_rest, &timing)
-        };
-        // A configuration outside the stability margin is refused like an invalid one.
-        let servo = check(&gains, &c.model, &q_rest, &timing)
-            .ok()
-            .and_then(|_| TaskController::<f32, N, M>::new(kind, gains).ok())
+        let gains = if s.mode & SetpointFrame::LOW_GAINS != 0 { &self.low } else { &self.high };
+        // A controller outside the stability margin is refused like an invalid one.
+        let servo = gains
+            .as_ref()
+            .filter(|(_, margins)| margins.verdict(kind).is_ok())
+            .and_then(|(gains, _)| TaskController::<f32, N, M>::new(kind, *gains).ok())
             .and_then(|law| ServoLoop::new(c.model, law, c.servo).ok());
         self.servo = match servo {
             Some(mut servo) => {
@@ -242,9 +256,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
     }
 
     /// The servo loop's reading of a valid sensor frame.
-    fn reading(&self, f: &SensorFrame<N>) -> hal::SensorFrame<f32, N> {
+    fn reading(&self, f: &SensorFrame<N>) -> hal::SensorReading<f32, N> {
         let k = self.config.rad_per_count;
-        hal::SensorFrame {
+        hal::SensorReading {
             q: core::array::from_fn(|i| f.counts[i] as f32 * k),
             tau_measured: f.tau,
             has_torque: f.status & SensorFrame::<N>::TORQUE_VALID != 0,
