@@ -10,7 +10,7 @@
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{Data, Dynamics};
 use std::process::Command;
-use taskspace_servo::testing::NanLaw;
+use taskspace_servo::testing::Constant;
 use taskspace_servo::TickReport;
 use taskspace_sim::cli::{parse, Command as Cli};
 use taskspace_sim::emulator::arm::Arm;
@@ -157,15 +157,15 @@ fn the_stimuli_reach_the_controllers_for_the_documented_reasons() {
 /// Counts the ticks whose written command is finite.
 struct Finite(usize);
 
-impl Hook<7, Probe<NanLaw>> for Finite {
-    fn reference(&mut self, _: u64, _: &mut Rig<7, Probe<NanLaw>>) -> Result<(), String> {
+impl Hook<7, Probe<Constant<f64>>> for Finite {
+    fn reference(&mut self, _: u64, _: &mut Rig<7, Probe<Constant<f64>>>) -> Result<(), String> {
         Ok(())
     }
 
     fn observe(
         &mut self,
         _: u64,
-        rig: &Rig<7, Probe<NanLaw>>,
+        rig: &Rig<7, Probe<Constant<f64>>>,
         _: &TickReport<(), 7>,
     ) -> Result<Flow, String> {
         self.0 += usize::from(rig.actuators.command.iter().all(|x| x.is_finite()));
@@ -177,7 +177,7 @@ impl Hook<7, Probe<NanLaw>> for Finite {
 fn the_probe_sees_the_non_finite_torque_that_the_servo_never_writes() {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).unwrap();
-    let law = Probe::new(NanLaw);
+    let law = Probe::new(Constant(f64::NAN));
     let mut rig = Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, law, 1).unwrap();
     let mut hook = Finite(0);
     rig.run(20, &mut hook).unwrap();

@@ -2,7 +2,7 @@
 //! delay), a hook's external force reaches the plant, and a stop ends the run before the
 //! plant steps.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-use taskspace_servo::testing::Zero;
+use taskspace_servo::testing::Constant;
 use taskspace_servo::TickReport;
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
@@ -16,12 +16,17 @@ struct Ticks {
     observed: u64,
 }
 
-impl Hook<7, Zero> for Ticks {
-    fn reference(&mut self, _: u64, _: &mut Rig<7, Zero>) -> Result<(), String> {
+impl Hook<7, Constant<f64>> for Ticks {
+    fn reference(&mut self, _: u64, _: &mut Rig<7, Constant<f64>>) -> Result<(), String> {
         Ok(())
     }
 
-    fn observe(&mut self, k: u64, _: &Rig<7, Zero>, _: &TickReport<(), 7>) -> Result<Flow, String> {
+    fn observe(
+        &mut self,
+        k: u64,
+        _: &Rig<7, Constant<f64>>,
+        _: &TickReport<(), 7>,
+    ) -> Result<Flow, String> {
         self.observed += 1;
         Ok(if self.stop_after == Some(k) { Flow::Stop } else { Flow::Continue })
     }
@@ -31,7 +36,7 @@ impl Hook<7, Zero> for Ticks {
 fn the_plant_runs_one_tick_behind_the_command_and_a_stop_skips_the_step() {
     let cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).unwrap();
-    let rig = || Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, Zero, 1).unwrap();
+    let rig = || Rig::new(&cfg, &arm, arm.truth, arm.q0, arm.truth, Constant(0.0), 1).unwrap();
     // The same plant stepped by hand under the initial holding torque, then under zero.
     let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);

@@ -1,5 +1,5 @@
 //! Stub control laws for tests of the loop and of what runs it (feature `testing`): a
-//! joint-space PD law, a law that commands zero, a law whose torque is NaN.
+//! joint-space PD law, a law that commands one constant torque (zero, or NaN).
 //!
 //! Each is a [`ControlLaw`] for every scalar `T`, joint count `N` and dynamics `D`, with
 //! the status and reference its tests need; none of them is a controller to run an arm
@@ -70,11 +70,13 @@ impl<T: Real, const N: usize, D: Dynamics<T, N>> ControlLaw<T, N, D> for Pd<T> {
     }
 }
 
-/// Commands zero torque, always healthy; no reference.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Zero;
+/// Commands the same torque on every joint while reporting a healthy status; no reference.
+/// `Constant(0.0)` holds nothing (the arm falls); `Constant(f64::NAN)` is a law with a
+/// numerical bug, whose torques the loop must never write.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Constant<T>(pub T);
 
-impl<T: Real, const N: usize, D: Dynamics<T, N>> ControlLaw<T, N, D> for Zero {
+impl<T: Real, const N: usize, D: Dynamics<T, N>> ControlLaw<T, N, D> for Constant<T> {
     type Reference = ();
     type Status = ();
     type Detail = ();
@@ -88,34 +90,7 @@ impl<T: Real, const N: usize, D: Dynamics<T, N>> ControlLaw<T, N, D> for Zero {
         _input: &TickInput<T, N, ()>,
         _dt: T,
     ) -> TickOutput<T, N, ()> {
-        TickOutput { tau: SVector::zeros(), status: (), detail: () }
-    }
-
-    fn healthy(_status: &()) -> bool {
-        true
-    }
-}
-
-/// Commands NaN on every joint while reporting a healthy status (a law with a numerical
-/// bug): what the loop must never write. No reference.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct NanLaw;
-
-impl<T: Real, const N: usize, D: Dynamics<T, N>> ControlLaw<T, N, D> for NanLaw {
-    type Reference = ();
-    type Status = ();
-    type Detail = ();
-
-    fn engage(&mut self, _q: &SVector<T, N>, _qd: &SVector<T, N>) {}
-
-    fn tick(
-        &mut self,
-        _model: &D,
-        _data: &mut Data<T, N>,
-        _input: &TickInput<T, N, ()>,
-        _dt: T,
-    ) -> TickOutput<T, N, ()> {
-        TickOutput { tau: SVector::repeat(T::c(f64::NAN)), status: (), detail: () }
+        TickOutput { tau: SVector::repeat(self.0), status: (), detail: () }
     }
 
     fn healthy(_status: &()) -> bool {
