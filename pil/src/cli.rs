@@ -20,10 +20,12 @@ use taskspace_servo::ServoState;
 use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::runner::tasks::task;
 
-/// Flash budget of a link image (bytes): 72 KiB. The replay images' 64 KiB carry a 6 KB
+/// Flash budget of a link image (bytes): 96 KiB. The replay images' 64 KiB carry a 6 KB
 /// test vector; a link image carries instead the wire codec (CRC table, COBS, frames),
-/// the UART driver, both gain sets and the construction of the servo loop at run time.
-pub const LINK_MAX_FLASH: u64 = 73_728;
+/// the UART driver and the construction of the servo loop at run time, including the
+/// derivation of both gain sets from the model and their stability margins (mode analysis,
+/// null-space inertias with the sag solve, the margin loops), about 10 KB of it.
+pub const LINK_MAX_FLASH: u64 = 98_304;
 
 /// Parsed arguments.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,5 +1,6 @@
 //! What a set of runs reports: the console lines, `pil.md` (one row per run, the link's
 //! figures, the checks) and the per-tick CSV.
+use crate::cli::LINK_MAX_FLASH;
 use crate::run::{PilResult, PilSpec, Row};
 use std::fmt::Write as _;
 
@@ -108,7 +109,7 @@ pub fn markdown(cases: &[Case], command: &str, rate_hz: f64, (m, flash): (usize,
     );
     let _ = writeln!(
         s,
-        "Image `taskspace-firmware-link-m{m}`: {flash} bytes of flash (budget 73728).\n"
+        "Image `taskspace-firmware-link-m{m}`: {flash} bytes of flash (budget {LINK_MAX_FLASH}).\n"
     );
     s.push_str("| controller | task | seed | drop | corrupt | RMS pil (mm) | RMS host f32 (mm) | relative difference | instructions per tick, max | median | tick stack (bytes) |\n");
     s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
