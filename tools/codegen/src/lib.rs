@@ -8,8 +8,8 @@
 //! | `dynamics` | robot-specialised kinematics and dynamics (a type implementing `rbd_dynamics::Dynamics`) | `cargo xtask codegen-model ... --dynamics` |
 //! | [`frames`] | the firmware's test vector: recorded sensor frames and the host's torques | `cargo run -p taskspace-codegen --bin gen-firmware-frames` |
 //!
-//! What they write and where it is committed: `crates/dynamics/src/robots/{panda,iiwa}.rs`
-//! ([`model`]), `crates/dynamics/src/generated/*.rs` (`dynamics`), `firmware/src/frames.rs`
+//! What they write and where it is committed: `crates/rbd-dynamics/src/robots/{panda,iiwa}.rs`
+//! ([`model`]), `crates/rbd-dynamics/src/generated/*.rs` (`dynamics`), `firmware/src/frames.rs`
 //! ([`frames`]); for `cargo xtask firmware --robot` also `firmware/target/robot/{arm,frames}.rs`,
 //! never committed. This crate's tests regenerate every committed file and fail when one
 //! differs from its generator's output by a byte.

@@ -16,10 +16,10 @@ fn args(s: &str) -> Vec<String> {
 }
 
 const PANDA_ARGS: &str = "--urdf tests/fixtures/panda.urdf --ee panda_hand_tcp --name PANDA \
-    --crate crate --out crates/dynamics/src/robots/panda.rs";
+    --crate crate --out crates/rbd-dynamics/src/robots/panda.rs";
 const IIWA_ARGS: &str =
     "--urdf tests/fixtures/iiwa_pybullet.urdf --ee lbr_iiwa_link_7 --name IIWA \
-    --crate crate --out crates/dynamics/src/robots/iiwa.rs";
+    --crate crate --out crates/rbd-dynamics/src/robots/iiwa.rs";
 
 fn assert_fresh(flags: &str) {
     let request = Request::from_args(&args(flags)).unwrap();
@@ -87,11 +87,11 @@ fn default_name_and_external_crate_path() {
 
 const GENERATED: [&str; 3] = [
     "--builtin sarcos --dynamics --name SARCOS_MASTER_ARM --crate crate \
-     --out crates/dynamics/src/generated/sarcos.rs",
+     --out crates/rbd-dynamics/src/generated/sarcos.rs",
     "--builtin panda --dynamics --name PANDA --crate crate \
-     --out crates/dynamics/src/generated/panda.rs",
+     --out crates/rbd-dynamics/src/generated/panda.rs",
     "--builtin iiwa --dynamics --name IIWA --crate crate \
-     --out crates/dynamics/src/generated/iiwa.rs",
+     --out crates/rbd-dynamics/src/generated/iiwa.rs",
 ];
 
 #[test]

@@ -184,7 +184,7 @@ pub fn markdown(o: &FaultOptions, results: &[Outcome]) -> String {
          lost, stuck or out of range) writes zero torque, a persistent overrun or a model fault \
          holds (damping, with gravity compensation unless the model failed) for 1 s and then \
          turns the torque off. The fault model is \
-         documented in `crates/servo/src/fault.rs`; the scenarios, and why a controller is \
+         documented in `crates/taskspace-servo/src/fault.rs`; the scenarios, and why a controller is \
          held to less in one, in `firmware-sim/src/experiments/faults/scenario.rs`.",
         RECOVERY_SLACK * 1e3
     );
