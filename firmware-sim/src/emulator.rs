@@ -4,7 +4,8 @@
 //! |---|---|
 //! | [`config`] | every parameter of the emulator and the benchmark timing |
 //! | [`noise`] | seeded xoshiro256** + Box-Muller, the one random source |
-//! | [`actuator`] | hydraulic torque loop (reduced model) |
+//! | [`actuator`] | hydraulic torque loop (reduced model, the default) |
+//! | [`hydraulic`] | physical hydraulic actuator: valve, orifices, chambers, geometry, load cell |
 //! | [`plant`] | rigid body (ABA) + friction + actuators + end stops, fixed-step integration |
 //! | [`sensors`] | encoder quantisation and noise, load cells; the HAL implementations |
 //! | [`arm`] | an arm as a value: description, true model, start posture, stops |
@@ -15,6 +16,7 @@
 pub mod actuator;
 pub mod arm;
 pub mod config;
+pub mod hydraulic;
 pub mod noise;
 pub mod perturb;
 pub mod plant;

@@ -62,7 +62,8 @@ impl<T: Real> Gains<T> {
             }
         }
         let two_pi = T::two_pi();
-        let crossover = (two_pi * model.valve_bandwidth_hz * T::c(0.25)).min(two_pi * rate_hz / T::c(20.0));
+        let crossover =
+            (two_pi * model.valve_bandwidth_hz * T::c(0.25)).min(two_pi * rate_hz / T::c(20.0));
         let g = model.plant_gain();
         let kp = model.rated_current * crossover / g;
         let kv = model.rated_current * model.displacement / model.flow_gain();

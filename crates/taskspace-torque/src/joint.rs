@@ -78,7 +78,14 @@ impl<T: Real> JointTorqueLoop<T> {
     /// (a non-positive or non-finite one is replaced by the default 5 kHz).
     pub fn new(model: ActuatorModel<T>, gains: Gains<T>, config: LoopConfig<T>) -> Self {
         let rate = if config.rate_hz.positive_finite() { config.rate_hz } else { T::c(5000.0) };
-        Self { model, gains, config, dt: T::one() / rate, integral: T::zero(), saturated_for: T::zero() }
+        Self {
+            model,
+            gains,
+            config,
+            dt: T::one() / rate,
+            integral: T::zero(),
+            saturated_for: T::zero(),
+        }
     }
 
     /// The gains.

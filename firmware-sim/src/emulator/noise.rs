@@ -28,6 +28,8 @@ pub enum Stream {
     Torque = 2,
     /// Model perturbation factors.
     Model = 3,
+    /// Load cells of the hydraulic actuators (`hydraulic::load_cell`).
+    LoadCell = 4,
 }
 
 /// xoshiro256** with a cached second Box-Muller sample.

@@ -1,0 +1,206 @@
+//! The physical hydraulic actuator: parameter validation, convergence of the sub-stepped
+//! integration in the step size, and the torque loop of `taskspace-torque` closed around it
+//! (blocked-joint bandwidth against the linearised valve-chamber model; torque error under
+//! imposed motion with and without velocity compensation).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+use taskspace_sim::emulator::hydraulic::bench::{Bench, LinkLoad, Load};
+use taskspace_sim::emulator::hydraulic::closed_loop::{bandwidth, run};
+use taskspace_sim::emulator::hydraulic::defaults;
+use taskspace_sim::emulator::hydraulic::linear::linearised;
+use taskspace_sim::emulator::hydraulic::load_cell::LoadCell;
+use taskspace_sim::emulator::hydraulic::{
+    Geometry, HydraulicActuator, HydraulicParams, ParamError, SpoolModel,
+};
+use taskspace_torque::{Gains, JointTorqueLoop, LoopConfig};
+
+const RATE: f64 = 5000.0;
+const SUBSTEP: f64 = 1.0 / (RATE * 8.0);
+
+fn shoulder() -> HydraulicParams {
+    defaults::joint(150.0, 3.0, -1.0, 2.5)
+}
+
+fn torque_loop(p: &HydraulicParams, q: f64, vel: bool) -> JointTorqueLoop<f64> {
+    let m = linearised(p, q, 150.0);
+    let g = Gains::derive(&m, RATE).unwrap();
+    let mut cfg = LoopConfig::default_config();
+    cfg.velocity_compensation = vel;
+    JointTorqueLoop::new(m, g, cfg)
+}
+
+#[test]
+fn invalid_parameters_are_refused_with_one_clear_error() {
+    let p = shoulder();
+    assert_eq!(p.validate(SUBSTEP), Ok(()));
+    let mut bad = p;
+    bad.hose_volume_a = 0.0;
+    assert_eq!(bad.validate(SUBSTEP), Err(ParamError::NotPositive("hose_volume_a", 0.0)));
+    bad = p;
+    bad.oil_bulk_modulus = -1.0;
+    assert!(matches!(bad.validate(SUBSTEP), Err(ParamError::NotPositive("oil_bulk_modulus", _))));
+    bad = p;
+    bad.geometry = Geometry::Lever {
+        area_a: 0.0,
+        area_b: 1e-4,
+        base: [0.0, -0.3],
+        link: [0.3, 0.0],
+        offset_length: 0.3,
+        stroke_length: 0.2,
+    };
+    assert!(matches!(bad.validate(SUBSTEP), Err(ParamError::NotPositive("area_a", _))));
+    bad = p;
+    bad.supply_pressure = 0.1e6;
+    let e = bad.validate(SUBSTEP).unwrap_err();
+    assert!(matches!(e, ParamError::Pressures { .. }));
+    assert!(e.to_string().contains("supply"), "{e}");
+    bad = p;
+    bad.valve_bandwidth_hz = 5000.0;
+    let e = bad.validate(SUBSTEP).unwrap_err();
+    assert!(matches!(e, ParamError::ValveUnresolved { .. }), "{e}");
+    assert!(e.to_string().contains("5000 Hz"), "{e}");
+    // The same valve without dynamics needs no resolution.
+    bad.spool = SpoolModel::Instant;
+    assert_eq!(bad.validate(SUBSTEP), Ok(()));
+    bad = p;
+    bad.transition_pressure = 1e-3;
+    assert!(matches!(bad.validate(SUBSTEP), Err(ParamError::PressureTooStiff { .. })));
+    assert!(HydraulicActuator::new(bad, SUBSTEP, 0.0, 0.0).is_err());
+    bad = p;
+    bad.hose_bulk_modulus = f64::INFINITY;
+    assert_eq!(bad.validate(SUBSTEP), Ok(()));
+}
+
+/// A one-link arm driven through a smooth valve command: the end state's error against a
+/// fine reference (a 64th of the finest step) shrinks by about 2^4 per halving of the sub-step (RK4), order >= 3.5.
+#[test]
+fn integration_converges_at_fourth_order() {
+    let mut p = shoulder();
+    p.seal_coulomb = 0.0;
+    let link = LinkLoad { inertia: 0.4, mass_moment: 2.0, gravity: 9.81, damping: 0.1 };
+    let end = |h: f64| {
+        let mut b = Bench::new(p, Load::Link(link), h, 0.3, 2.0 * 9.81 * 0.3f64.cos()).unwrap();
+        // Piecewise-constant command at 1 kHz, always positive (no edge switches).
+        for k in 0..100 {
+            let t = k as f64 * 1e-3;
+            b.step_command(0.05 + 0.04 * (2.0 * core::f64::consts::PI * 10.0 * t).sin(), 1e-3);
+        }
+        b.y
+    };
+    let reference = end(SUBSTEP / 64.0);
+    let err = |h: f64| {
+        let y = end(h);
+        ((y[0] - reference[0]) / 1e-3).abs().max(((y[4] - reference[4]) / 1e5).abs())
+    };
+    let (e1, e2, e3) = (err(4.0 * SUBSTEP), err(2.0 * SUBSTEP), err(SUBSTEP));
+    let (o1, o2) = ((e1 / e2).log2(), (e2 / e3).log2());
+    println!("convergence: errors {e1:.3e} {e2:.3e} {e3:.3e}, orders {o1:.2} {o2:.2}");
+    assert!(e3 > 1e-11 && e1 < 1e-2, "{e1} {e3}");
+    assert!(o1 > 3.5 && o2 > 3.5, "orders {o1} {o2}");
+}
+
+/// Closed valve, blocked joint, no leakage: the pressures hold; with leakage they equalise.
+#[test]
+fn closed_valve_holds_pressure() {
+    let mut p = shoulder();
+    p.internal_leakage = 0.0;
+    let mut b = Bench::new(p, Load::Blocked { q: 0.5 }, SUBSTEP, 0.5, 100.0).unwrap();
+    let tau0 = b.torque();
+    for _ in 0..1000 {
+        b.step(0.0, 1e-4);
+    }
+    assert!((b.torque() - tau0).abs() < 1e-9 * tau0.abs(), "{} {}", b.torque(), tau0);
+    p.internal_leakage = 1e-11;
+    let mut b = Bench::new(p, Load::Blocked { q: 0.5 }, SUBSTEP, 0.5, 100.0).unwrap();
+    for _ in 0..1000 {
+        b.step(0.0, 1e-3);
+    }
+    assert!(b.torque().abs() < 0.1 * tau0, "{}", b.torque());
+}
+
+/// `|T(jw)|` of the linearised blocked loop: PI, second-order valve, `G / (s + a)`, half a
+/// sample of delay (zero-order hold).
+fn predicted_gain(p: &HydraulicParams, lp: &JointTorqueLoop<f64>, q: f64, f: f64) -> f64 {
+    let m = linearised(p, q, 150.0);
+    let g = lp.gains();
+    let w = 2.0 * core::f64::consts::PI * f;
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let div = |a: (f64, f64), b: (f64, f64)| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    let c = (g.kp / m.rated_current, -g.ki / m.rated_current / w);
+    let wv = 2.0 * core::f64::consts::PI * m.valve_bandwidth_hz;
+    let valve = div((wv * wv, 0.0), (wv * wv - w * w, 2.0 * 0.7 * wv * w));
+    let plant = div((m.plant_gain(), 0.0), (m.leakage_pole(), w));
+    let delay = ((-w * 0.5 / RATE).cos(), (-w * 0.5 / RATE).sin());
+    let l = mul(mul(c, valve), mul(plant, delay));
+    let t = div(l, (1.0 + l.0, l.1));
+    t.0.hypot(t.1)
+}
+
+#[test]
+fn blocked_bandwidth_matches_the_linearised_model() {
+    let p = shoulder();
+    let q = 0.75;
+    let b = Bench::new(p, Load::Blocked { q }, SUBSTEP, q, 0.0).unwrap();
+    let lp = torque_loop(&p, q, true);
+    let cell = LoadCell::new(0.0, 0.0, 1, 0);
+    let measured = bandwidth(&b, &lp, &cell, (20.0, 400.0, 30), 0.0, 5.0).unwrap();
+    let mut predicted = 0.0;
+    for i in 0..4000 {
+        let f = 1.0 + i as f64 * 0.1;
+        if predicted_gain(&p, &lp, q, f) < core::f64::consts::FRAC_1_SQRT_2 {
+            predicted = f;
+            break;
+        }
+    }
+    let m = linearised(&p, q, 150.0);
+    let j = 0.4;
+    println!(
+        "blocked -3 dB: measured {measured:.1} Hz, linearised {predicted:.1} Hz; crossover {:.1} Hz; w_h(J = {j}) = {:.1} Hz",
+        lp.gains().crossover / (2.0 * core::f64::consts::PI),
+        m.hydraulic_natural_frequency(j) / (2.0 * core::f64::consts::PI)
+    );
+    assert!(predicted > 0.0);
+    assert!(
+        (measured - predicted).abs() < 0.1 * predicted,
+        "measured {measured}, predicted {predicted}"
+    );
+}
+
+/// Imposed joint motion (1 rad/s peak at 2 Hz) under a constant torque reference: the piston
+/// flow the motion needs is what the velocity compensation supplies, so the torque error
+/// drops by a large factor with it.
+#[test]
+fn velocity_compensation_cuts_the_torque_error_under_motion() {
+    let p = shoulder();
+    let load = Load::Sine {
+        q0: 0.75,
+        amplitude: 1.0 / (2.0 * core::f64::consts::PI * 2.0),
+        frequency_hz: 2.0,
+    };
+    let rms = |vel: bool| {
+        let mut b = Bench::new(p, load, SUBSTEP, 0.75, 30.0).unwrap();
+        let mut lp = torque_loop(&p, 0.75, vel);
+        let mut cell = LoadCell::new(0.05, 0.01, 7, 0);
+        let (mut s2, mut n) = (0.0, 0);
+        run(
+            &mut b,
+            &mut lp,
+            &mut cell,
+            (RATE * 1.5) as usize,
+            |_| 30.0,
+            |s| {
+                if s.t > 0.5 {
+                    s2 += (s.tau - s.tau_ref).powi(2);
+                    n += 1;
+                }
+            },
+        );
+        (s2 / n as f64).sqrt()
+    };
+    let (with, without) = (rms(true), rms(false));
+    println!("torque error under motion: RMS {with:.3} N m with, {without:.3} N m without velocity compensation");
+    assert!(with < 0.2 * without, "{with} vs {without}");
+    assert!(with < 1.0, "{with}");
+}
