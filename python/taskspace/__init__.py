@@ -10,7 +10,8 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
   the bits.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
-  (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL and run on the
+  (the plant's rigid-body step), :func:`hydraulic_one_link` (the hydraulic actuator
+  on a one-link arm, as compared with Exudyn). ``simulate`` and ``paper`` release the GIL and run on the
   built-in arm or, with ``robot=PATH, ee=FRAME`` (and ``actuators``, ``start``, as the
   command line's ``--robot``), on a 6- or 7-joint arm of one's own.
 
@@ -30,6 +31,7 @@ from ._native import (
     Model,
     Task,
     TaskPath,
+    hydraulic_one_link,
     paper,
     rollout,
     simulate,
@@ -43,5 +45,5 @@ Status = IntFlag("Status", _native.STATUS_BITS)
 __all__ = [
     "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
     "JointGains", "LoadError", "Model", "NullSpace", "Status", "Task", "TaskPath",
-    "VelocityGains", "paper", "rollout", "simulate",
+    "VelocityGains", "hydraulic_one_link", "paper", "rollout", "simulate",
 ]

@@ -167,3 +167,10 @@ def paper(
 def rollout(
     model: Model, q0: ArrayLike, qd0: ArrayLike, tau: npt.NDArray[np.float64], dt: float
 ) -> Tuple[F64, F64]: ...
+def hydraulic_one_link(
+    params: Dict[str, Any],
+    openings: npt.NDArray[np.float64],
+    period: float,
+    dt: float,
+    duration: float,
+) -> Dict[str, F64]: ...
