@@ -2,12 +2,11 @@
 //!
 //! Volumes (m^3): `V_A = V_hA + A_A s`, `V_B = V_hB + A_B (s_max - s)`, stroke `s` clamped to
 //! `[0, s_max]` (the end stops; beyond them the volume stays the hose volume). Effective bulk
-//! modulus (Pa) of oil and hose in series, weighted by the hose's share of the volume:
-//! `1 / beta_eff = 1 / beta_oil + V_h / (V beta_hose)` (the form of Exudyn's
-//! HydraulicActuatorSimple with its cylinder term off; H. Jaiswal et al., "Assessment of
-//! cylinder and hose compliance...", and J. Rahikainen et al., Multibody System Dynamics
-//! 2018, use it). Pressure build-up (continuity with a compressible fluid, Merritt 1967
-//! sec. 5.1):
+//! modulus (Pa): `1 / beta_eff = 1 / beta_oil + V_h / (V beta_hose)`: the compliances of oil and hose add,
+//! the hose's in proportion to its share of the volume (the form of Exudyn's
+//! `ObjectConnectorHydraulicActuatorSimple` with its cylinder term off; N. D. Manring,
+//! *Hydraulic Control Systems*, 2005, ch. 2). Pressure build-up (continuity with a
+//! compressible fluid, Merritt 1967 sec. 5.1):
 //!
 //! ```text
 //! p_A' = beta_A / V_A (Q_A - A_A s' - Q_int - C_ext (p_A - p_t))
