@@ -34,6 +34,8 @@ commands:
   sweep        a grid of model error, payload, sensor noise, gains, actuator bandwidth x
                controllers x tasks x seeds: results/sweep/<name>/{runs.csv,report.md,*.png};
                --shard K/N runs one slice (part-K-of-N.csv), --merge DIR joins them
+  actuator     the physical hydraulic actuator of each joint under its torque loop:
+               results/actuator.md, results/actuator_bode.png (flags: --joint J --out DIR)
   help         this text
 
 paper flags:
@@ -135,8 +137,50 @@ pub enum Command {
     Sweep(crate::experiments::sweep::SweepOptions),
     /// `sweep --merge DIR`.
     Merge(sweep::MergeOptions),
+    /// `actuator` (the hydraulic actuator report).
+    Actuator(ActuatorOptions),
     /// `help`, `--help`.
     Help,
+}
+
+/// Options of `taskspace-sim actuator`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActuatorOptions {
+    /// One joint (0-based), or all.
+    pub joint: Option<usize>,
+    /// Output directory (`actuator.md`, `actuator_bode.png`).
+    pub out: PathBuf,
+}
+
+/// `actuator [--joint J] [--out DIR]`, `J` 1-based.
+fn parse_actuator(rest: &[String]) -> Result<Command, String> {
+    let mut o = ActuatorOptions { joint: None, out: default_out() };
+    let mut it = rest.iter();
+    while let Some(k) = it.next() {
+        let (key, inline) = match k.split_once('=') {
+            Some((a, b)) => (a, Some(b.to_string())),
+            None => (k.as_str(), None),
+        };
+        if key == "--help" {
+            return Ok(Command::Help);
+        }
+        let val = match inline {
+            Some(v) => v,
+            None => it.next().cloned().ok_or_else(|| format!("actuator: {key} needs a value"))?,
+        };
+        match key {
+            "--joint" => {
+                let j: usize = number(key, &val)?;
+                if j == 0 {
+                    return Err(format!("--joint {j}: joints are numbered from 1"));
+                }
+                o.joint = Some(j - 1);
+            }
+            "--out" => o.out = PathBuf::from(val),
+            other => return Err(format!("actuator: unknown flag `{other}` (--joint J, --out DIR)")),
+        }
+    }
+    Ok(Command::Actuator(o))
 }
 
 /// Options of `taskspace-sim identify`.
@@ -222,6 +266,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     let switches = ["--noiseless", "--no-friction", "--no-plots", "--quick", "--no-controllers"];
     match cmd.as_str() {
         "help" | "--help" | "-h" => return Ok(Command::Help),
+        "actuator" => return parse_actuator(rest),
         "sweep" => {
             return sweep::parse(rest).map(|s| match s {
                 sweep::Sweep::Help => Command::Help,

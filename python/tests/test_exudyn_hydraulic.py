@@ -14,10 +14,12 @@ modulus (``cylinderBulkModulus = 0``), so both integrate
 
 with the link's rigid-body motion. Exudyn: generalised-alpha (implicit, second order) with
 the revolute joint as a constraint; ours: RK4 of joint and chambers together. Our orifice
-law has a laminar region below 10 kPa, never reached here (the pressures stay megapascals
+law has a laminar region below 50 kPa, never reached here (the pressures stay megapascals
 away from supply and tank). Over 2 s the chamber pressures agree within 1 % of the pressure
 range ``p_s - p_t`` and the joint angle within 1e-3 rad at every step size tried; the worst
-differences are reported per step size, and shrink with it.
+differences are reported per step size, and shrink with it. Measured: 0.098 / 0.076 / 0.041 %
+and 5.5e-5 / 3.7e-5 / 2.3e-5 rad at 2e-4 / 1e-4 / 5e-5 s; halving the step from 5e-5 s moves
+Exudyn's pressure by 0.06 % and ours by 1e-9 %, so what remains is Exudyn's integration error.
 """
 import math
 
@@ -50,7 +52,7 @@ def setup():
     p = dict(
         area_a=1.0e-3, area_b=0.6e-3, base=[0.0, -0.3], link=[0.3, 0.0], stroke_length=0.2,
         hose_volume_a=5e-5, hose_volume_b=5e-5, oil_bulk_modulus=1.5e9, hose_bulk_modulus=1.5e8,
-        flow_coefficient=5e-8, transition_pressure=1e4, supply_pressure=20e6, tank_pressure=0.2e6,
+        flow_coefficient=5e-8, transition_pressure=5e4, supply_pressure=20e6, tank_pressure=0.2e6,
         gravity=9.81, q0=0.0, inertia=I_COM + MASS * LC**2, mass_moment=MASS * LC,
     )
     d = (p["link"][0] - p["base"][0], p["link"][1] - p["base"][1])
@@ -115,8 +117,8 @@ def exudyn_run(p, openings, h):
     s.timeIntegration.generalizedAlpha.spectralRadius = 1.0
     s.timeIntegration.newton.relativeTolerance = 1e-10
     s.timeIntegration.newton.absoluteTolerance = 1e-8
-    s.solutionSettings.writeSolutionToFile = False
-    s.solutionSettings.sensorsWritePeriod = h
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = h
     mbs.SolveDynamic(s)
     pr, qq = mbs.GetSensorStoredData(s_p), mbs.GetSensorStoredData(s_q)
     return pr[:, 1], pr[:, 2], qq[:, 3]
@@ -143,3 +145,16 @@ def test_one_link_cylinder_matches_exudyn():
         assert dpa < 0.01 and dpb < 0.01 and dq < 1e-3, (h, dpa, dpb, dq)
         worst.append(max(dpa, dpb))
     assert worst[-1] < worst[0], worst
+    # Which side the remaining difference comes from: each against itself at half the step.
+    pa_x, _, q_x = exudyn_run(p, openings, 5e-5)
+    pa_x2, _, q_x2 = exudyn_run(p, openings, 2.5e-5)
+    ours = ts.hydraulic_one_link(p, openings, PERIOD, 5e-5, DURATION)
+    ours2 = ts.hydraulic_one_link(p, openings, PERIOD, 2.5e-5, DURATION)
+    ex_self = np.max(np.abs(pa_x2[::2] - pa_x)) / p_range
+    our_self = np.max(np.abs(ours2["pa"][::2] - ours["pa"])) / p_range
+    report(
+        f"step halved 5e-5 -> 2.5e-5 s: Exudyn's p_A moves by {100 * ex_self:.4f} %, ours by "
+        f"{100 * our_self:.2e} % of p_s - p_t; q by {np.max(np.abs(q_x2[::2] - q_x)):.2e} and "
+        f"{np.max(np.abs(ours2['q'][::2] - ours['q'])):.2e} rad"
+    )
+    assert our_self < ex_self

@@ -7,7 +7,8 @@
 //!   `thumbv7em-none-eabihf` and the firmware in QEMU (the README's test command, `test.rs`).
 //! - `paper`, `sim`, `compliance`, `identify`, `sweep`: the benchmark experiment, single runs,
 //!   the push experiment, the identification of the arm's parameters and the sensitivity
-//!   sweeps (`taskspace-sim` of `firmware-sim`).
+//!   sweeps, and (`actuator`) the hydraulic actuator under its torque loop (`taskspace-sim`
+//!   of `firmware-sim`).
 //! - `bench dynamics|controllers|sweep|plant`: timing harnesses of the `tests` package.
 //! - `codegen-model`: const Rust model from a URDF, or (`--dynamics`) the robot's generated
 //!   kinematics and dynamics (`codegen-model` of `taskspace-codegen`, `tools/codegen`).
@@ -46,6 +47,8 @@ commands:
   sweep [--preset robustness | --axis NAME=VALUES ...] [--shard K/N] | --merge DIR
                                grids of model error, payload, noise, gains, bandwidth:
                                results/sweep/<name>/{runs.csv,report.md,*.png}
+  actuator [--joint J]         the physical hydraulic actuator of each joint under its torque
+                               loop: results/actuator.md, results/actuator_bode.png
   bench dynamics|controllers|sweep|plant
                                timing harnesses (median ns per call; plant: per emulator
                                step; sweep: runs/s)
@@ -72,7 +75,7 @@ fn main() -> ExitCode {
     };
     let result = match cmd.as_str() {
         "test" => test::run(rest),
-        "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" => {
+        "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" | "actuator" => {
             cargo::run_bin("taskspace-sim", "taskspace-sim", &[], &[cmd.as_str()], rest)
         }
         "codegen-model" => cargo::run_bin("taskspace-codegen", "codegen-model", &[], &[], rest),
