@@ -177,7 +177,9 @@ fn parse_actuator(rest: &[String]) -> Result<Command, String> {
                 o.joint = Some(j - 1);
             }
             "--out" => o.out = PathBuf::from(val),
-            other => return Err(format!("actuator: unknown flag `{other}` (--joint J, --out DIR)")),
+            other => {
+                return Err(format!("actuator: unknown flag `{other}` (--joint J, --out DIR)"))
+            }
         }
     }
     Ok(Command::Actuator(o))

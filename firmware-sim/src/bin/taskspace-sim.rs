@@ -206,10 +206,12 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Sim(o) => sim(&o),
-        Command::Actuator(o) => taskspace_sim::experiments::actuator::main(o.joint, &o.out).map(|md| {
-            println!("{md}");
-            println!("wrote {}", o.out.join("actuator.md").display());
-        }),
+        Command::Actuator(o) => {
+            taskspace_sim::experiments::actuator::main(o.joint, &o.out).map(|md| {
+                println!("{md}");
+                println!("wrote {}", o.out.join("actuator.md").display());
+            })
+        }
         Command::Faults(o) => {
             let cfg = SimConfig::builtin();
             Arm::builtin(&cfg).and_then(|a| faults::main(&o, &cfg, &a))

@@ -78,7 +78,18 @@ pub fn main(joint: Option<usize>, out: &Path) -> Result<String, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let png = out.join("actuator_bode.png");
     bode::write_bode(&png, &curves)?;
-    let _ = writeln!(md, "\n![Bode plot](actuator_bode.png)");
+    let _ = writeln!(
+        md,
+        "\nReading: blocked, every joint's loop has about twice the 62.5 Hz crossover as its -3 dB point \
+         (the PI's zero and the valve's resonance lift it), as the linearised valve-chamber model predicts \
+         (`firmware-sim/tests/hydraulic.rs`). Moving, the free link adds the flow `D q'` the motion takes; \
+         the velocity compensation supplies it, and what it misses (its one-sample delay, the spool's lag) \
+         enters the torque amplified by about `w_h^2 / (2 w^2)`: small on the heavy proximal joints, whose `w_h` \
+         on the arm's inertia is below the crossover, but on the light wrist links (`w_h` 90-130 Hz) the gain \
+         under motion drops by 1-5 dB from a few Hz on. Without the compensation the torque error under \
+         imposed velocity is 6-10 times larger (last column).\n"
+    );
+    let _ = writeln!(md, "![Bode plot](actuator_bode.png)");
     let p = out.join("actuator.md");
     std::fs::write(&p, &md).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     Ok(md)

@@ -40,7 +40,10 @@ pub fn write_bode(path: &Path, curves: &[Curves]) -> Result<(), String> {
             [(&top, "gain (dB)", -30.0, 10.0, 1), (&bottom, "phase (deg)", -270.0, 30.0, 2)];
         for (area, label, lo, hi, col) in panels {
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("closed torque loop, {label}: blocked (thick), moving (thin)"), ("sans-serif", 16))
+                .caption(
+                    format!("closed torque loop, {label}: blocked (thick), moving (thin)"),
+                    ("sans-serif", 16),
+                )
                 .margin(10)
                 .x_label_area_size(32)
                 .y_label_area_size(50)

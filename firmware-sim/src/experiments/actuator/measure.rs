@@ -6,7 +6,8 @@
 //! `taskspace-torque` at 5 kHz with the derived gains, 8 RK4 sub-steps per tick, the joint at
 //! its start-posture angle `q0`. Blocked: the joint held there. Moving: the joint free,
 //! carrying the arm's inertia `M_jj(q0)` (no gravity). Sweep 5-500 Hz, reference amplitude
-//! 5 % of `tau_max`. Step: 0 to 20 % `tau_max`, blocked. Imposed velocity: `q0 + a sin(2 pi t)`
+//! 5 % of `tau_max` (moving: at most what moves the joint at `qd_max / 4` at that frequency:
+//! a faster swing of a light wrist link asks more flow than the valve has). Step: 0 to 20 % `tau_max`, blocked. Imposed velocity: `q0 + a sin(2 pi t)`
 //! with peak velocity `qd_max / 2`, reference 20 % `tau_max`, RMS torque error over the second
 //! half-second to the 1.5 s end.
 use crate::emulator::hydraulic::bench::{Bench, LinkLoad, Load};
@@ -53,7 +54,10 @@ pub struct JointReport {
     pub w_h_hz: f64,
 }
 
-fn torque_loop(s: &JointSetup, velocity_compensation: bool) -> Result<JointTorqueLoop<f64>, String> {
+fn torque_loop(
+    s: &JointSetup,
+    velocity_compensation: bool,
+) -> Result<JointTorqueLoop<f64>, String> {
     let m = linearised(&s.params, s.q0, s.tau_max);
     let g = Gains::derive(&m, RATE_HZ).map_err(|e| e.to_string())?;
     let mut cfg = LoopConfig::default_config();
@@ -75,23 +79,36 @@ pub fn measure(s: &JointSetup) -> Result<JointReport, String> {
     let blocked = Bench::new(s.params, Load::Blocked { q: s.q0 }, SUBSTEP, s.q0, 0.0).map_err(e)?;
     let link = LinkLoad { inertia: s.inertia, mass_moment: 0.0, gravity: 0.0, damping: 0.0 };
     let moving = Bench::new(s.params, Load::Link(link), SUBSTEP, s.q0, 0.0).map_err(e)?;
-    let a = 0.05 * s.tau_max;
-    let sweep_of = |b: &Bench| {
+    let a_blocked = 0.05 * s.tau_max;
+    // Moving: at most the amplitude that moves the joint at a quarter of `qd_max` at that
+    // frequency, well within the valve's flow.
+    let a_moving =
+        |f: f64| a_blocked.min(0.25 * s.qd_max * s.inertia * 2.0 * core::f64::consts::PI * f);
+    let sweep_of = |b: &Bench, a: &dyn Fn(f64) -> f64| {
         sweep()
             .into_iter()
             .map(|f| {
-                let (g, ph) = response(b, &lp, &cell, f, 0.0, a);
+                let (g, ph) = response(b, &lp, &cell, f, 0.0, a(f));
                 (f, g, ph)
             })
             .collect::<Vec<_>>()
     };
-    let (blocked_fr, moving_fr) = (sweep_of(&blocked), sweep_of(&moving));
+    let (blocked_fr, moving_fr) =
+        (sweep_of(&blocked, &|_| a_blocked), sweep_of(&moving, &a_moving));
     // Step.
     let target = 0.2 * s.tau_max;
     let (mut b, mut l, mut c) = (blocked, lp, cell.clone());
     let mut trace = Vec::new();
-    run(&mut b, &mut l, &mut c, (0.05 * RATE_HZ) as usize, |_| target, |x| trace.push((x.t, x.tau)));
-    let first = |level: f64| trace.iter().find(|(_, tau)| *tau >= level).map_or(f64::NAN, |(t, _)| *t);
+    run(
+        &mut b,
+        &mut l,
+        &mut c,
+        (0.05 * RATE_HZ) as usize,
+        |_| target,
+        |x| trace.push((x.t, x.tau)),
+    );
+    let first =
+        |level: f64| trace.iter().find(|(_, tau)| *tau >= level).map_or(f64::NAN, |(t, _)| *t);
     let rise = first(0.9 * target) - first(0.1 * target);
     let peak = trace.iter().map(|(_, tau)| *tau).fold(f64::MIN, f64::max);
     let overshoot = (100.0 * (peak - target) / target).max(0.0);
@@ -104,12 +121,19 @@ pub fn measure(s: &JointSetup) -> Result<JointReport, String> {
         let mut l = torque_loop(s, vel)?;
         let mut c = LoadCell::new(0.0, 0.0, 1, 0);
         let (mut s2, mut n) = (0.0, 0usize);
-        run(&mut b, &mut l, &mut c, (1.5 * RATE_HZ) as usize, |_| target, |x| {
-            if x.t >= 0.5 {
-                s2 += (x.tau - x.tau_ref).powi(2);
-                n += 1;
-            }
-        });
+        run(
+            &mut b,
+            &mut l,
+            &mut c,
+            (1.5 * RATE_HZ) as usize,
+            |_| target,
+            |x| {
+                if x.t >= 0.5 {
+                    s2 += (x.tau - x.tau_ref).powi(2);
+                    n += 1;
+                }
+            },
+        );
         rms[k] = (s2 / n.max(1) as f64).sqrt();
     }
     let m = linearised(&s.params, s.q0, s.tau_max);
