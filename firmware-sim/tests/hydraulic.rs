@@ -21,7 +21,11 @@ fn shoulder() -> HydraulicParams {
 }
 
 fn torque_loop(p: &HydraulicParams, q: f64, vel: bool) -> JointTorqueLoop<f64> {
-    let m = linearised(p, q, 150.0);
+    torque_loop_for(p, q, 150.0, vel)
+}
+
+fn torque_loop_for(p: &HydraulicParams, q: f64, tau_max: f64, vel: bool) -> JointTorqueLoop<f64> {
+    let m = linearised(p, q, tau_max);
     let g = Gains::derive(&m, RATE).unwrap();
     let mut cfg = LoopConfig::default_config();
     cfg.velocity_compensation = vel;
@@ -120,7 +124,7 @@ fn closed_valve_holds_pressure() {
 /// `|T(jw)|` of the linearised blocked loop: PI, second-order valve, `G / (s + a)`, half a
 /// sample of delay (zero-order hold).
 fn predicted_gain(p: &HydraulicParams, lp: &JointTorqueLoop<f64>, q: f64, f: f64) -> f64 {
-    let m = linearised(p, q, 150.0);
+    let m = linearised(p, q, 1.0);
     let g = lp.gains();
     let w = 2.0 * core::f64::consts::PI * f;
     let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
@@ -138,22 +142,72 @@ fn predicted_gain(p: &HydraulicParams, lp: &JointTorqueLoop<f64>, q: f64, f: f64
     t.0.hypot(t.1)
 }
 
+/// Measured and linearised -3 dB bandwidth (Hz) of the blocked loop at `q`.
+fn bandwidths(p: &HydraulicParams, q: f64, tau_max: f64) -> (f64, f64, JointTorqueLoop<f64>) {
+    let b = Bench::new(*p, Load::Blocked { q }, SUBSTEP, q, 0.0).unwrap();
+    let lp = torque_loop_for(p, q, tau_max, true);
+    let cell = LoadCell::new(0.0, 0.0, 1, 0);
+    let measured = bandwidth(&b, &lp, &cell, (20.0, 400.0, 30), 0.0, 0.03 * tau_max).unwrap();
+    let predicted = (0..4000)
+        .map(|i| 1.0 + i as f64 * 0.1)
+        .find(|&f| predicted_gain(p, &lp, q, f) < core::f64::consts::FRAC_1_SQRT_2)
+        .unwrap_or(0.0);
+    (measured, predicted, lp)
+}
+
+/// A cylinder on a lever (the geometry of the Exudyn comparison), blocked at `q = 0`.
+#[test]
+fn blocked_bandwidth_of_the_lever_form_matches_the_linearised_model() {
+    let mut p = shoulder();
+    let (base, link) = ([0.0, -0.3], [0.3, 0.0]);
+    let length0 = f64::hypot(link[0] - base[0], link[1] - base[1]);
+    p.geometry = Geometry::Lever {
+        area_a: 1.0e-3,
+        area_b: 0.6e-3,
+        base,
+        link,
+        offset_length: length0 - 0.1,
+        stroke_length: 0.2,
+    };
+    (p.hose_volume_a, p.hose_volume_b) = (5e-6, 5e-6);
+    // Full opening moves the piston at 0.2 m/s unloaded.
+    p.flow_coefficient = 0.2 * 1.0e-3 / (0.5 * (p.supply_pressure - p.tank_pressure)).sqrt();
+    p.validate(SUBSTEP).unwrap();
+    let (measured, predicted, _) = bandwidths(&p, 0.0, 2000.0);
+    println!("lever, blocked -3 dB: measured {measured:.1} Hz, linearised {predicted:.1} Hz");
+    assert!(predicted > 0.0);
+    assert!(
+        (measured - predicted).abs() < 0.1 * predicted,
+        "measured {measured}, predicted {predicted}"
+    );
+}
+
+/// Joints of random torque and velocity limits and ranges (seeded): the defaults' sizing
+/// and the gain rule give each the bandwidth its linearised model predicts.
+#[test]
+fn random_joints_meet_their_predicted_bandwidth() {
+    let mut rng = taskspace_sim::emulator::noise::Rng::new(11);
+    for _ in 0..4 {
+        let tau_max = rng.uniform_in(5.0, 300.0);
+        let qd_max = rng.uniform_in(1.0, 8.0);
+        let q_min = rng.uniform_in(-2.5, -0.3);
+        let q_max = rng.uniform_in(0.3, 2.5);
+        let p = defaults::joint(tau_max, qd_max, q_min, q_max);
+        let q = rng.uniform_in(q_min, q_max);
+        let (measured, predicted, _) = bandwidths(&p, q, tau_max);
+        println!("tau_max {tau_max:.0} qd_max {qd_max:.1}: measured {measured:.1} Hz, predicted {predicted:.1} Hz");
+        assert!(
+            (measured - predicted).abs() < 0.1 * predicted,
+            "measured {measured}, predicted {predicted}"
+        );
+    }
+}
+
 #[test]
 fn blocked_bandwidth_matches_the_linearised_model() {
     let p = shoulder();
     let q = 0.75;
-    let b = Bench::new(p, Load::Blocked { q }, SUBSTEP, q, 0.0).unwrap();
-    let lp = torque_loop(&p, q, true);
-    let cell = LoadCell::new(0.0, 0.0, 1, 0);
-    let measured = bandwidth(&b, &lp, &cell, (20.0, 400.0, 30), 0.0, 5.0).unwrap();
-    let mut predicted = 0.0;
-    for i in 0..4000 {
-        let f = 1.0 + i as f64 * 0.1;
-        if predicted_gain(&p, &lp, q, f) < core::f64::consts::FRAC_1_SQRT_2 {
-            predicted = f;
-            break;
-        }
-    }
+    let (measured, predicted, lp) = bandwidths(&p, q, 150.0);
     let m = linearised(&p, q, 150.0);
     let j = 0.4;
     println!(

@@ -17,7 +17,7 @@
 //! | [`linear`] | the linearised valve-chamber model for the torque loop's gains |
 //! | [`defaults`] | parameters of the built-in arm from published component data |
 //! | [`closed_loop`] | the torque loop closed on a bench joint; frequency response, bandwidth |
-//! | [`bench`] | one joint on a test bench: blocked, imposed motion, or a link under gravity |
+//! | [`bench`](mod@bench) | one joint on a test bench: blocked, imposed motion, or a link under gravity |
 //!
 //! Reference: H. E. Merritt, *Hydraulic Control Systems*, Wiley 1967 (valve, chambers,
 //! linearised analysis); N. D. Manring, *Hydraulic Control Systems*, Wiley 2005.
