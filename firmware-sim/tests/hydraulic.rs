@@ -258,3 +258,59 @@ fn velocity_compensation_cuts_the_torque_error_under_motion() {
     assert!(with < 0.2 * without, "{with} vs {without}");
     assert!(with < 1.0, "{with}");
 }
+
+/// Under a large load (60 % `tau_max`) the chamber pressures are far from the mean, so the
+/// nominal flow gain of the velocity compensation is off; with pressure feedback the
+/// compensation uses the measured drops and the torque error under motion is smaller.
+#[test]
+fn pressure_feedback_helps_under_load() {
+    let p = shoulder();
+    let load = Load::Sine {
+        q0: 0.75,
+        amplitude: 1.0 / (2.0 * core::f64::consts::PI * 2.0),
+        frequency_hz: 2.0,
+    };
+    let rms = |pressure_feedback: bool| {
+        let mut b = Bench::new(p, load, SUBSTEP, 0.75, 90.0).unwrap();
+        let m = linearised(&p, 0.75, 150.0);
+        let mut cfg = LoopConfig::default_config();
+        cfg.pressure_feedback = pressure_feedback;
+        let mut lp = JointTorqueLoop::new(m, Gains::derive(&m, RATE).unwrap(), cfg);
+        let mut cell = LoadCell::new(0.0, 0.0, 7, 0);
+        let (mut s2, mut n) = (0.0, 0);
+        run(
+            &mut b,
+            &mut lp,
+            &mut cell,
+            (RATE * 1.5) as usize,
+            |_| 90.0,
+            |s| {
+                if s.t > 0.5 {
+                    s2 += (s.tau - s.tau_ref).powi(2);
+                    n += 1;
+                }
+            },
+        );
+        (s2 / n as f64).sqrt()
+    };
+    let (with, without) = (rms(true), rms(false));
+    println!("torque error under motion at 90 N m: RMS {with:.3} N m with, {without:.3} N m without pressure feedback");
+    assert!(with < 0.8 * without, "{with} vs {without}");
+}
+
+/// The stand-alone actuator (the form a multi-joint plant steps) and the bench agree on a
+/// blocked joint under the same current.
+#[test]
+fn actuator_and_bench_agree() {
+    let p = shoulder();
+    let mut a = HydraulicActuator::new(p, SUBSTEP, 0.5, 40.0).unwrap();
+    let mut b = Bench::new(p, Load::Blocked { q: 0.5 }, SUBSTEP, 0.5, 40.0).unwrap();
+    let mut tau = 0.0;
+    for k in 0..200 {
+        let i = 0.002 * (k as f64 * 0.05).sin();
+        tau = a.step(i, 0.5, 0.0, 2e-4);
+        b.step(i, 2e-4);
+    }
+    assert!((tau - b.torque()).abs() < 1e-9 * tau.abs().max(1.0), "{tau} vs {}", b.torque());
+    assert!((tau - 40.0).abs() > 1.0, "the current moved the torque: {tau}");
+}
