@@ -38,6 +38,10 @@ fn bad_flags_are_clear_errors() {
         ),
         (&["compliance", "--force", "abc"], "--force: `abc` is not a valid number"),
         (&["compliance", "--tasks", "1"], "unknown flag `--tasks` for `compliance`"),
+        (&["actuator", "--joint", "0"], "--joint 0: joints are numbered from 1"),
+        (&["actuator", "--joint", "x"], "--joint: `x` is not a valid number"),
+        (&["actuator", "--joint"], "--joint needs a value"),
+        (&["actuator", "--frob", "1"], "unknown flag `--frob`"),
     ];
     for (args, msg) in cases {
         let (code, out, err) = taskspace_sim(args);
