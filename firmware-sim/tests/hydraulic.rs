@@ -314,3 +314,18 @@ fn actuator_and_bench_agree() {
     assert!((tau - b.torque()).abs() < 1e-9 * tau.abs().max(1.0), "{tau} vs {}", b.torque());
     assert!((tau - 40.0).abs() > 1.0, "the current moved the torque: {tau}");
 }
+
+/// `taskspace-sim actuator --joint 7`: the report's row and the Bode plot are written, and
+/// the row's figures are those of a working loop.
+#[test]
+fn actuator_report_for_one_joint() {
+    let dir = std::env::temp_dir().join(format!("hydraulic-report-{}", std::process::id()));
+    let md = taskspace_sim::experiments::actuator::main(Some(6), &dir).unwrap();
+    let row = md.lines().find(|l| l.starts_with("| WAA |")).unwrap();
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let blocked_bw: f64 = cells[4].parse().unwrap();
+    assert!(blocked_bw > 60.0 && blocked_bw < 250.0, "{row}");
+    assert!(dir.join("actuator.md").is_file() && dir.join("actuator_bode.png").is_file());
+    assert!(taskspace_sim::experiments::actuator::main(Some(7), &dir).is_err());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -132,6 +132,12 @@ impl<T: Real> JointTorqueLoop<T> {
             T::zero()
         };
         let raw = self.gains.kp * e + self.gains.ki * self.integral + i_v;
+        if !(raw.finite() || raw > T::zero() || raw < T::zero()) {
+            // NaN: only a model or gains outside `Gains::derive`'s checks get here;
+            // centre the valve.
+            self.reset();
+            return (T::zero(), status.with(Status::BAD_INPUT));
+        }
         let current = clamp(raw, -i_max, i_max);
         let saturated = raw > i_max || raw < -i_max;
         let winding_up = (raw > i_max && e > T::zero()) || (raw < -i_max && e < T::zero());

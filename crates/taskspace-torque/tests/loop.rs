@@ -101,6 +101,17 @@ fn anti_windup_and_faults() {
 }
 
 #[test]
+fn nan_gains_centre_the_valve() {
+    let m = model();
+    let mut g = Gains::derive(&m, 5000.0).unwrap();
+    g.kp = f64::NAN;
+    let mut l = JointTorqueLoop::new(m, g, LoopConfig::default_config());
+    let (i, s) = l.update(&input(10.0, 0.0));
+    assert_eq!(i, 0.0);
+    assert!(s.contains(Status::BAD_INPUT));
+}
+
+#[test]
 fn builds_for_f32() {
     let m = model();
     let m32 = ActuatorModel::<f32> {
