@@ -158,3 +158,24 @@ def test_one_link_cylinder_matches_exudyn():
         f"{np.max(np.abs(ours2['q'][::2] - ours['q'])):.2e} rad"
     )
     assert our_self < ex_self
+
+
+def test_bad_inputs_are_value_errors():
+    p, openings = setup()
+    for bad, msg in (
+        ({k: v for k, v in p.items() if k != "area_a"}, "missing key"),
+        ({**p, "hose_volume_a": 0.0}, "hose_volume_a"),
+        ({**p, "supply_pressure": 0.1e6}, "supply"),
+    ):
+        try:
+            ts.hydraulic_one_link(bad, openings, PERIOD, 1e-4, 0.1)
+        except ValueError as e:
+            assert msg in str(e), e
+        else:
+            raise AssertionError(f"accepted {msg}")
+    try:
+        ts.hydraulic_one_link(p, openings, PERIOD, 0.0, 0.1)
+    except ValueError as e:
+        assert "dt" in str(e)
+    else:
+        raise AssertionError("accepted dt = 0")
