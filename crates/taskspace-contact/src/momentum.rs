@@ -1,0 +1,139 @@
+//! The generalised momentum `p = M(q) qd` and `C^T(q, qd) qd`, exactly, in one O(N)
+//! recursion over the bodies' momenta.
+//!
+//! In: the model, `q` (rad or m), `qd` (rad/s or m/s), N each. Out: [`Momentum`] with `p`
+//! (N m s or N s per joint) and `ct_qd = C^T(q, qd) qd` (N m or N per joint), for the
+//! Christoffel `C` of the rigid-body model (viscous friction is not part of it), so that
+//! `Mdot = C + C^T` holds. Leaves the poses `X_p_i`, `oX_i`, `oX_ee` and the body
+//! velocities `v` in `data` (as [`rbd_dynamics::kinematics::forward_kinematics_vel`]).
+//!
+//! Route (exact, no differentiation, no `N x N` matrix): with `T = 1/2 sum_k v_k . I_k v_k`
+//! the kinetic energy and the Christoffel `C`, `Mdot qd - C qd = dT/dq` (Lagrange's
+//! equations against `d/dt (M qd) = Mdot qd + M qdd`), so `C^T qd = Mdot qd - C qd = dT/dq`.
+//! In world coordinates a change of `q_i` moves every body of the subtree `nu(i)` of body
+//! `i` along the joint's screw `S_i`, which turns the later joint axes
+//! (`dS_j/dq_i = S_i x S_j`) and the bodies' inertias alike; the two contributions to
+//! `dT/dq_i` cancel but for one term,
+//!
+//! ```text
+//! (M qd)_i     = S_i . H_i,                  H_i = sum_{k in nu(i)} I_k v_k
+//! (C^T qd)_i   = (v_i x S_i) . H_i   = -S_i . (v_i x* H_i)
+//! ```
+//!
+//! `H_i` is the momentum of the subtree, accumulated from the leaves like the RNEA's body
+//! forces, in each body's own coordinates (the products are frame-invariant). `v_i x S_i`
+//! is the world-frame rate of change of the joint axis, so `(C^T qd)_i` is the power of the
+//! subtree's momentum on the moving axis. Reference: R. Featherstone, *Rigid Body Dynamics
+//! Algorithms*, 2008, sec. 2.9 (momentum) and 5.3 (the backward pass); the identity
+//! `C^T qd = Mdot qd - C qd` is the one of S. Haddadin, A. De Luca, A. Albu-Schaeffer,
+//! "Robot Collisions: A Survey on Detection, Isolation, and Identification", IEEE T-RO
+//! 33(6), 2017, sec. 5. The tests check `p` against CRBA and `C^T qd` against
+//! `1/2 qd^T (dM/dq_i) qd` and `Mdot qd - C qd` by finite differences.
+use fpu_real::Real;
+use nalgebra::SVector;
+use rbd_dynamics::{kinematics, Data, Model};
+use spatial_algebra::{Force, JointType};
+
+/// `p = M qd` and `C^T qd` at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Momentum<T: Real, const N: usize> {
+    /// Generalised momentum `M(q) qd`.
+    pub p: SVector<T, N>,
+    /// `C^T(q, qd) qd`.
+    pub ct_qd: SVector<T, N>,
+}
+
+/// `S_j^T f`: the axis component of the moment (revolute) or the force (prismatic).
+fn s_dot<T: Real>(kind: JointType, axis: &spatial_algebra::Vec3<T>, f: &Force<T>) -> T {
+    match kind {
+        JointType::Revolute => axis.dot(&f.n),
+        JointType::Prismatic => axis.dot(&f.f),
+    }
+}
+
+/// [`Momentum`] at `(q, qd)` (module docs).
+pub fn momentum<T: Real, const N: usize>(
+    model: &Model<T, N>,
+    data: &mut Data<T, N>,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+) -> Momentum<T, N> {
+    kinematics::forward_kinematics_vel(model, data, q, qd);
+    let mut H = [Force::zero(); N];
+    let mut out = Momentum { p: SVector::zeros(), ct_qd: SVector::zeros() };
+    for i in (0..N).rev() {
+        let j = &model.joints()[i];
+        let v = &data.v[i];
+        H[i] += model.inertias()[i].mul_motion(v);
+        let axis = j.axis().vector();
+        out.p[i] = s_dot(j.kind(), &axis, &H[i]);
+        out.ct_qd[i] = -s_dot(j.kind(), &axis, &v.cross_force(&H[i]));
+        if let Some(p) = model.parent(i) {
+            let to_parent = data.X_p_i[i].apply_force(&H[i]);
+            H[p] += to_parent;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::panic)]
+mod tests {
+    use super::*;
+    use crate::test_util::{arm, posture, velocity};
+    use rbd_dynamics::{crba, rnea};
+
+    type V7 = SVector<f64, 7>;
+
+    fn mass(model: &Model<f64, 7>, q: &V7) -> nalgebra::SMatrix<f64, 7, 7> {
+        *crba::crba(model, &mut Data::new(), q)
+    }
+
+    #[test]
+    fn p_is_the_mass_matrix_times_qd() {
+        let model = arm::<f64>();
+        for s in 0..5 {
+            let (q, qd) = (posture::<f64>(s as f64), velocity::<f64>(s as f64));
+            let m = momentum(&model, &mut Data::new(), &q, &qd);
+            let err = (m.p - mass(&model, &q) * qd).amax();
+            assert!(err < 1e-12, "{err}");
+        }
+    }
+
+    #[test]
+    fn ct_qd_is_the_kinetic_energy_gradient_and_mdot_qd_minus_c_qd() {
+        let model = arm::<f64>();
+        let h = 1e-6;
+        for s in 0..5 {
+            let (q, qd) = (posture::<f64>(s as f64), velocity::<f64>(s as f64));
+            let m = momentum(&model, &mut Data::new(), &q, &qd);
+            // 1/2 qd^T dM/dq_i qd by central differences.
+            let grad = V7::from_fn(|i, _| {
+                let mut e = V7::zeros();
+                e[i] = h;
+                let dM = (mass(&model, &(q + e)) - mass(&model, &(q - e))) / (2.0 * h);
+                0.5 * (qd.transpose() * dM * qd)[(0, 0)]
+            });
+            assert!((m.ct_qd - grad).amax() < 1e-7, "{}", (m.ct_qd - grad).amax());
+            // Mdot qd - C qd, Mdot along qd by central differences, C qd from the RNEA.
+            let Mdot = (mass(&model, &(q + qd * h)) - mass(&model, &(q - qd * h))) / (2.0 * h);
+            let mut d = Data::new();
+            let c_qd = *rnea::nle(&model, &mut d, &q, &qd) - *rnea::gravity(&model, &mut d, &q);
+            let other = Mdot * qd - c_qd;
+            assert!((m.ct_qd - other).amax() < 1e-7, "{}", (m.ct_qd - other).amax());
+            // Nonzero, so that the comparison says something.
+            assert!(m.ct_qd.amax() > 1e-2);
+        }
+    }
+
+    #[test]
+    fn f32_agrees_with_f64() {
+        let (m64, m32) = (arm::<f64>(), arm::<f32>());
+        let (q, qd) = (posture::<f64>(1.0), velocity::<f64>(1.0));
+        let a = momentum(&m64, &mut Data::new(), &q, &qd);
+        let b = momentum(&m32, &mut Data::new(), &q.cast::<f32>(), &qd.cast::<f32>());
+        let scale = a.ct_qd.amax().max(a.p.amax());
+        assert!((b.ct_qd.cast::<f64>() - a.ct_qd).amax() < 1e-5 * scale);
+        assert!((b.p.cast::<f64>() - a.p).amax() < 1e-5 * scale);
+    }
+}
