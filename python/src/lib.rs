@@ -9,6 +9,7 @@
 mod algorithms;
 mod arm;
 mod config;
+mod contact;
 mod controller;
 mod desired;
 mod errors;
@@ -23,6 +24,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::Model>()?;
     m.add_class::<desired::Desired>()?;
     m.add_class::<controller::Controller>()?;
+    m.add_class::<contact::Observer>()?;
     m.add_class::<sim::Task>()?;
     m.add_class::<sim::TaskPath>()?;
     m.add_function(wrap_pyfunction!(controller::default_config, m)?)?;

@@ -8,6 +8,10 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
 - :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`, ``dtype`` ``"float64"``
   or ``"float32"``), ``tick(model, q, qd, desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
   the bits.
+- :class:`Observer` (``model, dt, bandwidth_hz=None, viscous=False``): the
+  generalised-momentum observer of the external joint torques, ``update(model, q, qd, tau)
+  -> residual`` once per period with the torque of the period just ended, and
+  ``wrench(model, q) -> [f; n]`` at the end effector. Not part of any controller.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
   (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL and run on the
@@ -28,6 +32,7 @@ from ._native import (
     Desired,
     LoadError,
     Model,
+    Observer,
     Task,
     TaskPath,
     paper,
@@ -42,6 +47,6 @@ Status = IntFlag("Status", _native.STATUS_BITS)
 
 __all__ = [
     "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
-    "JointGains", "LoadError", "Model", "NullSpace", "Status", "Task", "TaskPath",
+    "JointGains", "LoadError", "Model", "NullSpace", "Observer", "Status", "Task", "TaskPath",
     "VelocityGains", "paper", "rollout", "simulate",
 ]
