@@ -1,14 +1,18 @@
 """The momentum observer (``taskspace.Observer``) against wrenches applied in MuJoCo 4.0.1.
 
 MuJoCo's Panda (``examples/mujoco_panda.py``, rigid body only, semi-implicit Euler at
-0.2 ms) holds its start pose under controller 5 (6 task rows, ``Config.high``) at 500 Hz,
-the torques applied as ``qfrc_applied``. After 0.4 s a constant wrench ``[f; n]`` (force at
+0.2 ms) holds its start posture at 500 Hz, the torques applied as ``qfrc_applied``: under a
+stiff joint PD with the model's gravity (full torque at 0.2 rad, damping ratio 0.7 on the
+diagonal of ``M``), so that the arm comes to rest under every wrench, and, for the two
+smallest wrenches, under controller 5 (6 task rows, ``Config.high``), whose compliant hold
+lets the arm turn away under the larger ones (up to 46 rad/s: the residual, a low-pass
+over ~0.1 s, then explains the torques of postures the arm has left). After 0.4 s a constant wrench ``[f; n]`` (force at
 the end-effector origin, moment; world axes) is applied through ``xfrc_applied`` of the hand
 body, which acts at the body's centre of mass: ``[f, n + (p_ee - x_com) x f]``. The
 observer sees only MuJoCo's ``q, qd`` and the applied torques (of the period just ended);
 its wrench estimate must agree with the applied one within 5 % or 0.5 N (0.05 N m for the
-moment) at every tick from the observer's settling time after the step (99 %, 94 ms) to the
-end of the run.
+moment) at every tick from the observer's settling time after the step (to 0.1 %: 140 ms;
+a pure force's moment estimate then needs no floor of its own) to the end of the run.
 """
 import mujoco
 import numpy as np
@@ -50,14 +54,27 @@ def quat_wxyz(R):
     return np.array(q)
 
 
-def run(wrench):
-    """Worst force and moment errors (N, N m) of the estimate after settling."""
+class JointHold:
+    """``tau = g(q) + Kp (Q0 - q) - Kd qd``, ``Kp = tau_max / 0.2 rad``,
+    ``Kd = 1.4 sqrt(Kp M_ii(Q0))``."""
+
+    def __init__(self, model):
+        self.kp = model.limits["tau_max"] / 0.2
+        self.kd = 1.4 * np.sqrt(self.kp * np.diag(model.crba(Q0)))
+
+    def tick(self, model, q, qd, desired, dt):
+        return model.gravity(q) + self.kp * (Q0 - q) - self.kd * qd, 0
+
+
+def run(wrench, hold="pd"):
+    """Worst force and moment errors (N, N m) of the estimate after settling, the arm held
+    by the joint PD (``"pd"``) or controller 5 (``"c5"``)."""
     model = ts.Model.from_urdf(mujoco_panda.URDF, mujoco_panda.EE)
-    ctl = ts.Controller(5, 6, ts.Config.high(model, Q0))
+    ctl = JointHold(model) if hold == "pd" else ts.Controller(5, 6, ts.Config.high(model, Q0))
     p0, R0 = model.fk(Q0)
     desired = ts.Desired(p0, quat=quat_wxyz(R0))
     obs = ts.Observer(model, SERVO_DT)
-    settle = obs.settling_time(0.01)
+    settle = obs.settling_time(0.001)
     m, d = mujoco_panda.panda(SERVO_DT / SUBSTEPS)
     hand = m.nbody - 1
     d.qpos[:] = Q0
@@ -85,19 +102,20 @@ def run(wrench):
     return worst_f, worst_n
 
 
-@pytest.mark.parametrize("wrench", WRENCHES)
-def test_the_observer_estimates_the_wrench_applied_in_mujoco(wrench):
-    ef, en = run(wrench)
+@pytest.mark.parametrize("hold,wrench", [("pd", w) for w in WRENCHES]
+                         + [("c5", w) for w in WRENCHES[:2]])
+def test_the_observer_estimates_the_wrench_applied_in_mujoco(hold, wrench):
+    ef, en = run(wrench, hold)
     f, n = np.linalg.norm(wrench[:3]), np.linalg.norm(wrench[3:])
-    report(f"MuJoCo Panda, wrench {wrench}: worst force error {ef:.4f} N "
-           f"({100 * ef / max(f, 1e-12):.2f} %), moment {en:.4f} N m "
-           f"({100 * en / max(n, 1e-12):.2f} %)")
+    pct = lambda e, x: f"{100 * e / x:.2f} %" if x > 0 else "of a zero moment"  # noqa: E731
+    report(f"MuJoCo Panda ({hold}), wrench {wrench}: worst force error {ef:.4f} N "
+           f"({pct(ef, f)}), moment {en:.4f} N m ({pct(en, n)})")
     assert ef <= max(0.05 * f, 0.5)
     assert en <= max(0.05 * n, 0.05)
 
 
 def test_without_a_wrench_the_estimate_stays_near_zero():
-    ef, en = run((0.0,) * 6)
+    ef, en = run((0.0,) * 6, "c5")
     report(f"MuJoCo Panda, no wrench: worst |f| {ef:.4f} N, |n| {en:.4f} N m")
     assert ef < 0.5 and en < 0.05
 

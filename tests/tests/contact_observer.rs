@@ -51,6 +51,10 @@ struct Rig {
     data: Data<f64, 7>,
     gains: ObserverGains<f64, 7>,
     obs: ObserverState<f64, 7>,
+    /// The same observer in `f32` (the firmware's precision), on the `f32` model.
+    obs32: (ObserverGains<f32, 7>, ObserverState<f32, 7>, Model<f32, 7>, Data<f32, 7>),
+    /// Largest `|r_f32 - r_f64|` so far (N m).
+    f32_diff: f64,
     viscous: Viscous,
     /// The torque held over the current period.
     tau: V7,
@@ -84,7 +88,10 @@ impl Rig {
         };
         let gains = ObserverGains::rule(DT).unwrap();
         let (obs, viscous, tau) = (ObserverState::new(), Viscous::Ignore, V7::zeros());
-        Rig { plant, model, ctl, hold: None, data, gains, obs, viscous, tau, start }
+        let m32 = Model::new(&arm.desc.spec).unwrap();
+        let obs32 = (ObserverGains::rule(DT).unwrap(), ObserverState::new(), m32, Data::new());
+        let f32_diff = 0.0;
+        Rig { plant, model, ctl, hold: None, data, gains, obs, obs32, f32_diff, viscous, tau, start }
     }
 
     /// The joint PD hold instead of the controller: full torque at 0.2 rad, damping ratio
@@ -120,6 +127,11 @@ impl Rig {
             .obs
             .update(&self.gains, self.viscous, &self.model, &mut self.data, &q, &qd, &self.tau)
             .unwrap();
+        let (g32, s32, m32, d32) = &mut self.obs32;
+        let r32 = s32
+            .update(g32, self.viscous, m32, d32, &q.cast(), &qd.cast(), &self.tau.cast())
+            .unwrap();
+        self.f32_diff = self.f32_diff.max((r32.cast::<f64>() - r).amax());
         self.tau = match &self.hold {
             Some((q0, kp, kd)) => {
                 *rnea::gravity(&self.model, &mut self.data, &q) + kp.component_mul(&(q0 - q))
@@ -155,13 +167,15 @@ fn no_contact_residual_is_near_zero_under_the_controllers_motion() {
         peak = peak.max(r.amax());
         qd_max = qd_max.max(rig.plant.qd.amax());
     }
+    println!("[report] f32 observer: max |r_f32 - r_f64| {:.2e} N m", rig.f32_diff);
+    assert!(rig.f32_diff < 0.02, "{}", rig.f32_diff);
     println!("[report] no contact, 4 s of controller 5's motion (qd up to {qd_max:.2} rad/s): max |r| {peak:.2e} N m");
     assert!(qd_max > 0.1, "the arm must move");
     assert!(peak < 0.02, "{peak}");
 }
 
 /// The largest relative errors of force and moment over the hold after settling.
-fn wrench_errors(w: &Vector6<f64>) -> (f64, f64) {
+fn wrench_errors(w: &Vector6<f64>) -> (f64, f64, f64) {
     let mut rig = Rig::new(false, None, None).holding();
     let settle = rig.gains.settling_time(0.01);
     let (t_on, t_end) = (0.5, 1.5);
@@ -176,7 +190,7 @@ fn wrench_errors(w: &Vector6<f64>) -> (f64, f64) {
             en = en.max(e.fixed_rows::<3>(3).norm() / w.fixed_rows::<3>(3).norm());
         }
     }
-    (ef, en)
+    (ef, en, rig.f32_diff)
 }
 
 #[test]
@@ -188,14 +202,16 @@ fn known_wrenches_are_estimated_within_5_percent_after_settling() {
         Vector6::new(-7.0, 25.0, 10.0, 1.0, -4.0, 2.0),
     ];
     for w in &cases {
-        let (ef, en) = wrench_errors(w);
+        let (ef, en, f32_diff) = wrench_errors(w);
         println!(
             "[report] wrench {:?}: worst force error {:.3} %, moment {:.3} %",
             w.as_slice(),
             100.0 * ef,
             100.0 * en
         );
+        println!("[report]   the f32 observer's residual differs by up to {f32_diff:.2e} N m");
         assert!(ef < 0.05 && en < 0.05, "{ef} {en}");
+        assert!(f32_diff < 0.02 * w.norm() / 7.0, "{f32_diff}");
     }
 }
 
