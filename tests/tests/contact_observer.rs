@@ -8,7 +8,11 @@
 //! torque is the command: what a load cell would read), and the observer updates at each
 //! tick with the torque of the period just ended. The wrench acts on the plant as `J^T w`:
 //! the force through the plant's own push (`f_ext`, as the compliance experiment applies
-//! it), the moment added to the joint torques.
+//! it), the moment added to the joint torques. The wrench and payload tests hold the arm
+//! with a stiff joint PD instead (controller 5's compliant hold lets the wrist turn away
+//! under a moment of 1 N m). The detection test and the second payload run give the
+//! observer the emulator's sensor noise (`Rig::noisy`); the rest is noiseless. An `f32`
+//! observer runs alongside every run.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, non_snake_case)]
 
 use nalgebra::{Matrix3, SVector, Vector3, Vector6};
@@ -25,6 +29,7 @@ use taskspace_control::{
 use taskspace_sim::arm::random::random_arm_urdf;
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::noise::Rng;
 use taskspace_sim::emulator::plant::{FrictionParams, Plant};
 
 type V7 = SVector<f64, 7>;
@@ -55,6 +60,9 @@ struct Rig {
     obs32: (ObserverGains<f32, 7>, ObserverState<f32, 7>, Model<f32, 7>, Data<f32, 7>),
     /// Largest `|r_f32 - r_f64|` so far (N m).
     f32_diff: f64,
+    /// Sensor noise on what the observer sees (not the controller): the generator, the
+    /// last noisy `q` and the low-passed velocity from its differences.
+    noise: Option<(Rng, V7, V7)>,
     viscous: Viscous,
     /// The torque held over the current period.
     tau: V7,
@@ -70,8 +78,8 @@ impl Rig {
         let cfg = if friction { cfg } else { cfg.frictionless() };
         let arm = Arm::builtin(&cfg).unwrap();
         let q0 = q0.unwrap_or_else(start);
-        let model = arm.truth.clone();
-        let truth = truth.unwrap_or_else(|| arm.truth.clone());
+        let model = arm.truth;
+        let truth = truth.unwrap_or(arm.truth);
         let plant = Plant::new(truth, cfg.friction, cfg.actuators, DT / SUB as f64, q0);
         let ccfg = Config::high(&model, &q0, &LoopTiming::builtin_hydraulic());
         let mut ctl = TaskController::new(ControllerKind::C5, ccfg).unwrap();
@@ -91,7 +99,40 @@ impl Rig {
         let m32 = Model::new(&arm.desc.spec).unwrap();
         let obs32 = (ObserverGains::rule(DT).unwrap(), ObserverState::new(), m32, Data::new());
         let f32_diff = 0.0;
-        Rig { plant, model, ctl, hold: None, data, gains, obs, obs32, f32_diff, viscous, tau, start }
+        Rig {
+            plant,
+            model,
+            ctl,
+            hold: None,
+            data,
+            gains,
+            obs,
+            obs32,
+            f32_diff,
+            noise: None,
+            viscous,
+            tau,
+            start,
+        }
+    }
+
+    /// The emulator's sensor noise on the observer's inputs: `q` with 5e-5 rad, the load
+    /// cells' torque with 0.05 N m (Gaussian, seeded), `qd` the difference of the noisy `q`
+    /// through the servo's 40 Hz first-order low-pass.
+    fn noisy(mut self, seed: u64) -> Self {
+        self.noise = Some((Rng::new(seed), self.plant.q, V7::zeros()));
+        self
+    }
+
+    /// What the observer is given: exact, or through [`Self::noisy`].
+    fn measure(&mut self) -> (V7, V7, V7) {
+        let (q, qd, tau) = (self.plant.q, self.plant.qd, self.tau);
+        let Some((rng, q_last, qd_f)) = &mut self.noise else { return (q, qd, tau) };
+        let q_m = q.map(|x| x + 5e-5 * rng.gaussian());
+        let a = (-2.0 * std::f64::consts::PI * 40.0 * DT).exp();
+        *qd_f = *qd_f * a + (q_m - *q_last) / DT * (1.0 - a);
+        *q_last = q_m;
+        (q_m, *qd_f, tau.map(|x| x + 0.05 * rng.gaussian()))
     }
 
     /// The joint PD hold instead of the controller: full torque at 0.2 rad, damping ratio
@@ -122,15 +163,15 @@ impl Rig {
     /// One period: observer update (with the torque of the period just ended), controller
     /// tick, plant steps under the wrench `w` at the end effector. Returns the residual.
     fn tick(&mut self, t: f64, moving: bool, w: &Vector6<f64>) -> V7 {
-        let (q, qd) = (self.plant.q, self.plant.qd);
+        let (qm, qdm, taum) = self.measure();
         let r = *self
             .obs
-            .update(&self.gains, self.viscous, &self.model, &mut self.data, &q, &qd, &self.tau)
+            .update(&self.gains, self.viscous, &self.model, &mut self.data, &qm, &qdm, &taum)
             .unwrap();
         let (g32, s32, m32, d32) = &mut self.obs32;
-        let r32 = s32
-            .update(g32, self.viscous, m32, d32, &q.cast(), &qd.cast(), &self.tau.cast())
-            .unwrap();
+        let r32 =
+            s32.update(g32, self.viscous, m32, d32, &qm.cast(), &qdm.cast(), &taum.cast()).unwrap();
+        let (q, qd) = (self.plant.q, self.plant.qd);
         self.f32_diff = self.f32_diff.max((r32.cast::<f64>() - r).amax());
         self.tau = match &self.hold {
             Some((q0, kp, kd)) => {
@@ -247,8 +288,9 @@ fn friction_shows_in_the_residual_as_minus_the_friction_torque() {
 
 #[test]
 fn a_collision_is_detected_within_20_ms_and_free_motion_is_not() {
-    // Thresholds from a no-contact run with friction, the default margin, 3 periods.
-    let mut rig = Rig::new(true, None, None);
+    // Thresholds from a no-contact run with friction and sensor noise, the default margin,
+    // 3 periods.
+    let mut rig = Rig::new(true, None, None).noisy(3);
     let mut peak = NoContactPeak::<f64, 7>::new();
     for k in 0..2500 {
         let r = rig.tick(k as f64 * DT, true, &Vector6::zeros());
@@ -259,8 +301,8 @@ fn a_collision_is_detected_within_20_ms_and_free_motion_is_not() {
     let th = peak.thresholds(&Margin::DEFAULT).unwrap();
     let cfg = DetectorConfig::checked(&th, 3, peak.peak()).unwrap();
     assert!(DetectorConfig::checked(&(peak.peak() * 0.9), 3, peak.peak()).is_err());
-    // The same motion with a 30 N push from t = 2 s on.
-    let mut rig = Rig::new(true, None, None);
+    // The same motion, other noise, with a 29 N push from t = 2 s on.
+    let mut rig = Rig::new(true, None, None).noisy(4);
     let mut st = DetectorState::new();
     let t_hit = 2.0;
     let push = Vector6::new(-20.0, 15.0, -15.0, 0.0, 0.0, 0.0);
@@ -276,7 +318,7 @@ fn a_collision_is_detected_within_20_ms_and_free_motion_is_not() {
         }
     }
     let (latency, joints) = latency.expect("the push was not detected");
-    println!("[report] detection of a {:.0} N push: latency {:.0} ms (the residual of tick k covers the period before it), joints {joints:07b}, thresholds {:?} N m", push.norm(), latency * 1e3, th.as_slice());
+    println!("[report] detection of a {:.0} N push: latency {:.0} ms (the residual of tick k covers the period before it), joints {joints:07b}, thresholds {:.2?} N m", push.norm(), latency * 1e3, th.as_slice());
     assert!(latency < 0.02, "{latency}");
 }
 
@@ -290,8 +332,9 @@ fn with_load(model: &Model<f64, 7>, kg: f64, com_ee: &Vector3<f64>) -> Model<f64
     model.with_inertias_unchecked(inertias)
 }
 
-#[test]
-fn a_1_kg_payload_with_offset_com_is_estimated_within_5_percent_and_5_mm() {
+/// The payload estimate from `postures` rest postures; with sensor noise the residual is
+/// averaged over the last 0.5 s of each 3 s hold.
+fn payload(noise: bool) -> (taskspace_contact::Payload<f64>, Vector3<f64>, Vec<V7>) {
     let arm = Arm::builtin(&SimConfig::builtin().frictionless()).unwrap();
     let com = Vector3::new(0.03, -0.02, 0.06);
     let truth = with_load(&arm.truth, 1.0, &com);
@@ -302,24 +345,50 @@ fn a_1_kg_payload_with_offset_com_is_estimated_within_5_percent_and_5_mm() {
         q0[3] += 0.25 * s as f64 - 0.5;
         q0[4] += 0.5 * (1.3 * s as f64).sin();
         q0[5] += 0.6 * (0.9 * s as f64 + 0.5).cos();
-        let mut rig = Rig::new(false, Some(truth.clone()), Some(q0)).holding();
-        let mut r = V7::zeros();
+        let mut rig = Rig::new(false, Some(truth), Some(q0)).holding();
+        if noise {
+            rig = rig.noisy(17 + s);
+        }
+        let (mut sum, mut n) = (V7::zeros(), 0.0);
         for k in 0..1500 {
-            r = rig.tick(k as f64 * DT, false, &Vector6::zeros());
+            let r = rig.tick(k as f64 * DT, false, &Vector6::zeros());
+            if k >= 1250 {
+                sum += r;
+                n += 1.0;
+            }
         }
         assert!(rig.plant.qd.amax() < 1e-3, "not at rest: {}", rig.plant.qd.amax());
-        let w = rig.wrench(&r);
+        let w = rig.wrench(&(sum / n));
         kinematics::forward_kinematics(&rig.model, &mut rig.data, &rig.plant.q);
         est.add(&rig.data.oX_ee.rot, rig.model.gravity(), &w).unwrap();
         postures.push(rig.plant.q);
     }
-    let p = est.estimate(0.05).unwrap();
-    let dm = (p.mass - 1.0).abs();
-    let dc = (p.com - com).norm();
-    println!("[report] payload 1 kg at {:?} m: estimated {:.4} kg at {:?} m (error {:.2} %, {:.2} mm), rms misfit {:.2e}", com.as_slice(), p.mass, p.com.as_slice(), 100.0 * dm, 1e3 * dc, p.rms_misfit);
-    assert!(dm < 0.05 && dc < 5e-3, "{dm} {dc}");
-    let margin = holding_margin(&arm.truth, &mut Data::new(), &p, &postures).unwrap();
-    assert!(margin > 0.0 && margin < 1.0, "{margin}");
+    (est.estimate(0.05).unwrap(), com, postures)
+}
+
+#[test]
+fn a_1_kg_payload_with_offset_com_is_estimated_within_5_percent_and_5_mm() {
+    let arm = Arm::builtin(&SimConfig::builtin()).unwrap();
+    for noise in [false, true] {
+        let (p, com, postures) = payload(noise);
+        let dm = (p.mass - 1.0).abs();
+        let dc = (p.com - com).norm();
+        println!(
+            "[report] payload 1 kg at {:?} m, sensor noise {noise}: estimated {:.4} kg at \
+             [{:.4}, {:.4}, {:.4}] m (error {:.2} %, {:.2} mm), rms misfit {:.2e}",
+            com.as_slice(),
+            p.mass,
+            p.com.x,
+            p.com.y,
+            p.com.z,
+            100.0 * dm,
+            1e3 * dc,
+            p.rms_misfit
+        );
+        assert!(dm < 0.05 && dc < 5e-3, "{dm} {dc}");
+        let margin = holding_margin(&arm.truth, &mut Data::new(), &p, &postures).unwrap();
+        assert!(margin > 0.0 && margin < 1.0, "{margin}");
+    }
 }
 
 /// On random arms with gravity compensation and joint damping, a step of external torque
