@@ -4,7 +4,7 @@
 //!
 //! | module | computes | reference |
 //! |---|---|---|
-//! | [`momentum`] | `p = M(q) qd` and `C^T(q, qd) qd`, exactly, in one O(N) recursion | RBDA ch. 5-6; Haddadin et al. 2017, sec. 5 |
+//! | [`momentum`](mod@momentum) | `p = M(q) qd` and `C^T(q, qd) qd`, exactly, in one O(N) recursion | RBDA ch. 5-6; Haddadin et al. 2017, sec. 5 |
 //! | [`gains`] | the observer gains `K_O` from a bandwidth, and their discrete poles | De Luca et al. 2006 |
 //! | [`observer`] | the residual `r`, the estimate of the external joint torques | De Luca and Mattone 2003; Haddadin et al. 2017, eq. 24 |
 //! | [`wrench`] | the end-effector wrench `w = (J^T)^+ r`, damped near singularities | Nakamura and Hanafusa 1986 |

@@ -16,7 +16,7 @@
 //!
 //! Discrete form, at the end of period `k`: the momentum balance over the period,
 //! `y_k = (p_k - p_(k-1)) / dt - tau_k - (b_k + b_(k-1)) / 2` with `b = C^T qd - g`
-//! ([`crate::momentum`], exact; the trapezoid integrates it over the period), is the
+//! ([`crate::momentum`](mod@crate::momentum), exact; the trapezoid integrates it over the period), is the
 //! period's mean external torque; then `r_k = a r_(k-1) + (1 - a) y_k` with the pole
 //! `a = exp(-K_O dt)` ([`crate::gains`]). Summed over the periods this is the integral
 //! form above with `int` a sum and `K_O` replaced by `(1 - a) / dt`, the exact
