@@ -9,8 +9,8 @@ lets the arm turn away under the larger ones (up to 46 rad/s: the residual, a lo
 over ~0.1 s, then explains the torques of postures the arm has left). After 0.4 s a
 constant wrench ``[f; n]`` (force at the end-effector origin, moment; world axes) is applied
 through ``xfrc_applied`` of the hand body, which acts at the body's centre of mass:
-``[f, n + (p_ee - x_com) x f]``. The observer sees only MuJoCo's ``q, qd`` and the applied torques (of the period just ended);
-its wrench estimate must agree with the applied one within 5 % or 0.5 N (0.05 N m for the
+``[f, n + (p_ee - x_com) x f]``. The observer sees only MuJoCo's ``q, qd`` and the applied
+torques (of the period just ended); its wrench estimate must agree with the applied one within 5 % or 0.5 N (0.05 N m for the
 moment) at every tick from the observer's settling time after the step (to 0.1 %: 140 ms;
 a pure force's moment estimate then needs no floor of its own) to the end of the run.
 """
