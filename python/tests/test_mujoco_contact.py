@@ -1,18 +1,19 @@
 """The momentum observer (``taskspace.Observer``) against wrenches applied in MuJoCo 4.0.1.
 
-MuJoCo's Panda (``examples/mujoco_panda.py``, rigid body only, semi-implicit Euler at
-0.2 ms) holds its start posture at 500 Hz, the torques applied as ``qfrc_applied``: under a
+MuJoCo's Panda (``examples/mujoco_panda.py``, rigid body only, semi-implicit Euler at 0.2
+ms) holds its start posture at 500 Hz, the torques applied as ``qfrc_applied``: under a
 stiff joint PD with the model's gravity (full torque at 0.2 rad, damping ratio 0.7 on the
 diagonal of ``M``), so that the arm comes to rest under every wrench, and, for the two
 smallest wrenches, under controller 5 (6 task rows, ``Config.high``), whose compliant hold
-lets the arm turn away under the larger ones (up to 46 rad/s: the residual, a low-pass
-over ~0.1 s, then explains the torques of postures the arm has left). After 0.4 s a
-constant wrench ``[f; n]`` (force at the end-effector origin, moment; world axes) is applied
-through ``xfrc_applied`` of the hand body, which acts at the body's centre of mass:
-``[f, n + (p_ee - x_com) x f]``. The observer sees only MuJoCo's ``q, qd`` and the applied
-torques (of the period just ended); its wrench estimate must agree with the applied one within 5 % or 0.5 N (0.05 N m for the
-moment) at every tick from the observer's settling time after the step (to 0.1 %: 140 ms;
-a pure force's moment estimate then needs no floor of its own) to the end of the run.
+lets the arm turn away under the larger ones (up to 46 rad/s: the residual, a low-pass over
+~0.1 s, then explains the torques of postures the arm has left). After 0.4 s a constant
+wrench ``[f; n]`` (force at the end-effector origin, moment; world axes) is applied through
+``xfrc_applied`` of the hand body, which acts at the body's centre of mass: ``[f, n + (p_ee
+- x_com) x f]``. The observer sees only MuJoCo's ``q, qd`` and the applied torques (of the
+period just ended); its wrench estimate must agree with the applied one within 5 % or 0.5 N
+(0.05 N m for the moment) at every tick from the observer's settling time after the step (to
+0.1 %: 140 ms; a pure force's moment estimate then needs no floor of its own) to the end of
+the run.
 """
 import mujoco
 import numpy as np
