@@ -8,6 +8,10 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
 - :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`, ``dtype`` ``"float64"``
   or ``"float32"``), ``tick(model, q, qd, desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
   the bits.
+- :class:`Observer` (``model, dt, bandwidth_hz=None, viscous=False``): the
+  generalised-momentum observer of the external joint torques, ``update(model, q, qd, tau)
+  -> residual`` once per period with the torque of the period just ended, and
+  ``wrench(model, q) -> [f; n]`` at the end effector. Not part of any controller.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
   (the plant's rigid-body step), :func:`hydraulic_one_link` (the hydraulic actuator
@@ -37,6 +41,7 @@ from ._native import (
     Desired,
     LoadError,
     Model,
+    Observer,
     Task,
     TaskPath,
     hydraulic_one_link,
@@ -52,6 +57,6 @@ Status = IntFlag("Status", _native.STATUS_BITS)
 
 __all__ = [
     "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
-    "JointGains", "LoadError", "Model", "NullSpace", "Status", "Task", "TaskPath",
+    "JointGains", "LoadError", "Model", "NullSpace", "Observer", "Status", "Task", "TaskPath",
     "VelocityGains", "hydraulic_one_link", "paper", "rollout", "simulate",
 ]
