@@ -97,18 +97,27 @@ pub fn write_panels(path: &Path, title: &str, panels: &[Panel], cols: usize) -> 
                 .map_err(|e| err(e.to_string()))?
                 .label("actual")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font(("sans-serif", 11))
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }
     write_png(path, w, h, &buf).map_err(err)
+}
+
+/// Draws a chart's series labels in the plots' one legend style (also used by the sweep
+/// and actuator plots).
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    at: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(at)
+        .label_font(("sans-serif", 11))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
 }
 
 /// Encodes an RGB8 buffer as PNG (also used by the sweep plots).

@@ -1,7 +1,7 @@
 //! Bode plot of the closed torque loops (gain in dB and phase in deg over log frequency),
 //! one colour per joint, blocked solid and moving thin; the PNG machinery of
 //! [`crate::experiments::plot`].
-use crate::experiments::plot::{register_font, write_png};
+use crate::experiments::plot::{legend, register_font, write_png};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -71,14 +71,7 @@ pub fn write_bode(path: &Path, curves: &[Curves]) -> Result<(), String> {
                     .draw_series(LineSeries::new(pts(moving), colour.stroke_width(1)))
                     .map_err(|e| err(e.to_string()))?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .label_font(("sans-serif", 11))
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            legend(&mut chart, SeriesLabelPosition::LowerLeft).map_err(err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }

@@ -7,7 +7,7 @@
 //! two or three decades above tracking errors. Bands are drawn translucent under the
 //! medians; colours are fixed per controller so that every plot reads alike.
 use super::stats::Band;
-use crate::experiments::plot::{register_font, write_png};
+use crate::experiments::plot::{legend, register_font, write_png};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -120,14 +120,7 @@ pub fn write_band_plot(
                         PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(3))
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font(("sans-serif", 11))
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }
