@@ -13,6 +13,7 @@ mod controller;
 mod desired;
 mod errors;
 mod model;
+mod motion;
 mod run;
 mod sim;
 
@@ -29,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::paper, m)?)?;
     m.add_function(wrap_pyfunction!(sim::rollout, m)?)?;
+    m.add_function(wrap_pyfunction!(motion::motion_plan, m)?)?;
     m.add("LoadError", m.py().get_type::<errors::LoadError>())?;
     m.add("ConfigError", m.py().get_type::<errors::ConfigError>())?;
     m.add("MAX_DOF", arm::MAX_DOF)?;

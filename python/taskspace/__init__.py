@@ -32,6 +32,7 @@ from ._native import (
     TaskPath,
     paper,
     rollout,
+    motion_plan,
     simulate,
 )
 from .config import AccelGains, Config, Damping, JointGains, NullSpace, VelocityGains
@@ -43,5 +44,5 @@ Status = IntFlag("Status", _native.STATUS_BITS)
 __all__ = [
     "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
     "JointGains", "LoadError", "Model", "NullSpace", "Status", "Task", "TaskPath",
-    "VelocityGains", "paper", "rollout", "simulate",
+    "VelocityGains", "motion_plan", "paper", "rollout", "simulate",
 ]

@@ -167,3 +167,9 @@ def paper(
 def rollout(
     model: Model, q0: ArrayLike, qd0: ArrayLike, tau: npt.NDArray[np.float64], dt: float
 ) -> Tuple[F64, F64]: ...
+def motion_plan(
+    start: Sequence[Sequence[float]],
+    target: Sequence[Sequence[float]],
+    limits: Sequence[Sequence[float]],
+    samples: int = 1001,
+) -> Dict[str, Any]: ...

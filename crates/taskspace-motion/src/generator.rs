@@ -1,0 +1,225 @@
+//! The N-axis generator: time-optimal per axis, synchronised so all axes arrive together.
+//!
+//! Inputs: per axis the limits (at setup), the start and target states (each plan, e.g.
+//! every tick the target changes); output: one profile per axis, sampled at any time `t`
+//! (s, from the plan) for position, velocity, acceleration and jerk. Planning: each axis's
+//! brake ([`crate::brake`]), its extremal profiles ([`crate::step1`]) and blocked durations
+//! ([`crate::block`]); the common duration is the smallest time at least every axis's
+//! minimum that no axis blocks (the maximum of the minima, or the right end of a blocked
+//! interval); each axis then takes its own extremal profile of that duration or one of the
+//! family of [`crate::step2`]. Memory is fixed: one profile per axis, plus the extremals of
+//! one axis at a time on the stack while planning.
+//!
+//! Reference: D. Berscheid, T. Kröger, "Jerk-limited Real-time Trajectory Generation with
+//! Arbitrary Target States", RSS 2021, sec. III (the algorithm: brake, step 1, synchronisation
+//! with blocked intervals, step 2).
+use crate::block::Blocks;
+use crate::brake::brake;
+use crate::check::tol;
+use crate::error::MotionError;
+use crate::profile::{Profile, PHASES};
+use crate::segment::fastest;
+use crate::state::{Limits, Sample, State};
+use crate::step1::extremals;
+use crate::step2::with_duration;
+use fpu_real::Real;
+
+/// What a plan came to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plan<T> {
+    /// The duration of the motion (s): the longest axis's.
+    pub duration: T,
+    /// Whether all axes arrive together (`false` only on the numerical fallback where each
+    /// axis takes its own minimum-time profile).
+    pub synchronised: bool,
+}
+
+/// A jerk-limited motion of `N` axes.
+#[derive(Clone, Copy, Debug)]
+pub struct Motion<T, const N: usize> {
+    limits: [Limits<T>; N],
+    profiles: [Profile<T>; N],
+    plan: Plan<T>,
+}
+
+/// The braked state of `start` and the brake's jerks and durations in a nine-phase frame.
+fn braked<T: Real>(start: &State<T>, lim: &Limits<T>) -> (State<T>, [T; PHASES], [T; PHASES]) {
+    let b = brake(start.v, start.a, lim);
+    let (mut j, mut d) = ([T::zero(); PHASES], [T::zero(); PHASES]);
+    (j[0], j[1], d[0], d[1]) = (b.jerk[0], b.jerk[1], b.dur[0], b.dur[1]);
+    (start.after(j[0], d[0]).after(j[1], d[1]), j, d)
+}
+
+/// `main` (from the braked state) behind the brake, from the real `start`.
+fn join<T: Real>(
+    start: &State<T>,
+    j: &[T; PHASES],
+    d: &[T; PHASES],
+    main: &Profile<T>,
+) -> Profile<T> {
+    let (mut jk, mut du) = (*j, *d);
+    let (mj, md) = (main.jerks(), main.durations());
+    jk[2..].copy_from_slice(&mj[2..]);
+    du[2..].copy_from_slice(&md[2..]);
+    Profile::new(*start, jk, du, main.target())
+}
+
+/// The stop of one axis: brake, the fastest change to zero velocity and acceleration, hold.
+pub fn stop<T: Real>(start: &State<T>, lim: &Limits<T>) -> Profile<T> {
+    let (b, mut j, mut d) = braked(start, lim);
+    if let Some((s, c)) = fastest(b.v, b.a, T::zero(), T::zero(), lim, T::zero()) {
+        (j[2], j[4], d[2], d[3], d[4]) = (s * lim.j_max, -s * lim.j_max, c[0], c[1], c[2]);
+        let mut end = *start;
+        for k in 0..PHASES {
+            end = end.after(j[k], d[k]);
+        }
+        if end.p.finite() {
+            return Profile::new(*start, j, d, State::new(end.p, T::zero(), T::zero()));
+        }
+    }
+    let p = if start.p.finite() { start.p } else { T::zero() };
+    Profile::hold(State::new(p, T::zero(), T::zero()))
+}
+
+impl<T: Real, const N: usize> Motion<T, N> {
+    /// A generator at rest at zero with the given limits, or which limit is bad.
+    pub fn new(limits: [Limits<T>; N]) -> Result<Self, MotionError> {
+        for (axis, l) in limits.iter().enumerate() {
+            l.check(axis)?;
+        }
+        let z = T::zero();
+        let profiles = [Profile::hold(State::new(z, z, z)); N];
+        Ok(Self { limits, profiles, plan: Plan { duration: z, synchronised: true } })
+    }
+
+    /// The limits of the axes.
+    pub fn limits(&self) -> &[Limits<T>; N] {
+        &self.limits
+    }
+
+    /// The last plan.
+    pub fn last_plan(&self) -> Plan<T> {
+        self.plan
+    }
+
+    /// The profile of each axis.
+    pub fn profiles(&self) -> &[Profile<T>; N] {
+        &self.profiles
+    }
+
+    /// Plans from `start` to `target`; time 0 of [`Motion::sample`] is `start`.
+    ///
+    /// Errors: a non-finite start ([`MotionError::State`]) or a target outside the limits
+    /// ([`MotionError::Target`]) leaves the previous profiles untouched. A numerical failure
+    /// ([`MotionError::NoProfile`]) replaces them with a stop of every axis from `start`
+    /// (brake, then zero velocity and acceleration, then hold), which stays inside the
+    /// limits; if synchronisation alone fails, each axis takes its own minimum-time profile
+    /// and the plan says `synchronised: false`.
+    pub fn plan(
+        &mut self,
+        start: &[State<T>; N],
+        target: &[State<T>; N],
+    ) -> Result<Plan<T>, MotionError> {
+        for axis in 0..N {
+            if !start[axis].finite() {
+                return Err(MotionError::State { axis });
+            }
+            self.limits[axis].check_target(&target[axis], axis)?;
+        }
+        let z = T::zero();
+        let mut blocks =
+            [Blocks { min: z, intervals: [(z, z); crate::step1::CAP / 2], count: 0 }; N];
+        let mut sync = z;
+        for axis in 0..N {
+            let lim = &self.limits[axis];
+            let (b, j, d) = braked(&start[axis], lim);
+            let ext = extremals(&b, &target[axis], lim);
+            if ext.count == 0 {
+                for k in 0..N {
+                    self.profiles[k] = stop(&start[k], &self.limits[k]);
+                }
+                self.plan = Plan { duration: self.duration_of_profiles(), synchronised: false };
+                return Err(MotionError::NoProfile { axis });
+            }
+            let mut ds = [z; crate::step1::CAP];
+            for k in 0..ext.count {
+                ds[k] = ext.list[k].duration();
+            }
+            blocks[axis] = Blocks::new(&ds[..ext.count], d[0] + d[1]);
+            self.profiles[axis] = join(&start[axis], &j, &d, &ext.list[0]);
+            sync = sync.max(blocks[axis].min);
+        }
+        let minimal = self.profiles;
+        let mut candidate = Some(sync);
+        while let Some(t) = candidate {
+            if self.synchronise(start, target, &blocks, t) {
+                self.plan = Plan { duration: t, synchronised: true };
+                return Ok(self.plan);
+            }
+            candidate = next_end(&blocks, t);
+        }
+        self.profiles = minimal;
+        self.plan = Plan { duration: self.duration_of_profiles(), synchronised: false };
+        Ok(self.plan)
+    }
+
+    /// Every axis's profile of duration `t` when none blocks it; the profiles are only
+    /// replaced when all axes have one.
+    fn synchronise(
+        &mut self,
+        start: &[State<T>; N],
+        target: &[State<T>; N],
+        blocks: &[Blocks<T>; N],
+        t: T,
+    ) -> bool {
+        let close = tol::<T>() * (T::one() + t);
+        if blocks.iter().any(|b| b.blocked(t, close)) {
+            return false;
+        }
+        let mut out = self.profiles;
+        for axis in 0..N {
+            if (out[axis].duration() - t).abs() <= close {
+                continue;
+            }
+            let lim = &self.limits[axis];
+            let (b, j, d) = braked(&start[axis], lim);
+            let main = t - d[0] - d[1];
+            let ext = extremals(&b, &target[axis], lim);
+            let own = ext.list[..ext.count].iter().find(|p| (p.duration() - main).abs() <= close);
+            match own.copied().or_else(|| with_duration(&b, &target[axis], lim, main)) {
+                Some(p) => out[axis] = join(&start[axis], &j, &d, &p),
+                None => return false,
+            }
+        }
+        self.profiles = out;
+        true
+    }
+
+    fn duration_of_profiles(&self) -> T {
+        self.profiles.iter().fold(T::zero(), |m, p| m.max(p.duration()))
+    }
+
+    /// The state and jerk of every axis `t` seconds into the plan; from the plan's duration
+    /// on, every axis's target exactly (zero jerk), so all arrive together to the bit.
+    pub fn sample(&self, t: T) -> [Sample<T>; N] {
+        let mut out = [Sample::default(); N];
+        let end = self.plan.synchronised && t >= self.plan.duration;
+        for (o, p) in out.iter_mut().zip(self.profiles.iter()) {
+            *o = if end { p.sample(p.duration().max(t)) } else { p.sample(t) };
+        }
+        out
+    }
+}
+
+/// The smallest right end of a blocked interval of any axis beyond `t`.
+fn next_end<T: Real, const N: usize>(blocks: &[Blocks<T>; N], t: T) -> Option<T> {
+    let mut best: Option<T> = None;
+    for b in blocks {
+        for &(_, r) in &b.intervals[..b.count] {
+            if r > t && best.is_none_or(|x| r < x) {
+                best = Some(r);
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,64 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Method
+//!
+//! | module | what |
+//! |---|---|
+//! | [`state`] | one axis's state, limits, and a phase of constant jerk |
+//! | [`profile`] | the nine-phase profile (brake + seven) and its sampling |
+//! | [`brake`] | bringing a start outside the limits back inside |
+//! | [`segment`] | the velocity change `(v0, a0) -> (v1, a1)` (to and from a velocity plateau) |
+//! | [`roots`] | every root of a scalar residual on an interval |
+//! | [`check`] | validity of a candidate profile (durations, target, limits) |
+//! | [`step1`] | the time-optimal profile and all extremal ones of one axis |
+//! | [`block`] | the blocked duration intervals of one axis |
+//! | [`step2`], [`udud`] | a profile of a given duration (synchronisation) |
+//! | [`generator`] | the N-axis generator [`Motion`] |
+//! | [`axes`], [`orientation`] | the joint-space, Cartesian and orientation wrappers |
+//!
+//! The time-optimal profile of one axis has jerk `+j, 0, -j, 0, -j, 0, +j` or its mirror:
+//! the acceleration rises to a peak, falls to a trough and rises to the target's; phase 2
+//! holds the acceleration limit, phase 4 the velocity limit, phase 6 the negative
+//! acceleration limit, each only when reached. For each combination of reached limits the
+//! target's position, velocity and acceleration leave at most one free parameter, found as
+//! the roots of the position residual; the valid candidates are all extremal profiles, the
+//! shortest is the minimum, and pairs of the others bound the durations the axis cannot
+//! take (a target with a velocity may be reachable early or late but not in between).
+//! Synchronisation picks the smallest duration no axis blocks and stretches the other axes
+//! through a velocity plateau of free height.
+//!
+//! # Supported, and not
+//!
+//! - Target states with position, velocity and acceleration; a target must be inside the
+//!   limits and holdable (`|v + a |a| / (2 j_max)| <= v_max`), else [`MotionError::Target`].
+//! - Symmetric limits only (`|v| <= v_max` etc.); no minimum-duration or phase
+//!   synchronisation, no discrete durations.
+//! - Numerical failure (no valid profile found for an axis) is never a panic or a non-finite
+//!   sample: [`Motion::plan`] returns [`MotionError::NoProfile`] and holds a stop of every
+//!   axis; a failed synchronisation falls back to each axis's own minimum-time profile
+//!   (`synchronised: false`).
+#![no_std]
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod axes;
+pub mod block;
+pub mod brake;
+pub mod check;
+pub mod error;
+pub mod generator;
+pub mod orientation;
+pub mod profile;
+pub mod roots;
+pub mod segment;
+pub mod state;
+pub mod step1;
+pub mod step2;
+pub mod udud;
+
+pub use axes::{CartesianMotion, JointMotion};
+pub use error::{LimitKind, MotionError};
+pub use generator::{Motion, Plan};
+pub use orientation::OrientationMotion;
+pub use profile::Profile;
+pub use state::{Limits, Sample, State};

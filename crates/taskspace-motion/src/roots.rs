@@ -1,0 +1,129 @@
+//! All sign changes of a scalar function on an interval, each refined to machine precision.
+//!
+//! The interval `[lo, hi]` is cut into `n` equal pieces; a piece whose end values differ in
+//! sign (or one that ends on an exact zero) is bisected; a piece with one end outside the
+//! function's domain (a non-finite value) first has the domain's edge located by bisection,
+//! and is searched up to it; until its width stops shrinking
+//! (at most 80 halvings, so `f32` and `f64` both end on adjacent floating-point numbers).
+//! The residuals it serves (a profile's end position as a function of one free parameter)
+//! are smooth rational functions of low degree, so `n` pieces of a few dozen find every
+//! simple root; a double root (a tangency, the edge of a blocked duration interval) is
+//! found when the sampling lands on a sign change near it and is otherwise missed, which
+//! only ever costs one of two coinciding profiles.
+//!
+//! Reference: W. H. Press et al., *Numerical Recipes*, 3rd ed., 2007, sec. 9.1 (bracketing and
+//! bisection).
+use fpu_real::Real;
+
+/// Up to `K` roots of `f` on `[lo, hi]` from `n` pieces, in increasing order, written to
+/// `out`; returns how many. Non-finite values of `f` never bracket a root.
+pub fn roots<T: Real, const K: usize>(
+    f: impl Fn(T) -> T,
+    lo: T,
+    hi: T,
+    n: u32,
+    out: &mut [T; K],
+) -> usize {
+    let mut count = 0;
+    if !(lo <= hi) || !lo.finite() || !hi.finite() || n == 0 {
+        return 0;
+    }
+    let step = (hi - lo) / T::from_count(n);
+    let mut x0 = lo;
+    let mut f0 = f(x0);
+    if f0 == T::zero() && count < K {
+        out[count] = x0;
+        count += 1;
+    }
+    for i in 1..=n {
+        let x1 = if i == n { hi } else { lo + step * T::from_count(i) };
+        let f1 = f(x1);
+        let bracket = f0.finite()
+            && f1.finite()
+            && f0 != T::zero()
+            && (f1 == T::zero() || (f0 < T::zero()) != (f1 < T::zero()));
+        if bracket && count < K {
+            out[count] = if f1 == T::zero() { x1 } else { bisect(&f, x0, f0, x1) };
+            count += 1;
+        } else if f0.finite() != f1.finite() && count < K {
+            if let Some(r) = at_edge(&f, x0, f0, x1, f1) {
+                out[count] = r;
+                count += 1;
+            }
+        }
+        x0 = x1;
+        f0 = f1;
+    }
+    count
+}
+
+/// A root between the finite end of `[a, b]` and the edge of `f`'s domain inside it (the
+/// residuals are undefined where a square root's argument turns negative, and a root may
+/// lie just before that edge).
+fn at_edge<T: Real>(f: &impl Fn(T) -> T, a: T, fa: T, b: T, fb: T) -> Option<T> {
+    let (mut inside, f_in, mut outside) = if fa.finite() { (a, fa, b) } else { (b, fb, a) };
+    let mut f_edge = f_in;
+    let half = T::c(0.5);
+    for _ in 0..80 {
+        let m = inside + half * (outside - inside);
+        if m == inside || m == outside {
+            break;
+        }
+        let fm = f(m);
+        if fm.finite() {
+            (inside, f_edge) = (m, fm);
+        } else {
+            outside = m;
+        }
+    }
+    if f_in == T::zero() || f_edge == T::zero() || (f_in < T::zero()) == (f_edge < T::zero()) {
+        return (f_edge == T::zero()).then_some(inside);
+    }
+    let (lo, flo, hi) = if fa.finite() { (a, f_in, inside) } else { (inside, f_edge, b) };
+    Some(bisect(f, lo, flo, hi))
+}
+
+/// The root of `f` in `[a, b]` where `f(a) = fa` and `f(b)` differ in sign.
+fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T) -> T {
+    let half = T::c(0.5);
+    for _ in 0..80 {
+        let m = a + half * (b - a);
+        if !(m > a && m < b) {
+            break;
+        }
+        let fm = f(m);
+        if fm == T::zero() {
+            return m;
+        }
+        if (fm < T::zero()) == (fa < T::zero()) {
+            a = m;
+            fa = fm;
+        } else {
+            b = m;
+        }
+    }
+    a + half * (b - a)
+}
+
+/// The real roots of `c0 + c1 x + c2 x^2` (none, one or two, increasing), numerically stable
+/// (the larger root from the formula, the smaller from Vieta).
+pub fn quadratic<T: Real>(c0: T, c1: T, c2: T) -> ([T; 2], usize) {
+    let z = T::zero();
+    if c2.abs() <= T::EPS * (c1.abs() + c0.abs()) {
+        if c1 == z {
+            return ([z; 2], 0);
+        }
+        return ([-c0 / c1, z], 1);
+    }
+    let disc = c1 * c1 - T::c(4.0) * c2 * c0;
+    if disc < z {
+        return ([z; 2], 0);
+    }
+    let q = T::c(-0.5) * (c1 + disc.root().copysign(c1));
+    let (r1, r2) = (q / c2, if q == z { z } else { c0 / q });
+    if r1 < r2 {
+        ([r1, r2], 2)
+    } else {
+        ([r2, r1], 2)
+    }
+}

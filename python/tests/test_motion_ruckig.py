@@ -1,0 +1,146 @@
+"""The jerk-limited motion generator (``taskspace.motion_plan``, crate ``taskspace-motion``)
+against Ruckig (``ruckig==0.19.4``, Berscheid & Kröger, RSS 2021) on seeded random cases.
+
+1,200 cases: 600 single-axis and 600 of 2 to 6 axes; limits, start and target states drawn
+at random, a fifth of the starts outside the velocity or acceleration limits (Ruckig's brake
+pre-trajectory), half of the targets with a non-zero acceleration, a third at rest.
+Asserted: both solve every case; the durations agree within 1e-6 relative (time-optimal
+for one axis, the synchronised duration with Ruckig's blocked intervals for several); every
+sample after the brake is inside the limits; the phases, integrated, reach the target
+position, velocity and acceleration; all axes end together. The worst differences are
+printed.
+"""
+import numpy as np
+import pytest
+
+import taskspace
+
+ruckig = pytest.importorskip("ruckig")
+
+CASES = 1200
+REL = 1e-6
+LIMIT_TOL = 1e-9
+
+
+def random_case(rng, dofs):
+    lim = np.column_stack([rng.uniform(0.5, 3.0, dofs), rng.uniform(0.5, 5.0, dofs),
+                           rng.uniform(1.0, 20.0, dofs)])
+    start = np.zeros((dofs, 3))
+    target = np.zeros((dofs, 3))
+    for i in range(dofs):
+        vm, am, jm = lim[i]
+        out = rng.uniform() < 0.2
+        scale = 1.5 if out else 1.0
+        start[i] = [rng.uniform(-2, 2), rng.uniform(-scale, scale) * vm,
+                    rng.uniform(-scale, scale) * am]
+        if not out:
+            # Inside means the acceleration can be brought to zero without passing v_max.
+            drift = start[i, 1] + start[i, 2] * abs(start[i, 2]) / (2 * jm)
+            if abs(drift) > vm:
+                start[i, 2] *= 0.3
+                start[i, 1] *= 0.5
+        kind = rng.uniform()
+        if kind < 1 / 3:
+            target[i] = [rng.uniform(-2, 2), 0.0, 0.0]
+        else:
+            vf = rng.uniform(-0.9, 0.9) * vm
+            af = rng.uniform(-0.9, 0.9) * am if kind < 2 / 3 else 0.0
+            while abs(vf - af * abs(af) / (2 * jm)) > vm:
+                af *= 0.5
+            target[i] = [rng.uniform(-2, 2), vf, af]
+    return start, target, lim
+
+
+def ruckig_duration(start, target, lim):
+    dofs = len(lim)
+    inp = ruckig.InputParameter(dofs)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = (
+        list(start[:, 0]), list(start[:, 1]), list(start[:, 2]))
+    inp.target_position, inp.target_velocity, inp.target_acceleration = (
+        list(target[:, 0]), list(target[:, 1]), list(target[:, 2]))
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (
+        list(lim[:, 0]), list(lim[:, 1]), list(lim[:, 2]))
+    traj = ruckig.Trajectory(dofs)
+    try:
+        result = ruckig.Ruckig(dofs).calculate(inp, traj)
+    except ruckig.RuckigError:
+        return None
+    if result not in (ruckig.Result.Working, ruckig.Result.Finished):
+        return None
+    return traj.duration
+
+
+def check_ours(plan, start, target, lim):
+    """The problems of one plan of ours (empty when it is valid)."""
+    problems = []
+    samples, t, phases = plan["samples"], plan["t"], plan["phases"]
+    brake = phases[:, :2, 1].sum(axis=1)
+    for i, (vm, am, jm) in enumerate(lim):
+        # After the brake; the velocity once it is back inside (a braked start may still be
+        # beyond v_max while its acceleration brings it back, as in Ruckig).
+        after = t > brake[i] + 1e-12
+        back = np.cumsum(after & (np.abs(samples[:, i, 1]) <= vm * (1 + LIMIT_TOL))) > 0
+        for c, m, name in ((1, vm, "velocity"), (2, am, "acceleration"), (3, jm, "jerk")):
+            s = samples[after & back, i] if c == 1 else samples[after, i]
+            worst = np.max(np.abs(s[:, c])) if len(s) else 0.0
+            if worst > m * (1 + LIMIT_TOL):
+                problems.append(f"axis {i}: {name} {worst} > {m}")
+        # Integrate the phases exactly from the start.
+        p, v, a = start[i]
+        for j, d in phases[i]:
+            p, v, a = p + d * (v + d * (a / 2 + j * d / 6)), v + d * (a + j * d / 2), a + j * d
+        scale = 1 + abs(target[i, 0]) + vm * plan["duration"]
+        if abs(p - target[i, 0]) > 1e-8 * scale or abs(v - target[i, 1]) > 1e-8 * vm \
+                or abs(a - target[i, 2]) > 1e-8 * am:
+            problems.append(f"axis {i}: ends at {(p, v, a)}, target {target[i]}")
+        if not np.allclose(samples[-1, i, :3], target[i], rtol=0, atol=1e-12):
+            problems.append(f"axis {i}: last sample {samples[-1, i]} is not the target")
+        if abs(phases[i, :, 1].sum() - plan["duration"]) > 1e-8 * (1 + plan["duration"]):
+            problems.append(f"axis {i}: lasts {phases[i, :, 1].sum()}, not {plan['duration']}")
+    if not plan["synchronised"]:
+        problems.append("not synchronised")
+    return problems
+
+
+def test_against_ruckig():
+    rng = np.random.default_rng(20261222)
+    worst = {1: (0.0, None), 2: (0.0, None)}
+    failures = []
+    for case in range(CASES):
+        dofs = 1 if case < CASES // 2 else int(rng.integers(2, 7))
+        start, target, lim = random_case(rng, dofs)
+        ref = ruckig_duration(start, target, lim)
+        try:
+            plan = taskspace.motion_plan(start.tolist(), target.tolist(), lim.tolist(), 401)
+        except ValueError as e:
+            failures.append((case, f"ours failed: {e}", ref))
+            continue
+        if ref is None:
+            failures.append((case, "ruckig failed", plan["duration"]))
+            continue
+        rel = abs(plan["duration"] - ref) / max(ref, 1e-9)
+        key = 1 if dofs == 1 else 2
+        if rel > worst[key][0]:
+            worst[key] = (rel, case)
+        if rel > REL:
+            failures.append((case, f"duration {plan['duration']!r} vs ruckig {ref!r}", dofs))
+        for p in check_ours(plan, start, target, lim):
+            failures.append((case, p, dofs))
+    print(f"\nmotion vs ruckig: {CASES} cases, worst relative duration difference "
+          f"single-axis {worst[1][0]:.3e} (case {worst[1][1]}), "
+          f"multi-axis {worst[2][0]:.3e} (case {worst[2][1]}); {len(failures)} failures")
+    for f in failures[:20]:
+        print("  ", f)
+    assert not failures, failures[:5]
+
+
+def test_bad_limits_are_refused():
+    good = [[0.0, 0.0, 0.0]]
+    for bad in ([0.0, 1.0, 1.0], [1.0, -1.0, 1.0], [1.0, 1.0, float("nan")],
+                [float("inf"), 1.0, 1.0]):
+        with pytest.raises(ValueError, match="limit must be positive and finite"):
+            taskspace.motion_plan(good, [[1.0, 0.0, 0.0]], [bad])
+    with pytest.raises(ValueError, match="target state"):
+        taskspace.motion_plan(good, [[1.0, 2.0, 0.0]], [[1.0, 1.0, 1.0]])
+    with pytest.raises(ValueError, match="start state"):
+        taskspace.motion_plan([[float("nan"), 0.0, 0.0]], good, [[1.0, 1.0, 1.0]])
