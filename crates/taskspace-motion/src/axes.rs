@@ -3,8 +3,9 @@
 //! Inputs and outputs are nalgebra vectors: joint positions (rad or m), velocities and
 //! accelerations of `N` joints; or the position of a point in world coordinates (m), its
 //! velocity (m/s) and acceleration (m/s^2). The Cartesian limits apply per world axis, so
-//! the speed along a diagonal can reach `sqrt(3) v_max`; all axes arrive together, so the
-//! path of a move from rest to rest is the straight line.
+//! the speed along a diagonal can reach `sqrt(3) v_max`; all axes arrive together (time
+//! synchronisation, not phase synchronisation: each axis has its own profile shape, so the
+//! path from rest to rest stays near the straight line without being on it).
 //!
 //! Reference: D. Berscheid, T. Kröger, RSS 2021 (the N-axis generator they wrap).
 use crate::error::MotionError;
