@@ -5,7 +5,7 @@
 //! velocity (m/s) and acceleration (m/s^2). The Cartesian limits apply per world axis, so
 //! the speed along a diagonal can reach `sqrt(3) v_max`; all axes arrive together (time
 //! synchronisation, not phase synchronisation: each axis has its own profile shape, so the
-//! path from rest to rest stays near the straight line without being on it).
+//! path from rest to rest is not the straight line, though each axis moves monotonically).
 //!
 //! Reference: D. Berscheid, T. Kröger, RSS 2021 (the N-axis generator they wrap).
 use crate::error::MotionError;

@@ -8,22 +8,26 @@ use taskspace_motion::generator::stop;
 use taskspace_motion::{CartesianMotion, JointMotion, Limits, Motion, OrientationMotion, State};
 
 #[test]
-fn cartesian_rest_to_rest_arrives_together_near_the_line() {
+fn cartesian_rest_to_rest_arrives_together_monotonically() {
     let mut m = CartesianMotion::<f64>::uniform(Limits::new(0.5, 2.0, 20.0)).unwrap();
     let z = Vec3::zeros();
     let (p0, p1) = (Vec3::new(0.1, -0.2, 0.3), Vec3::new(0.6, 0.4, 0.1));
     let plan = m.plan(&(p0, z, z), &(p1, z, z)).unwrap();
     assert!(plan.synchronised && plan.duration > 0.0);
-    let dir = (p1 - p0).normalize();
+    let mut last = p0;
     for i in 0..=100 {
-        let (p, v, _) = m.sample(plan.duration * f64::from(i) / 100.0);
-        // Time- (not phase-) synchronised: each axis's profile is its own, so the path is
-        // near the straight line but not on it.
-        let off = (p - p0) - dir * dir.dot(&(p - p0));
-        assert!(off.norm() < 1e-2 * (p1 - p0).norm(), "off the line by {}", off.norm());
-        assert!(v.amax() <= 0.5 * (1.0 + 1e-9));
+        let (p, v, a) = m.sample(plan.duration * f64::from(i) / 100.0);
+        // Every axis moves straight from its start to its target (no overshoot).
+        for k in 0..3 {
+            assert!((p[k] - last[k]) * (p1[k] - p0[k]) >= -1e-12, "axis {k} turns back");
+        }
+        last = p;
+        assert!(v.amax() <= 0.5 * (1.0 + 1e-9) && a.amax() <= 2.0 * (1.0 + 1e-9));
     }
     assert_eq!(m.sample(plan.duration).0, p1);
+    for p in m.motion().profiles() {
+        assert!((p.duration() - plan.duration).abs() <= 1e-9 * plan.duration);
+    }
 }
 
 #[test]
