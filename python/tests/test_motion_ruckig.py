@@ -1,7 +1,7 @@
 """The jerk-limited motion generator (``taskspace.motion_plan``, crate ``taskspace-motion``)
 against Ruckig (``ruckig==0.19.4``, Berscheid & Kröger, RSS 2021) on seeded random cases.
 
-1,200 cases: 600 single-axis and 600 of 2 to 6 axes; limits, start and target states drawn
+3,000 cases: 1,500 single-axis and 1,500 of 2 to 6 axes; limits, start and target states drawn
 at random, a fifth of the starts outside the velocity or acceleration limits (Ruckig's brake
 pre-trajectory), half of the targets with a non-zero acceleration, a third at rest.
 Asserted: both solve every case; the durations agree within 1e-6 relative (time-optimal
@@ -17,7 +17,7 @@ import taskspace
 
 ruckig = pytest.importorskip("ruckig")
 
-CASES = 1200
+CASES = 3000
 REL = 1e-6
 LIMIT_TOL = 1e-9
 
@@ -106,6 +106,7 @@ def test_against_ruckig():
     rng = np.random.default_rng(20261222)
     worst = {1: (0.0, None), 2: (0.0, None)}
     failures = []
+    braked = blocked = 0
     for case in range(CASES):
         dofs = 1 if case < CASES // 2 else int(rng.integers(2, 7))
         start, target, lim = random_case(rng, dofs)
@@ -118,6 +119,12 @@ def test_against_ruckig():
         if ref is None:
             failures.append((case, "ruckig failed", plan["duration"]))
             continue
+        braked += int(plan["phases"][:, :2, 1].sum() > 0)
+        if dofs > 1:
+            alone = [ruckig_duration(start[i:i + 1], target[i:i + 1], lim[i:i + 1])
+                     for i in range(dofs)]
+            # The common duration is past every axis's minimum: a blocked interval moved it.
+            blocked += int(None not in alone and ref > max(alone) * (1 + 1e-9))
         rel = abs(plan["duration"] - ref) / max(ref, 1e-9)
         key = 1 if dofs == 1 else 2
         if rel > worst[key][0]:
@@ -128,10 +135,13 @@ def test_against_ruckig():
             failures.append((case, p, dofs))
     print(f"\nmotion vs ruckig: {CASES} cases, worst relative duration difference "
           f"single-axis {worst[1][0]:.3e} (case {worst[1][1]}), "
-          f"multi-axis {worst[2][0]:.3e} (case {worst[2][1]}); {len(failures)} failures")
+          f"multi-axis {worst[2][0]:.3e} (case {worst[2][1]}); {braked} with a brake, "
+          f"{blocked} synchronised past a blocked interval; {len(failures)} failures")
     for f in failures[:20]:
         print("  ", f)
     assert not failures, failures[:5]
+    # The cases exercise the brake and the blocked intervals, not only the easy paths.
+    assert braked > 100 and blocked > 10, (braked, blocked)
 
 
 def test_bad_limits_are_refused():
