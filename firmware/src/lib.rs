@@ -19,7 +19,8 @@
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
 //! would carry every controller twice); `taskspace-firmware-c5-m6`, controller 5 alone at
-//! `M = 6`, shows what one law costs. With the `panic-never` feature the images link
+//! `M = 6`, shows what one law costs; `taskspace-firmware-motion` probes the jerk-limited
+//! motion generator (`taskspace-motion`, 6 axes: a plan, a sample, a re-plan). With the `panic-never` feature the images link
 //! against a panic handler that does not exist, so the link fails if any panic path is
 //! reachable anywhere in them; `cargo xtask firmware` builds them that way. Without it a
 //! panic prints `result panic` and exits non-zero.

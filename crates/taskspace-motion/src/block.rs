@@ -55,6 +55,6 @@ impl<T: Real> Blocks<T> {
     /// Whether the duration `t` (s) is blocked, with `close` (s) of slack at the edges.
     pub fn blocked(&self, t: T, close: T) -> bool {
         t < self.min - close
-            || self.intervals[..self.count].iter().any(|&(l, r)| t > l + close && t < r - close)
+            || self.intervals.iter().take(self.count).any(|&(l, r)| t > l + close && t < r - close)
     }
 }

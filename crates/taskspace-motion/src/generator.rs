@@ -142,10 +142,10 @@ impl<T: Real, const N: usize> Motion<T, N> {
                 return Err(MotionError::NoProfile { axis });
             }
             let mut ds = [z; crate::step1::CAP];
-            for k in 0..ext.count {
-                ds[k] = ext.list[k].duration();
+            for (x, p) in ds.iter_mut().zip(ext.list.iter()).take(ext.count) {
+                *x = p.duration();
             }
-            blocks[axis] = Blocks::new(&ds[..ext.count], d[0] + d[1]);
+            blocks[axis] = Blocks::new(ds.get(..ext.count).unwrap_or(&[]), d[0] + d[1]);
             self.profiles[axis] = join(&start[axis], &j, &d, &ext.list[0]);
             sync = sync.max(blocks[axis].min);
         }
@@ -185,7 +185,8 @@ impl<T: Real, const N: usize> Motion<T, N> {
             let (b, j, d) = braked(&start[axis], lim);
             let main = t - d[0] - d[1];
             let ext = extremals(&b, &target[axis], lim);
-            let own = ext.list[..ext.count].iter().find(|p| (p.duration() - main).abs() <= close);
+            let own =
+                ext.list.iter().take(ext.count).find(|p| (p.duration() - main).abs() <= close);
             match own.copied().or_else(|| with_duration(&b, &target[axis], lim, main)) {
                 Some(p) => out[axis] = join(&start[axis], &j, &d, &p),
                 None => return false,
@@ -215,7 +216,7 @@ impl<T: Real, const N: usize> Motion<T, N> {
 fn next_end<T: Real, const N: usize>(blocks: &[Blocks<T>; N], t: T) -> Option<T> {
     let mut best: Option<T> = None;
     for b in blocks {
-        for &(_, r) in &b.intervals[..b.count] {
+        for &(_, r) in b.intervals.iter().take(b.count) {
             if r > t && best.is_none_or(|x| r < x) {
                 best = Some(r);
             }

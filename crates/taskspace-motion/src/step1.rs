@@ -41,7 +41,7 @@ impl<T: Real> Extremals<T> {
         let Some(p) = p else { return };
         let d = p.duration();
         let close = tol::<T>() * (T::one() + d);
-        if self.list[..self.count].iter().any(|q| (q.duration() - d).abs() <= close) {
+        if self.list.iter().take(self.count).any(|q| (q.duration() - d).abs() <= close) {
             return;
         }
         if self.count < CAP {
@@ -99,7 +99,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
         let n = roots(|dd| residual(&none(dd)), lo, two * am, 48, &mut xs);
-        for &x in &xs[..n] {
+        for &x in xs.iter().take(n) {
             try_dur(none(x));
         }
         // Acc0: a_p = a_max, the parameter is a_t.
@@ -109,7 +109,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             [(am - a0) / j, t2, (am - at) / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
         };
         let n = roots(|at| residual(&acc0(at)), -am, am, 32, &mut xs);
-        for &x in &xs[..n] {
+        for &x in xs.iter().take(n) {
             try_dur(acc0(x));
         }
         // Acc1: a_t = -a_max, the parameter is a_p.
@@ -119,7 +119,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             [(ap - a0) / j, T::zero(), (ap + am) / j, T::zero(), T::zero(), t6, (af + am) / j]
         };
         let n = roots(|ap| residual(&acc1(ap)), -am, am, 32, &mut xs);
-        for &x in &xs[..n] {
+        for &x in xs.iter().take(n) {
             try_dur(acc1(x));
         }
         // Acc0 and acc1: the parameter is t2; the residual is quadratic in it.
@@ -132,7 +132,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             (residual(&both(x0)), residual(&both(x0 + h)), residual(&both(x0 + two * h)));
         let c2 = (r2 - two * r1 + r0) / two;
         let (us, n) = quadratic(r0, r1 - r0 - c2, c2);
-        for &u in &us[..n] {
+        for &u in us.iter().take(n) {
             try_dur(both(x0 + u * h));
         }
     }
