@@ -52,6 +52,11 @@ impl<T: Real> Blocks<T> {
         b
     }
 
+    /// The ends of the blocked intervals (s), left and right.
+    pub fn edges(&self) -> impl Iterator<Item = T> + '_ {
+        self.intervals.iter().take(self.count).flat_map(|&(l, r)| [l, r])
+    }
+
     /// Whether the duration `t` (s) is blocked, with `close` (s) of slack at the edges.
     pub fn blocked(&self, t: T, close: T) -> bool {
         t < self.min - close

@@ -184,10 +184,17 @@ impl<T: Real, const N: usize> Motion<T, N> {
             let lim = &self.limits[axis];
             let (b, j, d) = braked(&start[axis], lim);
             let main = t - d[0] - d[1];
-            let ext = extremals(&b, &target[axis], lim);
-            let own =
-                ext.list.iter().take(ext.count).find(|p| (p.duration() - main).abs() <= close);
-            match own.copied().or_else(|| with_duration(&b, &target[axis], lim, main)) {
+            // `t` at an edge of a blocked interval is one of the axis's own extremal profiles
+            // (recomputed, rarely); elsewhere a profile of the stretched families.
+            let edge = blocks[axis].edges().any(|e| (e - t).abs() <= close);
+            let own = if edge {
+                let ext = extremals(&b, &target[axis], lim);
+                let mut found = ext.list.iter().take(ext.count);
+                found.find(|p| (p.duration() - main).abs() <= close).copied()
+            } else {
+                None
+            };
+            match own.or_else(|| with_duration(&b, &target[axis], lim, main)) {
                 Some(p) => out[axis] = join(&start[axis], &j, &d, &p),
                 None => return false,
             }

@@ -23,7 +23,7 @@ use crate::state::{Limits, State};
 use fpu_real::Real;
 
 /// At most this many valid profiles are kept.
-pub const CAP: usize = 12;
+pub const CAP: usize = 8;
 
 /// The valid extremal profiles of one axis, sorted by duration, near-equal ones merged.
 #[derive(Clone, Copy, Debug)]
@@ -37,12 +37,13 @@ pub struct Extremals<T> {
 }
 
 impl<T: Real> Extremals<T> {
-    fn push(&mut self, p: Option<Profile<T>>, dir: i8) {
-        let Some(p) = p else { return };
+    /// Adds `p` (if valid and new); whether it was valid.
+    fn push(&mut self, p: Option<Profile<T>>, dir: i8) -> bool {
+        let Some(p) = p else { return false };
         let d = p.duration();
         let close = tol::<T>() * (T::one() + d);
         if self.list.iter().take(self.count).any(|q| (q.duration() - d).abs() <= close) {
-            return;
+            return true;
         }
         if self.count < CAP {
             let mut i = self.count;
@@ -55,6 +56,7 @@ impl<T: Real> Extremals<T> {
             self.dir[i] = dir;
             self.count += 1;
         }
+        true
     }
 }
 
@@ -68,13 +70,18 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
     {
         out.push(accept(start, target, &[T::zero(); 7], &[T::zero(); 7], lim), 1);
     }
-    for dir in [1i8, -1] {
+    // A target at rest has no blocked interval and a single valid profile (the reference's
+    // observation): the search stops at the first, in the direction of the displacement.
+    let rest = target.v == T::zero() && target.a == T::zero();
+    let dirs = if rest && target.p < start.p { [-1i8, 1] } else { [1i8, -1] };
+    for dir in dirs {
         let s = if dir > 0 { T::one() } else { -T::one() };
         let (st, tg) = if dir > 0 { (*start, *target) } else { (start.neg(), target.neg()) };
         let (j, am, vm) = (lim.j_max, lim.a_max, lim.v_max);
         let jerk = [s * j, T::zero(), -s * j, T::zero(), -s * j, T::zero(), s * j];
         // Built in the mirrored frame, checked in the real one.
         let mut try_dur = |d: [T; 7]| out.push(accept(start, target, &jerk, &d, lim), dir);
+        let mut found = false;
         let base = [j, T::zero(), -j, T::zero(), -j, T::zero(), j];
         let residual = |d: &[T; 7]| end_position(&st, &base, d) - tg.p;
         let (a0, af, dv) = (st.a, tg.a, tg.v - st.v);
@@ -86,10 +93,21 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         ) {
             let mut d = [ra[0], ra[1], ra[2], T::zero(), rb[0], rb[1], rb[2]];
             d[3] = -residual(&d) / vm;
-            try_dur(d);
+            found |= try_dur(d);
+        }
+        if rest && found {
+            return out;
         }
         // A single jerk phase.
-        try_dur([(af - a0) / j, T::zero(), T::zero(), T::zero(), T::zero(), T::zero(), T::zero()]);
+        found |= try_dur([
+            (af - a0) / j,
+            T::zero(),
+            T::zero(),
+            T::zero(),
+            T::zero(),
+            T::zero(),
+            T::zero(),
+        ]);
         // None: the parameter is D = a_p - a_t, with a_p^2 - a_t^2 = c.
         let c = (two * j * dv + a0 * a0 - af * af) / two;
         let none = |dd: T| {
@@ -100,7 +118,10 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
         let n = roots(|dd| residual(&none(dd)), lo, two * am, 48, &mut xs);
         for &x in xs.iter().take(n) {
-            try_dur(none(x));
+            found |= try_dur(none(x));
+        }
+        if rest && found {
+            return out;
         }
         // Acc0: a_p = a_max, the parameter is a_t.
         let acc0 = |at: T| {
@@ -110,7 +131,10 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let n = roots(|at| residual(&acc0(at)), -am, am, 32, &mut xs);
         for &x in xs.iter().take(n) {
-            try_dur(acc0(x));
+            found |= try_dur(acc0(x));
+        }
+        if rest && found {
+            return out;
         }
         // Acc1: a_t = -a_max, the parameter is a_p.
         let acc1 = |ap: T| {
@@ -120,7 +144,10 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let n = roots(|ap| residual(&acc1(ap)), -am, am, 32, &mut xs);
         for &x in xs.iter().take(n) {
-            try_dur(acc1(x));
+            found |= try_dur(acc1(x));
+        }
+        if rest && found {
+            return out;
         }
         // Acc0 and acc1: the parameter is t2; the residual is quadratic in it.
         let shift = (dv - (af * af - a0 * a0) / (two * j)) / am;
@@ -133,7 +160,10 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         let c2 = (r2 - two * r1 + r0) / two;
         let (us, n) = quadratic(r0, r1 - r0 - c2, c2);
         for &u in us.iter().take(n) {
-            try_dur(both(x0 + u * h));
+            found |= try_dur(both(x0 + u * h));
+        }
+        if rest && found {
+            return out;
         }
     }
     out
