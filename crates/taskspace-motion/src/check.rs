@@ -19,6 +19,17 @@ pub fn tol<T: Real>() -> T {
     T::EPS.root()
 }
 
+/// `x` clamped at zero from below (NaN gives zero): comparisons, where `max` is a library
+/// call for `f32` on the target.
+#[inline(always)]
+pub fn pos<T: Real>(x: T) -> T {
+    if x > T::zero() {
+        x
+    } else {
+        T::zero()
+    }
+}
+
 /// The characteristic time of the limits, `a_max / j_max + v_max / a_max` (s).
 pub fn time_scale<T: Real>(lim: &Limits<T>) -> T {
     lim.a_max / lim.j_max + lim.v_max / lim.a_max
@@ -41,7 +52,7 @@ pub fn accept<T: Real>(
             return None;
         }
         j9[k + 2] = jerk[k];
-        d9[k + 2] = dur[k].max(T::zero());
+        d9[k + 2] = pos(dur[k]);
     }
     let mut end = *start;
     for k in 0..7 {

@@ -1,18 +1,19 @@
 //! All sign changes of a scalar function on an interval, each refined to machine precision.
 //!
 //! The interval `[lo, hi]` is cut into `n` equal pieces; a piece whose end values differ in
-//! sign (or one that ends on an exact zero) is bisected; a piece with one end outside the
-//! function's domain (a non-finite value) first has the domain's edge located by bisection,
-//! and is searched up to it; until its width stops shrinking
-//! (at most 80 halvings, so `f32` and `f64` both end on adjacent floating-point numbers).
+//! sign (or one that ends on an exact zero) is refined by regula falsi (Illinois variant)
+//! until the bracket is a few ulps wide, in `f32` and `f64` alike; a piece with one end
+//! outside the function's domain (a non-finite value) first has the domain's edge located
+//! by bisection, and is searched up to it.
 //! The residuals it serves (a profile's end position as a function of one free parameter)
 //! are smooth rational functions of low degree, so `n` pieces of a few dozen find every
 //! simple root; a double root (a tangency, the edge of a blocked duration interval) is
 //! found when the sampling lands on a sign change near it and is otherwise missed, which
 //! only ever costs one of two coinciding profiles.
 //!
-//! Reference: W. H. Press et al., *Numerical Recipes*, 3rd ed., 2007, sec. 9.1 (bracketing and
-//! bisection).
+//! Reference: W. H. Press et al., *Numerical Recipes*, 3rd ed., 2007, sec. 9.1-9.2 (bracketing,
+//! bisection, false position); M. Dowell, P. Jarratt, "A modified regula falsi method", BIT 11, 1971
+//! (the Illinois variant).
 use fpu_real::Real;
 
 /// Up to `K` roots of `f` on `[lo, hi]` from `n` pieces, in increasing order, written to
@@ -43,7 +44,7 @@ pub fn roots<T: Real, const K: usize>(
             && f0 != T::zero()
             && (f1 == T::zero() || (f0 < T::zero()) != (f1 < T::zero()));
         if bracket && count < K {
-            out[count] = if f1 == T::zero() { x1 } else { bisect(&f, x0, f0, x1) };
+            out[count] = if f1 == T::zero() { x1 } else { bisect(&f, x0, f0, x1, f1) };
             count += 1;
         } else if f0.finite() != f1.finite() && count < K {
             if let Some(r) = at_edge(&f, x0, f0, x1, f1) {
@@ -79,27 +80,42 @@ fn at_edge<T: Real>(f: &impl Fn(T) -> T, a: T, fa: T, b: T, fb: T) -> Option<T> 
     if f_in == T::zero() || f_edge == T::zero() || (f_in < T::zero()) == (f_edge < T::zero()) {
         return (f_edge == T::zero()).then_some(inside);
     }
-    let (lo, flo, hi) = if fa.finite() { (a, f_in, inside) } else { (inside, f_edge, b) };
-    Some(bisect(f, lo, flo, hi))
+    let (lo, flo, hi, fhi) =
+        if fa.finite() { (a, f_in, inside, f_edge) } else { (inside, f_edge, b, f_in) };
+    Some(bisect(f, lo, flo, hi, fhi))
 }
 
-/// The root of `f` in `[a, b]` where `f(a) = fa` and `f(b)` differ in sign.
-fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T) -> T {
+/// The root of `f` in `[a, b]` where `f(a) = fa` and `f(b) = fb` differ in sign: the Illinois
+/// variant of regula falsi (the retained end's value halved when the same end is kept twice,
+/// so both ends converge superlinearly), a bisection step whenever the secant point falls
+/// outside the bracket, until the bracket is a few ulps wide.
+fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T, mut fb: T) -> T {
     let half = T::c(0.5);
+    let mut kept = 0i8;
     for _ in 0..80 {
-        let m = a + half * (b - a);
+        let mut m = (a * fb - b * fa) / (fb - fa);
         if !(m > a && m < b) {
+            m = a + half * (b - a);
+        }
+        if !(m > a && m < b) || b - a <= T::c(4.0) * T::EPS * (a.abs() + b.abs()) {
             break;
         }
         let fm = f(m);
-        if fm == T::zero() {
+        if fm == T::zero() || !fm.finite() {
             return m;
         }
         if (fm < T::zero()) == (fa < T::zero()) {
-            a = m;
-            fa = fm;
+            (a, fa) = (m, fm);
+            if kept == 1 {
+                fb = fb * half;
+            }
+            kept = 1;
         } else {
-            b = m;
+            (b, fb) = (m, fm);
+            if kept == -1 {
+                fa = fa * half;
+            }
+            kept = -1;
         }
     }
     a + half * (b - a)

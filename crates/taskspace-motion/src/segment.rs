@@ -9,6 +9,7 @@
 //!
 //! Reference: D. Berscheid, T. Kröger, RSS 2021, sec. IV-A (the velocity interface, here the
 //! time-optimal second-order sub-problem of the position profile).
+use crate::check::pos;
 use crate::state::Limits;
 use fpu_real::Real;
 
@@ -30,7 +31,7 @@ pub fn change<T: Real>(
     if !(h >= -tol * j * am) {
         return None;
     }
-    let mut peak = h.max(T::zero()).root();
+    let mut peak = pos(h).root();
     let mut hold = T::zero();
     if peak > am {
         peak = am;
@@ -38,8 +39,7 @@ pub fn change<T: Real>(
     }
     let (rise, fall) = ((peak - a0) / j, (peak - a1) / j);
     if rise >= -tol && fall >= -tol && hold >= -tol {
-        let z = T::zero();
-        Some([rise.max(z), hold.max(z), fall.max(z)])
+        Some([pos(rise), pos(hold), pos(fall)])
     } else {
         None
     }

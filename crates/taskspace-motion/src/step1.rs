@@ -116,7 +116,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
-        let n = roots(|dd| residual(&none(dd)), lo, two * am, 48, &mut xs);
+        let n = roots(|dd| residual(&none(dd)), lo, two * am, 24, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(none(x));
         }
@@ -129,7 +129,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             let t2 = (dv - ramps / (two * j)) / am;
             [(am - a0) / j, t2, (am - at) / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
         };
-        let n = roots(|at| residual(&acc0(at)), -am, am, 32, &mut xs);
+        let n = roots(|at| residual(&acc0(at)), -am, af.min(am), 16, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(acc0(x));
         }
@@ -142,7 +142,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             let t6 = (ramps / (two * j) - dv) / am;
             [(ap - a0) / j, T::zero(), (ap + am) / j, T::zero(), T::zero(), t6, (af + am) / j]
         };
-        let n = roots(|ap| residual(&acc1(ap)), -am, am, 32, &mut xs);
+        let n = roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 16, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(acc1(x));
         }

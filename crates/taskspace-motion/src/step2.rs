@@ -55,7 +55,7 @@ pub fn with_duration<T: Real>(
         None => T::c(f64::NAN),
     };
     let mut xs = [T::zero(); 8];
-    let n = roots(residual, -lim.v_max, lim.v_max, 64, &mut xs);
+    let n = roots(residual, -lim.v_max, lim.v_max, 32, &mut xs);
     for &vc in xs.iter().take(n) {
         if let Some((jk, d)) = plateau(start, target, lim, vc, total) {
             if let Some(p) = accept(start, target, &jk, &d, lim) {
@@ -74,7 +74,7 @@ pub fn with_duration<T: Real>(
                     Some(d) => end_position(&st, &base, &d) - tg.p,
                     None => T::c(f64::NAN),
                 };
-                let n = roots(res, -lim.a_max, lim.a_max, 32, &mut xs);
+                let n = roots(res, -lim.a_max, lim.a_max, 16, &mut xs);
                 for &x in xs.iter().take(n) {
                     let found = held(&st, &tg, lim, total, x, peak_free, branch)
                         .and_then(|d| accept(start, target, &jerk, &d, lim));
@@ -92,7 +92,7 @@ pub fn with_duration<T: Real>(
                     Some(d) => end_position(&st, &ud, &d) - tg.p,
                     None => T::c(f64::NAN),
                 };
-                let n = roots(res, -lim.a_max, lim.a_max, 32, &mut xs);
+                let n = roots(res, -lim.a_max, lim.a_max, 16, &mut xs);
                 for &x in xs.iter().take(n) {
                     let found = udud::durations(&st, &tg, lim, total, x, held, branch)
                         .and_then(|d| accept(start, target, &jerk, &d, lim));
