@@ -107,13 +107,13 @@ fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T, mut fb: T
         if (fm < T::zero()) == (fa < T::zero()) {
             (a, fa) = (m, fm);
             if kept == 1 {
-                fb = fb * half;
+                fb *= half;
             }
             kept = 1;
         } else {
             (b, fb) = (m, fm);
             if kept == -1 {
-                fa = fa * half;
+                fa *= half;
             }
             kept = -1;
         }
