@@ -15,13 +15,16 @@ use taskspace_motion::{Limits, Motion, State};
 
 type Rows = Vec<[f64; 3]>;
 
+/// A plan as returned: duration, synchronised, times, samples, phases.
+type Planned = (f64, bool, Array1<f64>, Array3<f64>, Array3<f64>);
+
 /// The plan of `N` axes as (duration, synchronised, t, samples, phases).
 fn plan<const N: usize>(
     start: &Rows,
     target: &Rows,
     limits: &Rows,
     samples: usize,
-) -> Result<(f64, bool, Array1<f64>, Array3<f64>, Array3<f64>), String> {
+) -> Result<Planned, String> {
     let state = |r: &[f64; 3]| State::new(r[0], r[1], r[2]);
     let lim: [Limits<f64>; N] =
         core::array::from_fn(|i| Limits::new(limits[i][0], limits[i][1], limits[i][2]));
