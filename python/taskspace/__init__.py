@@ -8,6 +8,8 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
 - :class:`Controller` (``kind`` 1-8, ``m`` 3 or 6, a :class:`Config`, ``dtype`` ``"float64"``
   or ``"float32"``), ``tick(model, q, qd, desired) -> (tau, status)`` with a :class:`Desired` task state; :class:`Status` decodes
   the bits.
+- :func:`motion_plan` (start, target ``[p, v, a]`` and limits ``[v_max, a_max, j_max]`` per
+  axis): the jerk-limited, time-synchronised motion of ``taskspace-motion``, sampled.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
   (the plant's rigid-body step). ``simulate`` and ``paper`` release the GIL and run on the
