@@ -14,14 +14,13 @@
 //! Arbitrary Target States", RSS 2021, sec. III (the algorithm: brake, step 1, synchronisation
 //! with blocked intervals, step 2).
 use crate::block::Blocks;
-use crate::brake::brake;
 use crate::check::tol;
 use crate::error::MotionError;
-use crate::profile::{Profile, PHASES};
-use crate::segment::fastest;
+use crate::profile::Profile;
 use crate::state::{Limits, Sample, State};
 use crate::step1::extremals;
 use crate::step2::with_duration;
+use crate::stop::{braked, join, stop};
 use fpu_real::Real;
 
 /// What a plan came to.
@@ -40,45 +39,6 @@ pub struct Motion<T, const N: usize> {
     limits: [Limits<T>; N],
     profiles: [Profile<T>; N],
     plan: Plan<T>,
-}
-
-/// The braked state of `start` and the brake's jerks and durations in a nine-phase frame.
-fn braked<T: Real>(start: &State<T>, lim: &Limits<T>) -> (State<T>, [T; PHASES], [T; PHASES]) {
-    let b = brake(start.v, start.a, lim);
-    let (mut j, mut d) = ([T::zero(); PHASES], [T::zero(); PHASES]);
-    (j[0], j[1], d[0], d[1]) = (b.jerk[0], b.jerk[1], b.dur[0], b.dur[1]);
-    (start.after(j[0], d[0]).after(j[1], d[1]), j, d)
-}
-
-/// `main` (from the braked state) behind the brake, from the real `start`.
-fn join<T: Real>(
-    start: &State<T>,
-    j: &[T; PHASES],
-    d: &[T; PHASES],
-    main: &Profile<T>,
-) -> Profile<T> {
-    let (mut jk, mut du) = (*j, *d);
-    let (mj, md) = (main.jerks(), main.durations());
-    jk[2..].copy_from_slice(&mj[2..]);
-    du[2..].copy_from_slice(&md[2..]);
-    Profile::new(*start, jk, du, main.target())
-}
-
-/// The stop of one axis: brake, the fastest change to zero velocity and acceleration, hold.
-pub fn stop<T: Real>(start: &State<T>, lim: &Limits<T>) -> Profile<T> {
-    let (b, mut j, mut d) = braked(start, lim);
-    if let Some((s, c)) = fastest(b.v, b.a, T::zero(), T::zero(), lim, T::zero()) {
-        (j[2], j[4], d[2], d[3], d[4]) = (s * lim.j_max, -s * lim.j_max, c[0], c[1], c[2]);
-        let mut end = *start;
-        for k in 0..PHASES {
-            end = end.after(j[k], d[k]);
-        }
-        if end.p.finite() {
-            return Profile::new(*start, j, d, State::new(end.p, T::zero(), T::zero()));
-        }
-    }
-    let p = if start.p.finite() { start.p } else { T::zero() };
-    Profile::hold(State::new(p, T::zero(), T::zero()))
 }
 
 impl<T: Real, const N: usize> Motion<T, N> {
@@ -161,6 +121,20 @@ impl<T: Real, const N: usize> Motion<T, N> {
         self.profiles = minimal;
         self.plan = Plan { duration: self.duration_of_profiles(), synchronised: false };
         Ok(self.plan)
+    }
+
+    /// The online use, once per tick: when `target` differs from the current plan's, plans
+    /// anew from the sample at `t` (seconds into the current plan), so the motion continues
+    /// without a jump in position, velocity or acceleration, and returns `true` (the new
+    /// plan's time 0 is now); an unchanged target keeps the plan and returns `false`. Errors
+    /// as [`Motion::plan`] (a refused target keeps the current plan).
+    pub fn retarget(&mut self, t: T, target: &[State<T>; N]) -> Result<bool, MotionError> {
+        if self.profiles.iter().zip(target.iter()).all(|(p, g)| p.target() == *g) {
+            return Ok(false);
+        }
+        let now = self.sample(t).map(|x| State::new(x.p, x.v, x.a));
+        self.plan(&now, target)?;
+        Ok(true)
     }
 
     /// Every axis's profile of duration `t` when none blocks it; the profiles are only

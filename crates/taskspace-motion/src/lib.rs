@@ -14,6 +14,7 @@
 //! | [`block`] | the blocked duration intervals of one axis |
 //! | [`step2`], [`udud`] | a profile of a given duration (synchronisation) |
 //! | [`generator`] | the N-axis generator [`Motion`] |
+//! | [`stop`] | the stop of the numerical fallback; the brake in front of a profile |
 //! | [`axes`], [`orientation`] | the joint-space, Cartesian and orientation wrappers |
 //!
 //! The time-optimal profile of one axis has jerk `+j, 0, -j, 0, -j, 0, +j` or its mirror:
@@ -54,6 +55,7 @@ pub mod segment;
 pub mod state;
 pub mod step1;
 pub mod step2;
+pub mod stop;
 pub mod udud;
 
 pub use axes::{CartesianMotion, JointMotion};

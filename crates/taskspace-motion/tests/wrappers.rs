@@ -4,7 +4,7 @@
 use hamilton_quat::{Quat, Vec3};
 use nalgebra::SVector;
 use proptest::prelude::*;
-use taskspace_motion::generator::stop;
+use taskspace_motion::stop::stop;
 use taskspace_motion::{CartesianMotion, JointMotion, Limits, Motion, OrientationMotion, State};
 
 #[test]
@@ -69,6 +69,27 @@ fn orientation_follows_the_geodesic_and_arrives() {
     assert!(q.angle_to(&q1) < 1e-12, "{}", q.angle_to(&q1));
     assert_eq!((w.norm(), a.norm()), (0.0, 0.0));
     assert!(m.plan(&q0, &Vec3::new(f64::NAN, 0.0, 0.0), &z, &q1).is_err());
+}
+
+#[test]
+fn retarget_replans_only_on_a_new_target() {
+    let lim = Limits::new(1.0, 2.0, 10.0);
+    let mut m = Motion::new([lim, lim]).unwrap();
+    let rest = State::new(0.0, 0.0, 0.0);
+    let goal = [State::new(1.0, 0.0, 0.0), State::new(-1.0, 0.0, 0.0)];
+    m.plan(&[rest, rest], &goal).unwrap();
+    let before = m.last_plan();
+    assert!(!m.retarget(0.5, &goal).unwrap());
+    assert_eq!(m.last_plan(), before);
+    let at = m.sample(0.5);
+    let moved = [State::new(0.5, 0.0, 0.0), State::new(-1.0, 0.2, 0.0)];
+    assert!(m.retarget(0.5, &moved).unwrap());
+    let now = m.sample(0.0);
+    for k in 0..2 {
+        assert_eq!((now[k].p, now[k].v, now[k].a), (at[k].p, at[k].v, at[k].a));
+    }
+    let end = m.sample(m.last_plan().duration);
+    assert_eq!((end[0].p, end[1].v), (0.5, 0.2));
 }
 
 /// A start and a target of one axis inside `lim`.
