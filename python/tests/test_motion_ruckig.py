@@ -63,7 +63,7 @@ def ruckig_duration(start, target, lim):
     traj = ruckig.Trajectory(dofs)
     try:
         result = ruckig.Ruckig(dofs).calculate(inp, traj)
-    except ruckig.RuckigError:
+    except (ruckig.RuckigError, ValueError):  # a refusal, or an error code the enum lacks
         return None
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
         return None

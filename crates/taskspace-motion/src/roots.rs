@@ -4,12 +4,14 @@
 //! sign (or one that ends on an exact zero) is refined by regula falsi (Illinois variant)
 //! until the bracket is a few ulps wide, in `f32` and `f64` alike; a piece with one end
 //! outside the function's domain (a non-finite value) first has the domain's edge located
-//! by bisection, and is searched up to it.
+//! by bisection, and is searched up to it; a sample where `|f|` dips towards zero between
+//! neighbours of its sign is searched (golden section) for a crossing, which gives two
+//! close roots (the pair that splits off a double root, e.g. a stretched family just above
+//! its minimum duration).
 //! The residuals it serves (a profile's end position as a function of one free parameter)
 //! are smooth rational functions of low degree, so `n` pieces of a few dozen find every
-//! simple root; a double root (a tangency, the edge of a blocked duration interval) is
-//! found when the sampling lands on a sign change near it and is otherwise missed, which
-//! only ever costs one of two coinciding profiles.
+//! simple root and the dips find the close pairs; an exact double root is found only when
+//! the search lands on it, which costs at most one of two coinciding profiles.
 //!
 //! Reference: W. H. Press et al., *Numerical Recipes*, 3rd ed., 2007, sec. 9.1-9.2 (bracketing,
 //! bisection, false position); M. Dowell, P. Jarratt, "A modified regula falsi method", BIT 11, 1971
@@ -25,20 +27,57 @@ pub fn roots<T: Real, const K: usize>(
     n: u32,
     out: &mut [T; K],
 ) -> usize {
+    roots_graded(f, lo, hi, n, false, out)
+}
+
+/// [`roots`] with the pieces graded when `graded`: the `i`-th sample at
+/// `lo + (hi - lo) (i/n)^2`, fine near `lo` (where the residuals of a parameter with a loose
+/// upper bound keep their roots) and coarse near `hi`.
+pub fn roots_graded<T: Real, const K: usize>(
+    f: impl Fn(T) -> T,
+    lo: T,
+    hi: T,
+    n: u32,
+    graded: bool,
+    out: &mut [T; K],
+) -> usize {
     let mut count = 0;
     if !(lo <= hi) || !lo.finite() || !hi.finite() || n == 0 {
         return 0;
     }
-    let step = (hi - lo) / T::from_count(n);
+    let inv = T::one() / T::from_count(n);
+    let at = |i: u32| {
+        let u = T::from_count(i) * inv;
+        lo + (hi - lo) * if graded { u * u } else { u }
+    };
     let mut x0 = lo;
     let mut f0 = f(x0);
+    let (mut xp, mut fp) = (x0, T::c(f64::NAN));
     if f0 == T::zero() && count < K {
         out[count] = x0;
         count += 1;
     }
     for i in 1..=n {
-        let x1 = if i == n { hi } else { lo + step * T::from_count(i) };
+        let x1 = if i == n { hi } else { at(i) };
         let f1 = f(x1);
+        // A dip of |f| towards zero without a sign change: two close roots (or a tangency),
+        // as where a family's duration is just above its minimum.
+        let same = |a: T, b: T| (a < T::zero()) == (b < T::zero());
+        let dip = fp.finite() && f1.finite() && f0 != T::zero() && same(fp, f0) && same(f0, f1);
+        if dip && f0.abs() < fp.abs() && f0.abs() < f1.abs() && count + 1 < K {
+            if let Some(xm) = deepest(&f, xp, x1, f0) {
+                let fm = f(xm);
+                if fm == T::zero() {
+                    out[count] = xm;
+                    count += 1;
+                } else {
+                    out[count] = bisect(&f, xp, fp, xm, fm);
+                    out[count + 1] = bisect(&f, xm, fm, x1, f1);
+                    count += 2;
+                }
+            }
+        }
+        (xp, fp) = (x0, f0);
         let bracket = f0.finite()
             && f1.finite()
             && f0 != T::zero()
@@ -56,6 +95,38 @@ pub fn roots<T: Real, const K: usize>(
         f0 = f1;
     }
     count
+}
+
+/// The point of `[a, b]` where `f` (of the sign of `f_mid` at the ends and the middle
+/// sample) comes closest to zero, by golden-section search, if it crosses zero there.
+fn deepest<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut b: T, f_mid: T) -> Option<T> {
+    let s = if f_mid < T::zero() { -T::one() } else { T::one() };
+    let g = |x: T| s * f(x);
+    let r = T::c(0.618_033_988_749_894_9);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut gc, mut gd) = (g(c), g(d));
+    for _ in 0..60 {
+        let wide = b - a > T::c(4.0) * T::EPS * (a.abs() + b.abs());
+        if !(gc > T::zero() && gd > T::zero() && wide) {
+            break;
+        }
+        if gc < gd {
+            (b, d, gd) = (d, c, gc);
+            c = b - r * (b - a);
+            gc = g(c);
+        } else {
+            (a, c, gc) = (c, d, gd);
+            d = a + r * (b - a);
+            gd = g(d);
+        }
+    }
+    if gc <= T::zero() {
+        Some(c)
+    } else if gd <= T::zero() {
+        Some(d)
+    } else {
+        None
+    }
 }
 
 /// A root between the finite end of `[a, b]` and the edge of `f`'s domain inside it (the
@@ -119,6 +190,27 @@ fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T, mut fb: T
         }
     }
     a + half * (b - a)
+}
+
+/// `x` refined as a root of `f` by up to six secant steps from `x` and a neighbour (for a
+/// root of a fitted polynomial: the fit's rounding is removed on the function itself); the
+/// iterate with the smallest `|f|` is kept.
+pub fn polish<T: Real>(f: impl Fn(T) -> T, x: T, scale: T) -> T {
+    let (mut x0, mut x1) = (x, x + scale * T::EPS.root());
+    let (mut f0, mut f1) = (f(x0), f(x1));
+    let (mut best, mut fbest) = if f1.abs() < f0.abs() { (x1, f1) } else { (x0, f0) };
+    for _ in 0..6 {
+        if f1 == f0 || !f0.finite() || !f1.finite() {
+            break;
+        }
+        let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+        let f2 = f(x2);
+        if f2.abs() < fbest.abs() {
+            (best, fbest) = (x2, f2);
+        }
+        (x0, f0, x1, f1) = (x1, f1, x2, f2);
+    }
+    best
 }
 
 /// The real roots of `c0 + c1 x + c2 x^2` (none, one or two, increasing), numerically stable

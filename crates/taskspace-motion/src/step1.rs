@@ -17,7 +17,7 @@
 //! Arbitrary Target States", RSS 2021, sec. IV-B (step 1, profile types) .
 use crate::check::{accept, end_position, time_scale, tol};
 use crate::profile::Profile;
-use crate::roots::{quadratic, roots};
+use crate::roots::{polish, quadratic, roots, roots_graded};
 use crate::segment::change;
 use crate::state::{Limits, State};
 use fpu_real::Real;
@@ -116,7 +116,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
-        let n = roots(|dd| residual(&none(dd)), lo, two * am, 24, &mut xs);
+        let n = roots_graded(|dd| residual(&none(dd)), lo, two * am, 40, true, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(none(x));
         }
@@ -160,7 +160,8 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         let c2 = (r2 - two * r1 + r0) / two;
         let (us, n) = quadratic(r0, r1 - r0 - c2, c2);
         for &u in us.iter().take(n) {
-            found |= try_dur(both(x0 + u * h));
+            let x = polish(|x| residual(&both(x)), x0 + u * h, h);
+            found |= try_dur(both(x));
         }
         if rest && found {
             return out;
