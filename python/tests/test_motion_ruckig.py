@@ -1,10 +1,12 @@
 """The jerk-limited motion generator (``taskspace.motion_plan``, crate ``taskspace-motion``)
 against Ruckig (``ruckig==0.19.4``, Berscheid & Kröger, RSS 2021) on seeded random cases.
 
-3,000 cases: 1,500 single-axis and 1,500 of 2 to 6 axes; limits, start and target states drawn
+3,000 cases (1,500 single-axis, 1,500 of 2 to 6 axes) with limits of one order of magnitude,
+and 10,000 with limits over several (log-uniform); limits, start and target states drawn
 at random, a fifth of the starts outside the velocity or acceleration limits (Ruckig's brake
 pre-trajectory), half of the targets with a non-zero acceleration, a third at rest.
-Asserted: both solve every case; the durations agree within 1e-6 relative (time-optimal
+Asserted: both solve every case (of the wide cases Ruckig refuses a few whose common
+duration is hours; ours must still pass every check there); the durations agree within 1e-6 relative (time-optimal
 for one axis, the synchronised duration with Ruckig's blocked intervals for several); every
 sample after the brake is inside the limits; the phases, integrated, reach the target
 position, velocity and acceleration; all axes end together. The worst differences are
@@ -18,13 +20,19 @@ import taskspace
 ruckig = pytest.importorskip("ruckig")
 
 CASES = 3000
+WIDE_CASES = 10000
 REL = 1e-6
 LIMIT_TOL = 1e-9
 
 
-def random_case(rng, dofs):
-    lim = np.column_stack([rng.uniform(0.5, 3.0, dofs), rng.uniform(0.5, 5.0, dofs),
-                           rng.uniform(1.0, 20.0, dofs)])
+def random_case(rng, dofs, wide=False):
+    if wide:
+        # Limits over three to seven orders of magnitude (log-uniform).
+        lim = np.exp(np.column_stack([rng.uniform(-2, 2, dofs), rng.uniform(-2, 3, dofs),
+                                      rng.uniform(-1, 6, dofs)]))
+    else:
+        lim = np.column_stack([rng.uniform(0.5, 3.0, dofs), rng.uniform(0.5, 5.0, dofs),
+                               rng.uniform(1.0, 20.0, dofs)])
     start = np.zeros((dofs, 3))
     target = np.zeros((dofs, 3))
     for i in range(dofs):
@@ -102,22 +110,25 @@ def check_ours(plan, start, target, lim):
     return problems
 
 
-def test_against_ruckig():
-    rng = np.random.default_rng(20261222)
+def compare(cases, seed, wide):
+    """Runs `cases` seeded cases; returns the report line's numbers and the failures."""
+    rng = np.random.default_rng(seed)
     worst = {1: (0.0, None), 2: (0.0, None)}
-    failures = []
+    failures, refused = [], []
     braked = blocked = 0
-    for case in range(CASES):
-        dofs = 1 if case < CASES // 2 else int(rng.integers(2, 7))
-        start, target, lim = random_case(rng, dofs)
+    for case in range(cases):
+        dofs = 1 if case < cases // 2 else int(rng.integers(2, 7))
+        start, target, lim = random_case(rng, dofs, wide)
         ref = ruckig_duration(start, target, lim)
         try:
             plan = taskspace.motion_plan(start.tolist(), target.tolist(), lim.tolist(), 401)
         except ValueError as e:
             failures.append((case, f"ours failed: {e}", ref))
             continue
+        problems = check_ours(plan, start, target, lim)
+        failures.extend((case, p, dofs) for p in problems)
         if ref is None:
-            failures.append((case, "ruckig failed", plan["duration"]))
+            refused.append((case, plan["duration"], not problems))
             continue
         braked += int(plan["phases"][:, :2, 1].sum() > 0)
         if dofs > 1:
@@ -131,17 +142,33 @@ def test_against_ruckig():
             worst[key] = (rel, case)
         if rel > REL:
             failures.append((case, f"duration {plan['duration']!r} vs ruckig {ref!r}", dofs))
-        for p in check_ours(plan, start, target, lim):
-            failures.append((case, p, dofs))
-    print(f"\nmotion vs ruckig: {CASES} cases, worst relative duration difference "
-          f"single-axis {worst[1][0]:.3e} (case {worst[1][1]}), "
-          f"multi-axis {worst[2][0]:.3e} (case {worst[2][1]}); {braked} with a brake, "
-          f"{blocked} synchronised past a blocked interval; {len(failures)} failures")
+    print(f"\nmotion vs ruckig ({'wide' if wide else 'default'} limits): {cases} cases, "
+          f"worst relative duration difference single-axis {worst[1][0]:.3e} "
+          f"(case {worst[1][1]}), multi-axis {worst[2][0]:.3e} (case {worst[2][1]}); "
+          f"{braked} with a brake, {blocked} synchronised past a blocked interval; "
+          f"{len(refused)} refused by ruckig, {len(failures)} failures of ours")
     for f in failures[:20]:
         print("  ", f)
+    return braked, blocked, refused, failures
+
+
+def test_against_ruckig():
+    braked, blocked, refused, failures = compare(CASES, 20261222, wide=False)
+    assert not refused, refused[:5]
     assert not failures, failures[:5]
     # The cases exercise the brake and the blocked intervals, not only the easy paths.
     assert braked > 100 and blocked > 10, (braked, blocked)
+
+
+def test_against_ruckig_wide_limits():
+    """Limits over orders of magnitude. Ruckig refuses a few multi-axis cases whose common
+    duration is hours (a blocked interval of one axis ending that late); ours are checked
+    all the same (limits, target, simultaneous arrival) and must be valid."""
+    braked, blocked, refused, failures = compare(WIDE_CASES, 99, wide=True)
+    assert not failures, failures[:5]
+    assert all(ok and d > 1000 for _, d, ok in refused), refused[:5]
+    assert len(refused) <= WIDE_CASES // 200, len(refused)
+    assert braked > 1000 and blocked > 20, (braked, blocked)
 
 
 def test_bad_limits_are_refused():
