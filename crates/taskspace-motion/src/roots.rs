@@ -54,8 +54,7 @@ pub fn roots_graded<T: Real, const K: usize>(
     let mut f0 = f(x0);
     let (mut xp, mut fp) = (x0, T::c(f64::NAN));
     if f0 == T::zero() && count < K {
-        out[count] = x0;
-        count += 1;
+        put(out, &mut count, x0);
     }
     for i in 1..=n {
         let x1 = if i == n { hi } else { at(i) };
@@ -68,12 +67,10 @@ pub fn roots_graded<T: Real, const K: usize>(
             if let Some(xm) = deepest(&f, xp, x1, f0) {
                 let fm = f(xm);
                 if fm == T::zero() {
-                    out[count] = xm;
-                    count += 1;
+                    put(out, &mut count, xm);
                 } else {
-                    out[count] = bisect(&f, xp, fp, xm, fm);
-                    out[count + 1] = bisect(&f, xm, fm, x1, f1);
-                    count += 2;
+                    put(out, &mut count, bisect(&f, xp, fp, xm, fm));
+                    put(out, &mut count, bisect(&f, xm, fm, x1, f1));
                 }
             }
         }
@@ -83,18 +80,24 @@ pub fn roots_graded<T: Real, const K: usize>(
             && f0 != T::zero()
             && (f1 == T::zero() || (f0 < T::zero()) != (f1 < T::zero()));
         if bracket && count < K {
-            out[count] = if f1 == T::zero() { x1 } else { bisect(&f, x0, f0, x1, f1) };
-            count += 1;
+            put(out, &mut count, if f1 == T::zero() { x1 } else { bisect(&f, x0, f0, x1, f1) });
         } else if f0.finite() != f1.finite() && count < K {
             if let Some(r) = at_edge(&f, x0, f0, x1, f1) {
-                out[count] = r;
-                count += 1;
+                put(out, &mut count, r);
             }
         }
         x0 = x1;
         f0 = f1;
     }
     count
+}
+
+/// Appends `x` to the first `count` entries of `out` when there is room.
+fn put<T: Real, const K: usize>(out: &mut [T; K], count: &mut usize, x: T) {
+    if let Some(slot) = out.get_mut(*count) {
+        *slot = x;
+        *count += 1;
+    }
 }
 
 /// The point of `[a, b]` where `f` (of the sign of `f_mid` at the ends and the middle
