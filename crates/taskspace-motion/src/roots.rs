@@ -101,14 +101,16 @@ fn put<T: Real, const K: usize>(out: &mut [T; K], count: &mut usize, x: T) {
 }
 
 /// The point of `[a, b]` where `f` (of the sign of `f_mid` at the ends and the middle
-/// sample) comes closest to zero, by golden-section search, if it crosses zero there.
+/// sample) comes closest to zero, by golden-section search (30 steps: the bracket shrinks
+/// a millionfold; a pair closer than that is a duration within rounding of the minimum,
+/// which the caller takes as the extremal profile itself), if it crosses zero there.
 fn deepest<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut b: T, f_mid: T) -> Option<T> {
     let s = if f_mid < T::zero() { -T::one() } else { T::one() };
     let g = |x: T| s * f(x);
     let r = T::c(0.618_033_988_749_894_9);
     let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
     let (mut gc, mut gd) = (g(c), g(d));
-    for _ in 0..60 {
+    for _ in 0..30 {
         let wide = b - a > T::c(4.0) * T::EPS * (a.abs() + b.abs());
         if !(gc > T::zero() && gd > T::zero() && wide) {
             break;

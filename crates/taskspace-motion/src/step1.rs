@@ -116,7 +116,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
-        let n = roots_graded(|dd| residual(&none(dd)), lo, two * am, 40, true, &mut xs);
+        let n = roots_graded(|dd| residual(&none(dd)), lo, two * am, 32, true, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(none(x));
         }
