@@ -26,7 +26,15 @@
 //! shortest is the minimum, and pairs of the others bound the durations the axis cannot
 //! take (a target with a velocity may be reachable early or late but not in between).
 //! Synchronisation picks the smallest duration no axis blocks and stretches the other axes
-//! through a velocity plateau of free height.
+//! to it: through a velocity plateau of free height, else by holding one acceleration
+//! extreme below the limit, else by one more swing of the acceleration ([`udud`]).
+//!
+//! The residuals are searched by sampling and bracketing ([`roots`]), not by the closed-form
+//! polynomial roots of the reference: simpler and checked against it (durations within
+//! 1e-13 relative on 13,000 random cases, `python/tests/test_motion_ruckig.py`), but
+//! costlier: on the Cortex-M4F (`f32`, 6 axes, QEMU instruction counts of the firmware's
+//! `taskspace-firmware-motion`) a sample of all axes takes about 590 instructions, a plan
+//! about 275,000 (a target at rest stops at its first profile and costs less).
 //!
 //! # Supported, and not
 //!
