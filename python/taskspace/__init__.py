@@ -12,6 +12,8 @@ hydraulic arm of the ``taskspace`` Rust crates, from Python.
   generalised-momentum observer of the external joint torques, ``update(model, q, qd, tau)
   -> residual`` once per period with the torque of the period just ended, and
   ``wrench(model, q) -> [f; n]`` at the end effector. Not part of any controller.
+- :func:`motion_plan` (start, target ``[p, v, a]`` and limits ``[v_max, a_max, j_max]`` per
+  axis): the jerk-limited, time-synchronised motion of ``taskspace-motion``, sampled.
 - The emulator: :func:`simulate` (one run, the per-tick log as arrays), :func:`paper` (the
   benchmark grid and its tables), :class:`Task` (the benchmark references), :func:`rollout`
   (the plant's rigid-body step), :func:`hydraulic_one_link` (the hydraulic actuator
@@ -47,6 +49,7 @@ from ._native import (
     hydraulic_one_link,
     paper,
     rollout,
+    motion_plan,
     simulate,
 )
 from .config import AccelGains, Config, Damping, JointGains, NullSpace, VelocityGains
@@ -58,5 +61,5 @@ Status = IntFlag("Status", _native.STATUS_BITS)
 __all__ = [
     "MAX_DOF", "AccelGains", "Config", "ConfigError", "Controller", "Damping", "Desired",
     "JointGains", "LoadError", "Model", "NullSpace", "Observer", "Status", "Task", "TaskPath",
-    "VelocityGains", "hydraulic_one_link", "paper", "rollout", "simulate",
+    "VelocityGains", "hydraulic_one_link", "motion_plan", "paper", "rollout", "simulate",
 ]

@@ -195,3 +195,9 @@ def hydraulic_one_link(
     dt: float,
     duration: float,
 ) -> Dict[str, F64]: ...
+def motion_plan(
+    start: Sequence[Sequence[float]],
+    target: Sequence[Sequence[float]],
+    limits: Sequence[Sequence[float]],
+    samples: int = 1001,
+) -> Dict[str, Any]: ...
