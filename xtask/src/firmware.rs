@@ -9,7 +9,9 @@
 //! path is reachable in any; (2) `tools/qemu-insn/count.sh` runs each image: its
 //! semihosting output says per case (controller) whether the torques matched the host's
 //! and how much stack a tick took, the plugin prints one count per tick between
-//! `probe_start` and `probe_stop`; (3) `arm-none-eabi-size -A` gives each image's sections.
+//! `probe_start` and `probe_stop`; (3) `arm-none-eabi-size -A` gives each image's sections;
+//! (4) the motion generator's probe image (`taskspace-firmware-motion`, [`motion`]) runs
+//! under the plugin too: instructions of a plan, a sample and a re-plan of six axes.
 //! Errors: a build or link failure, a torque mismatch (an image exits non-zero), a failed
 //! run. With `--strict` also the enforced budgets of [`budgets`] (where the limits and targets
 //! are, as data); without, they are reported as PASS/FAIL.
@@ -21,6 +23,7 @@
 //! | [`qemu`] | an image's run under the plugin, the parsing of its output |
 //! | [`size`] | an image's sections and symbols |
 //! | [`image`] | one measured image: its run and sections |
+//! | [`motion`] | the motion generator's probe image: its run, its section |
 //! | [`report`] | `firmware.{md,csv}` of the measured images |
 //! | [`budgets`] | the budgets, as data |
 //! | [`robot`] | `--robot`: the check on an arm of one's own |
@@ -30,6 +33,7 @@
 mod budgets;
 mod build;
 mod image;
+mod motion;
 mod qemu;
 mod report;
 mod robot;
@@ -106,11 +110,16 @@ fn builtin(strict: bool) -> Result<(), String> {
         }
         images.push(image);
     }
+    let (probe, ok) = motion::count(&dir, &bin.join(motion::BIN))?;
+    if !ok {
+        failed_runs.push(motion::BIN.to_string());
+    }
 
     report::report(
         INTRO,
         "the built-in arm's",
         &images,
+        Some(&probe),
         &failed_runs,
         &root().join("results"),
         strict,

@@ -9,6 +9,7 @@
 //! | [`brake`] | bringing a start outside the limits back inside |
 //! | [`segment`] | the velocity change `(v0, a0) -> (v1, a1)` (to and from a velocity plateau) |
 //! | [`roots`] | every root of a scalar residual on an interval |
+//! | [`poly`] | every root of a residual that is a polynomial of known degree |
 //! | [`check`] | validity of a candidate profile (durations, target, limits) |
 //! | [`step1`] | the time-optimal profile and all extremal ones of one axis |
 //! | [`block`] | the blocked duration intervals of one axis |
@@ -57,6 +58,7 @@ pub mod check;
 pub mod error;
 pub mod generator;
 pub mod orientation;
+pub mod poly;
 pub mod profile;
 pub mod roots;
 pub mod segment;

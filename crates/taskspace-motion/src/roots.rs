@@ -165,7 +165,7 @@ fn at_edge<T: Real>(f: &impl Fn(T) -> T, a: T, fa: T, b: T, fb: T) -> Option<T> 
 /// variant of regula falsi (the retained end's value halved when the same end is kept twice,
 /// so both ends converge superlinearly), a bisection step whenever the secant point falls
 /// outside the bracket, until the bracket is a few ulps wide.
-fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T, mut fb: T) -> T {
+pub(crate) fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T, mut fb: T) -> T {
     let half = T::c(0.5);
     let mut kept = 0i8;
     for _ in 0..80 {

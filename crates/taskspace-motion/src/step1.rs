@@ -16,8 +16,9 @@
 //! Reference: D. Berscheid, T. Kröger, "Jerk-limited Real-time Trajectory Generation with
 //! Arbitrary Target States", RSS 2021, sec. IV-B (step 1, profile types) .
 use crate::check::{accept, end_position, time_scale, tol};
+use crate::poly::poly_roots;
 use crate::profile::Profile;
-use crate::roots::{polish, quadratic, roots, roots_graded};
+use crate::roots::{polish, quadratic};
 use crate::segment::change;
 use crate::state::{Limits, State};
 use fpu_real::Real;
@@ -116,7 +117,8 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         };
         let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
-        let n = roots_graded(|dd| residual(&none(dd)), lo, two * am, 32, true, &mut xs);
+        let cube = |dd: T| dd * dd * dd * residual(&none(dd));
+        let n = poly_roots(cube, lo, two * am, 6, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(none(x));
         }
@@ -129,7 +131,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             let t2 = (dv - ramps / (two * j)) / am;
             [(am - a0) / j, t2, (am - at) / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
         };
-        let n = roots(|at| residual(&acc0(at)), -am, af.min(am), 16, &mut xs);
+        let n = poly_roots(|at| residual(&acc0(at)), -am, af.min(am), 4, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(acc0(x));
         }
@@ -142,7 +144,7 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             let t6 = (ramps / (two * j) - dv) / am;
             [(ap - a0) / j, T::zero(), (ap + am) / j, T::zero(), T::zero(), t6, (af + am) / j]
         };
-        let n = roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 16, &mut xs);
+        let n = poly_roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 4, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(acc1(x));
         }

@@ -4,8 +4,10 @@
 //! The limits ([`Gate::Limit`]) hold and `--strict` enforces them: controller 5 at `M = 6`
 //! at most 8,000 instructions per tick, every controller at `M = 6` at most 10,000, the
 //! tick's stack at most 2 KiB, no software double precision, each eight-controller image
-//! within 64 KiB of flash, the single-controller image within 32 KiB. The stretch goal
-//! (6,000 instructions) is only reported. In: the measured values ([`Measured`]); out: one
+//! within 64 KiB of flash, the single-controller image within 32 KiB, a sample of the
+//! motion generator's six axes at most 800 instructions. The stretch goals (6,000
+//! instructions for controller 5, 30,000 for the motion generator's re-plan) are only
+//! reported. In: the measured values ([`Measured`]); out: one
 //! [`Check`] per row of the table in `results/firmware.md`.
 
 /// What a budget bounds.
@@ -23,6 +25,10 @@ pub enum Metric {
     FlashEach,
     /// Flash of the single-controller image (bytes).
     FlashSingle,
+    /// Instructions of a sample of all axes of the motion probe (6 axes, `f32`).
+    MotionSample,
+    /// Instructions of the motion probe's re-plan.
+    MotionReplan,
 }
 
 /// What `--strict` does with a budget.
@@ -60,7 +66,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 7] = [
+pub const BUDGETS: [Budget; 9] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -68,7 +74,12 @@ pub const BUDGETS: [Budget; 7] = [
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Limit },
+    Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
+    Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
 ];
+
+/// The goal for the motion probe's re-plan (instructions), reported only.
+pub const MOTION_REPLAN_GOAL: u64 = 30_000;
 
 /// The measured values the budgets read.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -85,6 +96,8 @@ pub struct Measured {
     pub flash_each: Vec<(String, u64)>,
     /// Flash of the single-controller image: (label, bytes), if it was built.
     pub flash_single: Option<(String, u64)>,
+    /// The motion probe's slower sample and its re-plan (instructions), if it was run.
+    pub motion: Option<(u64, u64)>,
 }
 
 /// One row of the budget table.
@@ -132,6 +145,16 @@ pub fn checks(m: &Measured) -> Vec<Check> {
                 .iter()
                 .map(|(l, v)| (format!("flash, single-controller image {l} (bytes)"), *v))
                 .collect(),
+            Metric::MotionSample => m
+                .motion
+                .iter()
+                .map(|(s, _)| ("instructions per sample, motion generator, 6 axes".into(), *s))
+                .collect(),
+            Metric::MotionReplan => m
+                .motion
+                .iter()
+                .map(|(_, r)| ("instructions per re-plan, motion generator, 6 axes".into(), *r))
+                .collect(),
         };
         for (what, measured) in rows {
             let pass = measured <= b.limit;
@@ -178,6 +201,7 @@ mod tests {
             soft_double: 0,
             flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
             flash_single: Some(("c5, m = 6".into(), 30_000)),
+            motion: Some((600, 250_000)),
         }
     }
 
@@ -187,6 +211,7 @@ mod tests {
         assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
+        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 250000 | 30000 | stretch goal, reported | FAIL |"));
         assert!(failures(&c).is_empty());
         assert!(table(&c).contains("| flash, m = 6 with all eight controllers (bytes) | 61000 |"));
     }
@@ -201,14 +226,17 @@ mod tests {
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
         m.flash_single = Some(("c5, m = 6".into(), 32_769));
+        m.motion = Some((801, 250_000));
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 4, "{f:?}");
+        assert_eq!(f.len(), 5, "{f:?}");
+        assert!(f.iter().any(|f| f.starts_with("instructions per sample, motion")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
         assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));
         let mut m = within();
         m.insns_c5_m6 = 6_500;
         let c = checks(&m);
-        assert_eq!(c.iter().filter(|c| !c.pass && c.gate == Gate::Stretch).count(), 1);
-        assert!(failures(&c).is_empty(), "the stretch goal never fails");
+        let missed = c.iter().filter(|c| !c.pass && c.gate == Gate::Stretch).count();
+        assert_eq!(missed, 2, "controller 5 and the motion generator's re-plan");
+        assert!(failures(&c).is_empty(), "the stretch goals never fail");
     }
 }

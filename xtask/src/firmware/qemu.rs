@@ -29,7 +29,7 @@ impl Case {
 }
 
 /// `key=value` of a line.
-fn field(line: &str, key: &str) -> Option<u64> {
+pub(super) fn field(line: &str, key: &str) -> Option<u64> {
     line.split_whitespace().find_map(|w| w.strip_prefix(key)?.strip_prefix('=')?.parse().ok())
 }
 

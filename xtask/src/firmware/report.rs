@@ -2,6 +2,7 @@
 //! host comparison, the sections, and the budget table of [`super::budgets`].
 use super::budgets::{self, Measured};
 use super::image::Image;
+use super::motion::{self, Probe};
 use super::qemu::Case;
 use crate::cargo::root;
 use std::path::Path;
@@ -38,8 +39,9 @@ fn all_laws(images: &[Image]) -> impl Iterator<Item = &Case> {
     images.iter().flat_map(|i| i.run.cases.iter().filter(|c| c.controller > 0))
 }
 
-/// What the budgets read, from the images' runs and sections (not the comparison images').
-fn measured(images: &[Image]) -> Measured {
+/// What the budgets read, from the images' runs and sections (not the comparison images')
+/// and the motion probe's run.
+fn measured(images: &[Image], probe: Option<&Probe>) -> Measured {
     let c5 = laws(images).find(|c| c.controller == 5 && c.m == 6).map_or(0, Case::max_insns);
     let worst = laws(images)
         .filter(|c| c.m == 6)
@@ -56,6 +58,7 @@ fn measured(images: &[Image]) -> Measured {
         soft_double: images.iter().map(|i| i.soft_double.len() as u64).sum(),
         flash_each: shipped().filter(|i| !i.single).map(flash).collect(),
         flash_single: shipped().find(|i| i.single).map(flash),
+        motion: probe.map(|p| (p.sample(), p.replan)),
     }
 }
 
@@ -103,9 +106,9 @@ pub const INTRO: &str = "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          pointer before the ticks, the deepest overwritten word after them (the tick's own \
          call frame included).\n\n";
 
-/// The report of `images`, after the paragraphs `intro`; `arm` names whose generated code
-/// the images run ("the built-in arm's").
-pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
+/// The report of `images` and the motion probe, after the paragraphs `intro`; `arm` names
+/// whose generated code the images run ("the built-in arm's").
+pub fn markdown(intro: &str, arm: &str, images: &[Image], probe: Option<&Probe>) -> String {
     let mut s = String::from(intro);
     let frames = images.first().map_or(0, |i| i.run.frames);
     s.push_str(&format!("Frames per case: {frames}.\n\n"));
@@ -190,21 +193,26 @@ pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
          FPU is single precision, so the `f32` path, tick and setup, runs on it alone.\n\n",
         if doubles.is_empty() { "none".to_string() } else { doubles.join(", ") }
     ));
-    s.push_str(&budgets::table(&budgets::checks(&measured(images))));
+    if let Some(p) = probe {
+        s.push_str(&motion::section(p));
+    }
+    s.push_str(&budgets::table(&budgets::checks(&measured(images, probe))));
     s
 }
 
-/// Writes `firmware.{md,csv}` of `images` into `out` (see [`markdown`] for `intro` and
-/// `arm`); an error for a failed run, and with `strict` for a missed enforced budget.
+/// Writes `firmware.{md,csv}` of `images` and the motion probe into `out` (see [`markdown`]
+/// for `intro` and `arm`); an error for a failed run, and with `strict` for a missed
+/// enforced budget.
 pub fn report(
     intro: &str,
     arm: &str,
     images: &[Image],
+    probe: Option<&Probe>,
     failed_runs: &[String],
     out: &Path,
     strict: bool,
 ) -> Result<(), String> {
-    let md = markdown(intro, arm, images);
+    let md = markdown(intro, arm, images, probe);
     println!("\n{md}");
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, text) in [("firmware.md", md.clone()), ("firmware.csv", csv(images))] {
@@ -218,7 +226,7 @@ pub fn report(
             failed_runs.join(", ")
         ));
     }
-    let failed = budgets::failures(&budgets::checks(&measured(images)));
+    let failed = budgets::failures(&budgets::checks(&measured(images, probe)));
     if strict && !failed.is_empty() {
         return Err(format!("budgets exceeded: {}", failed.join("; ")));
     }
@@ -273,7 +281,7 @@ mod tests {
         images.push(single);
         images[1].sizes.text = 200;
         images[1].run.cases[0].stack = 3100;
-        let m = measured(&images);
+        let m = measured(&images, None);
         assert_eq!((m.insns_c5_m6, m.insns_worst_m6, m.tick_stack), (120, (5, 120), 3100));
         assert_eq!(m.flash_each, [("m = 6".to_string(), 100)]);
         assert_eq!(m.flash_single, Some(("c5, m = 6".to_string(), 200)));
@@ -281,7 +289,7 @@ mod tests {
             soft_double("0000e174 00000010 t __aeabi_dmul\n00001 T __aeabi_l2f\n");
         assert_eq!(images[0].soft_double, ["__aeabi_dmul"]);
         assert!(
-            budgets::failures(&budgets::checks(&measured(&images)))
+            budgets::failures(&budgets::checks(&measured(&images, None)))
                 .iter()
                 .any(|f| f.starts_with("software double")),
             "software f64 is a failure"
@@ -292,10 +300,18 @@ mod tests {
         generic.run.cases[0].stack = 9000;
         generic.sizes.text = 99_000;
         images.push(generic);
-        assert_eq!(measured(&images).tick_stack, 3100, "the comparison images have no budget");
+        assert_eq!(
+            measured(&images, None).tick_stack,
+            3100,
+            "the comparison images have no budget"
+        );
         assert!(csv(&images).ends_with("5,6,120,3000,950\n"));
         images[0].sizes.text = 70_000;
-        let md = markdown(INTRO, "the built-in arm's", &images);
+        let md = markdown(INTRO, "the built-in arm's", &images, None);
+        assert!(!md.contains("motion generator"), "no probe, no motion rows");
+        let probe = Probe { samples: [600, 590], replan: 40_000, ..Probe::default() };
+        let with = markdown(INTRO, "the built-in arm's", &images, Some(&probe));
+        assert!(with.contains("| instructions per sample, motion generator, 6 axes | 600 | 800 |"));
         assert!(md.contains("| 5 | simplified | 6 | 120 | 110 | 950 | 3000 |"), "{md}");
         assert!(md.contains("| m = 6, generic model | 99000 |"), "{md}");
         assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");

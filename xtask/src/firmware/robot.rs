@@ -152,5 +152,5 @@ pub fn run(robot: &str, ee: Option<&str>, strict: bool) -> Result<(), String> {
     }
     let out = root().join("results").join("arms").join(&tag);
     let intro = intro(robot, ee, &tag, &worst, strict);
-    report(&intro, "this arm's", &images, &failed_runs, &out, strict)
+    report(&intro, "this arm's", &images, None, &failed_runs, &out, strict)
 }

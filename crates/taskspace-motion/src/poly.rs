@@ -1,0 +1,212 @@
+//! Every root on an interval of a residual that is a polynomial of known degree.
+//!
+//! Input: the residual `f` (the end position of a profile family as a function of its free
+//! parameter, which is a polynomial of degree `d <= 6` in it: [`crate::step1`]), the interval
+//! `[lo, hi]`. Output: its real roots there, increasing. Instead of sampling `f` densely,
+//! it is interpolated at the `d + 1` Chebyshev points of the interval (exact for such a
+//! polynomial up to rounding; the Lebesgue constant of these points is below 3), converted
+//! from the Chebyshev to the monomial basis in `u = (x - mid) / half`, and the roots of the
+//! polynomial are isolated by those of its derivatives (each derivative's roots cut the
+//! interval into pieces on which the next lower one is monotone, so a piece holds a root
+//! exactly when its end values differ in sign; a tangency is taken where the value at an
+//! extremum is within rounding of zero). Each root is polished on `f` itself by secant
+//! steps ([`crate::roots::polish`]), which removes the interpolation's rounding. A
+//! non-finite value of `f` at a node falls back to the sampled search ([`crate::roots`]).
+//! Cost: `d + 1` evaluations of `f` plus a few per root, instead of dozens.
+//!
+//! Reference: L. N. Trefethen, *Approximation Theory and Approximation Practice*, SIAM,
+//! 2013, ch. 3 and 18 (Chebyshev interpolation, roots); the isolation by derivatives is
+//! Rolle's theorem; D. Berscheid, T. Kröger, RSS 2021, sec. IV-B (the residuals are
+//! polynomials: the reference solves them in closed form and polishes by Newton steps).
+use crate::roots::{polish, roots_graded};
+use fpu_real::Real;
+
+/// The largest degree handled.
+pub const MAX_DEGREE: usize = 6;
+const M: usize = MAX_DEGREE + 1;
+
+/// `cos(pi / n)` for `n = 1..=6`.
+const COS_PI_OVER: [f64; M] = [
+    1.0,
+    -1.0,
+    0.0,
+    0.5,
+    core::f64::consts::FRAC_1_SQRT_2,
+    0.809_016_994_374_947_4,
+    0.866_025_403_784_438_6,
+];
+
+/// Up to `K` roots of `f` (a polynomial of degree `degree` on `[lo, hi]`), increasing,
+/// written to `out`; returns how many.
+pub fn poly_roots<T: Real, const K: usize>(
+    f: impl Fn(T) -> T,
+    lo: T,
+    hi: T,
+    degree: usize,
+    out: &mut [T; K],
+) -> usize {
+    let n = degree.clamp(1, MAX_DEGREE);
+    if !(lo < hi) || !lo.finite() || !hi.finite() {
+        return 0;
+    }
+    let (two, half) = (T::c(2.0), T::c(0.5));
+    let (mid, rad) = (half * (lo + hi), half * (hi - lo));
+    // cos(i pi / n), i = 0..2n, by the Chebyshev recurrence.
+    let mut cos = [T::zero(); 2 * M];
+    cos[0] = T::one();
+    cos[1] = T::c(COS_PI_OVER.get(n).copied().unwrap_or(0.0));
+    for i in 2..2 * n {
+        cos[i] = two * cos[1] * cos[i - 1] - cos[i - 2];
+    }
+    let mut vals = [T::zero(); M];
+    let mut scale = T::zero();
+    for (i, v) in vals.iter_mut().enumerate().take(n + 1) {
+        *v = f(mid + rad * cos[i]);
+        if !v.finite() {
+            return roots_graded(f, lo, hi, 32, false, out);
+        }
+        scale = scale.max(v.abs());
+    }
+    let mono = monomial(&chebyshev(&vals, &cos, n), n);
+    let mut us = [T::zero(); M];
+    let count = isolate(&mono, n, T::c(256.0) * T::EPS * scale, &mut us);
+    let mut k = 0;
+    for &u in us.iter().take(count) {
+        if let Some(slot) = out.get_mut(k) {
+            *slot = polish(&f, mid + rad * u, rad);
+            k += 1;
+        }
+    }
+    k
+}
+
+/// The Chebyshev coefficients of the interpolant of `vals` at `cos(i pi / n)`.
+fn chebyshev<T: Real>(vals: &[T; M], cos: &[T; 2 * M], n: usize) -> [T; M] {
+    let half = T::c(0.5);
+    let mut a = [T::zero(); M];
+    let inv = T::c(2.0) / T::from_count(n as u32);
+    for (k, ak) in a.iter_mut().enumerate().take(n + 1) {
+        let mut s = T::zero();
+        for (i, &v) in vals.iter().enumerate().take(n + 1) {
+            let w = if i == 0 || i == n { half } else { T::one() };
+            s += w * v * cos[(k * i) % (2 * n)];
+        }
+        *ak = if k == 0 || k == n { half * inv * s } else { inv * s };
+    }
+    a
+}
+
+/// The monomial coefficients (increasing powers) of the Chebyshev series `a` of degree `n`.
+fn monomial<T: Real>(a: &[T; M], n: usize) -> [T; M] {
+    let two = T::c(2.0);
+    let (mut prev, mut cur) = ([T::zero(); M], [T::zero(); M]);
+    prev[0] = T::one();
+    cur[1] = T::one();
+    let mut c = [T::zero(); M];
+    c[0] = a[0];
+    for k in 1..=n {
+        for i in 0..M {
+            c[i] += a[k] * cur[i];
+        }
+        // T_{k+1} = 2 u T_k - T_{k-1}.
+        let mut next = [T::zero(); M];
+        for i in 0..M {
+            let up = if i > 0 { two * cur[i - 1] } else { T::zero() };
+            next[i] = up - prev[i];
+        }
+        (prev, cur) = (cur, next);
+    }
+    c
+}
+
+/// The coefficients of every derivative of the polynomial `c` of degree `n`: row `k` holds
+/// the `k`-th derivative's, of degree `n - k`.
+fn derivatives<T: Real>(c: &[T; M], n: usize) -> [[T; M]; M] {
+    let mut d = [[T::zero(); M]; M];
+    d[0] = *c;
+    for k in 1..=n {
+        for i in 0..=(n - k) {
+            d[k][i] = T::from_count((i + 1) as u32) * d[k - 1][i + 1];
+        }
+    }
+    d
+}
+
+/// The polynomial `c` of degree `n` at `u` (Horner).
+fn horner<T: Real>(c: &[T; M], n: usize, u: T) -> T {
+    let mut s = T::zero();
+    for &ci in c.iter().take(n + 1).rev() {
+        s = s * u + ci;
+    }
+    s
+}
+
+/// The roots in `[-1, 1]` of the polynomial `c` of degree `n`, increasing, into `out`; a
+/// value within `zero` of zero at an extremum counts as a (double) root.
+fn isolate<T: Real>(c: &[T; M], n: usize, zero: T, out: &mut [T; M]) -> usize {
+    // Roots of the derivative of order `n - 1` (linear), then of each lower order in turn.
+    let d = derivatives(c, n);
+    let mut crit = [T::zero(); M];
+    let mut count = 0;
+    for order in (0..n).rev() {
+        let p = |u: T| horner(&d[order], n - order, u);
+        let dp = |u: T| horner(&d[order + 1], n - order - 1, u);
+        let mut found = [T::zero(); M];
+        let mut k = 0;
+        let (mut a, mut pa) = (-T::one(), p(-T::one()));
+        if pa == T::zero() {
+            found[0] = a;
+            k = 1;
+        }
+        for i in 0..=count {
+            let b = if i < count { crit[i] } else { T::one() };
+            let pb = p(b);
+            let room = k < M;
+            if room && pb == T::zero() {
+                found[k] = b;
+                k += 1;
+            } else if room && pa != T::zero() && (pa < T::zero()) != (pb < T::zero()) {
+                found[k] = newton(&p, &dp, a, pa, b);
+                k += 1;
+            } else if room && order == 0 && i < count && pb.abs() <= zero {
+                found[k] = b;
+                k += 1;
+            }
+            (a, pa) = (b, pb);
+        }
+        crit = found;
+        count = k;
+    }
+    *out = crit;
+    count
+}
+
+/// The root of `p` in `[a, b]` where `p` is monotone and changes sign (`p(a) = pa`):
+/// Newton steps with the derivative `dp`, a bisection step whenever one leaves the bracket,
+/// until a step is below `4 eps` (the interval is `[-1, 1]`, so the tolerance is absolute).
+fn newton<T: Real>(p: &impl Fn(T) -> T, dp: &impl Fn(T) -> T, mut a: T, pa: T, mut b: T) -> T {
+    let (half, tol) = (T::c(0.5), T::c(4.0) * T::EPS);
+    let neg_at_a = pa < T::zero();
+    let mut x = half * (a + b);
+    for _ in 0..60 {
+        let px = p(x);
+        if px == T::zero() || !px.finite() {
+            return x;
+        }
+        if (px < T::zero()) == neg_at_a {
+            a = x;
+        } else {
+            b = x;
+        }
+        let mut next = x - px / dp(x);
+        if !(next > a && next < b) {
+            next = half * (a + b);
+        }
+        let step = next - x;
+        x = next;
+        if step.abs() <= tol || b - a <= tol {
+            break;
+        }
+    }
+    x
+}
