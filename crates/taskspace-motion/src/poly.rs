@@ -119,15 +119,18 @@ fn monomial<T: Real>(a: &[T; M], n: usize) -> [T; M] {
     c
 }
 
-/// The coefficients of every derivative of the polynomial `c` of degree `n`: row `k` holds
-/// the `k`-th derivative's, of degree `n - k`.
-fn derivatives<T: Real>(c: &[T; M], n: usize) -> [[T; M]; M] {
+/// The coefficients of every derivative of the polynomial `c`: row `k` holds the `k`-th
+/// derivative's.
+fn derivatives<T: Real>(c: &[T; M]) -> [[T; M]; M] {
     let mut d = [[T::zero(); M]; M];
-    d[0] = *c;
-    for k in 1..=n {
-        for i in 0..=(n - k) {
-            d[k][i] = T::from_count((i + 1) as u32) * d[k - 1][i + 1];
+    let mut r = *c;
+    for row in d.iter_mut() {
+        *row = r;
+        let mut next = [T::zero(); M];
+        for (i, (x, &y)) in next.iter_mut().zip(r.iter().skip(1)).enumerate() {
+            *x = T::from_count(i as u32 + 1) * y;
         }
+        r = next;
     }
     d
 }
@@ -145,32 +148,35 @@ fn horner<T: Real>(c: &[T; M], n: usize, u: T) -> T {
 /// value within `zero` of zero at an extremum counts as a (double) root.
 fn isolate<T: Real>(c: &[T; M], n: usize, zero: T, out: &mut [T; M]) -> usize {
     // Roots of the derivative of order `n - 1` (linear), then of each lower order in turn.
-    let d = derivatives(c, n);
+    let d = derivatives(c);
+    let none = [T::zero(); M];
+    let row = |k: usize| d.get(k).unwrap_or(&none);
     let mut crit = [T::zero(); M];
     let mut count = 0;
     for order in (0..n).rev() {
-        let p = |u: T| horner(&d[order], n - order, u);
-        let dp = |u: T| horner(&d[order + 1], n - order - 1, u);
+        let p = |u: T| horner(row(order), n - order, u);
+        let dp = |u: T| horner(row(order + 1), n - order - 1, u);
         let mut found = [T::zero(); M];
         let mut k = 0;
+        let mut put = |x: T| {
+            if let Some(slot) = found.get_mut(k) {
+                *slot = x;
+                k += 1;
+            }
+        };
         let (mut a, mut pa) = (-T::one(), p(-T::one()));
         if pa == T::zero() {
-            found[0] = a;
-            k = 1;
+            put(a);
         }
         for i in 0..=count {
-            let b = if i < count { crit[i] } else { T::one() };
+            let b = if i < count { crit.get(i).copied().unwrap_or(T::one()) } else { T::one() };
             let pb = p(b);
-            let room = k < M;
-            if room && pb == T::zero() {
-                found[k] = b;
-                k += 1;
-            } else if room && pa != T::zero() && (pa < T::zero()) != (pb < T::zero()) {
-                found[k] = newton(&p, &dp, a, pa, b);
-                k += 1;
-            } else if room && order == 0 && i < count && pb.abs() <= zero {
-                found[k] = b;
-                k += 1;
+            if pb == T::zero() {
+                put(b);
+            } else if pa != T::zero() && (pa < T::zero()) != (pb < T::zero()) {
+                put(newton(&p, &dp, a, pa, b));
+            } else if order == 0 && i < count && pb.abs() <= zero {
+                put(b);
             }
             (a, pa) = (b, pb);
         }
