@@ -30,12 +30,18 @@
 //! to it: through a velocity plateau of free height, else by holding one acceleration
 //! extreme below the limit, else by one more swing of the acceleration ([`udud`]).
 //!
-//! The residuals are searched by sampling and bracketing ([`roots`]), not by the closed-form
-//! polynomial roots of the reference: simpler and checked against it (durations within
-//! 1e-13 relative on 13,000 random cases, `python/tests/test_motion_ruckig.py`), but
-//! costlier: on the Cortex-M4F (`f32`, 6 axes, QEMU instruction counts of the firmware's
-//! `taskspace-firmware-motion`) a sample of all axes takes about 590 instructions, a plan
-//! about 275,000 (a target at rest stops at its first profile and costs less).
+//! The step-1 residuals without a velocity plateau are polynomials in their parameter (of
+//! degree 4 for acc0 and acc1, 6 for none after a factor `D^3`): they are interpolated at
+//! Chebyshev points, their roots isolated by those of the derivatives and polished on the
+//! residual ([`poly`]), as the reference solves them in closed form and polishes by Newton
+//! steps. The step-2 residuals (a plateau of free velocity, a held or swinging acceleration)
+//! are still searched by sampling and bracketing ([`roots`]). Both are checked against the
+//! reference (durations within 1e-13 relative on 13,000 random cases,
+//! `python/tests/test_motion_ruckig.py`). Cost on the Cortex-M4F (`f32`, 6 axes, QEMU
+//! instruction counts of the firmware's `taskspace-firmware-motion`, run by `cargo xtask
+//! firmware`): a sample of all axes about 590 instructions, a plan about 256,000 and a
+//! re-plan about 265,000 (274,000 and 290,000 with step 1 sampled too); the step-2 sampling
+//! and the copies of whole profiles are now the larger part.
 //!
 //! # Supported, and not
 //!

@@ -11,7 +11,8 @@
 //!   and 5 merge, the peak `a_p` and trough `a_t` fix `t1 = (a_p - a0)/j`,
 //!   `t35 = (a_p - a_t)/j`, `t7 = (a_f - a_t)/j`; the velocity equation leaves one free
 //!   parameter (`a_p - a_t` for none, `a_t` for acc0, `a_p` for acc1, `t2` for both), whose
-//!   position residual's roots ([`crate::roots`]) give the profiles.
+//!   position residual's roots give the profiles; the residual is a polynomial in the
+//!   parameter (times `(a_p - a_t)^3` for none), solved as one ([`crate::poly`]).
 //!
 //! Reference: D. Berscheid, T. Kröger, "Jerk-limited Real-time Trajectory Generation with
 //! Arbitrary Target States", RSS 2021, sec. IV-B (step 1, profile types) .
