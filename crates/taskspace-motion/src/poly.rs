@@ -216,3 +216,43 @@ fn newton<T: Real>(p: &impl Fn(T) -> T, dp: &impl Fn(T) -> T, mut a: T, pa: T, m
     }
     x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn product(rs: &[f64], x: f64) -> f64 {
+        rs.iter().fold(1.0, |p, r| p * (x - r))
+    }
+
+    #[test]
+    fn every_root_of_a_quartic_and_a_sextic() {
+        let rs = [-0.7, 0.1, 0.5, 0.9];
+        let mut out = [0.0; 8];
+        let n = poly_roots(|x| 3.0 * product(&rs, x), -1.0, 2.0, 4, &mut out);
+        assert_eq!(n, 4, "{out:?}");
+        for (x, r) in out.iter().zip(rs) {
+            assert!((x - r).abs() < 1e-14, "{x} vs {r}");
+        }
+        // A close pair (1e-4 apart) and roots outside the interval, degree 6.
+        let rs = [0.3, 0.3001, 1.2, -3.0, 5.0, 7.5];
+        let n = poly_roots(|x| product(&rs, x), 0.0, 2.0, 6, &mut out);
+        assert_eq!(n, 3, "{out:?}");
+        for (x, r) in out.iter().zip([0.3, 0.3001, 1.2]) {
+            assert!((x - r).abs() < 1e-12, "{x} vs {r}");
+        }
+    }
+
+    #[test]
+    fn a_double_root_and_no_root() {
+        let mut out = [0.0; 8];
+        let n = poly_roots(|x: f64| (x - 0.25).powi(2) * (x + 4.0), -1.0, 1.0, 3, &mut out);
+        assert!(n >= 1 && (out[0] - 0.25).abs() < 1e-6, "{n} {out:?}");
+        assert_eq!(poly_roots(|x: f64| x * x + 1.0, -1.0, 1.0, 2, &mut out), 0);
+        assert_eq!(poly_roots(|x: f64| x, 1.0, -1.0, 1, &mut out), 0, "empty interval");
+        // A non-finite residual falls back to the sampled search.
+        let n =
+            poly_roots(|x: f64| if x < 0.0 { f64::NAN } else { x - 0.5 }, -1.0, 1.0, 1, &mut out);
+        assert!(n == 1 && (out[0] - 0.5).abs() < 1e-12, "{n} {out:?}");
+    }
+}
