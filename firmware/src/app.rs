@@ -41,6 +41,23 @@ pub fn run_single<const C: u8, const M: usize>(
     report(init, &[case])
 }
 
+/// Runs and reports the torque-loop image: one `torque` line, the stack summary, the
+/// verdict; whether every current matched the host's.
+pub fn run_torque(slot: &mut MaybeUninit<crate::torque::Loops>) -> bool {
+    let init = header(0);
+    let r = crate::torque::run(slot);
+    let mut out = Out::new();
+    out.str("torque").kv("joints", crate::torque_frames::JOINTS as u32).kv("ticks", r.ticks);
+    out.kv("mismatches", r.mismatches).kv("inexact", r.inexact).kv("max_rel_e9", r.max_rel_e9);
+    out.kv("stack", r.stack_bytes).kv("status", r.status.into());
+    out.kv("healthy", u32::from(r.healthy)).str("\n");
+    let ok = r.healthy && r.mismatches == 0 && r.ticks == crate::torque_frames::TICKS as u32;
+    let image = stack::top() - stack::deepest(stack::top());
+    out.str("stack").kv("image", image as u32).kv("init", init as u32).str("\n");
+    out.str(if ok { "result ok\n" } else { "result MISMATCH\n" });
+    ok
+}
+
 /// The first line; the stack the image used before its first case.
 #[inline(always)]
 fn header(m: usize) -> usize {

@@ -11,6 +11,8 @@
 //! | [`single`] | one controller fixed at compile time (the single-controller image) |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |
+//! | [`torque`] | the seven joint torque loops over recorded inputs (the torque-loop image) |
+//! | [`torque_frames`] | generated: the torque loops' recorded inputs and the host's currents |
 //! | [`report`] | integer-only text output over semihosting |
 //! | [`link`] | the link-driven image: bus cycles on the UART through a `taskspace-link` node |
 //! | [`uart`] | polled driver of the board's CMSDK APB UART0 |
@@ -19,7 +21,8 @@
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
 //! would carry every controller twice); `taskspace-firmware-c5-m6`, controller 5 alone at
-//! `M = 6`, shows what one law costs. With the `panic-never` feature the images link
+//! `M = 6`, shows what one law costs; `taskspace-firmware-torque`, the seven joint torque loops
+//! of `taskspace-torque` alone, what the 5 kHz loop under the task controller costs. With the `panic-never` feature the images link
 //! against a panic handler that does not exist, so the link fails if any panic path is
 //! reachable anywhere in them; `cargo xtask firmware` builds them that way. Without it a
 //! panic prints `result panic` and exits non-zero.
@@ -43,6 +46,9 @@ pub mod replay;
 pub mod report;
 pub mod single;
 pub mod stack;
+pub mod torque;
+#[rustfmt::skip]
+pub mod torque_frames;
 pub mod uart;
 pub mod vectors;
 

@@ -4,7 +4,9 @@
 //!
 //! Steps: (1) `cargo build --release --features panic-never`: the two images, one per task
 //! dimension (`taskspace-firmware-m3`, `taskspace-firmware-m6`, each with all eight controllers),
-//! and the single-controller image `taskspace-firmware-c5-m6` (controller 5 at `M = 6`),
+//! the single-controller image `taskspace-firmware-c5-m6` (controller 5 at `M = 6`) and the
+//! torque-loop image `taskspace-firmware-torque` (the seven joint torque loops of
+//! `taskspace-torque` over recorded inputs, checked against the host's currents),
 //! linked against a panic handler that does not exist, so the build fails if any panic
 //! path is reachable in any; (2) `tools/qemu-insn/count.sh` runs each image: its
 //! semihosting output says per case (controller) whether the torques matched the host's
@@ -44,8 +46,10 @@ use report::INTRO;
 pub use build::{build_images, lint};
 pub use tools::{missing_packages, missing_tools};
 
-/// The images: binary suffix, task dimension, whether it holds one controller only.
-const IMAGES: [(&str, u64, bool); 3] = [("m3", 3, false), ("m6", 6, false), ("c5-m6", 6, true)];
+/// The images: binary suffix, task dimension (0: the torque-loop image, no task), whether it
+/// holds one controller only.
+const IMAGES: [(&str, u64, bool); 4] =
+    [("m3", 3, false), ("m6", 6, false), ("c5-m6", 6, true), ("torque", 0, false)];
 
 /// Runs the whole firmware check; `--strict` makes the budgets errors, `--robot PATH [--ee
 /// FRAME]` runs it on another arm ([`robot`]).
@@ -87,7 +91,7 @@ fn builtin(strict: bool) -> Result<(), String> {
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();
     firmware_cargo(&dir, &["build", "--release", "--features", "panic-never,generic-model"])?;
-    for (name, m, _) in IMAGES.iter().filter(|i| !i.2) {
+    for (name, m, _) in IMAGES.iter().filter(|i| !i.2 && i.1 > 0) {
         let elf = bin.join(format!("taskspace-firmware-{name}"));
         let (mut image, ok) = measure(&dir, &elf)?;
         image.generic = true;

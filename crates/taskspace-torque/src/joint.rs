@@ -69,6 +69,9 @@ pub struct JointTorqueLoop<T> {
     gains: Gains<T>,
     config: LoopConfig<T>,
     dt: T,
+    /// `K_q` and `i_rated / K_i`, once: the tick then takes no square root or division for them.
+    flow_gain: T,
+    integral_bound: T,
     integral: T,
     saturated_for: T,
 }
@@ -83,6 +86,8 @@ impl<T: Real> JointTorqueLoop<T> {
             gains,
             config,
             dt: T::one() / rate,
+            flow_gain: model.flow_gain(),
+            integral_bound: model.rated_current / gains.ki,
             integral: T::zero(),
             saturated_for: T::zero(),
         }
@@ -142,7 +147,7 @@ impl<T: Real> JointTorqueLoop<T> {
         let saturated = raw > i_max || raw < -i_max;
         let winding_up = (raw > i_max && e > T::zero()) || (raw < -i_max && e < T::zero());
         if !winding_up {
-            let bound = i_max / self.gains.ki;
+            let bound = self.integral_bound;
             self.integral = clamp(self.integral + e * self.dt, -bound, bound);
         }
         if saturated {
@@ -161,7 +166,7 @@ impl<T: Real> JointTorqueLoop<T> {
     fn velocity_current(&self, q_piston: T, pressures: Option<(T, T)>, status: &mut Status) -> T {
         let m = &self.model;
         let (ps, pt) = (m.supply_pressure, m.tank_pressure);
-        let nominal = m.rated_current * q_piston / m.flow_gain();
+        let nominal = m.rated_current * q_piston / self.flow_gain;
         if !self.config.pressure_feedback {
             return nominal;
         }
@@ -173,7 +178,17 @@ impl<T: Real> JointTorqueLoop<T> {
         }
         let floor = T::c(0.01) * (ps - pt);
         let (d1, d2) = if q_piston >= T::zero() { (ps - pa, pb - pt) } else { (pa - pt, ps - pb) };
-        let root = (d1.max(floor).root() + d2.max(floor).root()) * T::c(0.5);
+        let root = (at_least(d1, floor).root() + at_least(d2, floor).root()) * T::c(0.5);
         m.rated_current * q_piston / (m.flow_coefficient * root)
+    }
+}
+
+/// `x`, at least `floor` (NaN gives `floor`); by comparison, which a Cortex-M4F does in two
+/// instructions where `max` is a call.
+fn at_least<T: Real>(x: T, floor: T) -> T {
+    if x > floor {
+        x
+    } else {
+        floor
     }
 }

@@ -7,6 +7,7 @@
 //! | [`model`] | a `const` Rust model (`ModelSpec`) of a URDF chain, for firmware that cannot parse files | `cargo xtask codegen-model --urdf FILE --ee FRAME` |
 //! | `dynamics` | robot-specialised kinematics and dynamics (a type implementing `rbd_dynamics::Dynamics`) | `cargo xtask codegen-model ... --dynamics` |
 //! | [`frames`] | the firmware's test vector: recorded sensor frames and the host's torques | `cargo run -p taskspace-codegen --bin gen-firmware-frames` |
+//! | [`torque`] | the torque-loop image's test vector: recorded torque-loop inputs and the host's currents | `cargo run -p taskspace-codegen --bin gen-torque-frames` |
 //!
 //! What they write and where it is committed: `crates/rbd-dynamics/src/robots/{panda,iiwa}.rs`
 //! ([`model`]), `crates/rbd-dynamics/src/generated/*.rs` (`dynamics`), `firmware/src/frames.rs`
@@ -25,3 +26,4 @@ mod dynamics;
 pub mod frames;
 pub mod model;
 pub mod request;
+pub mod torque;

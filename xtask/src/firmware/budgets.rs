@@ -23,6 +23,8 @@ pub enum Metric {
     FlashEach,
     /// Flash of the single-controller image (bytes).
     FlashSingle,
+    /// Instructions per tick of the seven joint torque loops (torque-loop image).
+    InsnsTorque,
 }
 
 /// What `--strict` does with a budget.
@@ -60,7 +62,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 7] = [
+pub const BUDGETS: [Budget; 8] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -68,6 +70,7 @@ pub const BUDGETS: [Budget; 7] = [
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Limit },
+    Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
 ];
 
 /// The measured values the budgets read.
@@ -85,6 +88,8 @@ pub struct Measured {
     pub flash_each: Vec<(String, u64)>,
     /// Flash of the single-controller image: (label, bytes), if it was built.
     pub flash_single: Option<(String, u64)>,
+    /// The seven joint torque loops, maximum over the recorded ticks, if that image was run.
+    pub insns_torque: Option<u64>,
 }
 
 /// One row of the budget table.
@@ -132,6 +137,11 @@ pub fn checks(m: &Measured) -> Vec<Check> {
                 .iter()
                 .map(|(l, v)| (format!("flash, single-controller image {l} (bytes)"), *v))
                 .collect(),
+            Metric::InsnsTorque => m
+                .insns_torque
+                .iter()
+                .map(|v| ("instructions per torque-loop tick, 7 joints".to_string(), *v))
+                .collect(),
         };
         for (what, measured) in rows {
             let pass = measured <= b.limit;
@@ -178,6 +188,7 @@ mod tests {
             soft_double: 0,
             flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
             flash_single: Some(("c5, m = 6".into(), 30_000)),
+            insns_torque: Some(1_400),
         }
     }
 
@@ -185,6 +196,8 @@ mod tests {
     fn every_budget_has_a_row_and_passes_within() {
         let c = checks(&within());
         assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
+        let without = checks(&Measured { insns_torque: None, ..within() });
+        assert_eq!(without.len(), c.len() - 1, "no torque row without the torque-loop image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
         assert!(failures(&c).is_empty());
@@ -201,8 +214,10 @@ mod tests {
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
         m.flash_single = Some(("c5, m = 6".into(), 32_769));
+        m.insns_torque = Some(1_501);
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 4, "{f:?}");
+        assert_eq!(f.len(), 5, "{f:?}");
+        assert!(f.iter().any(|f| f.starts_with("instructions per torque-loop tick")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
         assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));
         let mut m = within();

@@ -23,7 +23,15 @@ impl Image {
         self.run.m
     }
 
+    /// Whether it is the torque-loop image.
+    pub fn is_torque(&self) -> bool {
+        self.run.cases.iter().any(|c| c.torque)
+    }
+
     pub fn label(&self) -> String {
+        if self.is_torque() {
+            return "torque loops".to_string();
+        }
         let generic = if self.generic { ", generic model" } else { "" };
         match (self.single, self.run.cases.first()) {
             (true, Some(c)) => format!("c{}, m = {}{generic}", c.controller, self.run.m),

@@ -16,6 +16,8 @@ pub struct Case {
     pub inexact: u64,
     pub max_rel_e9: u64,
     pub stack: u64,
+    /// The torque-loop case (a `torque` line: `TorqueLoops<f32, 7>`, no controller).
+    pub torque: bool,
     pub insns: Vec<u64>,
 }
 
@@ -52,12 +54,15 @@ pub fn parse(stdout: &str, stderr: &str) -> Result<Run, String> {
         if line.starts_with("taskspace-firmware ") {
             run.m = field(line, "m").unwrap_or(0);
             run.frames = field(line, "frames").unwrap_or(0);
-        } else if line.starts_with("case ") || line.starts_with("dynamics ") {
+        } else if line.starts_with("case ")
+            || line.starts_with("dynamics ")
+            || line.starts_with("torque ")
+        {
             let get = |k| field(line, k).unwrap_or(0);
             // An image that does not report exactness must not pass as bit-identical.
             let inexact = match field(line, "inexact") {
                 Some(n) => n,
-                None if line.starts_with("case ") => {
+                None if !line.starts_with("dynamics ") => {
                     return Err(format!("the image's `case` line has no `inexact=`: {line}"))
                 }
                 None => 0,
@@ -70,6 +75,7 @@ pub fn parse(stdout: &str, stderr: &str) -> Result<Run, String> {
                 inexact,
                 max_rel_e9: get("max_rel_e9"),
                 stack: get("stack"),
+                torque: line.starts_with("torque "),
                 insns: Vec::new(),
             });
         } else if line.starts_with("stack ") {
@@ -141,6 +147,19 @@ insncount: window 2: insns=50 est_m4_cycles=1
         assert_eq!(run.cases[0].insns, vec![100, 120]);
         assert_eq!((run.cases[0].max_insns(), run.cases[0].mean_insns()), (120, 110));
         assert_eq!((run.cases[1].controller, run.cases[1].insns.clone()), (0, vec![50]));
+    }
+
+    #[test]
+    fn a_torque_line_is_the_torque_case() {
+        let out = "taskspace-firmware m=0 frames=8 tolerance_e9=100000\n\
+                   torque joints=7 ticks=2 mismatches=0 inexact=0 max_rel_e9=0 stack=76 status=0 healthy=1\n\
+                   stack image=600 init=148\nresult ok\n";
+        let err = "insncount: window 0: insns=1300 est_m4_cycles=1\n\
+                   insncount: window 1: insns=1310 est_m4_cycles=1\n";
+        let run = parse(out, err).unwrap();
+        assert!(run.ok && run.cases.len() == 1 && run.cases[0].torque);
+        assert_eq!((run.cases[0].controller, run.cases[0].max_insns()), (0, 1310));
+        assert!(parse(&out.replace(" inexact=0", ""), err).is_err(), "exactness must be reported");
     }
 
     #[test]

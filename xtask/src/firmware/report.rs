@@ -10,11 +10,17 @@ use taskspace_control::ControllerKind;
 /// The name of controller `n` (`taskspace_control::ControllerKind::name`); case 0 of an
 /// image is its `compute_all` alone.
 fn controller_name(n: u64) -> &'static str {
+    if n == TORQUE {
+        return "torque loops, 7 joints";
+    }
     u8::try_from(n)
         .ok()
         .and_then(ControllerKind::from_number)
         .map_or("compute_all only", ControllerKind::name)
 }
+
+/// The pseudo controller number of the torque-loop case in [`controller_name`].
+const TORQUE: u64 = u64::MAX;
 
 /// The controller cases of the eight-controller images, in table order (m = 3, then m = 6).
 fn laws(images: &[Image]) -> impl Iterator<Item = &Case> {
@@ -49,14 +55,54 @@ fn measured(images: &[Image]) -> Measured {
     let shipped = || images.iter().filter(|i| !i.generic);
     let stack = shipped().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
     let flash = |i: &Image| (i.label(), i.sizes.flash());
+    let torque = torque_case(images).map(Case::max_insns);
     Measured {
         insns_c5_m6: c5,
         insns_worst_m6: worst,
         tick_stack: stack,
         soft_double: images.iter().map(|i| i.soft_double.len() as u64).sum(),
-        flash_each: shipped().filter(|i| !i.single).map(flash).collect(),
+        flash_each: shipped().filter(|i| !i.single && !i.is_torque()).map(flash).collect(),
         flash_single: shipped().find(|i| i.single).map(flash),
+        insns_torque: torque,
     }
+}
+
+/// The torque-loop case, if its image was measured.
+fn torque_case(images: &[Image]) -> Option<&Case> {
+    images.iter().flat_map(|i| &i.run.cases).find(|c| c.torque)
+}
+
+/// Servo rate of the task controller and rate of the torque loops (Hz), and the clock of the
+/// Cortex-M4F the load is stated for (Hz).
+const LOAD_RATES: (u64, u64, u64) = (500, 5000, 168_000_000);
+
+/// The torque loops' host comparison and the CPU load of controller 5 (m = 6) at the servo
+/// rate with the torque loops at theirs, from the instruction counts.
+fn torque_paragraph(images: &[Image], c5: u64) -> Option<String> {
+    let t = torque_case(images)?;
+    let exact = if t.inexact == 0 {
+        format!("bit-identical (`f32::to_bits`) at all {} ticks", t.ticks)
+    } else {
+        format!("{} of {} ticks not bit-identical (`f32::to_bits`)", t.inexact, t.ticks)
+    };
+    let (servo, torque, clock) = LOAD_RATES;
+    let load = |insns: u64, rate: u64| 100.0 * (insns * rate) as f64 / clock as f64;
+    let (lc, lt) = (load(c5, servo), load(t.max_insns(), torque));
+    Some(format!(
+        "The torque-loop image runs the seven joint torque loops of `taskspace-torque` \
+         (`TorqueLoops<f32, 7>`: PI, velocity compensation with pressure feedback, anti-windup, \
+         status) on inputs recorded from the physical actuators on the bench, gains derived on \
+         the target; host vs target currents and statuses: {exact}, {} mismatching ticks. \
+         CPU load of a {} MHz Cortex-M4F running controller 5 at m = 6 at {servo} Hz ({c5} \
+         instructions per tick) and the torque loops at {torque} Hz ({} instructions per tick of \
+         all seven joints): {lc:.1} % + {lt:.1} % = {:.1} %, counted as instructions x rate / \
+         clock, i.e. from instruction counts, not cycles (wait states, FPU divide and square \
+         root latencies and interrupt entry come on top).",
+        t.mismatches,
+        clock / 1_000_000,
+        t.max_insns(),
+        lc + lt
+    ))
 }
 
 fn csv(images: &[Image]) -> String {
@@ -95,10 +141,11 @@ pub const INTRO: &str = "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          opt-level 3, fat LTO, `panic = \"abort\"`), one per task dimension m = 3 and 6, each \
          with all eight controllers, and a third with controller 5 alone at m = 6, replay \
          recorded sensor frames through the servo loop and check the torques against the \
-         host's `f32` results. Instructions are guest \
+         host's `f32` results; a fourth runs the seven joint torque loops alone on recorded \
+         inputs and checks the valve currents likewise. Instructions are guest \
          instructions counted exactly by a QEMU TCG plugin between `probe_start` and \
          `probe_stop` around each servo tick (sensor read, velocity estimate, controller \
-         tick, saturation, actuator write), the maximum over the frames; QEMU has no timing \
+         tick, saturation, actuator write) and each torque-loop tick, the maximum over the frames; QEMU has no timing \
          model, so these are instructions, not cycles. Stack: painted below the stack \
          pointer before the ticks, the deepest overwritten word after them (the tick's own \
          call frame included).\n\n";
@@ -132,7 +179,7 @@ pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
         };
         s.push_str(&format!(
             "| {id} | {} | {m} | {} | {} |{generic} {} |\n",
-            controller_name(c.controller),
+            controller_name(if c.torque { TORQUE } else { c.controller }),
             c.max_insns(),
             c.mean_insns(),
             c.stack
@@ -147,7 +194,10 @@ pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
             row(&mut s, c, None, id, m);
         }
     }
-    for i in images.iter().filter(|i| !i.generic && !i.single) {
+    if let Some(c) = torque_case(images) {
+        row(&mut s, c, None, "-".into(), "(image torque loops)".into());
+    }
+    for i in images.iter().filter(|i| !i.generic && !i.single && !i.is_torque()) {
         for c in i.run.cases.iter().filter(|c| c.controller == 0) {
             let g = images
                 .iter()
@@ -158,6 +208,9 @@ pub fn markdown(intro: &str, arm: &str, images: &[Image]) -> String {
         }
     }
     s.push_str(&format!("\n{}\n\n", host_comparison(images)));
+    if let Some(p) = torque_paragraph(images, measured(images).insns_c5_m6) {
+        s.push_str(&format!("{p}\n\n"));
+    }
     s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water, whole run | stack at the first case |\n");
     s.push_str("|---|---|---|---|---|---|---|---|\n");
     for i in images {
@@ -262,6 +315,33 @@ mod tests {
         images[0].run.cases[0].inexact = 0;
         assert!(host_comparison(&images).contains("bit-identical (`f32::to_bits`) at all 2"));
         assert!(parse(&OUT.replace(" inexact=1", ""), ERR).is_err(), "exactness must be reported");
+    }
+
+    #[test]
+    fn the_torque_image_has_its_row_load_and_budget() {
+        let out = "taskspace-firmware m=0 frames=8 tolerance_e9=100000\n\
+                   torque joints=7 ticks=1 mismatches=0 inexact=0 max_rel_e9=0 stack=76 status=0 healthy=1\n\
+                   stack image=600 init=148\nresult ok\n";
+        let torque = parse(out, "insncount: window 0: insns=1344 est_m4_cycles=1\n").unwrap();
+        let images = [
+            Image { run: parse(OUT, ERR).unwrap(), ..Image::default() },
+            Image { run: torque, ..Image::default() },
+        ];
+        let md = markdown(INTRO, "the built-in arm's", &images);
+        assert!(
+            md.contains("| - | torque loops, 7 joints | (image torque loops) | 1344 | 1344 | 76 |"),
+            "{md}"
+        );
+        // (120 x 500 + 1344 x 5000) / 168e6 = 0.036 % + 4.0 %.
+        assert!(md.contains("0.0 % + 4.0 % = 4.0 %"), "{md}");
+        assert!(
+            md.contains("| instructions per torque-loop tick, 7 joints | 1344 | 1500 |"),
+            "{md}"
+        );
+        assert!(!md.contains("compute_all only | (image torque"), "{md}");
+        let m = measured(&images);
+        assert_eq!((m.insns_torque, m.flash_each.len()), (Some(1344), 1), "no flash row for it");
+        assert!(csv(&images).lines().count() == 2, "the CSV keeps the controllers only");
     }
 
     #[test]

@@ -43,10 +43,14 @@ fn parse_sizes(out: &str) -> Sizes {
     s
 }
 
-/// Total size of the symbols of module `frames` in `nm -S -C` output.
+/// Total size of the symbols of the test vectors (modules `frames` and `torque_frames`) in
+/// `nm -S -C` output.
 fn test_vector_bytes(nm: &str) -> u64 {
     nm.lines()
-        .filter(|l| l.contains("taskspace_firmware::frames::"))
+        .filter(|l| {
+            l.contains("taskspace_firmware::frames::")
+                || l.contains("taskspace_firmware::torque_frames::")
+        })
         .filter_map(|l| u64::from_str_radix(l.split_whitespace().nth(1)?, 16).ok())
         .sum()
 }
@@ -116,7 +120,8 @@ mod tests {
         assert_eq!((s.flash(), s.ram()), (1024 + 50000 + 9000 + 16, 14016));
         let nm =
             "00001000 00000e00 r taskspace_firmware::frames::TAU_M3\n00002000 00000010 T main\n\
-                  00003000 00000100 R taskspace_firmware::frames::MODEL\n";
-        assert_eq!(test_vector_bytes(nm), 0xe00 + 0x100);
+                  00003000 00000100 R taskspace_firmware::frames::MODEL\n\
+                  00004000 00000020 R taskspace_firmware::torque_frames::INPUTS\n";
+        assert_eq!(test_vector_bytes(nm), 0xe00 + 0x100 + 0x20);
     }
 }
