@@ -82,12 +82,17 @@ common flags:
   --jobs J             worker threads (default: available cores)
   --out DIR            output directory (default: results/ in the workspace root)
   --no-plots           skip the PNG plots (paper, sim)
+  --actuators KIND     the built-in arm's drives (paper, sim, compliance): reduced (default:
+                       the second-order 60 Hz torque loops) | hydraulic (the physical
+                       actuators under the taskspace-torque loops at 5 kHz; controller model
+                       from results/identified/, that of the default emulator)
 an arm of one's own (paper, sim, compliance, faults, identify):
   --robot PATH         URDF or JSON model of a 6- or 7-DOF arm (default: the built-in arm);
                        output in results/arms/NAME/ unless --out is given
   --ee FRAME           end-effector link (required for a URDF)
   --actuators KIND     electric (default for --robot: derived from the effort and velocity
-                       limits) | hydraulic (the built-in arm's torque loops)
+                       limits) | reduced (the built-in arm's 60 Hz torque loops) | hydraulic
+                       (physical actuators sized from the limits, taskspace-torque loops)
   --start Q1,...,QN    start and rest posture in degrees (default: chosen automatically:
                        within the limits, manipulable, every task reachable)
                        --model: true (default for --robot) | perturbed:F[:SEED] |

@@ -154,7 +154,7 @@ fn setup_refuses_a_task_out_of_reach_and_builds_the_electric_arm() {
         shapes.iter().map(|(n, s, p, o)| (*n, s.as_str(), *p, *o)).collect();
     // Straight up: the figure 8 rises above the stretched arm.
     let e =
-        setup::build(robot.clone(), Some("0,0,0,0,0,0"), setup::Drives::Hydraulic, &all[..1], &all)
+        setup::build(robot.clone(), Some("0,0,0,0,0,0"), setup::Drives::Reduced, &all[..1], &all)
             .unwrap_err();
     assert!(
         e.starts_with("task 1 (figure 8, slow) leaves what `testarm6` can reach at pattern time"),

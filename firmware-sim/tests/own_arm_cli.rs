@@ -239,7 +239,7 @@ fn bad_inputs() {
     assert!(e.contains("task 1 (figure 8, slow) leaves what `testarm6` can reach"), "{e}");
     assert!(sim(&["--ee", "tool"]).contains("needs --robot"));
     let e = sim(&["--robot", &arm, "--ee", "tool", "--actuators", "steam"]);
-    assert!(e.contains("hydraulic or electric"), "{e}");
+    assert!(e.contains("reduced, hydraulic or electric"), "{e}");
     let e = fails(&["sweep", "--robot", &arm, "--ee", "tool"]);
     assert!(e.contains("--robot is taken by"), "{e}");
     let e = sim(&["--robot", &arm]);

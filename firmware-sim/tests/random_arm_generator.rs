@@ -32,7 +32,7 @@ fn same_seed_same_bytes_different_seeds_differ() {
 
 fn check<const N: usize>(desc: &DynDescription, label: &str) -> f64 {
     let robot = desc.to_fixed::<N>().unwrap();
-    let r = ready(robot, None, Drives::Hydraulic, &[1, 7], true, true)
+    let r = ready(robot, None, Drives::Reduced, &[1, 7], true, true)
         .unwrap_or_else(|e| panic!("{label}: {e}"));
     let (model, q0) = (&r.own.model, &r.own.q0);
     let mut d = Data::new();

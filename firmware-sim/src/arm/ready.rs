@@ -32,7 +32,11 @@ impl<const N: usize> Ready<N> {
         format!(
             "arm {} ({N} joints, {} drives), start posture{} {:?} deg, pattern scale {:.3}",
             self.arm.desc.name,
-            if self.own.electric.is_some() { "electric" } else { "hydraulic" },
+            match (self.own.electric.is_some(), self.arm.hydraulic.is_some()) {
+                (true, _) => "electric",
+                (false, true) => "physical hydraulic",
+                (false, false) => "hydraulic",
+            },
             if self.own.start_given { "" } else { " (automatic)" },
             self.own.q0.iter().map(|q| (q.to_degrees() * 10.0).round() / 10.0).collect::<Vec<_>>(),
             self.own.scale
@@ -63,7 +67,10 @@ pub fn ready<const N: usize>(
         cfg.velocity_cutoff_hz = Some(electric::VELOCITY_CUTOFF_HZ);
     }
     let base = cfg;
-    let cfg = cfg.ideal(noiseless, frictionless);
-    let arm = Arm::new(robot, &cfg)?;
+    let mut cfg = cfg.ideal(noiseless, frictionless);
+    let mut arm = Arm::new(robot, &cfg)?;
+    if drives == Drives::Hydraulic {
+        arm = arm.with_hydraulic(&mut cfg)?;
+    }
     Ok(Ready { cfg, arm, base, own })
 }

@@ -19,19 +19,33 @@ pub type TaskShape<'a> = (u8, &'a str, Pattern, bool);
 /// Which drive preset emulates the joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Drives {
-    /// The hydraulic torque loops of the built-in arm ([`crate::emulator::config`]).
+    /// The reduced model of the built-in arm's hydraulic torque loops
+    /// ([`crate::emulator::config`]).
+    Reduced,
+    /// Physical hydraulic actuators sized from the arm's limits under the torque loops of
+    /// `taskspace-torque` ([`crate::emulator::hydraulic::drives`]).
     Hydraulic,
     /// Electric drives derived from the effort and velocity limits ([`electric`]).
     Electric,
 }
 
 impl Drives {
-    /// Parses `--actuators hydraulic|electric`.
+    /// Parses `--actuators reduced|hydraulic|electric`.
     pub fn parse(s: &str) -> Result<Self, String> {
         match s {
+            "reduced" => Ok(Drives::Reduced),
             "hydraulic" => Ok(Drives::Hydraulic),
             "electric" => Ok(Drives::Electric),
-            other => Err(format!("--actuators {other}: want hydraulic or electric")),
+            other => Err(format!("--actuators {other}: want reduced, hydraulic or electric")),
+        }
+    }
+
+    /// The flag's value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Drives::Reduced => "reduced",
+            Drives::Hydraulic => "hydraulic",
+            Drives::Electric => "electric",
         }
     }
 }
@@ -51,7 +65,7 @@ pub struct OwnArm<const N: usize> {
     pub plane: Plane,
     /// Factor on the built-in pattern sizes.
     pub scale: f64,
-    /// Electric drives, when that preset was chosen (`None`: hydraulic).
+    /// Electric drives, when that preset was chosen (`None`: hydraulic, reduced or physical).
     pub electric: Option<[electric::Drive; N]>,
 }
 
@@ -110,7 +124,7 @@ pub fn build<const N: usize>(
     };
     check_tasks(&robot, &model, &q0, scale, tasks)?;
     let electric = match drives {
-        Drives::Hydraulic => None,
+        Drives::Reduced | Drives::Hydraulic => None,
         Drives::Electric => Some(electric::preset(&robot.spec.joints, &robot.joint_names)?),
     };
     let plane = place::plane(&model, &q0);

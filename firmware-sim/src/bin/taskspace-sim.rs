@@ -44,10 +44,30 @@ fn resolved(
     Ok(model)
 }
 
-fn sim(o: &SimOptions) -> Result<(), String> {
-    let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
+/// The built-in arm's configuration and arm for `drives` with the ideal-case switches, and
+/// the controllers' model: with `--actuators hydraulic` the arm runs on the physical drives
+/// ([`Arm::with_hydraulic`]) and its controllers' model is the one of the default emulator
+/// (identified on the reduced plant, from the workspace's `results/identified/`), so that the
+/// plant is all that differs from the default.
+fn builtin(
+    drives: Drives,
+    (noiseless, frictionless): (bool, bool),
+    choice: &ModelChoice,
+    out: &Path,
+) -> Result<(SimConfig<BUILTIN_N>, Arm<BUILTIN_N>, ControllerModel<BUILTIN_N>), String> {
+    let mut cfg = SimConfig::builtin().ideal(noiseless, frictionless);
     let arm = Arm::builtin(&cfg)?;
-    let model = resolved(&o.model, &arm, &o.out)?;
+    if drives == Drives::Hydraulic {
+        let model = resolved(choice, &arm, &default_out())?;
+        let arm = arm.with_hydraulic(&mut cfg)?;
+        return Ok((cfg, arm, model));
+    }
+    let model = resolved(choice, &arm, out)?;
+    Ok((cfg, arm, model))
+}
+
+fn sim(o: &SimOptions, drives: Drives) -> Result<(), String> {
+    let (cfg, arm, model) = builtin(drives, (o.noiseless, o.frictionless), &o.model, &o.out)?;
     sim_on(o, &cfg, &arm, &model)
 }
 
@@ -193,6 +213,13 @@ fn main() -> ExitCode {
     if let Some(flags) = flags {
         return finish(own(&flags, args));
     }
+    let (drives, args) = match own_arm::builtin_drives(args) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let cmd = match parse(&args) {
         Ok(c) => c,
         Err(e) => {
@@ -205,7 +232,7 @@ fn main() -> ExitCode {
             println!("{USAGE}");
             Ok(())
         }
-        Command::Sim(o) => sim(&o),
+        Command::Sim(o) => sim(&o, drives),
         Command::Actuator(o) => {
             taskspace_sim::experiments::actuator::main(o.joint, &o.out).map(|md| {
                 println!("{md}");
@@ -226,10 +253,8 @@ fn main() -> ExitCode {
         }),
         Command::Paper(o) => {
             let started = Instant::now();
-            let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
-            Arm::builtin(&cfg)
-                .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
-                .and_then(|(m, a)| paper(&o, &m, &cfg, &a))
+            builtin(drives, (o.noiseless, o.frictionless), &o.model, &o.out)
+                .and_then(|(cfg, a, m)| paper(&o, &m, &cfg, &a))
                 .map(|out| {
                     println!("{}", out.tables);
                     println!(
@@ -242,22 +267,18 @@ fn main() -> ExitCode {
                     }
                 })
         }
-        Command::Compliance(o) => {
-            let cfg = SimConfig::builtin().ideal(o.noiseless, o.frictionless);
-            Arm::builtin(&cfg)
-                .and_then(|a| Ok((resolved(&o.model, &a, &o.out)?, a)))
-                .and_then(|(m, a)| compliance(&o, &m, &cfg, &a))
-                .and_then(|(_, md)| {
-                    std::fs::create_dir_all(&o.out)
-                        .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
-                    let p = o.out.join("compliance.md");
-                    std::fs::write(&p, &md)
-                        .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-                    println!("{md}");
-                    println!("wrote {}", p.display());
-                    Ok(())
-                })
-        }
+        Command::Compliance(o) => builtin(drives, (o.noiseless, o.frictionless), &o.model, &o.out)
+            .and_then(|(cfg, a, m)| compliance(&o, &m, &cfg, &a))
+            .and_then(|(_, md)| {
+                std::fs::create_dir_all(&o.out)
+                    .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
+                let p = o.out.join("compliance.md");
+                std::fs::write(&p, &md)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                println!("{md}");
+                println!("wrote {}", p.display());
+                Ok(())
+            }),
     };
     finish(result)
 }
@@ -309,8 +330,8 @@ fn tasks_of(cmd: &Command) -> Vec<u8> {
 /// The arm flags of `flags` as a command line would give them (for the reports).
 fn robot_flags(flags: &own_arm::ArmFlags, ee: &str) -> String {
     let mut s = format!(" --robot {} --ee {ee}", flags.robot.display());
-    if flags.drives == Drives::Hydraulic {
-        s.push_str(" --actuators hydraulic");
+    if flags.drives != Drives::Electric {
+        s.push_str(&format!(" --actuators {}", flags.drives.name()));
     }
     if let Some(start) = &flags.start {
         s.push_str(&format!(" --start {start}"));

@@ -1,6 +1,7 @@
 //! The flags of an arm of one's own, taken out of a `paper | sim | compliance | faults |
 //! identify` command line before the command's own parser sees it:
-//! `--robot PATH [--ee FRAME] [--actuators hydraulic|electric] [--start q1,...,qN]`.
+//! `--robot PATH [--ee FRAME] [--actuators reduced|hydraulic|electric] [--start q1,...,qN]`;
+//! and `--actuators reduced|hydraulic` of the built-in arm ([`builtin_drives`]).
 //!
 //! Without `--robot` the command line is left as it is (the built-in arm). With it, and
 //! without `--out`, the output goes to `results/arms/TAG/` (TAG from the robot's name), so
@@ -48,8 +49,12 @@ pub fn split(args: &[String]) -> Result<(Option<ArmFlags>, Vec<String>), String>
     }
     let get = |n: &str| found.iter().rev().find(|(k, _)| k == n).map(|(_, v)| v.clone());
     let Some(robot) = get("--robot") else {
-        if let Some((k, _)) = found.first() {
+        if let Some((k, _)) = found.iter().find(|(k, _)| k != "--actuators") {
             return Err(format!("{k} needs --robot PATH (an arm of one's own)"));
+        }
+        // The built-in arm takes `--actuators` too ([`builtin_drives`]).
+        for (k, v) in found {
+            rest.extend([k, v]);
         }
         return Ok((None, rest));
     };
@@ -70,6 +75,44 @@ pub fn split(args: &[String]) -> Result<(Option<ArmFlags>, Vec<String>), String>
         }),
         rest,
     ))
+}
+
+/// Commands that take `--actuators` on the built-in arm.
+pub const BUILTIN_ACTUATORS: [&str; 3] = ["paper", "sim", "compliance"];
+
+/// `--actuators reduced|hydraulic` of the built-in arm taken out of `args` (the command
+/// first): the drives (default reduced) and the rest. `hydraulic` is taken by
+/// [`BUILTIN_ACTUATORS`] only; `electric` is not a preset of the built-in arm.
+pub fn builtin_drives(args: Vec<String>) -> Result<(Drives, Vec<String>), String> {
+    let mut drives = Drives::Reduced;
+    let mut rest = Vec::new();
+    let mut it = args.into_iter();
+    while let Some(a) = it.next() {
+        let value = match a.split_once('=') {
+            Some(("--actuators", v)) => v.to_string(),
+            _ if a == "--actuators" => it.next().ok_or("--actuators: missing value")?,
+            _ => {
+                rest.push(a);
+                continue;
+            }
+        };
+        drives = match Drives::parse(&value)? {
+            Drives::Electric => {
+                return Err("--actuators electric: the built-in arm's drives are hydraulic \
+                            (reduced, the default, or hydraulic); electric needs --robot PATH"
+                    .into())
+            }
+            d => d,
+        };
+    }
+    let cmd = rest.first().map_or("", String::as_str);
+    if drives == Drives::Hydraulic && !BUILTIN_ACTUATORS.contains(&cmd) {
+        return Err(format!(
+            "--actuators hydraulic is taken by {} on the built-in arm (not by `{cmd}`)",
+            BUILTIN_ACTUATORS.join(", ")
+        ));
+    }
+    Ok((drives, rest))
 }
 
 /// `rest` with `--out DIR` added when it has none.

@@ -8,6 +8,9 @@
 //! limits with stiffness `tau_max / stop_penetration` and damping ratio
 //! `stop_damping_ratio` on the diagonal of `M(q0)`.
 use crate::emulator::config::{SimConfig, BUILTIN_N};
+use crate::emulator::hydraulic::defaults;
+use crate::emulator::hydraulic::drives::equivalent_loop;
+use crate::emulator::hydraulic::HydraulicParams;
 use crate::emulator::plant::StopParams;
 use nalgebra::{Matrix3, SVector, Vector3};
 use rbd_dynamics::io::RobotDescription;
@@ -33,6 +36,9 @@ pub struct Arm<const N: usize> {
     pub o_shoulder: Vector3<f64>,
     /// Joint end stops of the plant.
     pub stops: [StopParams; N],
+    /// Physical hydraulic actuators of the plant's drives (`None`: the reduced model of the
+    /// configuration; see [`Arm::with_hydraulic`]).
+    pub hydraulic: Option<[HydraulicParams; N]>,
 }
 
 /// The built-in arm's description (`SARCOS_MASTER_ARM`, named `sarcos_master_arm`).
@@ -75,6 +81,18 @@ impl<const N: usize> Arm<N> {
                 damping: 2.0 * cfg.stop_damping_ratio * (k * M[(i, i)]).sqrt(),
             }
         });
-        Ok(Arm { desc, truth, q0, o_p0, oR_ee0, o_shoulder, stops })
+        Ok(Arm { desc, truth, q0, o_p0, oR_ee0, o_shoulder, stops, hydraulic: None })
+    }
+
+    /// `--actuators hydraulic`: the arm driven by the physical actuators of
+    /// `hydraulic::defaults::for_model` (sized from its limits) under their torque loops,
+    /// and `cfg` with the reduced model replaced by those loops' equivalent
+    /// ([`equivalent_loop`]), which the gain derivation and the setup check read.
+    pub fn with_hydraulic(mut self, cfg: &mut SimConfig<N>) -> Result<Self, String> {
+        let params = defaults::for_model(&self.truth);
+        let q0: [f64; N] = self.q0.into();
+        cfg.actuators = equivalent_loop(&params, &q0, &cfg.actuators)?;
+        self.hydraulic = Some(params);
+        Ok(self)
     }
 }

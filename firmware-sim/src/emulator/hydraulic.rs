@@ -2,8 +2,9 @@
 //! chamber pressures, actuator geometry, seal friction and load cell, per joint.
 //!
 //! The alternative to the reduced torque-loop model of [`crate::emulator::actuator`] (still
-//! the default of every experiment): here the torque is what the chamber pressures make
-//! it, and a torque controller (`taskspace-torque`) closes the loop on the load cell.
+//! the default of every experiment; `--actuators hydraulic` selects this one): here the
+//! torque is what the chamber pressures make it, and a torque controller
+//! (`taskspace-torque`) closes the loop on the load cell.
 //!
 //! | module | what |
 //! |---|---|
@@ -17,6 +18,7 @@
 //! | [`linear`] | the linearised valve-chamber model for the torque loop's gains |
 //! | [`defaults`] | parameters of the built-in arm from published component data |
 //! | [`closed_loop`] | the torque loop closed on a bench joint; frequency response, bandwidth |
+//! | [`drives`] | the drives of an arm in the plant: actuators, load cells, torque loops at their rate |
 //! | [`bench`](mod@bench) | one joint on a test bench: blocked, imposed motion, or a link under gravity |
 //!
 //! Reference: H. E. Merritt, *Hydraulic Control Systems*, Wiley 1967 (valve, chambers,
@@ -26,6 +28,7 @@ pub mod bench;
 pub mod chamber;
 pub mod closed_loop;
 pub mod defaults;
+pub mod drives;
 pub mod geometry;
 pub mod linear;
 pub mod load_cell;

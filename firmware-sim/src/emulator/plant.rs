@@ -5,7 +5,8 @@
 //! State `q, qd` (N). Per step of length `dt`:
 //!
 //! ```text
-//! tau_act = actuators.step(tau_cmd)                    (torque loop, see actuator.rs)
+//! tau_act = actuators.step(tau_cmd)                    (torque loop, see actuator.rs, or
+//!                                                        the physical drives, hydraulic/drives.rs)
 //! tau_f   = b qd + (F_c + (F_s - F_c) exp(-(qd/v_s)^2)) tanh(qd / v_eps)
 //! tau_ext = J(q)^T [f_ext; 0]                           (push at the end effector)
 //! tau_s   = stop torques beyond the joint limits
@@ -30,6 +31,7 @@
 //! bounded instead of drifting (E. Hairer et al., *Geometric Numerical Integration*, 2006,
 //! sec. VI.3); its cost is one ABA per step.
 use crate::emulator::actuator::{ActuatorParams, Actuators};
+use crate::emulator::hydraulic::drives::PhysicalDrives;
 use nalgebra::{Matrix3, SVector, Vector3};
 use rbd_dynamics::{Data, Dynamics, Model};
 
@@ -107,8 +109,10 @@ pub struct Plant<const N: usize, D: Dynamics<f64, N> = Model<f64, N>> {
     pub qd: SVector<f64, N>,
     /// Last joint accelerations (rad/s^2).
     pub qdd: SVector<f64, N>,
-    /// The actuators.
+    /// The actuators (reduced model); with physical drives their `tau` is the drives' output.
     pub actuators: Actuators<N>,
+    /// Physical hydraulic drives in place of the reduced model (`None`: the reduced model).
+    pub hydraulic: Option<PhysicalDrives<N>>,
     /// Friction per joint.
     pub friction: [FrictionParams; N],
     /// End stops per joint (`None`: no stops).
@@ -140,6 +144,7 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
             qd: SVector::zeros(),
             qdd: SVector::zeros(),
             actuators: Actuators::new(actuators, tau0),
+            hydraulic: None,
             friction,
             stops: None,
             f_ext: Vector3::zeros(),
@@ -171,7 +176,14 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
 
     /// Advances one step under the torque command `cmd`.
     pub fn step(&mut self, cmd: &[f64; N]) {
-        let tau_act = SVector::<f64, N>::from(*self.actuators.step(cmd, self.dt));
+        let tau_act = match &mut self.hydraulic {
+            Some(h) => {
+                let (q, qd): ([f64; N], [f64; N]) = (self.q.into(), self.qd.into());
+                self.actuators.tau = h.step(cmd, &q, &qd, self.dt);
+                SVector::<f64, N>::from(self.actuators.tau)
+            }
+            None => SVector::<f64, N>::from(*self.actuators.step(cmd, self.dt)),
+        };
         self.step_applied(&tau_act);
     }
 
@@ -215,6 +227,7 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
             qd: self.qd,
             qdd: self.qdd,
             actuators: self.actuators,
+            hydraulic: self.hydraulic,
             friction: self.friction,
             stops: self.stops,
             f_ext: self.f_ext,
