@@ -9,6 +9,9 @@
 //!   a model without contacts, limits or actuator dynamics.
 //! - `plant_step_gen`, `plant_rigid_gen`: the same with the robot's generated ABA
 //!   (`rbd_dynamics::generated`) in the plant, when its true model is the built-in one.
+//! - `sarcos.plant_step_hydraulic`: `plant_step` of the built-in arm on its physical drives
+//!   (`--actuators hydraulic`: the hydraulic actuators' RK4 sub-steps and their torque loops
+//!   at 5 kHz, in place of the reduced model).
 //!
 //! Arms: the built-in arm with its hydraulic drives, and the Panda of `tests/fixtures` with
 //! the electric preset at its ready posture (0, -45, 0, -135, 0, 90, 45 deg). The command
@@ -32,6 +35,7 @@ use taskspace_sim::arm::file::load_robot;
 use taskspace_sim::arm::setup::{build, Drives};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::hydraulic::drives::PhysicalDrives;
 use taskspace_sim::emulator::plant::{FrictionParams, Plant};
 
 const N: usize = 7;
@@ -45,6 +49,23 @@ fn builtin() -> Plant<N> {
     let arm = Arm::builtin(&cfg).expect("built-in arm");
     let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);
+    plant
+}
+
+/// The built-in arm on its physical drives, as `--actuators hydraulic` builds it.
+fn builtin_hydraulic() -> Plant<N> {
+    let mut cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg).expect("built-in arm").with_hydraulic(&mut cfg).expect("drives");
+    let mut plant =
+        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    plant.stops = Some(arm.stops);
+    let tau_max: [f64; N] = (*arm.truth.tau_max()).into();
+    let params = arm.hydraulic.expect("physical drives");
+    let (q0, tau0) = (arm.q0.into(), plant.actuators.tau);
+    plant.hydraulic = Some(
+        PhysicalDrives::new(&params, &q0, &tau0, &tau_max, cfg.sensors.torque_noise, 1)
+            .expect("drives"),
+    );
     plant
 }
 
@@ -120,6 +141,18 @@ fn main() {
     for (robot, plant) in &arms {
         bench(&timer, robot, "", plant);
     }
+    let start = builtin_hydraulic();
+    let cmds = commands(&start);
+    let (mut plant, mut k) = (start.clone(), 0);
+    timer.run("sarcos.plant_step_hydraulic", &cmds, |c| {
+        k += 1;
+        if k % RESET_EVERY == 0 {
+            plant.clone_from(&start);
+        }
+        plant.step(c);
+        black_box(&plant.q);
+    });
+    assert!(plant.q.iter().chain(&plant.qd).all(|x| x.is_finite()), "hydraulic: state diverged");
     // The same plants with the robots' generated dynamics, where the true model is the
     // built-in one the code was generated from (no payload or perturbation merged in).
     for (robot, plant) in &arms {
