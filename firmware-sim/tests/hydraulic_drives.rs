@@ -51,8 +51,7 @@ fn blocked_joints_follow_a_torque_step_at_the_loop_rate() {
 fn the_arm_on_its_physical_drives_holds_its_start_posture() {
     let mut cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).unwrap().with_hydraulic(&mut cfg).unwrap();
-    let mut plant =
-        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     let (q0, tau0) = (arm.q0.into(), plant.actuators.tau);
     let tau_max: [f64; 7] = (*arm.truth.tau_max()).into();
     plant.hydraulic = Some(

@@ -56,8 +56,7 @@ fn builtin() -> Plant<N> {
 fn builtin_hydraulic() -> Plant<N> {
     let mut cfg = SimConfig::builtin();
     let arm = Arm::builtin(&cfg).expect("built-in arm").with_hydraulic(&mut cfg).expect("drives");
-    let mut plant =
-        Plant::new(arm.truth.clone(), cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
+    let mut plant = Plant::new(arm.truth, cfg.friction, cfg.actuators, cfg.plant_dt(), arm.q0);
     plant.stops = Some(arm.stops);
     let tau_max: [f64; N] = (*arm.truth.tau_max()).into();
     let params = arm.hydraulic.expect("physical drives");

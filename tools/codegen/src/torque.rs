@@ -117,8 +117,11 @@ pub fn record() -> Result<Recording, String> {
     Ok((models, ticks))
 }
 
-/// The host's currents (A) and status bits per tick and joint for `rec`.
-pub fn host(rec: &Recording) -> Result<(Vec<[f32; JOINTS]>, Vec<[u8; JOINTS]>), String> {
+/// The host's currents (A) and status bits, per tick and joint.
+pub type HostOutputs = (Vec<[f32; JOINTS]>, Vec<[u8; JOINTS]>);
+
+/// The host's outputs for `rec`.
+pub fn host(rec: &Recording) -> Result<HostOutputs, String> {
     let (models, ticks) = rec;
     let mut joints = Vec::new();
     for m in models {
