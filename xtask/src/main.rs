@@ -38,8 +38,10 @@ commands:
   faults [flags]               fault injection scenarios: results/faults.md
   compliance [flags]           push during the slow figure 8, per controller
                                sim, paper, compliance, faults, identify on an arm of your own:
-                               --robot URDF|JSON --ee FRAME [--actuators electric|hydraulic]
-                               [--start DEG,...]
+                               --robot URDF|JSON --ee FRAME
+                               [--actuators electric|reduced|hydraulic] [--start DEG,...];
+                               paper, sim, compliance on the built-in arm's physical
+                               hydraulic drives: --actuators hydraulic (default reduced)
   identify [--seed S] [--quick] [--out DIR]
                                excitation, OLS / virtual / log-Cholesky fits on the emulated
                                arm: results/identified/*.json, results/identification.md
