@@ -29,6 +29,8 @@ pub enum Metric {
     MotionSample,
     /// Instructions of the motion probe's re-plan.
     MotionReplan,
+    /// Instructions per tick of the seven joint torque loops (torque-loop image).
+    InsnsTorque,
 }
 
 /// What `--strict` does with a budget.
@@ -66,7 +68,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 9] = [
+pub const BUDGETS: [Budget; 10] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -76,6 +78,7 @@ pub const BUDGETS: [Budget; 9] = [
     Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Limit },
     Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
     Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
+    Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
 ];
 
 /// The goal for the motion probe's re-plan (instructions), reported only.
@@ -98,6 +101,8 @@ pub struct Measured {
     pub flash_single: Option<(String, u64)>,
     /// The motion probe's slower sample and its re-plan (instructions), if it was run.
     pub motion: Option<(u64, u64)>,
+    /// The seven joint torque loops, maximum over the recorded ticks, if that image was run.
+    pub insns_torque: Option<u64>,
 }
 
 /// One row of the budget table.
@@ -155,6 +160,11 @@ pub fn checks(m: &Measured) -> Vec<Check> {
                 .iter()
                 .map(|(_, r)| ("instructions per re-plan, motion generator, 6 axes".into(), *r))
                 .collect(),
+            Metric::InsnsTorque => m
+                .insns_torque
+                .iter()
+                .map(|v| ("instructions per torque-loop tick, 7 joints".to_string(), *v))
+                .collect(),
         };
         for (what, measured) in rows {
             let pass = measured <= b.limit;
@@ -202,6 +212,7 @@ mod tests {
             flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
             flash_single: Some(("c5, m = 6".into(), 30_000)),
             motion: Some((600, 250_000)),
+            insns_torque: Some(1_400),
         }
     }
 
@@ -209,6 +220,8 @@ mod tests {
     fn every_budget_has_a_row_and_passes_within() {
         let c = checks(&within());
         assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
+        let without = checks(&Measured { insns_torque: None, ..within() });
+        assert_eq!(without.len(), c.len() - 1, "no torque row without the torque-loop image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
         assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 250000 | 30000 | stretch goal, reported | FAIL |"));
@@ -227,9 +240,11 @@ mod tests {
         m.tick_stack = 2_049;
         m.flash_single = Some(("c5, m = 6".into(), 32_769));
         m.motion = Some((801, 250_000));
+        m.insns_torque = Some(1_501);
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 5, "{f:?}");
+        assert_eq!(f.len(), 6, "{f:?}");
         assert!(f.iter().any(|f| f.starts_with("instructions per sample, motion")));
+        assert!(f.iter().any(|f| f.starts_with("instructions per torque-loop tick")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
         assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));
         let mut m = within();
