@@ -211,7 +211,7 @@ pub fn markdown(intro: &str, arm: &str, images: &[Image], probe: Option<&Probe>)
         }
     }
     s.push_str(&format!("\n{}\n\n", host_comparison(images)));
-    if let Some(p) = torque_paragraph(images, measured(images).insns_c5_m6) {
+    if let Some(p) = torque_paragraph(images, measured(images, probe).insns_c5_m6) {
         s.push_str(&format!("{p}\n\n"));
     }
     s.push_str("| image | flash | .text (+ vectors) | .rodata | of which test vector | RAM (.data + .bss) | stack high-water, whole run | stack at the first case |\n");
@@ -335,7 +335,7 @@ mod tests {
             Image { run: parse(OUT, ERR).unwrap(), ..Image::default() },
             Image { run: torque, ..Image::default() },
         ];
-        let md = markdown(INTRO, "the built-in arm's", &images);
+        let md = markdown(INTRO, "the built-in arm's", &images, None);
         assert!(
             md.contains("| - | torque loops, 7 joints | (image torque loops) | 1344 | 1344 | 76 |"),
             "{md}"
@@ -347,7 +347,7 @@ mod tests {
             "{md}"
         );
         assert!(!md.contains("compute_all only | (image torque"), "{md}");
-        let m = measured(&images);
+        let m = measured(&images, None);
         assert_eq!((m.insns_torque, m.flash_each.len()), (Some(1344), 1), "no flash row for it");
         assert!(csv(&images).lines().count() == 2, "the CSV keeps the controllers only");
     }
