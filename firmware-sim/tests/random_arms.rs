@@ -1,6 +1,6 @@
-//! The property test of the issue "every model-dependent gain derived from the arm": on 32
+//! Every model-dependent gain derived from the arm, checked on random arms: on 32
 //! random arms (`taskspace_sim::arm::random`, seeds 1-32, odd ones 7 DOF, even ones 6), with
-//! the hydraulic and the electric drive presets, all eight controllers in the ideal case
+//! the reduced hydraulic (60 Hz torque loop) and the electric drive presets, all eight controllers in the ideal case
 //! (true model, no noise, no friction) on tasks 1 and 7 either track within 10 mm RMS
 //! (controllers 1-7) or 25 mm (controller 8), or are refused at setup (a run error starting
 //! with [`REFUSED`]); no more than one arm in ten may be refused.
@@ -69,7 +69,7 @@ fn arms() -> Vec<(u64, usize)> {
 
 fn preset_name(d: Drives) -> &'static str {
     match d {
-        Drives::Reduced => "hydraulic",
+        Drives::Reduced => "reduced hydraulic",
         Drives::Hydraulic => "physical hydraulic",
         Drives::Electric => "electric",
     }
