@@ -6,8 +6,9 @@
 //! report it).
 use crc::{Crc, CRC_32_ISCSI};
 
-/// Protocol version carried in byte 0 of every frame.
-pub const VERSION: u8 = 1;
+/// Protocol version carried in byte 0 of every frame (2: the sensor frame carries the
+/// applied torque).
+pub const VERSION: u8 = 2;
 /// Header bytes: version, kind, sequence.
 pub const HEADER: usize = 6;
 /// CRC bytes at the end of every payload.

@@ -39,13 +39,17 @@ pub struct SensorFrame<const N: usize> {
     pub counts: [i32; N],
     /// Measured joint torques (N m), meaningful when [`SensorFrame::TORQUE_VALID`] is set.
     pub tau: [f32; N],
+    /// The torque the drives apply at the sample instant (N m): the command they last took,
+    /// after their own rate limit. The controller's rate limit steps from it, so a lost or
+    /// refused command never makes the next one a step from a torque the drives never had.
+    pub tau_applied: [f32; N],
     /// Bit `i < N`: joint `i`'s reading is valid; bit 15: `tau` holds load-cell readings.
     pub status: u16,
 }
 
 impl<const N: usize> SensorFrame<N> {
     /// Payload length.
-    pub const LEN: usize = HEADER + 8 * N + 2 + CRC_LEN;
+    pub const LEN: usize = HEADER + 12 * N + 2 + CRC_LEN;
     /// Status bit: `tau` holds load-cell readings.
     pub const TORQUE_VALID: u16 = 1 << 15;
 
@@ -62,6 +66,7 @@ impl<const N: usize> SensorFrame<N> {
             w.bytes(&c.to_le_bytes());
         }
         w.f32s(&self.tau);
+        w.f32s(&self.tau_applied);
         w.bytes(&self.status.to_le_bytes());
         w.finish()
     }
@@ -72,7 +77,8 @@ impl<const N: usize> SensorFrame<N> {
         let (mut r, sequence) = Reader::open(payload, KIND_SENSOR, Self::LEN)?;
         let counts = core::array::from_fn(|_| r.i32());
         let tau = r.f32s();
-        Ok(Self { sequence, counts, tau, status: r.u16() })
+        let tau_applied = r.f32s();
+        Ok(Self { sequence, counts, tau, tau_applied, status: r.u16() })
     }
 }
 

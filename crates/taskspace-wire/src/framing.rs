@@ -8,11 +8,18 @@
 //! that decodes to more than the buffer holds is discarded up to its delimiter
 //! ([`FrameError::Overflow`]), so the receiver's memory is fixed.
 use crate::codec::FrameError;
-use crate::frames::SetpointFrame;
+use crate::frames::{SensorFrame, SetpointFrame};
 use cobs::{DecodeResult, DecoderState};
 
-/// The longest payload of any frame (the setpoint frame's).
-pub const MAX_PAYLOAD: usize = SetpointFrame::LEN;
+/// Joints of the longest sensor frame the buffers hold (the 7-joint arm's).
+pub const MAX_LINK_JOINTS: usize = 7;
+/// The longest payload of any frame of up to [`MAX_LINK_JOINTS`] joints: the sensor
+/// frame's (96 bytes at 7 joints; the setpoint's is 87).
+pub const MAX_PAYLOAD: usize = if SensorFrame::<MAX_LINK_JOINTS>::LEN > SetpointFrame::LEN {
+    SensorFrame::<MAX_LINK_JOINTS>::LEN
+} else {
+    SetpointFrame::LEN
+};
 /// The longest frame on the wire: COBS overhead (one byte per 254, at least one) and the
 /// delimiter.
 pub const MAX_WIRE: usize = MAX_PAYLOAD + MAX_PAYLOAD / 254 + 2;

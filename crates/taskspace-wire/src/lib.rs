@@ -15,7 +15,7 @@
 //!
 //! ```text
 //! offset  size  field
-//! 0       1     version (= VERSION, 1)
+//! 0       1     version (= VERSION, 2)
 //! 1       1     kind (1 sensor, 2 command, 3 setpoint)
 //! 2       4     sequence (u32, +1 per frame of that kind, wrapping)
 //! 6       ...   body (below)
@@ -24,7 +24,7 @@
 //!
 //! | kind | body | payload `L` for N = 7 |
 //! |---|---|---|
-//! | sensor | `counts: [i32; N]` (encoder counts), `tau: [f32; N]` (N m), `status: u16` (bit `i < N`: joint `i` valid; bit 15: `tau` holds load-cell readings) | `6 + 8 N + 2 + 4` = 68 |
+//! | sensor | `counts: [i32; N]` (encoder counts), `tau: [f32; N]` (N m), `tau_applied: [f32; N]` (the torque the drives apply, N m), `status: u16` (bit `i < N`: joint `i` valid; bit 15: `tau` holds load-cell readings) | `6 + 12 N + 2 + 4` = 96 |
 //! | command | `ack: u32` (the sensor sequence this answers), `tau: [f32; N]` (N m), `bits: u8` ([`CommandFrame::ENABLE`], `HOLD`, `FAULT`, `WATCHDOG`), `state: u8` (servo state code), `flags: u16` (the servo's detection flags) | `6 + 4 + 4 N + 4 + 4` = 46 |
 //! | setpoint | `mode: u8` (controller 1-8 in bits 0-3, 15 ends the run; low gains in bit 4), `p: [f32; 3]` (m), `quat: [f32; 4]` (`[w, x, y, z]`), `p_dot`, `w`, `p_ddot`, `w_dot: [f32; 3]` | `6 + 1 + 76 + 4` = 87 |
 //!
@@ -62,4 +62,4 @@ pub mod framing;
 
 pub use codec::{FrameError, VERSION};
 pub use frames::{CommandFrame, SensorFrame, SetpointFrame};
-pub use framing::{encode_frame, Deframer, LinkStats, MAX_PAYLOAD, MAX_WIRE};
+pub use framing::{encode_frame, Deframer, LinkStats, MAX_LINK_JOINTS, MAX_PAYLOAD, MAX_WIRE};

@@ -31,8 +31,14 @@ fn f32s<const K: usize>() -> impl Strategy<Value = [f32; K]> {
 }
 
 fn sensor() -> impl Strategy<Value = SensorFrame<N>> {
-    (any::<u32>(), proptest::array::uniform7(any::<i32>()), f32s::<N>(), any::<u16>())
-        .prop_map(|(sequence, counts, tau, status)| SensorFrame { sequence, counts, tau, status })
+    (any::<u32>(), proptest::array::uniform7(any::<i32>()), f32s::<N>(), f32s::<N>(), any::<u16>())
+        .prop_map(|(sequence, counts, tau, tau_applied, status)| SensorFrame {
+            sequence,
+            counts,
+            tau,
+            tau_applied,
+            status,
+        })
 }
 
 proptest! {
@@ -102,6 +108,7 @@ fn example() -> SensorFrame<N> {
         sequence: 0x0102_0304,
         counts: [0, -1, 65535, 1 << 20, -7, 12345, 3],
         tau: [0.0, -1.5, 2.25, 100.0, -0.001, 7.0, 1e-9],
+        tau_applied: [0.5, -1.0, 2.0, 99.0, 0.0, 6.5, -3.0],
         status: 0x807f,
     }
 }
@@ -169,7 +176,13 @@ fn the_reader_checks_version_kind_and_length() {
     assert_eq!(example().encode(&mut [0u8; 10]), Err(FrameError::Buffer));
     assert_eq!(encode_frame(&p[..n], &mut [0u8; 10]), Err(FrameError::Buffer));
     // Sixteen joints do not fit the status word.
-    let big = SensorFrame::<16> { sequence: 0, counts: [0; 16], tau: [0.0; 16], status: 0 };
+    let big = SensorFrame::<16> {
+        sequence: 0,
+        counts: [0; 16],
+        tau: [0.0; 16],
+        tau_applied: [0.0; 16],
+        status: 0,
+    };
     assert_eq!(big.encode(&mut [0u8; 300]), Err(FrameError::Joints));
 }
 
