@@ -42,8 +42,8 @@ pub struct Args {
 
 fn prob(v: &str, flag: &str) -> Result<f64, String> {
     match v.parse::<f64>() {
-        Ok(p) if (0.0..=0.5).contains(&p) => Ok(p),
-        _ => Err(format!("{flag} wants a probability in [0, 0.5], got `{v}`")),
+        Ok(p) if (0.0..1.0).contains(&p) => Ok(p),
+        _ => Err(format!("{flag} wants a probability in [0, 1), got `{v}`")),
     }
 }
 
@@ -141,6 +141,9 @@ pub fn failures(c: &Case) -> Vec<String> {
             f.push(format!("{what}: {sent} on the line, {got} seen by the receiver"));
         }
     }
+    if let Some(d) = &p.diverged {
+        f.push(format!("the arm {d}"));
+    }
     if p.non_finite > 0 || !(p.peak_ratio <= 1.0) {
         f.push(format!(
             "torques: {} non-finite, peak {:.3} of tau_max",
@@ -148,7 +151,10 @@ pub fn failures(c: &Case) -> Vec<String> {
         ));
     }
     if !(p.max_rate <= f64::from(TORQUE_RATE) * (1.0 + 1e-4)) {
-        f.push(format!("a torque changed at {:.1} N m/s (limit {TORQUE_RATE})", p.max_rate));
+        f.push(format!(
+            "an applied torque changed at {:.1} N m/s (limit {TORQUE_RATE})",
+            p.max_rate
+        ));
     }
     if c.spec.burst.is_some() && (p.watchdog_ticks == 0 || p.last_state != ServoState::CODE_RUNNING)
     {

@@ -84,9 +84,12 @@ pub fn console(c: &Case, rate_hz: f64) -> String {
     let _ = writeln!(s, "guest instructions per tick: max {max}, median {median}");
     let _ = writeln!(
         s,
-        "torques: peak {:.3} of tau_max, largest rate {:.0} N m/s, non-finite {}; hold ticks {}, watchdog ticks {}",
-        p.peak_ratio, p.max_rate, p.non_finite, p.hold_ticks, p.watchdog_ticks
+        "torques: peak {:.3} of tau_max, largest applied rate {:.0} N m/s (commands {:.0}), non-finite {}; hold ticks {}, watchdog ticks {}",
+        p.peak_ratio, p.max_rate, p.command_rate, p.non_finite, p.hold_ticks, p.watchdog_ticks
     );
+    if let Some(d) = &p.diverged {
+        let _ = writeln!(s, "the arm {d}; the figures above are up to then");
+    }
     s
 }
 
@@ -153,11 +156,19 @@ pub fn markdown(cases: &[Case], command: &str, rate_hz: f64, (m, flash): (usize,
             p.non_finite
         );
     }
+    for c in cases.iter().filter(|c| c.pil.diverged.is_some()) {
+        let _ = writeln!(
+            s,
+            "\nController {}: the arm {}; the figures above are up to then.",
+            c.spec.controller,
+            c.pil.diverged.as_deref().unwrap_or_default()
+        );
+    }
     if let Some(c) = cases.first() {
         let (d, u) = c.pil.wire_bytes;
         let _ = writeln!(
             s,
-            "\nBytes per cycle on the wire: {d} down (setpoint 89 + sensor 70), {u} up \
+            "\nBytes per cycle on the wire: {d} down (setpoint 89 + sensor 98), {u} up \
              (command). At {rate_hz} Hz with 10 bits per byte (8N1) the loop needs {:.0} kbit/s \
              down and {:.0} kbit/s up: a 1 Mbit/s UART (or a faster bus) carries it.",
             link_rate(d, rate_hz) / 1e3,

@@ -12,16 +12,23 @@
 //! command only if it decodes (COBS, length, CRC), answers this tick's sensor frame
 //! (`ack`; 0: the controller had no reading this tick and holds), is enabled or zero,
 //! and is finite and within `tau_max`; otherwise it keeps
-//! the last accepted command, which is what a valve driver's hold does.
+//! the last accepted command, which is what a valve driver's hold does. The drives then
+//! limit the rate of the torque they apply against the torque they applied last
+//! ([`taskspace_hal::Slew`], the node's `torque_rate`), whatever was accepted, and report
+//! it in the next sensor frame (`tau_applied`); they start from the plant's actuator torque.
 //!
 //! Checks on every decoded command, refused or not: finite, and its largest
-//! `|tau_i| / tau_max_i`; on every accepted command, the step from the previous accepted
-//! command per joint (reported as a rate, N m/s). RMS position error:
-//! over the task's window, as in `taskspace-sim`, from the plant's true pose.
+//! `|tau_i| / tau_max_i`; on the applied torque, its change per period per joint (reported
+//! as a rate, N m/s); on every accepted command, the step from the previous accepted
+//! command (informative: the drives' limit makes it harmless). RMS position error:
+//! over the task's window, as in `taskspace-sim`, from the plant's true pose. A position
+//! error above `divergence_m` (or not finite) ends the run early with
+//! [`PilResult::diverged`] set: the run still reports.
 use crate::channel::Channel;
-use crate::controller::Controller;
+use crate::controller::{Controller, TORQUE_RATE};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::Quat;
+use taskspace_hal::Slew;
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_sim::emulator::plant::Plant;
@@ -90,9 +97,13 @@ pub struct PilResult {
     /// Largest `|tau_i| / tau_max_i` of the finite decoded commands, accepted or refused:
     /// above 1 the node sent a torque over the limit (which the arm refuses).
     pub peak_ratio: f64,
+    /// Largest rate of the applied torque, any joint, per period (N m/s).
+    pub max_rate: f64,
     /// Largest torque rate between consecutive accepted commands, any joint, over the
     /// periods between them (N m/s).
-    pub max_rate: f64,
+    pub command_rate: f64,
+    /// Why and when the run ended early: the arm diverged (`None`: it ran to the end).
+    pub diverged: Option<String>,
     /// Ticks whose accepted command was a hold (the [`CommandFrame::HOLD`] bit).
     pub hold_ticks: u64,
     /// Ticks whose accepted command had the watchdog bit.
@@ -149,6 +160,7 @@ pub fn run(
     plant.stops = Some(arm.stops);
     let mut applied = plant.actuators.tau;
     let mut accepted = applied;
+    let mut drives = Slew::new(applied, [f64::from(TORQUE_RATE) * dt; N]);
     let quat_d = Quat::from_rotation_matrix(&arm.oR_ee0);
     let mode =
         spec.controller | if task.gains == Gains::Low { SetpointFrame::LOW_GAINS } else { 0 };
@@ -199,6 +211,7 @@ pub fn run(
             sequence: f.sequence,
             counts: f.q.map(|q| (q / res).round() as i32),
             tau: f.tau_measured.map(|x| x as f32),
+            tau_applied: applied.map(|x| x as f32),
             status: 0x7f | if f.has_torque { SensorFrame::<N>::TORQUE_VALID } else { 0 },
         };
         let outage = spec.burst.is_some_and(|(s, l)| tp >= s && tp < s + l);
@@ -248,7 +261,7 @@ pub fn run(
                     // Per controller tick: commands lost in between span several periods.
                     if let Some((prev, k_prev)) = last_accepted {
                         let span = (k - k_prev).max(1) as f64 * dt;
-                        out.max_rate = out.max_rate.max((tau[i] - prev[i]).abs() / span);
+                        out.command_rate = out.command_rate.max((tau[i] - prev[i]).abs() / span);
                     }
                 }
                 last_accepted = Some((tau, k));
@@ -265,12 +278,17 @@ pub fn run(
         for _ in 0..cfg.substeps.max(1) {
             plant.step(&applied);
         }
-        applied = accepted;
+        let next = drives.step(Some(&accepted));
+        for (a, b) in next.iter().zip(applied.iter()) {
+            out.max_rate = out.max_rate.max((a - b).abs() / dt);
+        }
+        applied = next;
         row.tau = applied;
         out.log.push(row);
         out.ticks += 1;
         if !e_p.is_finite() || e_p > cfg.divergence_m {
-            return Err(format!("diverged at t = {tp:.3} s (error {e_p:.3} m)"));
+            out.diverged = Some(format!("diverged at t = {tp:.3} s (error {e_p:.3} m)"));
+            break;
         }
     }
     out.down = [down.delivered, down.dropped, down.corrupted];

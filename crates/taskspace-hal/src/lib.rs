@@ -10,6 +10,9 @@
 //! - [`Actuators`]: writes one joint-torque command `[T; N]` per tick.
 //! - [`Clock`]: a monotonic microsecond counter.
 //!
+//! [`Slew`] is the drives' side of the torque-rate limit: the applied torque moves at most
+//! one step per period from the torque applied last, whatever command arrives.
+//!
 //! With the feature `testing`, the module `testing` adds the two doubles that replay recorded joint
 //! positions into a consumer of these traits and capture what it commands (`no_std`,
 //! allocation-free): the firmware's replay images and the host generator of their test
@@ -103,8 +106,11 @@ pub trait Clock {
     fn now_us(&self) -> u64;
 }
 
+pub mod slew;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
+
+pub use slew::Slew;
 
 #[cfg(test)]
 mod tests {

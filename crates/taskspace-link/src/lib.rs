@@ -26,7 +26,12 @@
 //!    sensor sequence it used (`ack`, 0 for none), the torques, and the
 //!    enable/hold/fault/watchdog bits. The node's servo loop runs with the command
 //!    watchdog and the torque-rate limit of [`NodeConfig`] on: a gap in the frames is held
-//!    with gravity compensation and damping, and no transition steps the torque.
+//!    with gravity compensation and damping, and no transition steps the torque. The limit
+//!    steps from the torque the drives report applying (the sensor frame's `tau_applied`,
+//!    [`taskspace_servo::ServoLoop::set_applied`]), not from the last command sent: a
+//!    command lost on the way up leaves the drives on an older torque, and the next one
+//!    must be one step from that. The drives limit the rate again on their side
+//!    ([`taskspace_hal::Slew`]), so no loss steps the applied torque either way.
 //!
 //! A valid setpoint whose mode is [`SetpointFrame::END`] ends the run ([`Node::finished`]).
 //! Every rejected frame is counted in [`Node::setpoints`] / [`Node::sensors`].

@@ -179,6 +179,7 @@ impl<const N: usize, const M: usize> Node<N, M> {
             self.setpoints.record::<()>(&Err(FrameError::Empty));
         }
         self.sensors.record(&sensor);
+        let applied = sensor.ok().map(|f| f.tau_applied);
         let (ack, read) = match sensor {
             Ok(f) => (f.sequence, Ok(self.reading(&f))),
             Err(FrameError::Empty) => (0, Err(SensorError::Timeout)),
@@ -194,6 +195,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
         };
         self.sequence = self.sequence.wrapping_add(1);
         if let (Some((_, servo)), Some(d)) = (self.servo.as_mut(), self.desired.as_ref()) {
+            if let Some(applied) = applied.as_ref() {
+                servo.set_applied(applied);
+            }
             let mut reply = Reply([0.0; N]);
             let report = servo.tick(&mut Slot(read), &mut reply, d);
             cmd.tau = reply.0;

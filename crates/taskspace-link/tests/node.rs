@@ -74,7 +74,7 @@ fn frames(k: u32) -> (SetpointFrame, SensorFrame<N>) {
         ..SetpointFrame::default()
     };
     let counts = c.q_rest.map(|x| (x / RES).round() as i32 + k as i32);
-    (s, SensorFrame { sequence: k + 1, counts, tau: [0.0; N], status: 0x7f })
+    (s, SensorFrame { sequence: k + 1, counts, tau: [0.0; N], tau_applied: [0.0; N], status: 0x7f })
 }
 
 fn cycle_bytes(s: &SetpointFrame, f: &SensorFrame<N>, corrupt_sensor: bool) -> Vec<u8> {
@@ -115,8 +115,11 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
     faults.torque_rate = Some(SVector::repeat(c.torque_rate));
     direct.set_faults(faults);
     let mut reply = [0u8; MAX_WIRE];
+    let mut applied = [0.0; N];
     for k in 0..20u32 {
-        let (s, f) = frames(k);
+        let (s, mut f) = frames(k);
+        // The drives report the command they took last.
+        f.tau_applied = applied;
         let bad = k == 12;
         let n = node.cycle(&cycle_bytes(&s, &f, bad), &mut reply);
         let cmd = command(&reply[..n]);
@@ -134,12 +137,14 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
             assert_eq!(cmd.ack, 0);
             assert_eq!(cmd.state, ServoState::CODE_DEGRADED, "degraded: the last command held");
         } else {
+            direct.set_applied(&f.tau_applied);
             direct.tick(&mut Bus(f), &mut out, &d);
             assert_eq!(cmd.ack, f.sequence);
             assert_eq!(cmd.bits & CommandFrame::<N>::ENABLE, CommandFrame::<N>::ENABLE);
         }
         assert_eq!(cmd.tau, out.0, "tick {k}");
         assert_eq!(cmd.sequence, k);
+        applied = cmd.tau;
     }
     assert!(node.servo().is_some());
     assert_eq!((node.sensors.good, node.sensors.rejected(), node.setpoints.good), (19, 1, 20));

@@ -189,6 +189,20 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         self.faults = faults;
     }
 
+    /// The torque the drives report applying (N m), for this tick's torque-rate limit: it
+    /// steps from this torque instead of the last command, so a command the drives lost or
+    /// refused does not make the next one a larger step at the actuator, and engaging
+    /// starts from it (not from the measured torque). Non-finite entries keep the last
+    /// command.
+    pub fn set_applied(&mut self, tau: &[T; N]) {
+        for (last, t) in self.last_tau.iter_mut().zip(tau.iter()) {
+            if t.finite() {
+                *last = *t;
+            }
+        }
+        self.commanded = true;
+    }
+
     /// Clears a latched fault (the event `Reset` of [`crate::fault`]): the next valid frame
     /// re-engages the law from scratch.
     pub fn reset(&mut self) {
