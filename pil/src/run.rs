@@ -10,7 +10,8 @@
 //! `[t_k, t_k+1)` under the previously applied command, then this tick's command, if the
 //! arm side accepts it, becomes the applied one. The arm side (the drives) accepts a
 //! command only if it decodes (COBS, length, CRC), answers this tick's sensor frame
-//! (`ack`; 0: the controller had no reading this tick and holds), is enabled or zero,
+//! (`ack`; 0: the controller had no reading this tick and holds), is enabled or zero from
+//! an engaged node (not `Init`),
 //! and is finite and within `tau_max`; otherwise it keeps
 //! the last accepted command, which is what a valve driver's hold does. The drives then
 //! limit the rate of the torque they apply against the torque they applied last
@@ -29,6 +30,7 @@ use crate::controller::{Controller, TORQUE_RATE};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::Quat;
 use taskspace_hal::Slew;
+use taskspace_servo::ServoState;
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_sim::emulator::plant::Plant;
@@ -246,8 +248,10 @@ pub fn run(
         if let Some(c) = decoded {
             let finite = c.tau.iter().all(|x| x.is_finite());
             let within = c.tau.iter().zip(tau_max.iter()).all(|(x, m)| f64::from(x.abs()) <= *m);
-            let enabled =
-                c.bits & CommandFrame::<N>::ENABLE != 0 || c.tau.iter().all(|x| *x == 0.0);
+            // Torque off (disabled, zero) from a node that has engaged; from one that has not
+            // (`Init`) it is no decision to take the torque off a held arm.
+            let enabled = c.bits & CommandFrame::<N>::ENABLE != 0
+                || (c.tau.iter().all(|x| *x == 0.0) && c.state != ServoState::CODE_INIT);
             out.non_finite += u64::from(!finite);
             if finite {
                 for (x, m) in c.tau.iter().zip(tau_max.iter()) {

@@ -24,7 +24,9 @@
 //!    a reading;
 //! 3. the servo ticks (no servo yet: zero torque) and the command frame answers with the
 //!    sensor sequence it used (`ack`, 0 for none), the torques, and the
-//!    enable/hold/fault/watchdog bits. The node's servo loop runs with the command
+//!    enable/hold/fault/watchdog bits. Before the servo has engaged (no controller yet,
+//!    or its `Init` state) the command is the applied torque of the last valid sensor frame
+//!    with the enable and hold bits (the drives keep what they apply), else zero. The node's servo loop runs with the command
 //!    watchdog and the torque-rate limit of [`NodeConfig`] on: a gap in the frames is held
 //!    with gravity compensation and damping, and no transition steps the torque. The limit
 //!    steps from the torque the drives report applying (the sensor frame's `tau_applied`,

@@ -73,6 +73,8 @@ pub struct Node<const N: usize, const M: usize> {
     /// every setpoint while the servo settings fail [`ServoConfig::validate`].
     pub refused_setpoints: u32,
     finished: bool,
+    /// The applied torque of the last valid sensor frame (N m).
+    applied: Option<[f32; N]>,
 }
 
 /// The servo loop's sensor bus for one tick: the cycle's decoded frame or why there is none.
@@ -136,6 +138,7 @@ impl<const N: usize, const M: usize> Node<N, M> {
             sensors: LinkStats::default(),
             refused_setpoints: 0,
             finished: false,
+            applied: None,
         }
     }
 
@@ -180,6 +183,9 @@ impl<const N: usize, const M: usize> Node<N, M> {
         }
         self.sensors.record(&sensor);
         let applied = sensor.ok().map(|f| f.tau_applied);
+        if applied.is_some() {
+            self.applied = applied;
+        }
         let (ack, read) = match sensor {
             Ok(f) => (f.sequence, Ok(self.reading(&f))),
             Err(FrameError::Empty) => (0, Err(SensorError::Timeout)),
@@ -217,6 +223,15 @@ impl<const N: usize, const M: usize> Node<N, M> {
                 bits |= CommandFrame::<N>::WATCHDOG;
             }
             cmd.bits = bits;
+        }
+        // Not engaged yet (no controller, or no good frame since it was built): keep what
+        // the drives apply rather than zero, which from a held arm would ramp the torque
+        // off and drop it while the link is too poor to engage.
+        if let (ServoState::CODE_INIT, Some(applied)) = (cmd.state, self.applied) {
+            if applied.iter().all(|x| x.is_finite()) {
+                cmd.tau = applied;
+                cmd.bits = CommandFrame::<N>::ENABLE | CommandFrame::<N>::HOLD;
+            }
         }
         let mut payload = [0u8; MAX_PAYLOAD];
         match cmd.encode(&mut payload) {

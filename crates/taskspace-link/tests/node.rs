@@ -154,11 +154,14 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
 fn no_controller_before_a_valid_setpoint_and_unknown_modes_are_refused() {
     let mut node = Node::<N, 3>::new(config());
     let mut reply = [0u8; MAX_WIRE];
-    let (mut s, f) = frames(0);
+    let (mut s, mut f) = frames(0);
+    f.tau_applied = [1.0, -2.0, 3.0, 0.5, 0.0, -0.25, 4.0];
     s.mode = 9;
     let n = node.cycle(&cycle_bytes(&s, &f, false), &mut reply);
     let cmd = command(&reply[..n]);
-    assert_eq!((cmd.tau, cmd.bits), ([0.0; N], 0));
+    // No controller: the drives are told to keep the torque they report applying.
+    let keep = CommandFrame::<N>::ENABLE | CommandFrame::<N>::HOLD;
+    assert_eq!((cmd.tau, cmd.bits), (f.tau_applied, keep));
     assert_eq!(node.refused_setpoints, 1);
     assert!(node.servo().is_none());
     // A cycle with nothing in it: both slots empty, still answered.
