@@ -59,6 +59,7 @@ pub fn config() -> NodeConfig<N> {
         torque_rate: TORQUE_RATE,
         actuator_hz: ACTUATOR_HZ,
         actuator_damping: core::f32::consts::FRAC_1_SQRT_2,
+        link_monitor: true,
     }
 }
 

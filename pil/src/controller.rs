@@ -22,7 +22,8 @@ pub trait Controller {
 
 /// The node configuration both ends use: the built-in arm's model converted to `f32`
 /// (what the image embeds), the start posture as rest posture, the servo settings of the
-/// emulator, its encoder resolution, the image's watchdog and torque-rate limit. Errors if
+/// emulator, its encoder resolution, the image's watchdog, torque-rate limit and link-quality
+/// monitor. Errors if
 /// the model is rejected.
 pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
     let model = Model::<f32, N>::new(&SARCOS_MASTER_ARM)
@@ -43,6 +44,7 @@ pub fn node_config(cfg: &SimConfig<N>) -> Result<NodeConfig<N>, String> {
         torque_rate: TORQUE_RATE,
         actuator_hz: timing.actuator_hz as f32,
         actuator_damping: timing.actuator_damping as f32,
+        link_monitor: true,
     })
 }
 

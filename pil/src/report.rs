@@ -84,8 +84,14 @@ pub fn console(c: &Case, rate_hz: f64) -> String {
     let _ = writeln!(s, "guest instructions per tick: max {max}, median {median}");
     let _ = writeln!(
         s,
-        "torques: peak {:.3} of tau_max, largest applied rate {:.0} N m/s (commands {:.0}), non-finite {}; hold ticks {}, watchdog ticks {}",
-        p.peak_ratio, p.max_rate, p.command_rate, p.non_finite, p.hold_ticks, p.watchdog_ticks
+        "torques: peak {:.3} of tau_max, largest applied rate {:.0} N m/s (commands {:.0}), non-finite {}; hold ticks {}, watchdog ticks {}, link-poor ticks {}",
+        p.peak_ratio,
+        p.max_rate,
+        p.command_rate,
+        p.non_finite,
+        p.hold_ticks,
+        p.watchdog_ticks,
+        p.link_poor_ticks
     );
     if let Some(d) = &p.diverged {
         let _ = writeln!(s, "the arm {d}; the figures above are up to then");

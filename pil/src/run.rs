@@ -30,7 +30,7 @@ use crate::controller::{Controller, TORQUE_RATE};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::Quat;
 use taskspace_hal::Slew;
-use taskspace_servo::ServoState;
+use taskspace_servo::{Flags, ServoState};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N as N};
 use taskspace_sim::emulator::plant::Plant;
@@ -110,6 +110,8 @@ pub struct PilResult {
     pub hold_ticks: u64,
     /// Ticks whose accepted command had the watchdog bit.
     pub watchdog_ticks: u64,
+    /// Ticks whose accepted command had the link-quality monitor's flag.
+    pub link_poor_ticks: u64,
     /// The servo state code of the last accepted command.
     pub last_state: u8,
     /// Bytes on the wire per cycle: down, up.
@@ -275,6 +277,7 @@ pub fn run(
                 out.last_state = c.state;
                 out.hold_ticks += u64::from(c.bits & CommandFrame::<N>::HOLD != 0);
                 out.watchdog_ticks += u64::from(c.bits & CommandFrame::<N>::WATCHDOG != 0);
+                out.link_poor_ticks += u64::from(c.flags & Flags::LINK_POOR.0 != 0);
             } else {
                 out.arm_refused += 1;
             }

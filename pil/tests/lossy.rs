@@ -63,3 +63,43 @@ fn no_loss_pattern_steps_the_applied_torque_or_diverges_the_arm() {
     // The arm held or tracked: well inside the divergence threshold everywhere.
     assert!(worst < 0.5 * cfg.divergence_m, "worst position error {worst} m");
 }
+
+/// The worst row, `--drop 0.3 --corrupt 0.1` over the whole task, with the
+/// link-quality monitor on: the arm is held instead of diverging, and the applied torque
+/// still never changes faster than the limit.
+#[test]
+fn the_link_monitor_holds_the_arm_on_a_link_too_poor_for_the_law() {
+    let cfg = SimConfig::builtin();
+    let mut config = node_config(&cfg).unwrap();
+    assert!(config.link_monitor, "the PIL node runs the monitor");
+    config.link_monitor = false;
+    let spec = PilSpec {
+        controller: 5,
+        task: 1,
+        seed: 1,
+        drop: 0.3,
+        corrupt: 0.1,
+        burst: None,
+        max_time: None,
+    };
+    let mut off = HostNode::<3>::new(config);
+    let without = run(&spec, &cfg, &mut off).unwrap();
+    config.link_monitor = true;
+    let mut on = HostNode::<3>::new(config);
+    let with = run(&spec, &cfg, &mut on).unwrap();
+    println!(
+        "without: {:?}, {} ticks; with: {:?}, {} link-poor ticks, {} watchdog ticks, rate {} N m/s, worst error {} m",
+        without.diverged,
+        without.ticks,
+        with.diverged,
+        with.link_poor_ticks,
+        with.watchdog_ticks,
+        with.max_rate,
+        with.log.iter().map(|x| x.e_p).fold(0.0, f64::max)
+    );
+    assert!(without.diverged.is_some(), "the law alone diverges on this link");
+    assert!(with.diverged.is_none(), "{:?}", with.diverged);
+    assert!(with.link_poor_ticks > 0);
+    assert!(with.max_rate <= f64::from(TORQUE_RATE) * (1.0 + 1e-6), "{}", with.max_rate);
+    assert_eq!(with.non_finite, 0);
+}

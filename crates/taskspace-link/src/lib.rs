@@ -35,6 +35,11 @@
 //!    must be one step from that. The drives limit the rate again on their side
 //!    ([`taskspace_hal::Slew`]), so no loss steps the applied torque either way.
 //!
+//! With [`NodeConfig::link_monitor`] the servo loop also runs the link-quality monitor
+//! ([`taskspace_servo::link`]): its thresholds come from the selected gains' delay margin
+//! ([`delay::delay_margin`], measured at construction with the margins), and a link too
+//! poor for the law holds the arm as the watchdog does until it is good again.
+//!
 //! A valid setpoint whose mode is [`SetpointFrame::END`] ends the run ([`Node::finished`]).
 //! Every rejected frame is counted in [`Node::setpoints`] / [`Node::sensors`].
 #![no_std]
@@ -42,6 +47,7 @@
 #![warn(missing_docs)]
 #![allow(non_snake_case)]
 
+pub mod delay;
 mod node;
 
 pub use node::{Node, NodeConfig, CYCLE_BYTES};

@@ -1,11 +1,12 @@
 //! [`Node`]: one bus cycle in, one servo tick, one command frame out (see the crate docs).
+use crate::delay::delay_margin;
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
 use taskspace_control::{
     derive, margins, Config, ControllerKind, Desired, LoopTiming, Margins, Quat, TaskController,
 };
 use taskspace_hal::{self as hal, ActuatorError, Actuators, SensorError, Sensors};
-use taskspace_servo::{Output, ServoConfig, ServoLoop, ServoState, Watchdog};
+use taskspace_servo::{LinkQuality, Output, ServoConfig, ServoLoop, ServoState, Watchdog};
 use taskspace_wire::{
     encode_frame, CommandFrame, Deframer, FrameError, LinkStats, SensorFrame, SetpointFrame,
     MAX_PAYLOAD, MAX_WIRE,
@@ -35,6 +36,9 @@ pub struct NodeConfig<const N: usize> {
     pub actuator_hz: f32,
     /// Damping ratio of that torque loop.
     pub actuator_damping: f32,
+    /// Whether the servo loop runs the link-quality monitor (thresholds from the gains'
+    /// delay margin, [`crate::delay`]).
+    pub link_monitor: bool,
 }
 
 impl<const N: usize> NodeConfig<N> {
@@ -56,11 +60,12 @@ type Servo<const N: usize, const M: usize> = ServoLoop<f32, N, TaskController<f3
 /// The joint controller's end of the link, at task dimension `M`.
 pub struct Node<const N: usize, const M: usize> {
     config: NodeConfig<N>,
-    /// The high gains and their loops' margins, derived and measured once, at construction,
-    /// so that no servo tick runs the derivation (`None`: the timing is not usable).
-    high: Option<(Config<f32, N>, Margins<f32>)>,
+    /// The high gains, their loops' margins and the link monitor's thresholds (from the
+    /// delay margin), derived and measured once, at construction, so that no servo tick
+    /// runs the derivation (`None`: the timing is not usable).
+    high: Option<(Config<f32, N>, Margins<f32>, LinkQuality)>,
     /// The low gains, as `high`.
-    low: Option<(Config<f32, N>, Margins<f32>)>,
+    low: Option<(Config<f32, N>, Margins<f32>, LinkQuality)>,
     servo: Option<(u8, Servo<N, M>)>,
     desired: Option<Desired<f32>>,
     rx: Deframer<MAX_WIRE>,
@@ -123,8 +128,12 @@ impl<const N: usize, const M: usize> Node<N, M> {
         let q_rest = SVector::from(config.q_rest);
         let timing = config.timing();
         let derived = derive(&config.model, &q_rest, &timing);
+        let monitor = config.link_monitor;
         let measured = |gains: Config<f32, N>| {
-            margins(&gains, &config.model, &q_rest, &timing).ok().map(|m| (gains, m))
+            let m = margins(&gains, &config.model, &q_rest, &timing).ok()?;
+            let d =
+                if monitor { delay_margin(&gains, &config.model, &q_rest, &timing) } else { 0.0 };
+            Some((gains, m, LinkQuality::from_delay_margin(d)))
         };
         Self {
             config,
@@ -256,14 +265,17 @@ impl<const N: usize, const M: usize> Node<N, M> {
         // A controller outside the stability margin is refused like an invalid one.
         let servo = gains
             .as_ref()
-            .filter(|(_, margins)| margins.verdict(kind).is_ok())
-            .and_then(|(gains, _)| TaskController::<f32, N, M>::new(kind, *gains).ok())
-            .and_then(|law| ServoLoop::new(c.model, law, c.servo).ok());
+            .filter(|(_, margins, _)| margins.verdict(kind).is_ok())
+            .and_then(|(gains, _, q)| {
+                let law = TaskController::<f32, N, M>::new(kind, *gains).ok()?;
+                ServoLoop::new(c.model, law, c.servo).ok().map(|s| (s, *q))
+            });
         self.servo = match servo {
-            Some(mut servo) => {
+            Some((mut servo, quality)) => {
                 let mut faults = *servo.faults();
                 faults.watchdog = Some(c.watchdog);
                 faults.torque_rate = Some(SVector::repeat(c.torque_rate));
+                faults.link_quality = c.link_monitor.then_some(quality);
                 servo.set_faults(faults);
                 Some((s.mode, servo))
             }

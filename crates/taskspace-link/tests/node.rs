@@ -29,6 +29,7 @@ fn config() -> NodeConfig<N> {
         torque_rate: 1e6,
         actuator_hz: 60.0,
         actuator_damping: core::f32::consts::FRAC_1_SQRT_2,
+        link_monitor: false,
     }
 }
 

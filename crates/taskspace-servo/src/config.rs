@@ -104,6 +104,9 @@ pub struct FaultConfig<T: Real, const N: usize> {
     /// torque off) steps the torque; `None`: no limit. A joint whose limit is not a
     /// positive number keeps its last command.
     pub torque_rate: Option<SVector<T, N>>,
+    /// The link-quality monitor ([`crate::link`]; with the watchdog only): a poor link
+    /// holds the arm as the watchdog does until it is good again; `None`: off.
+    pub link_quality: Option<crate::link::LinkQuality>,
 }
 
 /// The command watchdog: no accepted frame for `time` (s, counted in periods) engages the
@@ -167,6 +170,7 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             stuck_frames: 0,
             watchdog: None,
             torque_rate: None,
+            link_quality: None,
         }
     }
 }

@@ -19,6 +19,7 @@
 //! | `JOINT_LIMIT` | `q_i` within `limit_zone` of a limit | the first tick in the zone | repulsive spring `k (w - d)` plus damping of the motion towards the limit, added to the law's torque (see [`crate::limits`]) | leaves the zone |
 //! | `WATCHDOG` | (with [`crate::config::Watchdog`]) no accepted frame for its `time` | the tick the time is reached | [`ServoState::Watchdog`]: `sat(g(q) - D qd)` on good frames, `sat(g(q_last))` without (no velocity to damp) | `recovery_frames` good frames in a row: the law re-engages; a hold longer than `hold_time`: [`Fault::Sensor`] |
 //! | `RATE_LIMITED` | (with `torque_rate`) a command changed faster than the limit | the tick it happens | that joint moves `torque_rate dt` towards the command | the first tick within the limit |
+//! | `LINK_POOR` | (with `link_quality` and the watchdog) fewer than `enter_below` of the last `window` frames accepted ([`crate::link`], thresholds from the loop's delay margin) | the tick it happens | [`ServoState::Watchdog`]'s safe hold: an accepted frame is `Silent` outside the hold and never `Recovered` in it; while the link is poor the hold time counts from the last accepted frame, so a poor link that still delivers keeps the hold | `exit_at` of the last `window` frames accepted, then `recovery_frames` in a row |
 //! | `ACTUATOR` | the torque write failed | the tick it happens | [`Fault::Actuator`]: zero torque | latched; reset |
 //!
 //! A stuck encoder (a constant reading while the sequence advances) is told from a still

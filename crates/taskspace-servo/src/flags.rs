@@ -38,9 +38,11 @@ impl Flags {
     pub const WATCHDOG: Flags = Flags(1 << 13);
     /// A torque's change was limited to the torque-rate limit.
     pub const RATE_LIMITED: Flags = Flags(1 << 14);
+    /// The link-quality monitor finds the link too poor for the law.
+    pub const LINK_POOR: Flags = Flags(1 << 15);
 
     /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 15] = [
+    pub const NAMED: [(Flags, &'static str); 16] = [
         (Self::NON_FINITE, "non-finite"),
         (Self::OUT_OF_RANGE, "out-of-range"),
         (Self::INVALID, "invalid"),
@@ -56,6 +58,7 @@ impl Flags {
         (Self::STUCK, "stuck"),
         (Self::WATCHDOG, "watchdog"),
         (Self::RATE_LIMITED, "rate-limited"),
+        (Self::LINK_POOR, "link-poor"),
     ];
 
     /// Whether every flag of `other` is set.

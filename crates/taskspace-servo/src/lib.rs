@@ -10,6 +10,7 @@
 //! | [`fault`] | the fault model: detections, safe behaviours, the state machine `next` |
 //! | [`flags`] | what a tick detected |
 //! | [`limits`] | soft joint limits |
+//! | [`link`] | the link-quality monitor |
 //! | [`rate`] | the torque-rate limit |
 //! | [`servo`] | the tick, as its sequence of stages |
 //! | `timing` | when a tick starts late or computes past its budget, the run of overruns |
@@ -45,6 +46,7 @@ pub mod config;
 pub mod fault;
 pub mod flags;
 pub mod limits;
+pub mod link;
 pub mod rate;
 pub mod servo;
 #[cfg(feature = "testing")]
@@ -54,5 +56,6 @@ mod timing;
 pub use config::{FaultConfig, ServoConfig, ServoConfigError, Watchdog};
 pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, TRANSITIONS};
 pub use flags::Flags;
+pub use link::{LinkMonitor, LinkQuality};
 pub use servo::{Output, ServoLoop, TickReport};
 pub use taskspace_law::{ControlLaw, TickInput, TickOutput};

@@ -18,6 +18,7 @@ use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
 use crate::fault::{next, Action, Event, Fault, ServoState};
 use crate::flags::Flags;
 use crate::limits::soft_limit_torque;
+use crate::link::LinkMonitor;
 use crate::rate::rate_limit;
 use crate::timing::Timing;
 use fpu_real::{all_finite, clamp, Differentiator, Real};
@@ -100,6 +101,8 @@ pub struct ServoLoop<
     /// Whether a command was written since `new` or `reset` (else engaging starts the
     /// torque-rate limit from the measured torque).
     commanded: bool,
+    /// The link-quality monitor's window ([`FaultConfig::link_quality`]).
+    link: LinkMonitor,
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
@@ -128,6 +131,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             last_good_q: None,
             watch_ticks: 0,
             commanded: false,
+            link: LinkMonitor::default(),
         })
     }
 
@@ -214,6 +218,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         self.last_good_q = None;
         self.watch_ticks = 0;
         self.commanded = false;
+        self.link = LinkMonitor::default();
     }
 
     /// Feeds `event` to the state machine; the action to take. Entering a fault (or
@@ -285,7 +290,14 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             &mut report.flags,
         );
         self.count_state_ticks();
-        let event = self.frame_event(&frame.accepted);
+        let poor = self.link_poor(frame.accepted.is_ok(), &mut report.flags);
+        let event = match (poor, self.frame_event(&frame.accepted)) {
+            (true, Event::Recovered) => Event::Frame,
+            (true, Event::Frame) if !matches!(self.state, ServoState::Watchdog { .. }) => {
+                Event::Silent
+            }
+            (_, e) => e,
+        };
         let action = self.on(event);
         let tau = self.dispatch(action, frame, reference, &mut report);
         let written = self.write(&tau, actuators, &mut report);
@@ -305,6 +317,23 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         }
         report.state = self.state;
         report
+    }
+
+    /// The link-quality monitor's verdict on this tick's frame (off without a watchdog);
+    /// while poor, an accepted frame restarts the hold time.
+    #[inline(always)]
+    fn link_poor(&mut self, good: bool, flags: &mut Flags) -> bool {
+        let (Some(q), Some(_)) = (self.faults.link_quality, self.faults.watchdog) else {
+            return false;
+        };
+        let poor = self.link.record(good, &q);
+        if poor {
+            flags.insert(Flags::LINK_POOR);
+            if good {
+                self.watch_ticks = 0;
+            }
+        }
+        poor
     }
 
     /// Counts the tick into the time spent in `Faulted` (the hold time) and in `Watchdog`.
