@@ -46,11 +46,13 @@ fn a_100_ms_outage_is_held_and_recovered_smoothly() {
     let at = |t: f64| &r.log[(t / 0.002).round() as usize];
     // Settling 1 s: the outage spans run time [2.0, 2.1) s.
     // No frame either way during the outage: the drives keep the last command; the first
-    // commands after it are the watchdog's hold (the controller saw the gap), for the 9
-    // good frames before the 10th re-engages the law.
+    // commands after it are the watchdog's hold (the controller saw the gap), kept by the
+    // link-quality monitor until its window of 32 ticks holds 25 good frames again (its
+    // exit threshold at the gains' delay margin of 3.1 ticks): 23 held commands (the
+    // window's newest frames; the watchdog's 10 in a row are reached long before).
     let held: Vec<_> = r.log.iter().filter(|row| row.bits & 0b1000 != 0).collect();
-    assert_eq!(held.len(), 9);
-    assert!((held[0].t - 2.1).abs() < 1e-9 && (held[8].t - 2.116).abs() < 1e-9);
+    assert_eq!(held.len(), 23);
+    assert!((held[0].t - 2.1).abs() < 1e-9 && (held[22].t - 2.144).abs() < 1e-9);
     assert!(
         held.iter().all(|row| row.bits & 0b10 != 0 && row.state == ServoState::CODE_WATCHDOG),
         "hold bits"
@@ -64,5 +66,6 @@ fn a_100_ms_outage_is_held_and_recovered_smoothly() {
     assert!(peak < 2.0 * before, "peak {peak} vs {before} before");
     assert!(r.log.last().unwrap().e_p < 1.2 * before);
     assert_eq!(r.last_state, ServoState::CODE_RUNNING, "running again");
-    assert_eq!(r.watchdog_ticks, 9);
+    assert_eq!(r.watchdog_ticks, 23);
+    assert!(r.link_poor_ticks > 0);
 }

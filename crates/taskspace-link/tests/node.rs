@@ -174,3 +174,22 @@ fn no_controller_before_a_valid_setpoint_and_unknown_modes_are_refused() {
     assert_eq!(node.cycle(&cycle_bytes(&s, &f, false), &mut reply), 0);
     assert!(node.finished());
 }
+
+#[test]
+fn the_delay_margin_is_where_the_least_phase_margin_runs_out() {
+    let c = config();
+    let q = SVector::from(c.q_rest);
+    let t = c.timing();
+    let gains = Config::high(&c.model, &q, &t);
+    let d = taskspace_link::delay::delay_margin(&gains, &c.model, &q, &t);
+    // Between the whole ticks where the least margin is still positive and where it is not.
+    let least = |extra: f32| {
+        let mut tt = t;
+        tt.delay_ticks += extra;
+        let m = taskspace_control::margins(&gains, &c.model, &q, &tt).unwrap();
+        m.loops.iter().flatten().map(|l| l.margin).fold(f32::INFINITY, f32::min)
+    };
+    let whole = d.floor();
+    assert!(d > 0.0 && d < taskspace_link::delay::MAX_EXTRA as f32, "D = {d}");
+    assert!(least(whole) > 0.0 && least(whole + 1.0) <= 0.0, "D = {d}");
+}
