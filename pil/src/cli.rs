@@ -7,8 +7,9 @@
 //! Checks (any failure is an error): the PIL RMS within 1 % of the host `f32` RMS; every
 //! frame the line corrupted was rejected by its receiver and every dropped one seen as
 //! empty (image counters for setpoint and sensor frames, the arm side's for commands);
-//! no accepted torque non-finite or above `tau_max`, no change faster than the torque-rate
-//! limit; with `--burst`, the watchdog engaged and the run ended running again; the image ran every cycle, ended on
+//! no accepted torque non-finite or above `tau_max`, no applied torque changing faster than
+//! the torque-rate limit, no divergence of the arm (a diverged run still reports, up to
+//! then); `--drop` and `--corrupt` take any probability in `[0, 1)`; with `--burst`, the watchdog engaged and the run ended running again; the image ran every cycle, ended on
 //! the end-of-run setpoint and reported `result ok`; one instruction count per tick; the
 //! image within [`LINK_MAX_FLASH`].
 use crate::controller::{node_config, Controller, HostNode, TORQUE_RATE};
