@@ -24,9 +24,21 @@
 //!    a reading;
 //! 3. the servo ticks (no servo yet: zero torque) and the command frame answers with the
 //!    sensor sequence it used (`ack`, 0 for none), the torques, and the
-//!    enable/hold/fault/watchdog bits. The node's servo loop runs with the command
+//!    enable/hold/fault/watchdog bits. Before the servo has engaged (no controller yet,
+//!    or its `Init` state) the command is the applied torque of the last valid sensor frame
+//!    with the enable and hold bits (the drives keep what they apply), else zero. The node's servo loop runs with the command
 //!    watchdog and the torque-rate limit of [`NodeConfig`] on: a gap in the frames is held
-//!    with gravity compensation and damping, and no transition steps the torque.
+//!    with gravity compensation and damping, and no transition steps the torque. The limit
+//!    steps from the torque the drives report applying (the sensor frame's `tau_applied`,
+//!    [`taskspace_servo::ServoLoop::set_applied`]), not from the last command sent: a
+//!    command lost on the way up leaves the drives on an older torque, and the next one
+//!    must be one step from that. The drives limit the rate again on their side
+//!    ([`taskspace_hal::Slew`]), so no loss steps the applied torque either way.
+//!
+//! With [`NodeConfig::link_monitor`] the servo loop also runs the link-quality monitor
+//! ([`taskspace_servo::link`]): its thresholds come from the selected gains' delay margin
+//! ([`delay::delay_margin`], measured at construction with the margins), and a link too
+//! poor for the law holds the arm as the watchdog does until it is good again.
 //!
 //! A valid setpoint whose mode is [`SetpointFrame::END`] ends the run ([`Node::finished`]).
 //! Every rejected frame is counted in [`Node::setpoints`] / [`Node::sensors`].
@@ -35,6 +47,7 @@
 #![warn(missing_docs)]
 #![allow(non_snake_case)]
 
+pub mod delay;
 mod node;
 
 pub use node::{Node, NodeConfig, CYCLE_BYTES};

@@ -29,6 +29,7 @@ fn config() -> NodeConfig<N> {
         torque_rate: 1e6,
         actuator_hz: 60.0,
         actuator_damping: core::f32::consts::FRAC_1_SQRT_2,
+        link_monitor: false,
     }
 }
 
@@ -74,7 +75,7 @@ fn frames(k: u32) -> (SetpointFrame, SensorFrame<N>) {
         ..SetpointFrame::default()
     };
     let counts = c.q_rest.map(|x| (x / RES).round() as i32 + k as i32);
-    (s, SensorFrame { sequence: k + 1, counts, tau: [0.0; N], status: 0x7f })
+    (s, SensorFrame { sequence: k + 1, counts, tau: [0.0; N], tau_applied: [0.0; N], status: 0x7f })
 }
 
 fn cycle_bytes(s: &SetpointFrame, f: &SensorFrame<N>, corrupt_sensor: bool) -> Vec<u8> {
@@ -115,8 +116,11 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
     faults.torque_rate = Some(SVector::repeat(c.torque_rate));
     direct.set_faults(faults);
     let mut reply = [0u8; MAX_WIRE];
+    let mut applied = [0.0; N];
     for k in 0..20u32 {
-        let (s, f) = frames(k);
+        let (s, mut f) = frames(k);
+        // The drives report the command they took last.
+        f.tau_applied = applied;
         let bad = k == 12;
         let n = node.cycle(&cycle_bytes(&s, &f, bad), &mut reply);
         let cmd = command(&reply[..n]);
@@ -134,12 +138,14 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
             assert_eq!(cmd.ack, 0);
             assert_eq!(cmd.state, ServoState::CODE_DEGRADED, "degraded: the last command held");
         } else {
+            direct.set_applied(&f.tau_applied);
             direct.tick(&mut Bus(f), &mut out, &d);
             assert_eq!(cmd.ack, f.sequence);
             assert_eq!(cmd.bits & CommandFrame::<N>::ENABLE, CommandFrame::<N>::ENABLE);
         }
         assert_eq!(cmd.tau, out.0, "tick {k}");
         assert_eq!(cmd.sequence, k);
+        applied = cmd.tau;
     }
     assert!(node.servo().is_some());
     assert_eq!((node.sensors.good, node.sensors.rejected(), node.setpoints.good), (19, 1, 20));
@@ -149,11 +155,14 @@ fn the_node_computes_what_the_servo_loop_computes_and_drops_bad_frames() {
 fn no_controller_before_a_valid_setpoint_and_unknown_modes_are_refused() {
     let mut node = Node::<N, 3>::new(config());
     let mut reply = [0u8; MAX_WIRE];
-    let (mut s, f) = frames(0);
+    let (mut s, mut f) = frames(0);
+    f.tau_applied = [1.0, -2.0, 3.0, 0.5, 0.0, -0.25, 4.0];
     s.mode = 9;
     let n = node.cycle(&cycle_bytes(&s, &f, false), &mut reply);
     let cmd = command(&reply[..n]);
-    assert_eq!((cmd.tau, cmd.bits), ([0.0; N], 0));
+    // No controller: the drives are told to keep the torque they report applying.
+    let keep = CommandFrame::<N>::ENABLE | CommandFrame::<N>::HOLD;
+    assert_eq!((cmd.tau, cmd.bits), (f.tau_applied, keep));
     assert_eq!(node.refused_setpoints, 1);
     assert!(node.servo().is_none());
     // A cycle with nothing in it: both slots empty, still answered.
@@ -164,4 +173,23 @@ fn no_controller_before_a_valid_setpoint_and_unknown_modes_are_refused() {
     s.mode = SetpointFrame::END;
     assert_eq!(node.cycle(&cycle_bytes(&s, &f, false), &mut reply), 0);
     assert!(node.finished());
+}
+
+#[test]
+fn the_delay_margin_is_where_the_least_phase_margin_runs_out() {
+    let c = config();
+    let q = SVector::from(c.q_rest);
+    let t = c.timing();
+    let gains = Config::high(&c.model, &q, &t);
+    let d = taskspace_link::delay::delay_margin(&gains, &c.model, &q, &t);
+    // Between the whole ticks where the least margin is still positive and where it is not.
+    let least = |extra: f32| {
+        let mut tt = t;
+        tt.delay_ticks += extra;
+        let m = taskspace_control::margins(&gains, &c.model, &q, &tt).unwrap();
+        m.loops.iter().flatten().map(|l| l.margin).fold(f32::INFINITY, f32::min)
+    };
+    let whole = d.floor();
+    assert!(d > 0.0 && d < taskspace_link::delay::MAX_EXTRA as f32, "D = {d}");
+    assert!(least(whole) > 0.0 && least(whole + 1.0) <= 0.0, "D = {d}");
 }
