@@ -11,7 +11,7 @@
 //! the torque-rate limit, no divergence of the arm (a diverged run still reports, up to
 //! then); `--drop` and `--corrupt` take any probability in `[0, 1)`; with `--burst`, the watchdog engaged and the run ended running again; the image ran every cycle, ended on
 //! the end-of-run setpoint and reported `result ok`; one instruction count per tick; the
-//! image within [`LINK_MAX_FLASH`].
+//! image within [`LINK_MAX_FLASH`] and its run's stack within [`LINK_MAX_STACK`].
 use crate::controller::{node_config, Controller, HostNode, TORQUE_RATE};
 use crate::qemu::{self, Qemu};
 use crate::report::{self, Case};
@@ -27,6 +27,11 @@ use taskspace_sim::runner::tasks::task;
 /// derivation of both gain sets from the model and their stability margins (mode analysis,
 /// null-space inertias with the sag solve, the margin loops), about 10 KB of it.
 pub const LINK_MAX_FLASH: u64 = 98_304;
+
+/// Stack budget of a link image's run (bytes): 16 KiB, the high-water mark of every cycle
+/// after the first (deframing, decoding, engaging, the ticks, the hold and the re-engage
+/// the link faults bring), measured by painting the stack below the first cycle's.
+pub const LINK_MAX_STACK: u64 = 16_384;
 
 /// Parsed arguments.
 #[derive(Clone, Debug, PartialEq)]
@@ -144,6 +149,9 @@ pub fn failures(c: &Case) -> Vec<String> {
     }
     if let Some(d) = &p.diverged {
         f.push(format!("the arm {d}"));
+    }
+    if c.stack > LINK_MAX_STACK {
+        f.push(format!("run stack {} > {LINK_MAX_STACK} bytes", c.stack));
     }
     if p.non_finite > 0 || !(p.peak_ratio <= 1.0) {
         f.push(format!(

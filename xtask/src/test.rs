@@ -34,9 +34,10 @@ use crate::cargo::{cargo, cargo_env, cargo_test, root};
 use crate::prereq::{ensure_rust, is_root, Missing, Toolchain};
 
 /// The short processor-in-the-loop case: 6 s of task 1 (the RMS window opens after the
-/// 4 s ramp cycle) under controller 5, 1 % of the frames dropped and 1 % corrupted each
-/// way; its report goes to `target/pil-ci/`, not to `results/`.
-const CI_PIL: [&str; 12] = [
+/// 4 s ramp cycle) under controller 5, 10 % of the frames dropped and 10 % corrupted each
+/// way and a 0.3 s outage at 3 s (the watchdog and the link-quality hold engage); its
+/// report goes to `target/pil-ci/`, not to `results/`.
+const CI_PIL: [&str; 14] = [
     "--controller",
     "5",
     "--task",
@@ -44,9 +45,11 @@ const CI_PIL: [&str; 12] = [
     "--max-time",
     "6",
     "--drop",
-    "0.01",
+    "0.1",
     "--corrupt",
-    "0.01",
+    "0.1",
+    "--burst",
+    "3,0.3",
     "--out",
     "target/pil-ci/pil",
 ];
