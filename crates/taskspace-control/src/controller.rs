@@ -28,6 +28,8 @@ use crate::decoupling::{c7, c8};
 use crate::hhs::{c3, HhsState};
 use crate::kind::ControllerKind;
 use crate::law::{LawInput, LawOutput};
+use crate::limits_objective::{JointLimits, NullObjective};
+use crate::nullspace::Objective;
 use crate::osc::c6;
 use crate::pinv::{gram_into, DampedCholesky, WeightedInverse};
 use crate::safe::{safe_torque, saturate};
@@ -68,6 +70,8 @@ pub struct TaskDetail<T: Real, const M: usize> {
 pub struct TaskController<T: Real, const N: usize, const M: usize> {
     kind: ControllerKind,
     config: Config<T, N>,
+    objective: NullObjective,
+    limits: JointLimits<T, N>,
     engaged: bool,
     restart: bool,
     vel: VelocityState<T, N>,
@@ -121,6 +125,8 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         Ok(Self {
             kind,
             config,
+            objective: NullObjective::Posture,
+            limits: JointLimits::none(),
             engaged: false,
             restart: true,
             vel: VelocityState::new(&z, &z),
@@ -144,6 +150,26 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         config.validate()?;
         self.config = config;
         Ok(())
+    }
+
+    /// What the redundancy is spent on: the rest posture of [`Config::null`] (the default),
+    /// avoiding the joint limits `limits` ([`crate::limits_objective`]), or both; through the
+    /// same projection as the posture in every controller. `Err` (nothing changed) if
+    /// `limits` is invalid.
+    pub fn set_null_objective(
+        &mut self,
+        objective: NullObjective,
+        limits: &JointLimits<T, N>,
+    ) -> Result<(), ConfigError> {
+        limits.validate()?;
+        self.objective = objective;
+        self.limits = *limits;
+        Ok(())
+    }
+
+    /// The null-space criterion ([`Self::set_null_objective`]).
+    pub fn null_objective(&self) -> NullObjective {
+        self.objective
     }
 
     /// Engages the controller at the measured state: `q_r = q`, `qd_r = qd`, no
@@ -337,6 +363,7 @@ impl<T: Real, const N: usize, const M: usize> TaskController<T, N, M> {
         let damped = if kind.inverts_mass() { ws.W.B.is_damped() } else { ws.A.is_damped() };
         let mut x = LawInput {
             cfg,
+            objective: Objective { null: &cfg.null, kind: self.objective, limits: &self.limits },
             dynamics,
             data,
             J: &ws.J,

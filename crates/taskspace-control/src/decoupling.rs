@@ -21,7 +21,7 @@ pub(crate) fn c7<T: Real, const N: usize, const M: usize, D>(
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (J, W) = (x.J, x.W);
-    let tau_null = tau_null(&x.cfg.null.inertia, x.cfg, x.q, x.qd);
+    let tau_null = tau_null(&x.cfg.null.inertia, &x.objective, x.q, x.qd);
     let z = x.mass.solve(&tau_null);
     x.data.nle + tau_null + pinv_mul(J, &W.B, &(y - J * z))
 }
@@ -32,6 +32,6 @@ pub(crate) fn c8<T: Real, const N: usize, const M: usize, D>(
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (J, W) = (x.J, x.W);
-    let qdd_0 = xi2(x.cfg, x.q, x.qd);
+    let qdd_0 = xi2(&x.objective, x.q, x.qd);
     joint::torque(x.data, &qdd_0) + pinv_mul(J, &W.B, &(y - J * qdd_0))
 }

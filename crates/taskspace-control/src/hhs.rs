@@ -67,8 +67,8 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
 ) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    let ns = &cfg.null;
-    let r = h(ns, q) - qd;
+    let (o, kn) = (&x.objective, cfg.null.kn);
+    let r = h(o, q) - qd;
     let u = J * r;
     let e_N = project(J, A, &r);
     let (Jdot, dJpinv_u) = match cfg.hhs_derivatives {
@@ -87,6 +87,6 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
         }
     };
     let Jpinv_Jdot_Jpinv_u = pinv_mul(J, A, &(Jdot * pinv_mul(J, A, &u)));
-    let phi_N = project(J, A, &(h_dot(ns, qd) + e_N * ns.kn)) - (Jpinv_Jdot_Jpinv_u + dJpinv_u);
+    let phi_N = project(J, A, &(h_dot(o, q, qd) + e_N * kn)) - (Jpinv_Jdot_Jpinv_u + dJpinv_u);
     joint::torque(x.data, &(pinv_mul(J, A, y) + phi_N))
 }

@@ -14,6 +14,7 @@
 //! a [`LawOutput`].
 use crate::config::Config;
 use crate::hhs::HhsState;
+use crate::nullspace::Objective;
 use crate::pinv::{DampedCholesky, WeightedInverse};
 use crate::task::TaskError;
 use crate::velocity::VelocityState;
@@ -25,6 +26,8 @@ use rbd_dynamics::{Cholesky, Data};
 pub(crate) struct LawInput<'a, T: Real, const N: usize, const M: usize, D> {
     /// Gains and options.
     pub cfg: &'a Config<T, N>,
+    /// The null-space objective (`cfg.null` with the criterion and the limits).
+    pub objective: Objective<'a, T, N>,
     /// The model's kinematics and dynamics.
     pub dynamics: &'a D,
     /// Their workspace at the measured state; controller 1 overwrites it with the dynamics

@@ -21,7 +21,7 @@ pub(crate) fn c6<T: Real, const N: usize, const M: usize, D>(
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
     let (J, W) = (x.J, x.W);
-    let tau_null = tau_null(&x.cfg.null.osc_inertia, x.cfg, x.q, x.qd);
+    let tau_null = tau_null(&x.cfg.null.osc_inertia, &x.objective, x.q, x.qd);
     let z = x.mass.solve(&(x.data.nle - tau_null));
     tau_null + pinv_mul(J, &W.B, &(y + J * z))
 }

@@ -22,8 +22,8 @@ pub(crate) fn c4<T: Real, const N: usize, const M: usize, D>(
     x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
-    let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
-    let xi = xi2(cfg, q, qd);
+    let (J, A, q, qd) = (x.J, x.A, x.q, x.qd);
+    let xi = xi2(&x.objective, q, qd);
     let qdd = pinv_mul(J, A, &(y - J * xi)) + xi;
     joint::torque(x.data, &qdd)
 }
@@ -33,8 +33,8 @@ pub(crate) fn c5<T: Real, const N: usize, const M: usize, D>(
     x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
-    let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
-    let xi = tau_null_kinematic(cfg, q, qd);
+    let (J, A, q, qd) = (x.J, x.A, x.q, x.qd);
+    let xi = tau_null_kinematic(&x.objective, q, qd);
     let qdd = pinv_mul(J, A, y);
     joint::torque(x.data, &qdd) + xi - pinv_mul(J, A, &(J * xi))
 }

@@ -14,10 +14,9 @@
 //!
 //! `J`, `x` and `grad G` are evaluated at the measured `q` in both (the feedback acts on the
 //! measured task error; `q_r` only carries the integrated reference).
-use crate::config::Config;
 use crate::joint;
 use crate::law::LawInput;
-use crate::nullspace::grad_G;
+use crate::nullspace::{grad, Objective};
 use crate::pinv::{pinv_mul, DampedCholesky};
 use fpu_real::Differentiator;
 use fpu_real::Real;
@@ -40,13 +39,13 @@ impl<T: Real, const N: usize> VelocityState<T, N> {
 
 /// `qd_r` of eq. (4).
 pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
-    cfg: &Config<T, N>,
+    o: &Objective<'_, T, N>,
     J: &SMatrix<T, M, N>,
     A: &DampedCholesky<T, M>,
     xd_r: &SVector<T, M>,
     q: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let g = grad_G(&cfg.null, q) * cfg.null.alpha;
+    let g = grad(o, q) * o.null.alpha;
     pinv_mul(J, A, &(xd_r + J * g)) - g
 }
 
@@ -57,7 +56,7 @@ pub(crate) fn c1<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
 ) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.vel, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
+    s.qd_r = joint_velocity_reference(&x.objective, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     s.q_r += s.qd_r * dt;
     let tau_ff = *dynamics.rnea(x.data, &s.q_r, &s.qd_r, &qdd_r);
@@ -72,7 +71,7 @@ pub(crate) fn c2<T: Real, const N: usize, const M: usize, D>(
 ) -> SVector<T, N> {
     let s = &mut *x.vel;
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    s.qd_r = joint_velocity_reference(cfg, J, A, xd_r, q);
+    s.qd_r = joint_velocity_reference(&x.objective, J, A, xd_r, q);
     let qdd_r = s.qdd_r.update(&s.qd_r, dt, cfg.cutoff_hz);
     // Element by element: `s` and `q` both come through `x`, which the optimiser cannot
     // tell apart, so a vector assignment links a `memmove` (1.5 KB of firmware flash).
