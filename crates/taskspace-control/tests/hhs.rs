@@ -17,8 +17,8 @@ use proptest::prelude::*;
 use rbd_dynamics::{Data, Model};
 use spatial_algebra::Vec3;
 use taskspace_control::{
-    Config, ControllerKind, Derivatives, Desired, LoopTiming, Quat, Status, TaskController,
-    TickInput,
+    Config, ControllerKind, Derivatives, Desired, JointLimits, LoopTiming, NullObjective, Quat,
+    Status, TaskController, TickInput,
 };
 
 const DELTA: f64 = 1e-4;
@@ -29,17 +29,28 @@ struct Setup {
     q: V7,
     qd: V7,
     d: Desired<f64>,
+    objective: NullObjective,
+    limits: JointLimits<f64, 7>,
 }
 
-fn h(cfg: &Config<f64, 7>, q: &V7) -> V7 {
-    -cfg.null.kw.component_mul(&(q - cfg.null.q_rest)) * cfg.null.alpha
+/// `h = -alpha grad G` of the setup's objective (the limit criterion's gradient from the
+/// library: the null-space residual then checks its `hdot`, the Hessian product, against
+/// the numerical derivative of this).
+fn h(s: &Setup, q: &V7) -> V7 {
+    let posture = s.cfg.null.kw.component_mul(&(q - s.cfg.null.q_rest));
+    let grad = match s.objective {
+        NullObjective::Posture => posture,
+        NullObjective::Limits => s.limits.gradient(q),
+        NullObjective::Both => posture + s.limits.gradient(q),
+    };
+    -grad * s.cfg.null.alpha
 }
 
 /// `e_N` at time `t` along the path with acceleration `qdd`.
 fn e_N<const M: usize>(s: &Setup, qdd: &V7, t: f64) -> V7 {
     let q = s.q + s.qd * t + qdd * (t * t / 2.0);
     let qd = s.qd + qdd * t;
-    Dense::<M>::at(&s.model, &q, &qd).P() * (h(&s.cfg, &q) - qd)
+    Dense::<M>::at(&s.model, &q, &qd).P() * (h(s, &q) - qd)
 }
 
 /// `(I - J+ J) d/dt(e_N) + K_N e_N` and the scale it is measured against; `d/dt(e_N)` by
@@ -64,6 +75,7 @@ fn task_residual<const M: usize>(s: &Setup, qdd: &V7) -> (SVector<f64, M>, f64) 
 /// matrices differentiated numerically along the path: `J+ Jdot J+ u` and `d/dt(J+) u`.
 fn law_and_parts<const M: usize>(s: &Setup) -> (V7, V7, V7, Status) {
     let mut c = TaskController::<f64, 7, M>::new(ControllerKind::C3, s.cfg).unwrap();
+    c.set_null_objective(s.objective, &s.limits).unwrap();
     c.engage(&s.q, &s.qd);
     let out =
         c.tick(&s.model, &mut Data::new(), &TickInput { q: s.q, qd: s.qd, reference: s.d }, 1e-3);
@@ -72,7 +84,7 @@ fn law_and_parts<const M: usize>(s: &Setup) -> (V7, V7, V7, Status) {
     let (Dp, Dm, D) = (at(DELTA), at(-DELTA), at(0.0));
     let Jdot: SMatrix<f64, M, 7> = (Dp.J - Dm.J) / (2.0 * DELTA);
     let dJpinv: SMatrix<f64, 7, M> = (Dp.pinv() - Dm.pinv()) / (2.0 * DELTA);
-    let u = D.J * (h(&s.cfg, &s.q) - s.qd);
+    let u = D.J * (h(s, &s.q) - s.qd);
     (out.tau, D.pinv() * Jdot * D.pinv() * u, dJpinv * u, out.status)
 }
 
@@ -88,7 +100,7 @@ fn setup(q: V7, qd: V7, dp: Vec3<f64>, rot: f64, q_rest: V7) -> Setup {
     let mut d = Desired::hold(p + dp, quat);
     d.p_ddot = Vec3::new(0.5, -1.0, 2.0);
     d.w = Vec3::new(0.2, 0.1, -0.3);
-    Setup { model, cfg, q, qd, d }
+    Setup { model, cfg, q, qd, d, objective: NullObjective::Posture, limits: JointLimits::none() }
 }
 
 fn check_law<const M: usize>(s: &Setup) -> Result<(), TestCaseError> {
@@ -113,6 +125,32 @@ proptest! {
         rot in 0.0..3.0f64,
     ) {
         let s = setup(V7::from(q), V7::from(qd), Vec3::from(dp), rot, V7::from(qr));
+        check_law::<3>(&s)?;
+        check_law::<6>(&s)?;
+    }
+
+    /// The same with the joint-limit objective, alone and with the posture: limits placed
+    /// around `q` so that joints lie in their zones (the differences along the path stay
+    /// clear of the zones' edges and the limits, where the Hessian has a corner).
+    #[test]
+    fn null_space_error_dynamics_with_limits(
+        q in prop::array::uniform7(-2.0..2.0f64), qd in prop::array::uniform7(-1.5..1.5f64),
+        qr in prop::array::uniform7(-1.0..1.0f64), dp in prop::array::uniform3(-0.2..0.2f64),
+        rot in 0.0..3.0f64, centre in prop::array::uniform7(-1.0..1.0f64), half in 0.5..3.0f64,
+        both in proptest::bool::ANY,
+    ) {
+        let mut s = setup(V7::from(q), V7::from(qd), Vec3::from(dp), rot, V7::from(qr));
+        let c = s.q + V7::from(centre);
+        let (lo, hi) = (c - V7::repeat(half), c + V7::repeat(half));
+        s.limits = JointLimits::from_limits(&lo, &hi, &s.cfg.null.kw).unwrap();
+        s.objective = if both { NullObjective::Both } else { NullObjective::Limits };
+        let w = s.limits.zone[0];
+        for i in 0..7 {
+            for corner in [lo[i], lo[i] + w, hi[i] - w, hi[i]] {
+                prop_assume!((s.q[i] - corner).abs() > 1e-2);
+            }
+        }
+        prop_assume!(s.limits.gradient(&s.q).norm() > 0.0);
         check_law::<3>(&s)?;
         check_law::<6>(&s)?;
     }

@@ -1,5 +1,6 @@
 //! SPEC sec. 3 identities with a perfect model, for random states, desired states and gains
-//! (f64, both task dimensions): what each control law does to the task and null-space
+//! (f64, both task dimensions; with each null-space objective, posture, joint limits or
+//! both): what each control law does to the task and null-space
 //! accelerations, checked against dense explicit-inverse formulas written from scratch.
 //!
 //! `qdd = M^-1 (tau - C - g)` comes from ABA, independent of the controllers' CRBA and
@@ -14,8 +15,8 @@ use proptest::prelude::*;
 use rbd_dynamics::{Data, Model};
 use spatial_algebra::Vec3;
 use taskspace_control::{
-    Config, ControllerKind, Desired, LoopTiming, Quat, Status, TaskController, TickInput,
-    TickOutput,
+    Config, ControllerKind, Desired, JointLimits, LoopTiming, NullObjective, Quat, Status,
+    TaskController, TickInput, TickOutput,
 };
 
 /// A random scenario: state, desired state and gains.
@@ -25,6 +26,9 @@ struct Case {
     qd: V7,
     d: Desired<f64>,
     cfg: Config<f64, 7>,
+    /// The null-space criterion, and limits placed so that some joints lie in their zones.
+    objective: NullObjective,
+    limits: JointLimits<f64, 7>,
 }
 
 fn v3(r: f64) -> impl Strategy<Value = Vec3<f64>> {
@@ -48,8 +52,14 @@ fn case() -> impl Strategy<Value = Case> {
         0.1..20.0f64,
         v7(1.0),
     );
-    (state, desired, gains).prop_map(
-        |((q, qd), (dp, pd, pdd, axis, angle, w, wd), (kp, kd, ko, kwo, alpha, ks, kn, qr))| {
+    let objective = (0..3usize, v7(1.0), 0.5..3.0f64);
+    (state, desired, gains, objective).prop_map(
+        |(
+            (q, qd),
+            (dp, pd, pdd, axis, angle, w, wd),
+            (kp, kd, ko, kwo, alpha, ks, kn, qr),
+            (which, centre, half),
+        )| {
             let model = sarcos();
             let (p, a) = ee_pose(&model, &q);
             let quat = Quat::from_axis_angle(&(axis + Vec3::new(0.0, 0.0, 1e-3)), angle) * a;
@@ -64,7 +74,14 @@ fn case() -> impl Strategy<Value = Case> {
             cfg.null.q_rest = qr;
             cfg.joint.kqd *= ks;
             cfg.null.kqd *= ks;
-            Case { q, qd, d, cfg }
+            let objective =
+                [NullObjective::Posture, NullObjective::Limits, NullObjective::Both][which];
+            // Limits centred up to 1 rad from q, half-range 0.5-3 rad: a joint can be inside
+            // a zone, in both, or past a limit.
+            let q_min = q + centre - V7::repeat(half);
+            let q_max = q + centre + V7::repeat(half);
+            let limits = JointLimits::from_limits(&q_min, &q_max, &cfg.null.kw).unwrap();
+            Case { q, qd, d, cfg, objective, limits }
         },
     )
 }
@@ -75,6 +92,7 @@ fn tick<const M: usize>(
     model: &Model<f64, 7>,
 ) -> (TickOutput<f64, 7, M>, TaskController<f64, 7, M>) {
     let mut ctrl = TaskController::<f64, 7, M>::new(kind, c.cfg).unwrap();
+    ctrl.set_null_objective(c.objective, &c.limits).unwrap();
     ctrl.engage(&c.q, &c.qd);
     let out =
         ctrl.tick(model, &mut Data::new(), &TickInput { q: c.q, qd: c.qd, reference: c.d }, 1e-3);
@@ -96,10 +114,28 @@ fn task_acc<const M: usize>(
     D.J * qdd_of(model, &c.q, &c.qd, tau) + D.Jdot_qd
 }
 
+/// `grad G` of the case's objective, the limit criterion written out from its definition.
+fn grad(c: &Case) -> V7 {
+    let posture = c.cfg.null.kw.component_mul(&(c.q - c.cfg.null.q_rest));
+    let limits = V7::from_fn(|i, _| {
+        let (lo, hi, w, k) = (c.limits.q_min[i], c.limits.q_max[i], c.limits.zone[i], 1.0);
+        let g = |p: f64| match p {
+            p if p <= 0.0 => 0.0,
+            p if p <= w => p * p / (2.0 * w),
+            p => p - w / 2.0,
+        };
+        k * c.cfg.null.kw[i] * (g(c.q[i] - hi + w) - g(lo + w - c.q[i]))
+    });
+    match c.objective {
+        NullObjective::Posture => posture,
+        NullObjective::Limits => limits,
+        NullObjective::Both => posture + limits,
+    }
+}
+
 /// The acceleration `xi_2 = qdd_0` of controllers 4 and 8.
 fn xi2(c: &Case) -> V7 {
-    -c.cfg.null.kqd.component_mul(&c.qd)
-        - c.cfg.null.kw.component_mul(&(c.q - c.cfg.null.q_rest)) * c.cfg.null.alpha
+    -c.cfg.null.kqd.component_mul(&c.qd) - grad(c) * c.cfg.null.alpha
 }
 
 /// The torque `tau_null = d xi_2` of controller 5.
@@ -204,8 +240,7 @@ fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
         }
         prop_assert!(close(&out.detail.reference, &xd_r, 1e-12));
         prop_assert!(close(&(D.J * ctrl.qd_r()), &xd_r, 1e-9), "{kind:?}");
-        let grad = c.cfg.null.kw.component_mul(&(c.q - c.cfg.null.q_rest));
-        let null = -(D.P() * grad) * c.cfg.null.alpha;
+        let null = -(D.P() * grad(c)) * c.cfg.null.alpha;
         prop_assert!(close(&(ctrl.qd_r() - D.pinv() * xd_r), &null, 1e-9), "{kind:?} null");
     }
     Ok(())
