@@ -9,6 +9,7 @@ use crate::experiments::models::ModelChoice;
 use crate::experiments::paper::PaperOptions;
 use crate::runner::run::Push;
 use std::path::PathBuf;
+use taskspace_control::NullObjective;
 
 pub mod args;
 pub mod own_arm;
@@ -35,6 +36,9 @@ commands:
   sweep        a grid of model error, payload, sensor noise, gains, actuator bandwidth x
                controllers x tasks x seeds: results/sweep/<name>/{runs.csv,report.md,*.png};
                --shard K/N runs one slice (part-K-of-N.csv), --merge DIR joins them
+  limits       a figure 8 next to a joint limit, controllers 1-8 with the posture, limits
+               and both null-space objectives: results/limits.md (flags: --controllers LIST,
+               --cycles N measured figure-8 cycles (default 1), --out DIR)
   actuator     the physical hydraulic actuator of each joint under its torque loop:
                results/actuator.md, results/actuator_bode.png (flags: --joint J --out DIR)
   help         this text
@@ -51,6 +55,8 @@ sim flags:
   --push N@T           push of N newtons at pattern time T s, towards the body
   --push-duration S    duration of the push (default 0.3 s)
   --max-time S         stop after S seconds of the pattern (a preview)
+  --null-space OBJ     what the redundancy is spent on: posture (default) | limits (joint-
+                       limit avoidance) | both
 compliance flags:
   --controllers LIST   (default 1-8)
   --seed S             (default 1)
@@ -94,6 +100,16 @@ an arm of one's own (paper, sim, compliance, faults, identify):
                        identified (that arm's, from OUT/identified/, identified first
                        on its default emulator if missing) | ols | log_cholesky | file:PATH";
 
+/// `--null-space`: `posture`, `limits` or `both`.
+pub fn parse_null_space(v: &str) -> Result<NullObjective, String> {
+    match v {
+        "posture" => Ok(NullObjective::Posture),
+        "limits" => Ok(NullObjective::Limits),
+        "both" => Ok(NullObjective::Both),
+        _ => Err(format!("--null-space: `{v}` is not one of posture, limits, both")),
+    }
+}
+
 /// Options of `taskspace-sim sim`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimOptions {
@@ -119,6 +135,8 @@ pub struct SimOptions {
     pub plots: bool,
     /// Stop after this much pattern time (s).
     pub max_time: Option<f64>,
+    /// The null-space objective (`--null-space posture|limits|both`).
+    pub null_space: NullObjective,
 }
 
 /// A parsed command line.
@@ -140,8 +158,42 @@ pub enum Command {
     Merge(sweep::MergeOptions),
     /// `actuator` (the hydraulic actuator report).
     Actuator(ActuatorOptions),
+    /// `limits` (the joint-limit benchmark).
+    Limits(LimitsOptions),
     /// `help`, `--help`.
     Help,
+}
+
+/// Options of `taskspace-sim limits`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitsOptions {
+    /// Controllers to run.
+    pub controllers: Vec<u8>,
+    /// Measured figure-8 cycles after the ramp cycle.
+    pub cycles: u32,
+    /// Output directory (`limits.md`).
+    pub out: PathBuf,
+}
+
+/// `limits [--controllers LIST] [--cycles N] [--out DIR]`.
+fn parse_limits(rest: &[String]) -> Result<Command, String> {
+    let flags = pairs("limits", rest, &[], &["--controllers", "--cycles", "--out"])?;
+    let mut o = LimitsOptions { controllers: (1..=8).collect(), cycles: 1, out: default_out() };
+    for (k, v) in &flags {
+        let val = v.as_deref().unwrap_or("");
+        match k.as_str() {
+            "--help" => return Ok(Command::Help),
+            "--controllers" => o.controllers = parse_list(k, val)?,
+            "--cycles" => {
+                o.cycles = match val.parse::<u32>() {
+                    Ok(c) if c >= 1 => c,
+                    _ => return Err(format!("--cycles: `{val}` is not a positive integer")),
+                }
+            }
+            _ => o.out = PathBuf::from(val),
+        }
+    }
+    Ok(Command::Limits(o))
 }
 
 /// Options of `taskspace-sim actuator`.
@@ -234,6 +286,7 @@ pub fn flags_of(cmd: &str) -> &'static [&'static str] {
             "--no-plots",
             "--jobs",
             "--max-time",
+            "--null-space",
         ],
         "faults" => &["--controller", "--controllers", "--task", "--seed", "--duration", "--out"],
         "identify" => &[
@@ -270,6 +323,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     match cmd.as_str() {
         "help" | "--help" | "-h" => return Ok(Command::Help),
         "actuator" => return parse_actuator(rest),
+        "limits" => return parse_limits(rest),
         "sweep" => {
             return sweep::parse(rest).map(|s| match s {
                 sweep::Sweep::Help => Command::Help,
@@ -299,6 +353,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
     let (mut force, mut at) = (30.0, 5.0);
     let (mut max_time, mut duration) = (None, 6.0);
     let (mut quick, mut controllers_check) = (false, true);
+    let mut null_space = NullObjective::Posture;
     for (k, v) in &flags {
         let val = v.as_deref().unwrap_or("");
         match k.as_str() {
@@ -327,6 +382,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             "--force" => force = positive(k, val)?,
             "--at" => at = non_negative(k, val)?,
             "--max-time" => max_time = Some(positive(k, val)?),
+            "--null-space" => null_space = parse_null_space(val)?,
             "--duration" => {
                 duration = match val.parse::<f64>() {
                     Ok(x) if x.is_finite() && x >= INJECT_AT + 0.5 => x,
@@ -363,6 +419,7 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             out,
             plots,
             max_time,
+            null_space,
         }),
         "faults" => Command::Faults(FaultOptions {
             controllers: controller.map_or(controllers, |c| vec![c]),

@@ -36,6 +36,12 @@ fn bad_flags_are_clear_errors() {
             &["sim", "--controller", "1", "--task", "1", "--payload", "-1"],
             "--payload: `-1` must be a non-negative number",
         ),
+        (
+            &["sim", "--controller", "1", "--task", "1", "--null-space", "joints"],
+            "--null-space: `joints` is not one of posture, limits, both",
+        ),
+        (&["limits", "--cycles", "0"], "--cycles: `0` is not a positive integer"),
+        (&["limits", "--task", "1"], "unknown flag `--task` for `limits`"),
         (&["compliance", "--force", "abc"], "--force: `abc` is not a valid number"),
         (&["compliance", "--tasks", "1"], "unknown flag `--tasks` for `compliance`"),
         (&["actuator", "--joint", "0"], "--joint 0: joints are numbered from 1"),

@@ -49,6 +49,8 @@ commands:
                                results/sweep/<name>/{runs.csv,report.md,*.png}
   actuator [--joint J]         the physical hydraulic actuator of each joint under its torque
                                loop: results/actuator.md, results/actuator_bode.png
+  limits [--controllers LIST]  a figure 8 next to a joint limit with the posture, limits and
+                               both null-space objectives: results/limits.md
   bench dynamics|controllers|sweep|plant
                                timing harnesses (median ns per call; plant: per emulator
                                step; sweep: runs/s)
@@ -75,9 +77,8 @@ fn main() -> ExitCode {
     };
     let result = match cmd.as_str() {
         "test" => test::run(rest),
-        "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" | "actuator" => {
-            cargo::run_bin("taskspace-sim", "taskspace-sim", &[], &[cmd.as_str()], rest)
-        }
+        "paper" | "sim" | "compliance" | "identify" | "faults" | "sweep" | "actuator"
+        | "limits" => cargo::run_bin("taskspace-sim", "taskspace-sim", &[], &[cmd.as_str()], rest),
         "codegen-model" => cargo::run_bin("taskspace-codegen", "codegen-model", &[], &[], rest),
         "dynamics" => cargo::run_bin("rbd-dynamics", "rbd-model", &["std"], &["dynamics"], rest),
         "bench" => bench(rest),

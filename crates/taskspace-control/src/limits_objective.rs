@@ -145,3 +145,69 @@ impl<T: Real, const N: usize> JointLimits<T, N> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use nalgebra::Vector2;
+
+    fn limits() -> JointLimits<f64, 2> {
+        let (lo, hi) = (Vector2::new(-1.0, 0.0), Vector2::new(1.0, 3.0));
+        JointLimits::from_limits(&lo, &hi, &Vector2::new(1.0, 2.0)).unwrap()
+    }
+
+    #[test]
+    fn zero_away_from_the_limits_and_pushing_away_inside_the_zones() {
+        let l = limits();
+        // Zones 0.3 and 0.45 wide.
+        assert!((l.zone - Vector2::new(0.3, 0.45)).norm() < 1e-15);
+        let qd = Vector2::new(1.0, -1.0);
+        let mid = Vector2::new(0.0, 1.5);
+        assert_eq!(l.gradient(&mid), Vector2::zeros());
+        assert_eq!(l.hessian_mul(&mid, &qd), Vector2::zeros());
+        // Joint 0 0.2 into its lower zone: g = -0.04 / 0.6; joint 1 at its upper limit:
+        // g = 2 * 0.45 / 2.
+        let g = l.gradient(&Vector2::new(-0.9, 3.0));
+        assert!((g - Vector2::new(-0.04 / 0.6, 0.45)).norm() < 1e-15, "{g}");
+        // Past the limit: linear with the slope k.
+        let g = l.gradient(&Vector2::new(-1.5, 0.0));
+        assert!((g - Vector2::new(-(0.8 - 0.15), -2.0 * 0.225)).norm() < 1e-15, "{g}");
+    }
+
+    #[test]
+    fn hessian_is_the_derivative_of_the_gradient_and_continuous_at_the_edges() {
+        let l = limits();
+        let qd = Vector2::new(1.0, 1.0);
+        for i in 0..400 {
+            let q = Vector2::new(-1.6 + 0.008 * f64::from(i), -0.6 + 0.0105 * f64::from(i));
+            let h = 1e-7;
+            let fd = (l.gradient(&(q + qd * h)) - l.gradient(&(q - qd * h))) / (2.0 * h);
+            assert!((fd - l.hessian_mul(&q, &qd)).norm() < 1e-6, "{q}: {fd}");
+        }
+        // At a zone's edge the gradient and its slope are zero from both sides (C^1).
+        let edge = Vector2::new(-0.7, 1.5);
+        for side in [-1e-9, 1e-9] {
+            let q = edge + Vector2::new(side, 0.0);
+            assert!(l.gradient(&q).norm() < 1e-17 && l.hessian_mul(&q, &qd).norm() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn bad_limits_are_refused_and_no_limits_do_nothing() {
+        let k = Vector2::new(1.0, 1.0);
+        let bad = [
+            (Vector2::new(1.0, 0.0), Vector2::new(0.0, 1.0)),
+            (Vector2::new(f64::NAN, 0.0), Vector2::new(1.0, 1.0)),
+        ];
+        for (lo, hi) in bad {
+            assert_eq!(JointLimits::from_limits(&lo, &hi, &k), Err(ConfigError));
+        }
+        let lo = Vector2::new(0.0, 0.0);
+        assert_eq!(JointLimits::from_limits(&lo, &k, &-k), Err(ConfigError));
+        let none = JointLimits::<f64, 2>::none();
+        let q = Vector2::new(-5.0, 5.0);
+        assert_eq!(none.gradient(&q), Vector2::zeros());
+        assert_eq!(none.hessian_mul(&q, &k), Vector2::zeros());
+    }
+}

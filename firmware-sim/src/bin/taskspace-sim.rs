@@ -15,7 +15,7 @@ use taskspace_sim::arm::ready::{ready, Ready};
 use taskspace_sim::arm::setup::Drives;
 use taskspace_sim::cli::own_arm;
 use taskspace_sim::cli::{
-    default_out, flags_of, parse, Command, IdentifyOptions, SimOptions, USAGE,
+    default_out, flags_of, parse, Command, IdentifyOptions, LimitsOptions, SimOptions, USAGE,
 };
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::{SimConfig, BUILTIN_N};
@@ -51,6 +51,26 @@ fn sim(o: &SimOptions) -> Result<(), String> {
     sim_on(o, &cfg, &arm, &model)
 }
 
+/// `limits`: the joint-limit benchmark for each controller and objective, `limits.md`.
+fn limits_cmd(o: &LimitsOptions) -> Result<(), String> {
+    use taskspace_control::NullObjective as O;
+    use taskspace_sim::experiments::limits::{limits_run, limits_table};
+    let mut rows = Vec::new();
+    for &c in &o.controllers {
+        for obj in [O::Posture, O::Limits, O::Both] {
+            rows.push(limits_run(c, obj, o.cycles)?);
+        }
+    }
+    let md = limits_table(&rows);
+    println!("{md}");
+    std::fs::create_dir_all(&o.out)
+        .map_err(|e| format!("cannot create {}: {e}", o.out.display()))?;
+    let path = o.out.join("limits.md");
+    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
 /// One run on any arm, its log, plot and the RMS lines.
 fn sim_on<const N: usize>(
     o: &SimOptions,
@@ -58,6 +78,7 @@ fn sim_on<const N: usize>(
     arm: &Arm<N>,
     model: &ControllerModel<N>,
 ) -> Result<(), String> {
+    let cfg = &SimConfig { null_objective: o.null_space, ..*cfg };
     let spec = RunSpec {
         controller: o.controller,
         task: o.task,
@@ -206,6 +227,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Sim(o) => sim(&o),
+        Command::Limits(o) => limits_cmd(&o),
         Command::Actuator(o) => {
             taskspace_sim::experiments::actuator::main(o.joint, &o.out).map(|md| {
                 println!("{md}");

@@ -16,6 +16,7 @@ use crate::emulator::sensors::SensorParams;
 use rbd_dynamics::robots::SARCOS_MASTER_ARM;
 use rbd_dynamics::ModelSpec;
 use taskspace_control::LoopTiming;
+use taskspace_control::NullObjective;
 
 /// Joints of the built-in arm.
 pub const BUILTIN_N: usize = 7;
@@ -71,6 +72,10 @@ pub struct SimConfig<const N: usize> {
     pub figure8_cycles: u32,
     /// Star stroke length (m).
     pub stroke_length: f64,
+    /// What the controllers spend the redundancy on: the rest posture (default, the paper's
+    /// setting), joint-limit avoidance or both ([`taskspace_control::limits_objective`];
+    /// `sim --null-space`).
+    pub null_objective: NullObjective,
 }
 
 impl SimConfig<BUILTIN_N> {
@@ -126,6 +131,7 @@ impl<const N: usize> SimConfig<N> {
             figure8_size: 0.225,
             figure8_cycles: 2,
             stroke_length: 0.1125,
+            null_objective: NullObjective::Posture,
         }
     }
 

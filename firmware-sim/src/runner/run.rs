@@ -28,7 +28,10 @@ use hamilton_quat::orientation_error;
 use nalgebra::SVector;
 use rbd_dynamics::Model;
 use taskspace_control::margin::accepted_margin;
-use taskspace_control::{check, derive, Config, ControllerKind, Desired, Quat, TaskController};
+use taskspace_control::{
+    check, derive, Config, ControllerKind, Desired, JointLimits, NullObjective, Quat,
+    TaskController,
+};
 use taskspace_servo::{Flags, ServoState, TickReport};
 
 /// A scripted push at the end effector.
@@ -366,8 +369,17 @@ fn run_m<const N: usize, const M: usize>(
 ) -> Result<RunResult<N>, String> {
     let mut ccfg = controller_config(&spec.model, &arm.q0, task.gains, cfg, kind)?;
     scale_task_gains(&mut ccfg, cfg.task_gain_scale);
-    let law = TaskController::<f64, N, M>::new(kind, ccfg)
+    let mut law = TaskController::<f64, N, M>::new(kind, ccfg)
         .map_err(|e| format!("controller configuration rejected: {e:?}"))?;
+    if cfg.null_objective != NullObjective::Posture {
+        // The model's limits with the rule of `JointLimits::from_limits` (the posture's
+        // weights); the paper's runs keep the posture alone and never come here.
+        let (lo, hi) = (spec.model.q_min(), spec.model.q_max());
+        let limits = JointLimits::from_limits(lo, hi, &ccfg.null.kw)
+            .map_err(|_| "joint-limit objective: the model's limits are not a valid range")?;
+        law.set_null_objective(cfg.null_objective, &limits)
+            .map_err(|_| "joint-limit objective rejected".to_string())?;
+    }
     let truth = with_payload(&arm.truth, spec.payload_kg);
     let mut rig = Rig::new(cfg, arm, truth, arm.q0, spec.model, law, spec.seed)?;
     let plane = plane(arm);
