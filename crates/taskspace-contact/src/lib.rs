@@ -17,7 +17,9 @@
 //! ([`ObserverGains`], [`DetectorConfig`]), the state it runs on is preallocated
 //! ([`ObserverState`], [`DetectorState`], [`PayloadEstimator`]); a tick neither allocates
 //! nor panics. Non-finite inputs are refused with [`NonFinite`] and leave the state as it
-//! was. Nothing here is wired into the servo loop: a caller runs it beside its controller.
+//! was. The servo loop runs the observer and the detector in its tick when configured
+//! (`taskspace_servo::contact`); the wrench estimate (feature `wrench`, on by default) needs
+//! the controllers' damped pseudo-inverse, which the loop does not link.
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
@@ -30,6 +32,7 @@ pub mod momentum;
 pub mod observer;
 pub mod payload;
 pub mod thresholds;
+#[cfg(feature = "wrench")]
 pub mod wrench;
 
 pub use detect::{Collision, DetectorConfig, DetectorState};
@@ -39,6 +42,7 @@ pub use momentum::{momentum, Momentum};
 pub use observer::{ObserverState, Viscous};
 pub use payload::{Payload, PayloadError, PayloadEstimator};
 pub use thresholds::{Margin, NoContactPeak};
+#[cfg(feature = "wrench")]
 pub use wrench::{ee_wrench, WrenchEstimate};
 
 /// Why a configuration was refused.

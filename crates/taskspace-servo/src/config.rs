@@ -35,6 +35,8 @@ pub enum ServoConfigError {
     VelocityCutoff,
     /// `tau_max` of this joint (0-based) is not the model's torque limit.
     TorqueLimit(usize),
+    /// The collision monitor's observer runs at another period than the loop.
+    CollisionPeriod,
 }
 
 impl core::fmt::Display for ServoConfigError {
@@ -47,6 +49,9 @@ impl core::fmt::Display for ServoConfigError {
                 f,
                 "tau_max of joint {i} is not the model's torque limit (the loop saturates to \
                  the model's, as the law does)"
+            ),
+            Self::CollisionPeriod => f.write_str(
+                "the collision observer's period is not the loop's dt (its gains are per period)",
             ),
         }
     }

@@ -20,6 +20,7 @@
 //! | `WATCHDOG` | (with [`crate::config::Watchdog`]) no accepted frame for its `time` | the tick the time is reached | [`ServoState::Watchdog`]: `sat(g(q) - D qd)` on good frames, `sat(g(q_last))` without (no velocity to damp) | `recovery_frames` good frames in a row: the law re-engages; a hold longer than `hold_time`: [`Fault::Sensor`] |
 //! | `RATE_LIMITED` | (with `torque_rate`) a command changed faster than the limit | the tick it happens | that joint moves `torque_rate dt` towards the command | the first tick within the limit |
 //! | `ACTUATOR` | the torque write failed | the tick it happens | [`Fault::Actuator`]: zero torque | latched; reset |
+//! | `COLLISION` | (with a collision monitor, [`crate::contact`]) the momentum observer's residual `|r_i|` above joint `i`'s threshold for `n` ticks in a row | `n` ticks after the residual crosses (its rise is a first-order lag of `1 / K_O`) | [`Fault::Collision`]: the configured reaction, stop (hold the posture of the detection, with damping) or compliant (gravity compensation and damping), changing by at most its torque rate per tick ([`crate::collision`]) | latched; reset (the law re-engages) |
 //!
 //! A stuck encoder (a constant reading while the sequence advances) is told from a still
 //! joint by the analogue noise before the quantiser: with noise of standard deviation
@@ -40,7 +41,7 @@
 //! | `Running` | `sat(tau_law + tau_limit)` |
 //! | `Degraded { missed, reason }` | the last command, held over `missed <= max_missed` rejected frames in a row |
 //! | `Watchdog { good }` | the safe hold, gravity compensation and joint damping, while `good < recovery_frames` frames in a row have arrived |
-//! | `Faulted(f)` | latched until [`crate::ServoLoop::reset`]. `Sensor`, `Actuator`: zero. `Model`: `sat(-D qd)`; `Controller`, `Overrun`: `sat(g(q) - D qd)`; on good frames only, for `hold_time`, then zero (torque off) |
+//! | `Faulted(f)` | latched until [`crate::ServoLoop::reset`]. `Sensor`, `Actuator`: zero. `Model`: `sat(-D qd)`; `Controller`, `Overrun`: `sat(g(q) - D qd)`; on good frames only, for `hold_time`, then zero (torque off). `Collision`: the reaction of [`crate::collision`] for as long as it is latched (the last posture, no velocity, over rejected frames) |
 //!
 //! # Transitions
 //!
@@ -48,8 +49,9 @@
 //! (`Frame`, `Rejected`, or `Lost` when it is the `max_missed + 1`-th rejected frame in a
 //! row; with the watchdog: `Silent` instead of `Lost` once no frame was accepted for its
 //! time, `Recovered` for the good frame that completes its run, and `Lost` when its hold
-//! outlasts `hold_time`), the law's verdict when the frame's [`Action`] ran it (`Healthy`, `ModelFault`,
-//! `LawFault`), `Overruns` when more than `max_overruns` ticks in a row were late or long,
+//! outlasts `hold_time`), `Collision` when the frame's [`Action`] would run the law and the
+//! collision monitor detects one (the law then does not run), else the law's verdict when
+//! the action ran it (`Healthy`, `ModelFault`, `LawFault`), `Overruns` when more than `max_overruns` ticks in a row were late or long,
 //! and `WriteFailed` when the torque write failed. [`ServoLoop::reset`](crate::ServoLoop::reset)
 //! is the event `Reset`. [`next`] is the whole machine; this table is [`TRANSITIONS`], and a
 //! test checks [`next`] against every row and this text against the constant.
@@ -75,6 +77,8 @@
 //! | Faulted | Frame, Rejected, Lost, Silent | unchanged | Hold |
 //! | Faulted | Healthy, ModelFault, LawFault | unchanged | Keep |
 //! | Init, Running, Degraded, Faulted | Recovered | unchanged | Keep |
+//! | Running, Degraded | Collision | Faulted(Collision) | Hold |
+//! | Init, Watchdog, Faulted | Collision | unchanged | Keep |
 //! | Init, Running, Degraded, Watchdog, Faulted | WriteFailed | Faulted(Actuator) | Off |
 //! | Init, Running, Degraded, Watchdog, Faulted | Reset | Init | Off |
 //!
@@ -140,6 +144,8 @@ pub enum Fault {
     Overrun,
     /// Writing the torques failed.
     Actuator(ActuatorError),
+    /// The collision monitor detected a collision; its reaction holds the arm.
+    Collision,
 }
 
 /// State of the servo loop.
@@ -221,6 +227,8 @@ pub enum Event {
     Overruns,
     /// The torque write failed.
     WriteFailed(ActuatorError),
+    /// The collision monitor detected a collision (before the law ran).
+    Collision,
     /// The operator cleared the loop ([`crate::ServoLoop::reset`]).
     Reset,
 }
@@ -262,6 +270,10 @@ pub fn next(state: ServoState, event: Event) -> (ServoState, Action) {
         (S::Running | S::Degraded { .. } | S::Watchdog { .. }, Event::Overruns) => {
             (S::Faulted(Fault::Overrun), A::Keep)
         }
+        (S::Running | S::Degraded { .. }, Event::Collision) => {
+            (S::Faulted(Fault::Collision), A::Hold)
+        }
+        (S::Init | S::Watchdog { .. } | S::Faulted(_), Event::Collision) => (state, A::Keep),
         (S::Watchdog { .. }, Event::Recovered) => (S::Init, A::Engage),
         (_, Event::Recovered) => (state, A::Keep),
         (S::Watchdog { good }, Event::Frame) => {
@@ -304,7 +316,7 @@ pub struct Transition {
 }
 
 /// The transition table of the module docs, row by row.
-pub const TRANSITIONS: [Transition; 21] = [
+pub const TRANSITIONS: [Transition; 23] = [
     Transition { from: "Init", event: "Frame", to: "unchanged", action: Action::Engage },
     Transition {
         from: "Init",
@@ -386,6 +398,18 @@ pub const TRANSITIONS: [Transition; 21] = [
     Transition {
         from: "Init, Running, Degraded, Faulted",
         event: "Recovered",
+        to: "unchanged",
+        action: Action::Keep,
+    },
+    Transition {
+        from: "Running, Degraded",
+        event: "Collision",
+        to: "Faulted(Collision)",
+        action: Action::Hold,
+    },
+    Transition {
+        from: "Init, Watchdog, Faulted",
+        event: "Collision",
         to: "unchanged",
         action: Action::Keep,
     },

@@ -38,9 +38,12 @@ impl Flags {
     pub const WATCHDOG: Flags = Flags(1 << 13);
     /// A torque's change was limited to the torque-rate limit.
     pub const RATE_LIMITED: Flags = Flags(1 << 14);
+    /// The collision monitor detected a collision (its residual over the thresholds for
+    /// their ticks; [`crate::contact`]).
+    pub const COLLISION: Flags = Flags(1 << 15);
 
     /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 15] = [
+    pub const NAMED: [(Flags, &'static str); 16] = [
         (Self::NON_FINITE, "non-finite"),
         (Self::OUT_OF_RANGE, "out-of-range"),
         (Self::INVALID, "invalid"),
@@ -56,6 +59,7 @@ impl Flags {
         (Self::STUCK, "stuck"),
         (Self::WATCHDOG, "watchdog"),
         (Self::RATE_LIMITED, "rate-limited"),
+        (Self::COLLISION, "collision"),
     ];
 
     /// Whether every flag of `other` is set.

@@ -6,7 +6,9 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`collision`] | collision detection's configuration and reactions |
 //! | [`config`] | the loop's and the fault model's parameters |
+//! | [`contact`] | the collision monitor the tick runs (none by default) |
 //! | [`fault`] | the fault model: detections, safe behaviours, the state machine `next` |
 //! | [`flags`] | what a tick detected |
 //! | [`limits`] | soft joint limits |
@@ -25,7 +27,8 @@
 //! hardware traits, for a user of the controllers alone); with it in `taskspace-control`,
 //! the loop would depend on the controllers and every firmware would link all eight laws,
 //! whichever it runs. Below both, the loop depends on fpu-real, rbd-dynamics,
-//! taskspace-hal, taskspace-law and nalgebra only, and `taskspace-control` implements the
+//! taskspace-hal, taskspace-law, taskspace-contact (without its wrench estimate, the one part
+//! that needs the controllers) and nalgebra only, and `taskspace-control` implements the
 //! trait for its `TaskController`.
 //!
 //! # Torque limits
@@ -41,7 +44,9 @@
 #![allow(non_snake_case)]
 
 mod accept;
+pub mod collision;
 pub mod config;
+pub mod contact;
 pub mod fault;
 pub mod flags;
 pub mod limits;
@@ -51,7 +56,9 @@ pub mod servo;
 pub mod testing;
 mod timing;
 
+pub use collision::{CollisionConfig, CollisionConfigError, Reaction};
 pub use config::{FaultConfig, ServoConfig, ServoConfigError, Watchdog};
+pub use contact::{CollisionMonitor, ContactMonitor, NoContact};
 pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, TRANSITIONS};
 pub use flags::Flags;
 pub use servo::{Output, ServoLoop, TickReport};

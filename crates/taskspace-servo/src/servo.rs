@@ -14,7 +14,9 @@
 //! of line, the stages' results pass through memory (measured: some 15 instructions and
 //! 60 bytes of stack more per tick).
 use crate::accept::{Accepted, Frame, FrameGate};
+use crate::collision::Reaction;
 use crate::config::{FaultConfig, ServoConfig, ServoConfigError};
+use crate::contact::{ContactMonitor, NoContact};
 use crate::fault::{next, Action, Event, Fault, ServoState};
 use crate::flags::Flags;
 use crate::limits::soft_limit_torque;
@@ -67,12 +69,14 @@ impl Clock for NoClock {
 
 /// The servo loop around a control law `L`, whose kinematics and dynamics come from `D`: the
 /// generic algorithms on a [`Model`] (the default), or a robot's generated code (see
-/// [`Dynamics`]).
+/// [`Dynamics`]); collision detection by the monitor `K` ([`crate::contact`]; the default,
+/// [`NoContact`], has none).
 pub struct ServoLoop<
     T: Real,
     const N: usize,
     L: ControlLaw<T, N, D>,
     D: Dynamics<T, N> = Model<T, N>,
+    K: ContactMonitor<T, N> = NoContact,
 > {
     /// The controller's model (identified, perturbed or true).
     model: D,
@@ -100,11 +104,14 @@ pub struct ServoLoop<
     /// Whether a command was written since `new` or `reset` (else engaging starts the
     /// torque-rate limit from the measured torque).
     commanded: bool,
+    /// Collision detection and the posture its reaction holds.
+    contact: K,
 }
 
 impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLoop<T, N, L, D> {
     /// A loop in [`ServoState::Init`], or the error of [`ServoConfig::validate`] against the
-    /// law's model: an invalid configuration builds no loop.
+    /// law's model: an invalid configuration builds no loop. No collision monitor
+    /// ([`Self::with_contact`] adds one).
     pub fn new(model: D, law: L, config: ServoConfig<T, N>) -> Result<Self, ServoConfigError> {
         config.validate(model.model())?;
         let mut data = Data::new();
@@ -128,7 +135,59 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
             last_good_q: None,
             watch_ticks: 0,
             commanded: false,
+            contact: NoContact,
         })
+    }
+
+    /// The same loop with the collision monitor `contact` ([`Self::set_contact`]'s check).
+    pub fn with_contact<K: ContactMonitor<T, N>>(
+        self,
+        contact: K,
+    ) -> Result<ServoLoop<T, N, L, D, K>, ServoConfigError> {
+        if contact.period().is_some_and(|p| p != self.config.dt) {
+            return Err(ServoConfigError::CollisionPeriod);
+        }
+        Ok(ServoLoop {
+            model: self.model,
+            data: self.data,
+            law: self.law,
+            config: self.config,
+            faults: self.faults,
+            estimator: self.estimator,
+            state: self.state,
+            last_tau: self.last_tau,
+            gate: self.gate,
+            timing: self.timing,
+            fault_ticks: self.fault_ticks,
+            last_good_q: self.last_good_q,
+            watch_ticks: self.watch_ticks,
+            commanded: self.commanded,
+            contact,
+        })
+    }
+}
+
+impl<
+        T: Real,
+        const N: usize,
+        L: ControlLaw<T, N, D>,
+        D: Dynamics<T, N>,
+        K: ContactMonitor<T, N>,
+    > ServoLoop<T, N, L, D, K>
+{
+    /// The collision monitor.
+    pub fn contact(&self) -> &K {
+        &self.contact
+    }
+
+    /// Replaces the collision monitor (between ticks; it starts when the law next engages,
+    /// or at once on a running loop), refused if its period is not the loop's.
+    pub fn set_contact(&mut self, contact: K) -> Result<(), ServoConfigError> {
+        if contact.period().is_some_and(|p| p != self.config.dt) {
+            return Err(ServoConfigError::CollisionPeriod);
+        }
+        self.contact = contact;
+        Ok(())
     }
 
     /// The current state.
@@ -314,6 +373,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         reference: &L::Reference,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
+        if !matches!(action, Action::Engage | Action::Control) {
+            self.contact.gap();
+        }
         match (action, frame.accepted) {
             (Action::Engage | Action::Control, Ok((q, h))) => {
                 if action == Action::Engage {
@@ -327,6 +389,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
                 }
                 self.last_good_q = Some(q);
                 let qd = self.estimator.update(&q, h, self.config.velocity_cutoff_hz);
+                if let Some(tau) = self.watch(action, &q, &qd, h, frame.measured, report) {
+                    return tau;
+                }
                 self.control(&TickInput { q, qd, reference: *reference }, report)
             }
             (Action::Hold, good) => {
@@ -356,7 +421,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         actuators: &mut A,
         report: &mut TickReport<L::Status, N>,
     ) -> Result<(), ActuatorError> {
-        let tau = finite_or_zero(*tau);
+        let tau = self.reaction_rate(&finite_or_zero(*tau), report);
         self.last_tau = match self.faults.torque_rate {
             Some(rate) => {
                 let (limited, any) = rate_limit(&tau, &self.last_tau, &(rate * self.config.dt));
@@ -458,6 +523,7 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let (gravity, ticks) = match self.state {
             ServoState::Faulted(Fault::Model) => (false, self.fault_ticks),
             ServoState::Faulted(Fault::Controller | Fault::Overrun) => (true, self.fault_ticks),
+            ServoState::Faulted(Fault::Collision) => return self.react(state, report),
             // The watchdog ends its own hold (`Lost`).
             ServoState::Watchdog { .. } => (true, 0),
             _ => return SVector::zeros(),
@@ -473,6 +539,80 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let tau = gravity_and_damping(&self.model, &mut self.data, q, qd, &D, gravity);
         report.output = Output::Hold;
         self.saturate(&tau, report)
+    }
+
+    /// The collision monitor's period on an accepted frame (engaging restarts it, and it
+    /// starts on the next one): on a
+    /// detection the flag, the event `Collision` and, when the machine holds, the reaction's
+    /// torque instead of the law's. `tau` of the period just ended: the frame's load-cell
+    /// torques, else the last command.
+    #[inline(always)]
+    fn watch(
+        &mut self,
+        action: Action,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        h: T,
+        measured: Option<SVector<T, N>>,
+        report: &mut TickReport<L::Status, N>,
+    ) -> Option<SVector<T, N>> {
+        if action == Action::Engage {
+            // The estimate restarts at rest whatever the arm does: its momentum is known
+            // from the next tick's velocity on.
+            self.contact.engage();
+            return None;
+        }
+        let tau = measured.map_or(self.last_tau, finite_or_zero);
+        self.contact.update(self.model.model(), &mut self.data, q, qd, &tau, h)?;
+        report.flags.insert(Flags::COLLISION);
+        match self.on(Event::Collision) {
+            Action::Hold => Some(self.react(Some(&(*q, *qd)), report)),
+            _ => None,
+        }
+    }
+
+    /// The collision reaction ([`crate::collision`]), saturated; zero without a posture.
+    fn react(
+        &mut self,
+        state: Option<&(SVector<T, N>, SVector<T, N>)>,
+        report: &mut TickReport<L::Status, N>,
+    ) -> SVector<T, N> {
+        let (Some((q, qd)), Some((reaction, q_hit, _))) = (state, self.contact.reaction()) else {
+            return SVector::zeros();
+        };
+        let (reaction, q_hit, f) = (reaction, *q_hit, &self.faults);
+        let tau = match reaction {
+            Reaction::Compliant => {
+                gravity_and_damping(&self.model, &mut self.data, q, qd, &f.damping, true)
+            }
+            Reaction::Stop => {
+                let hold = f.limit_stiffness.component_mul(&(q_hit - q));
+                gravity_and_damping(&self.model, &mut self.data, q, qd, &f.limit_damping, true)
+                    + hold
+            }
+        };
+        report.output = Output::Hold;
+        self.saturate(&tau, report)
+    }
+
+    /// `tau` limited to the collision reaction's torque rate while it reacts.
+    #[inline(always)]
+    fn reaction_rate(
+        &self,
+        tau: &SVector<T, N>,
+        report: &mut TickReport<L::Status, N>,
+    ) -> SVector<T, N> {
+        let reacting = self.state == ServoState::Faulted(Fault::Collision);
+        match self.contact.reaction() {
+            Some((_, _, rate)) if reacting => {
+                let (limited, any) = rate_limit(tau, &self.last_tau, &(rate * self.config.dt));
+                if any {
+                    report.flags.insert(Flags::RATE_LIMITED);
+                }
+                limited
+            }
+            _ => *tau,
+        }
     }
 
     /// Clamps to `+-tau_max` of the law's model ([`rbd_dynamics::safe::saturate`]; the

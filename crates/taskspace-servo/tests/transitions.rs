@@ -8,13 +8,14 @@ use taskspace_servo::{next, Action, Event, Fault, FrameFault, ServoState, TRANSI
 const REASONS: [FrameFault; 3] =
     [FrameFault::Stale, FrameFault::NonFinite(3), FrameFault::Read(SensorError::Timeout)];
 
-const FAULTS: [Fault; 6] = [
+const FAULTS: [Fault; 7] = [
     Fault::Sensor(FrameFault::Stale),
     Fault::Controller,
     Fault::Model,
     Fault::Overrun,
     Fault::Actuator(ActuatorError::Bus),
     Fault::Actuator(ActuatorError::Disabled),
+    Fault::Collision,
 ];
 
 /// Sample states of a `ServoState` variant name.
@@ -52,6 +53,7 @@ fn events(name: &str) -> Vec<Event> {
             ]
         }
         "Reset" => vec![Event::Reset],
+        "Collision" => vec![Event::Collision],
         other => panic!("unknown event `{other}` in the table"),
     }
 }
@@ -82,6 +84,7 @@ fn target(to: &str, state: ServoState, event: Event) -> ServoState {
         "Faulted(Model)" => ServoState::Faulted(Fault::Model),
         "Faulted(Controller)" => ServoState::Faulted(Fault::Controller),
         "Faulted(Overrun)" => ServoState::Faulted(Fault::Overrun),
+        "Faulted(Collision)" => ServoState::Faulted(Fault::Collision),
         "Faulted(Actuator)" => match event {
             Event::WriteFailed(e) => ServoState::Faulted(Fault::Actuator(e)),
             _ => panic!("`Faulted(Actuator)` on {event:?}"),
@@ -121,6 +124,7 @@ fn the_rows_cover_every_state_and_event_once() {
         "Overruns",
         "WriteFailed",
         "Reset",
+        "Collision",
     ];
     for s in all_states {
         for e in all_events {
