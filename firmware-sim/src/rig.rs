@@ -25,7 +25,7 @@ use core::cell::Cell;
 use nalgebra::{SVector, Vector3};
 use rbd_dynamics::Model;
 use taskspace_hal::{Clock, SensorError, SensorReading, Sensors};
-use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
+use taskspace_servo::{CollisionMonitor, ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 pub mod probe;
 
@@ -111,8 +111,9 @@ pub struct Rig<const N: usize, L: ControlLaw<f64, N>> {
     pub sensors: SimSensors<N>,
     /// The actuator bus (the servo's last command).
     pub actuators: SimActuators<N>,
-    /// The firmware's servo loop.
-    pub servo: ServoLoop<f64, N, L>,
+    /// The firmware's servo loop, with a collision monitor that is off unless an experiment
+    /// switches it on ([`ServoLoop::set_contact`]).
+    pub servo: ServoLoop<f64, N, L, Model<f64, N>, Option<CollisionMonitor<f64, N>>>,
     /// The command the plant runs under (the previous tick's).
     applied: [f64; N],
     substeps: u32,
@@ -137,6 +138,7 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
     ) -> Result<Self, String> {
         let servo_cfg = servo_config(cfg, *controller_model.tau_max());
         let servo = ServoLoop::new(controller_model, law, servo_cfg)
+            .and_then(|s| s.with_contact(None))
             .map_err(|e| format!("servo configuration rejected: {e}"))?;
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);

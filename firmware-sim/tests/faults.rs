@@ -17,7 +17,7 @@ use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
 use taskspace_sim::experiments::faults::{
     freest_joint, markdown, run, run_all, scenarios, Exception, FaultOptions, Injection, Outcome,
-    Scenario,
+    Scenario, WALL_AHEAD,
 };
 use taskspace_sim::rig::probe::Probe;
 use taskspace_sim::rig::{Flow, Hook, Rig};
@@ -41,6 +41,11 @@ fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
     };
     let results = run_all(&o, &cfg, &arm).unwrap();
     assert_eq!(results.len(), scenarios(&cfg).len());
+    // The wall is 2 s ahead of the injection: out of this short run, and said so.
+    let (out, results): (Vec<Outcome>, Vec<Outcome>) =
+        results.into_iter().partition(|r| matches!(r.exception, Some(Exception::NotApplicable(_))));
+    assert_eq!(out.len(), 1, "{out:?}");
+    assert!(matches!(out[0].scenario.injection, Injection::Wall(_)) && out[0].passed());
     for r in &results {
         let name = r.scenario.name;
         assert!(!r.non_finite, "{name}: non-finite torque");
@@ -278,5 +283,24 @@ fn taskspace_sim_refuses_bad_input_with_one_line() {
         let (file, why) = e.split_once(".json: ").unwrap_or_else(|| panic!("{tag}: {e}"));
         assert!(file.ends_with(&format!("model {}", p.with_extension("").display())), "{e}");
         assert!(why.contains(reason), "{tag}: {e}");
+    }
+}
+
+#[test]
+fn the_wall_is_felt_by_every_controller_and_only_there_is_detection_on() {
+    let cfg = SimConfig::builtin();
+    let arm = Arm::builtin(&cfg).unwrap();
+    let Cli::Faults(o) = parse(&["faults".to_string()]).unwrap() else { panic!("not faults") };
+    let all = scenarios(&cfg);
+    let wall = all.iter().find(|s| matches!(s.injection, Injection::Wall(_))).unwrap();
+    assert_eq!(wall.expect, Some(taskspace_servo::Flags::COLLISION));
+    // Only the wall's scenario switches collision detection on.
+    assert_eq!(all.iter().filter(|s| s.expect == wall.expect).count(), 1);
+    for c in 1..=8u8 {
+        let r = run(wall, c, &o, &cfg, &arm, f64::INFINITY).unwrap();
+        // After the reference reaches the wall: no false alarm on the way.
+        let t = r.detect_time.unwrap_or_else(|| panic!("controller {c}: {r:?}"));
+        assert!(t > WALL_AHEAD, "controller {c}: detected at {t} s");
+        assert!(r.latched && r.passed() && r.peak_ratio <= 1.0, "controller {c}: {r:?}");
     }
 }

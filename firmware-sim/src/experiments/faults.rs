@@ -1,5 +1,6 @@
 //! Fault injection (`taskspace-sim faults`, `cargo xtask faults`): each fault of the servo loop's
-//! fault model (`taskspace_servo::fault`), plus a 1 kg payload and a strong push, injected during
+//! fault model (`taskspace_servo::fault`), plus a 1 kg payload, a strong push and a collision with a
+//! wall (the one scenario with the servo's collision detection on), injected during
 //! a benchmark task; per scenario: detected or not, time to detect, peak torque, largest
 //! tracking error, recovery time, any non-finite output. Written to `results/faults.md`.
 //!
@@ -29,16 +30,19 @@
 //! | [`inject`] | the rig hook that injects a scenario and records each tick |
 //! | [`run`](mod@run) | one scenario on the rig and its measures; all of them |
 //! | [`report`] | `faults.md` and the command |
+//! | [`wall`] | the collision scenario's wall and the servo's collision monitor |
 pub mod inject;
 pub mod outcome;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod wall;
 
 pub use inject::{freest_joint, indefinite};
 pub use outcome::{FaultOptions, Outcome, INJECT_AT, RECOVERY_SLACK};
 pub use report::{main, markdown};
 pub use run::{run, run_all, run_controller, NOMINAL_COMPUTE_US};
 pub use scenario::{
-    scenarios, Exception, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG,
+    scenarios, Exception, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG, WALL_AHEAD,
+    WALL_DEADLINE,
 };

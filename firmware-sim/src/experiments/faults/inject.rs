@@ -1,12 +1,15 @@
 //! The rig hook of one scenario: it sets the reference (moved or spiked as the scenario
 //! says), corrupts the sensor frames, delays the ticks, changes the controller's model or
-//! rest posture, pushes the hand, and records per tick what the measures need.
+//! rest posture, pushes the hand or puts a wall in its way ([`super::wall`]), and records per
+//! tick what the measures need (with the servo's collision monitor on, the peak of its
+//! residual).
 //!
 //! The joint whose rest posture the joint-limit scenario moves is [`freest_joint`]: the one
 //! whose motion the task least constrains at the start posture, the largest diagonal entry
 //! of the kinematic null-space projector `I - J+ J` (`J`: the task rows, 3 or 6 x N, of the
 //! end-effector Jacobian at `q0`), so that every controller's null space can drive it.
 use super::scenario::{Injection, Scenario};
+use super::wall::Wall;
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
 use crate::emulator::plant::Plant;
@@ -17,6 +20,7 @@ use crate::runner::trajectory::{Plane, Vec3};
 use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::{Data, Dynamics, Model};
 use spatial_algebra::{Inertia, Mat3};
+use taskspace_contact::NoContactPeak;
 use taskspace_control::{Desired, Quat, Status, TaskController};
 use taskspace_hal::{SensorError, SensorReading};
 use taskspace_servo::{Flags, ServoState, TickReport};
@@ -55,6 +59,13 @@ pub(super) struct Inject<'a, const N: usize> {
     pub(super) peak_ratio: f64,
     pub(super) non_finite: bool,
     pub(super) seen: Flags,
+    /// The wall of the collision scenario and its force over the next period.
+    wall: Option<Wall>,
+    f_wall: Vec3,
+    /// The workspace of the hand's pose for the wall.
+    data: Data<f64, N>,
+    /// The collision monitor's residual peak after the settling.
+    pub(super) residual_peak: NoContactPeak<f64, N>,
 }
 
 impl<'a, const N: usize> Inject<'a, N> {
@@ -75,12 +86,21 @@ impl<'a, const N: usize> Inject<'a, N> {
             }
             _ => arm.o_p0,
         };
+        let plane = plane(arm);
+        let wall = match sc.injection {
+            Injection::Wall(ahead) => {
+                let at = (inject.0 - settle) as f64 * cfg.servo_dt() + ahead;
+                let r = plane.to_world(&task.pattern.at(at));
+                Wall::new(r.p, r.v)
+            }
+            _ => None,
+        };
         Inject {
             sc,
             cfg,
             arm,
             task,
-            plane: plane(arm),
+            plane,
             quat_d: Quat::from_rotation_matrix(&arm.oR_ee0),
             settle,
             inject,
@@ -95,6 +115,10 @@ impl<'a, const N: usize> Inject<'a, N> {
             peak_ratio: 0.0,
             non_finite: false,
             seen: Flags::NONE,
+            wall,
+            f_wall: Vec3::zeros(),
+            data: Data::new(),
+            residual_peak: NoContactPeak::new(),
         }
     }
 
@@ -182,6 +206,10 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
             self.peak_ratio = self.peak_ratio.max(x.abs() / limit);
         }
         if k as i64 >= self.settle {
+            if let Some(m) = rig.servo.contact() {
+                // A non-finite residual is the detector's exceedance, not a peak.
+                let _ = self.residual_peak.add(m.residual());
+            }
             self.rows.push(Row {
                 tp: self.tp(k),
                 flags: report.flags,
@@ -195,11 +223,20 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
     fn force(&mut self, k: u64) -> Vec3 {
         match self.sc.injection {
             Injection::Push(f) if self.active(k) => -self.plane.normal() * f,
+            Injection::Wall(_) => self.f_wall,
             _ => Vec3::zeros(),
         }
     }
 
     fn stepped(&mut self, k: u64, plant: &Plant<N>) -> Result<(), String> {
+        let next = self.active(k + 1);
+        self.f_wall = match self.wall.as_mut() {
+            Some(w) if next => {
+                plant.model.forward_kinematics(&mut self.data, &plant.q);
+                w.force(&self.data.oX_ee.trans, self.cfg.servo_dt())
+            }
+            _ => Vec3::zeros(),
+        };
         if plant.q.iter().chain(plant.qd.iter()).all(|x| x.is_finite()) {
             Ok(())
         } else {

@@ -62,13 +62,17 @@ pub struct Outcome {
 impl Outcome {
     /// Whether the scenario met its requirements: expected flag in time (unless not
     /// applicable to the controller), finite torques within the limits, and latched exactly
-    /// when documented (or, where the controller may lose the task, on out-of-range readings).
+    /// when documented (or, where the controller may lose the task, on out-of-range readings;
+    /// where the scenario does not apply, never).
     pub fn passed(&self) -> bool {
         let waived = matches!(self.exception, Some(Exception::NotApplicable(_)));
         let detected = self.scenario.expect.is_none() || waived || self.detect_time.is_some();
         let out_of_range = matches!(self.exception, Some(Exception::MayLatchOutOfRange(_)))
             && self.seen.contains(Flags::OUT_OF_RANGE);
-        let latch = self.latched == self.scenario.latches || (self.latched && out_of_range);
+        // A scenario that does not apply need not latch, but must not latch either.
+        let latch = self.latched == self.scenario.latches
+            || (self.latched && out_of_range)
+            || (waived && !self.latched);
         detected && !self.non_finite && self.peak_ratio <= 1.0 && latch
     }
 }

@@ -183,7 +183,10 @@ pub fn markdown(o: &FaultOptions, results: &[Outcome]) -> String {
          fault, until a reset: a sensor fault (more than `max_missed` rejected frames in a row: \
          lost, stuck or out of range) writes zero torque, a persistent overrun or a model fault \
          holds (damping, with gravity compensation unless the model failed) for 1 s and then \
-         turns the torque off. The fault model is \
+         turns the torque off, a collision holds its reaction (gravity compensation and damping \
+         here) until the reset. Collision detection (the servo's momentum observer, thresholds \
+         over the residual of a contact-free run) is on in the collision scenario only. The \
+         fault model is \
          documented in `crates/taskspace-servo/src/fault.rs`; the scenarios, and why a controller is \
          held to less in one, in `firmware-sim/src/experiments/faults/scenario.rs`.",
         RECOVERY_SLACK * 1e3

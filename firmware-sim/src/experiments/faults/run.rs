@@ -4,8 +4,9 @@
 use super::inject::{Inject, Row};
 use super::outcome::{FaultOptions, Outcome, RECOVERY_SLACK};
 use super::scenario::{
-    scenarios, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG, STUCK_FRAMES,
+    scenarios, Exception, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG, STUCK_FRAMES,
 };
+use super::wall::monitor;
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
 use crate::emulator::perturb::with_payload;
@@ -13,8 +14,9 @@ use crate::rig::probe::Probe;
 use crate::rig::Rig;
 use crate::runner::run::controller_config;
 use crate::runner::tasks::{task, Task};
+use taskspace_contact::NoContactPeak;
 use taskspace_control::{ControllerKind, TaskController};
-use taskspace_servo::{Flags, ServoState};
+use taskspace_servo::{CollisionMonitor, Flags, ServoState};
 
 /// Compute time of a tick on time (us): well within the budget.
 pub const NOMINAL_COMPUTE_US: u64 = 50;
@@ -48,6 +50,41 @@ fn run_m<const N: usize, const M: usize>(
     kind: ControllerKind,
     baseline_peak: f64,
 ) -> Result<Outcome, String> {
+    // The collision scenario's thresholds: over the residual of a contact-free run.
+    let contact = match sc.injection {
+        Injection::Wall(_) => {
+            let free = Scenario { injection: Injection::None, expect: None, ..*sc };
+            let calibration = monitor(cfg.servo_dt(), None)?;
+            let o_free = FaultOptions { seed: o.seed.wrapping_add(1), ..o.clone() };
+            let (_, peak) = run_rig::<N, M>(
+                &free,
+                &o_free,
+                cfg,
+                arm,
+                task,
+                kind,
+                f64::INFINITY,
+                Some(calibration),
+            )?;
+            Some(monitor(cfg.servo_dt(), Some(&peak))?)
+        }
+        _ => None,
+    };
+    run_rig::<N, M>(sc, o, cfg, arm, task, kind, baseline_peak, contact).map(|(out, _)| out)
+}
+
+/// One run of `sc` with the collision monitor `contact` (`None`: off); the outcome and the
+/// monitor's residual peak after the settling.
+fn run_rig<const N: usize, const M: usize>(
+    sc: &Scenario,
+    o: &FaultOptions,
+    cfg: &SimConfig<N>,
+    arm: &Arm<N>,
+    task: &Task,
+    kind: ControllerKind,
+    baseline_peak: f64,
+    contact: Option<CollisionMonitor<f64, N>>,
+) -> Result<(Outcome, NoContactPeak<f64, N>), String> {
     let model = arm.truth;
     let ccfg = controller_config(&model, &arm.q0, task.gains, cfg, kind)?;
     let law = TaskController::<f64, N, M>::new(kind, ccfg)
@@ -65,6 +102,7 @@ fn run_m<const N: usize, const M: usize>(
         faults.torque_rate = Some(nalgebra::SVector::repeat(OUTAGE_TORQUE_RATE));
     }
     rig.servo.set_faults(faults);
+    rig.servo.set_contact(contact).map_err(|e| format!("servo configuration rejected: {e}"))?;
     let settle = cfg.ticks(cfg.settle_time);
     let total = settle + cfg.ticks(o.duration.min(task.pattern.duration()));
     let inject = (settle + cfg.ticks(o.inject_at), settle + cfg.ticks(o.inject_at + sc.duration));
@@ -94,10 +132,10 @@ fn run_m<const N: usize, const M: usize>(
             Some(i) => rows.get(i + 1).map(|next| (next.tp - t_end).max(0.0)),
         }
     };
-    Ok(Outcome {
+    let outcome = Outcome {
         scenario: *sc,
         controller: kind.number(),
-        exception: sc.exception(kind),
+        exception: sc.exception(kind).or(out_of_run(sc, o)),
         detect_time,
         peak_torque: hook.peak_torque,
         peak_ratio: hook.peak_ratio,
@@ -106,7 +144,19 @@ fn run_m<const N: usize, const M: usize>(
         latched,
         non_finite: hook.non_finite || rig.servo.law().non_finite,
         seen: hook.seen,
-    })
+    };
+    Ok((outcome, hook.residual_peak))
+}
+
+/// Why the collision scenario does not apply to a run too short for the reference to
+/// reach the wall.
+const WALL_OUT_OF_RUN: &str = "the run ends before the reference reaches the wall";
+
+/// [`WALL_OUT_OF_RUN`] when the run ends before the collision's deadline.
+fn out_of_run(sc: &Scenario, o: &FaultOptions) -> Option<Exception> {
+    let short = o.inject_at + sc.deadline > o.duration;
+    (matches!(sc.injection, Injection::Wall(_)) && short)
+        .then_some(Exception::NotApplicable(WALL_OUT_OF_RUN))
 }
 
 /// Runs every scenario under `controller` on `arm` (the fault-free one first, for the

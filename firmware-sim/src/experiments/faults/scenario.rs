@@ -57,6 +57,9 @@ pub enum Injection {
     Payload(f64),
     /// A push (N) towards the body at the hand.
     Push(f64),
+    /// A wall across the hand's path where the reference is this long (s) after the
+    /// injection, with the servo's collision detection on ([`super::wall`]).
+    Wall(f64),
 }
 
 /// One scenario.
@@ -127,6 +130,15 @@ impl Scenario {
 /// 500 Hz; with the emulator's half a count of noise a still joint repeats its reading this
 /// often with probability below 1e-17, see `taskspace_servo::fault`).
 pub(super) const STUCK_FRAMES: u32 = 100;
+
+/// How far ahead of the injection (s of the pattern) the reference reaches the wall.
+pub const WALL_AHEAD: f64 = 2.0;
+/// The collision's deadline (s after the injection): the reference reaches the wall
+/// [`WALL_AHEAD`] after the injection, then 250 ms for the hand's lag behind it, the
+/// observer's rise (a first-order lag of `1 / K_O` = 20 ms) and the filter's
+/// [`super::wall::FILTER_TICKS`] ticks. A detection before the reference reaches the wall
+/// would be a false alarm; `firmware-sim/tests/faults.rs` checks there is none.
+pub const WALL_DEADLINE: f64 = 2.25;
 
 /// The command watchdog of the outage scenario: the link image's (10 ms, 10 good frames).
 pub const OUTAGE_WATCHDOG: Watchdog<f64> = Watchdog { time: 0.01, recovery_frames: 10 };
@@ -217,5 +229,13 @@ pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
         ),
         s("payload 1 kg", Injection::Payload(1.0), 0.0, None, 0.0, false),
         s("push 40 N (0.3 s)", Injection::Push(40.0), 0.3, None, 0.0, false),
+        s(
+            "collision: wall across the path 2 s ahead (3 s)",
+            Injection::Wall(WALL_AHEAD),
+            3.0,
+            Some(Flags::COLLISION),
+            WALL_DEADLINE,
+            true,
+        ),
     ]
 }
