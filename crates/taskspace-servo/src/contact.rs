@@ -28,6 +28,9 @@ use taskspace_contact::{Collision, DetectorState, ObserverState};
 
 /// What the servo loop asks of a collision monitor.
 pub trait ContactMonitor<T: Real, const N: usize> {
+    /// Whether the monitor can detect anything: `false` compiles the loop's collision stages
+    /// out ([`NoContact`]).
+    const ENABLED: bool = true;
     /// Forgets everything (the law engages): observer and detector from scratch.
     fn engage(&mut self);
     /// A gap in the samples: the observer restarts, the detector keeps its counts.
@@ -56,6 +59,7 @@ pub trait ContactMonitor<T: Real, const N: usize> {
 pub struct NoContact;
 
 impl<T: Real, const N: usize> ContactMonitor<T, N> for NoContact {
+    const ENABLED: bool = false;
     #[inline(always)]
     fn engage(&mut self) {}
     #[inline(always)]

@@ -373,7 +373,7 @@ impl<
         reference: &L::Reference,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
-        if !matches!(action, Action::Engage | Action::Control) {
+        if K::ENABLED && !matches!(action, Action::Engage | Action::Control) {
             self.contact.gap();
         }
         match (action, frame.accepted) {
@@ -523,7 +523,9 @@ impl<
         let (gravity, ticks) = match self.state {
             ServoState::Faulted(Fault::Model) => (false, self.fault_ticks),
             ServoState::Faulted(Fault::Controller | Fault::Overrun) => (true, self.fault_ticks),
-            ServoState::Faulted(Fault::Collision) => return self.react(state, report),
+            ServoState::Faulted(Fault::Collision) if K::ENABLED => {
+                return self.react(state, report)
+            }
             // The watchdog ends its own hold (`Lost`).
             ServoState::Watchdog { .. } => (true, 0),
             _ => return SVector::zeros(),
@@ -556,6 +558,9 @@ impl<
         measured: Option<SVector<T, N>>,
         report: &mut TickReport<L::Status, N>,
     ) -> Option<SVector<T, N>> {
+        if !K::ENABLED {
+            return None;
+        }
         if action == Action::Engage {
             // The estimate restarts at rest whatever the arm does: its momentum is known
             // from the next tick's velocity on.
@@ -602,6 +607,9 @@ impl<
         tau: &SVector<T, N>,
         report: &mut TickReport<L::Status, N>,
     ) -> SVector<T, N> {
+        if !K::ENABLED {
+            return *tau;
+        }
         let reacting = self.state == ServoState::Faulted(Fault::Collision);
         match self.contact.reaction() {
             Some((_, _, rate)) if reacting => {
