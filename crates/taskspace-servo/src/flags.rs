@@ -2,7 +2,7 @@
 //! table in [`crate::fault`].
 /// What the loop detected during one tick (a bit set, see the module table).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Flags(pub u16);
+pub struct Flags(pub u32);
 
 impl Flags {
     /// Nothing detected.
@@ -40,9 +40,12 @@ impl Flags {
     pub const RATE_LIMITED: Flags = Flags(1 << 14);
     /// The link-quality monitor finds the link too poor for the law.
     pub const LINK_POOR: Flags = Flags(1 << 15);
+    /// The collision monitor detected a collision (its residual over the thresholds for
+    /// their ticks; [`crate::contact`]).
+    pub const COLLISION: Flags = Flags(1 << 16);
 
     /// Every flag with its name, for reports.
-    pub const NAMED: [(Flags, &'static str); 16] = [
+    pub const NAMED: [(Flags, &'static str); 17] = [
         (Self::NON_FINITE, "non-finite"),
         (Self::OUT_OF_RANGE, "out-of-range"),
         (Self::INVALID, "invalid"),
@@ -59,6 +62,7 @@ impl Flags {
         (Self::WATCHDOG, "watchdog"),
         (Self::RATE_LIMITED, "rate-limited"),
         (Self::LINK_POOR, "link-poor"),
+        (Self::COLLISION, "collision"),
     ];
 
     /// Whether every flag of `other` is set.

@@ -99,12 +99,12 @@ pub struct CommandFrame<const N: usize> {
     /// `taskspace_servo::ServoState::code`).
     pub state: u8,
     /// The servo loop's detection flags of the tick.
-    pub flags: u16,
+    pub flags: u32,
 }
 
 impl<const N: usize> CommandFrame<N> {
     /// Payload length.
-    pub const LEN: usize = HEADER + 4 + 4 * N + 4 + CRC_LEN;
+    pub const LEN: usize = HEADER + 4 + 4 * N + 6 + CRC_LEN;
     /// The drives may apply `tau`.
     pub const ENABLE: u8 = 1;
     /// `tau` is a safe hold, not the controller's output.
@@ -132,7 +132,7 @@ impl<const N: usize> CommandFrame<N> {
         let ack = r.u32();
         let tau = r.f32s();
         let (bits, state) = (r.u8(), r.u8());
-        Ok(Self { sequence, ack, tau, bits, state, flags: r.u16() })
+        Ok(Self { sequence, ack, tau, bits, state, flags: r.u32() })
     }
 }
 

@@ -55,7 +55,7 @@ proptest! {
     #[test]
     fn command_frames_round_trip(
         sequence in any::<u32>(), ack in any::<u32>(), tau in f32s::<N>(),
-        bits in any::<u8>(), state in any::<u8>(), flags in any::<u16>(),
+        bits in any::<u8>(), state in any::<u8>(), flags in any::<u32>(),
     ) {
         let f = CommandFrame::<N> { sequence, ack, tau, bits, state, flags };
         let mut p = [0u8; MAX_PAYLOAD];
