@@ -4,7 +4,9 @@
 //! The limits ([`Gate::Limit`]) hold and `--strict` enforces them: controller 5 at `M = 6`
 //! at most 8,000 instructions per tick, every controller at `M = 6` at most 10,000, the
 //! tick's stack at most 2 KiB, no software double precision, each eight-controller image
-//! within 64 KiB of flash, the single-controller image within 32 KiB, a sample of the
+//! within 64 KiB of flash, the single-controller image within 36 KiB (32 KiB until the
+//! servo gained the link-quality monitor and the collision hook and every law the
+//! joint-limit terms of its null-space objective), a sample of the
 //! motion generator's six axes at most 800 instructions. The stretch goals (6,000
 //! instructions for controller 5, 30,000 for the motion generator's re-plan) are only
 //! reported. In: the measured values ([`Measured`]); out: one
@@ -75,7 +77,7 @@ pub const BUDGETS: [Budget; 10] = [
     Budget { metric: Metric::TickStack, limit: 2048, gate: Gate::Limit },
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
-    Budget { metric: Metric::FlashSingle, limit: 32_768, gate: Gate::Limit },
+    Budget { metric: Metric::FlashSingle, limit: 36_864, gate: Gate::Limit },
     Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
     Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
@@ -238,7 +240,7 @@ mod tests {
         m.insns_c5_m6 = 8_001;
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
-        m.flash_single = Some(("c5, m = 6".into(), 32_769));
+        m.flash_single = Some(("c5, m = 6".into(), 36_865));
         m.motion = Some((801, 250_000));
         m.insns_torque = Some(1_501);
         let f = failures(&checks(&m));
