@@ -10,7 +10,7 @@
 //! [`LinkQuality::from_delay_margin`]; the link node measures it at setup with
 //! `taskspace_control::margins` at growing delays). The link is *poor* once the mean extra
 //! delay exceeds `D / 2` (half the delay margin kept as the safety factor of
-//! [`taskspace_control`]'s accepted margin), `f^2 < 1 / (1 + D/2)`, and *good* again once
+//! `taskspace-control`'s accepted margin), `f^2 < 1 / (1 + D/2)`, and *good* again once
 //! it is within `D / 4`, `f^2 >= 1 / (1 + D/4)`: the gap between the two thresholds is the
 //! hysteresis that keeps a link near the threshold from toggling the law on and off.
 //! Reference: K. J. Astrom, R. M. Murray, *Feedback Systems*, 2nd ed., 2021, sec. 10.3
