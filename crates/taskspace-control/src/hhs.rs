@@ -60,21 +60,34 @@ impl<T: Real, const N: usize, const M: usize> HhsState<T, N, M> {
 }
 
 /// Controller 3.
-#[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
 pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
     x: &mut LawInput<T, N, M, D>,
     y: &SVector<T, M>,
 ) -> SVector<T, N> {
+    let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
+    let r = h(&x.objective, q) - qd;
+    let coupling = pinv_coupling(x, &(J * r));
+    let (o, kn) = (&x.objective, cfg.null.kn);
+    let e_N = project(J, A, &r);
+    let phi_N = project(J, A, &(h_dot(o, q, qd) + e_N * kn)) - coupling;
+    joint::torque(x.data, &(pinv_mul(J, A, y) + phi_N))
+}
+
+/// `(J+ Jdot J+ + d/dt(J+)) u` for `u = J (h - qd)` (M). Out of line so that `Jdot`
+/// (M x N) sits in this frame only: the control law's frame, under which every controller's
+/// deepest call runs, does not carry it.
+#[inline(never)]
+#[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
+fn pinv_coupling<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
+    x: &mut LawInput<T, N, M, D>,
+    u: &SVector<T, M>,
+) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    let (o, kn) = (&x.objective, cfg.null.kn);
-    let r = h(o, q) - qd;
-    let u = J * r;
-    let e_N = project(J, A, &r);
     let (Jdot, dJpinv_u) = match cfg.hhs_derivatives {
         Derivatives::Analytic => {
             let Jdot: SMatrix<T, M, N> = top_rows(&dynamics.jacobian_dot(x.data, q, qd));
-            let a = A.solve(&u);
+            let a = A.solve(u);
             let Jdot_T_a = Jdot.tr_mul(&a);
             let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;
             (Jdot, Jdot_T_a - pinv_mul(J, A, &Adot_a))
@@ -86,7 +99,5 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
             (Jdot, dJpinv * u)
         }
     };
-    let Jpinv_Jdot_Jpinv_u = pinv_mul(J, A, &(Jdot * pinv_mul(J, A, &u)));
-    let phi_N = project(J, A, &(h_dot(o, q, qd) + e_N * kn)) - (Jpinv_Jdot_Jpinv_u + dJpinv_u);
-    joint::torque(x.data, &(pinv_mul(J, A, y) + phi_N))
+    pinv_mul(J, A, &(Jdot * pinv_mul(J, A, u))) + dJpinv_u
 }
