@@ -97,7 +97,8 @@ impl Rig {
         let gains = ObserverGains::rule(DT).unwrap();
         let (obs, viscous, tau) = (ObserverState::new(), Viscous::Ignore, V7::zeros());
         let m32 = Model::new(&arm.desc.spec).unwrap();
-        let obs32 = (ObserverGains::rule(DT).unwrap(), ObserverState::new(), m32, Data::new());
+        let obs32 =
+            (ObserverGains::rule(DT as f32).unwrap(), ObserverState::new(), m32, Data::new());
         let f32_diff = 0.0;
         Rig {
             plant,
@@ -298,7 +299,7 @@ fn a_collision_is_detected_within_20_ms_and_free_motion_is_not() {
             peak.add(&r).unwrap();
         }
     }
-    let th = peak.thresholds(&Margin::DEFAULT).unwrap();
+    let th = peak.thresholds(&Margin::rule()).unwrap();
     let cfg = DetectorConfig::checked(&th, 3, peak.peak()).unwrap();
     assert!(DetectorConfig::checked(&(peak.peak() * 0.9), 3, peak.peak()).is_err());
     // The same motion, other noise, with a 29 N push from t = 2 s on.

@@ -44,6 +44,9 @@ pub trait Real: nalgebra::RealField + Copy + Default + core::fmt::Debug + 'stati
     fn sincos(self) -> (Self, Self);
     /// Square root; `NaN` for negative input (the FPU instruction where one exists).
     fn root(self) -> Self;
+    /// `e^x` computed in this type's own precision (`libm::expf` is `f32` throughout, so no
+    /// software double; the same routine on host and target, so the same bits).
+    fn exponential(self) -> Self;
     /// Machine epsilon of this type.
     const EPS: Self;
     /// Whether the value is neither infinite nor NaN.
@@ -73,6 +76,10 @@ impl Real for f64 {
     #[inline(always)]
     fn root(self) -> Self {
         libm::sqrt(self)
+    }
+    #[inline(always)]
+    fn exponential(self) -> Self {
+        libm::exp(self)
     }
     const EPS: Self = f64::EPSILON;
     #[inline(always)]
@@ -105,6 +112,10 @@ impl Real for f32 {
     #[inline(always)]
     fn root(self) -> Self {
         sqrt::sqrt_f32(self)
+    }
+    #[inline(always)]
+    fn exponential(self) -> Self {
+        libm::expf(self)
     }
     const EPS: Self = f32::EPSILON;
     #[inline(always)]
@@ -213,5 +224,16 @@ mod tests {
         let (s, c) = 0.3_f32.sincos();
         assert!((s - 0.29552022).abs() < 1e-7);
         assert!((c - 0.9553365).abs() < 1e-7);
+    }
+
+    #[test]
+    fn exponential_is_the_libm_routine_of_each_precision() {
+        for x in [-1.0_f64, -0.1, 0.0, 0.5, 3.0] {
+            assert_eq!(x.exponential(), libm::exp(x));
+            let y = (x as f32).exponential();
+            assert_eq!(y, libm::expf(x as f32));
+            assert!((f64::from(y) - x.exp()).abs() <= 2.0 * f64::from(f32::EPSILON) * x.exp());
+        }
+        assert!(f32::NAN.exponential().is_nan());
     }
 }

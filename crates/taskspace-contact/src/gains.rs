@@ -15,7 +15,9 @@
 //! the residual, a scaled momentum difference, does not pass the velocity noise of a single
 //! period. Refused: `dt` or any `f_i` not positive and finite, and `K_O,i dt > 1` (a corner
 //! above the rate divided by `2 pi`, where the residual is essentially the one-period
-//! momentum difference).
+//! momentum difference). The construction computes in `T` alone (the pole by
+//! [`Real::exponential`]), so that an `f32` firmware builds its gains on a single-precision
+//! FPU without software double precision, and the host's `f32` gains have the target's bits.
 use crate::ConfigError;
 use fpu_real::Real;
 use nalgebra::SVector;
@@ -33,34 +35,35 @@ pub struct ObserverGains<T: Real, const N: usize> {
 
 impl<T: Real, const N: usize> ObserverGains<T, N> {
     /// Gains of bandwidths `hz` (per joint) at the period `dt` (module docs).
-    pub fn from_bandwidth(dt: f64, hz: &[f64; N]) -> Result<Self, ConfigError> {
-        if !(dt > 0.0 && dt.is_finite()) {
+    pub fn from_bandwidth(dt: T, hz: &[T; N]) -> Result<Self, ConfigError> {
+        if !dt.positive_finite() {
             return Err(ConfigError::Period);
         }
         let mut k = SVector::zeros();
         let mut pole = SVector::zeros();
         for (i, &f) in hz.iter().enumerate() {
-            if !(f > 0.0 && f.is_finite()) {
+            if !f.positive_finite() {
                 return Err(ConfigError::Bandwidth(i));
             }
-            let ki = 2.0 * core::f64::consts::PI * f;
-            if ki * dt > 1.0 {
+            let ki = T::c(core::f64::consts::TAU) * f;
+            if ki * dt > T::one() {
                 return Err(ConfigError::BandwidthAboveRate(i));
             }
-            k[i] = T::c(ki);
-            pole[i] = T::c(libm::exp(-ki * dt));
+            k[i] = ki;
+            pole[i] = (-ki * dt).exponential();
         }
-        Ok(Self { dt: T::c(dt), k, pole })
+        Ok(Self { dt, k, pole })
     }
 
     /// The same bandwidth `hz` on every joint.
-    pub fn uniform(dt: f64, hz: f64) -> Result<Self, ConfigError> {
+    pub fn uniform(dt: T, hz: T) -> Result<Self, ConfigError> {
         Self::from_bandwidth(dt, &[hz; N])
     }
 
     /// The default rule: `K_O = 0.1 / dt` on every joint (module docs).
-    pub fn rule(dt: f64) -> Result<Self, ConfigError> {
-        Self::uniform(dt, RULE_GAIN_TIMES_DT / (2.0 * core::f64::consts::PI * dt))
+    pub fn rule(dt: T) -> Result<Self, ConfigError> {
+        let tau = T::c(core::f64::consts::TAU);
+        Self::uniform(dt, T::c(RULE_GAIN_TIMES_DT) / (tau * dt))
     }
 
     /// The control period (s).
@@ -80,7 +83,8 @@ impl<T: Real, const N: usize> ObserverGains<T, N> {
 
     /// The time (s) after which the residual of a step of external torque is within
     /// `fraction` (e.g. 0.01) of it on every joint: `ln(1 / fraction) / min K_O`, rounded
-    /// up to whole periods; `fraction` is clamped to `[1e-9, 1]`.
+    /// up to whole periods; `fraction` is clamped to `[1e-9, 1]`. In `f64` (a figure for
+    /// reports and tests, not for a tick).
     pub fn settling_time(&self, fraction: f64) -> f64 {
         let f = fraction.clamp(1e-9, 1.0);
         let k = self.k.iter().fold(f64::INFINITY, |m, k| m.min(k.f64()));
@@ -107,12 +111,26 @@ mod tests {
     fn bad_gains_are_refused() {
         type G = ObserverGains<f32, 3>;
         assert_eq!(G::from_bandwidth(0.0, &[1.0; 3]), Err(ConfigError::Period));
-        assert_eq!(G::from_bandwidth(f64::NAN, &[1.0; 3]), Err(ConfigError::Period));
+        assert_eq!(G::from_bandwidth(f32::NAN, &[1.0; 3]), Err(ConfigError::Period));
+        assert_eq!(G::from_bandwidth(f32::INFINITY, &[1.0; 3]), Err(ConfigError::Period));
         assert_eq!(G::from_bandwidth(0.002, &[1.0, 0.0, 1.0]), Err(ConfigError::Bandwidth(1)));
         assert_eq!(G::from_bandwidth(0.002, &[1.0, 1.0, -2.0]), Err(ConfigError::Bandwidth(2)));
-        assert_eq!(G::from_bandwidth(0.002, &[f64::NAN; 3]), Err(ConfigError::Bandwidth(0)));
+        assert_eq!(G::from_bandwidth(0.002, &[f32::NAN; 3]), Err(ConfigError::Bandwidth(0)));
         // 1 / (2 pi dt) = 79.6 Hz at 2 ms: just below is accepted, above is refused.
         assert!(G::uniform(0.002, 79.0).is_ok());
         assert_eq!(G::uniform(0.002, 80.0), Err(ConfigError::BandwidthAboveRate(0)));
+    }
+
+    #[test]
+    fn f32_gains_are_those_of_f64_to_rounding() {
+        let (g32, g64) = (
+            ObserverGains::<f32, 7>::rule(0.002).unwrap(),
+            ObserverGains::<f64, 7>::rule(0.002).unwrap(),
+        );
+        for i in 0..7 {
+            let (k, a) = (f64::from(g32.gain()[i]), f64::from(g32.pole()[i]));
+            assert!((k - g64.gain()[i]).abs() < 4.0 * f64::from(f32::EPSILON) * 50.0, "{k}");
+            assert!((a - g64.pole()[i]).abs() < 4.0 * f64::from(f32::EPSILON), "{a}");
+        }
     }
 }

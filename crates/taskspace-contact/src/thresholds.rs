@@ -16,19 +16,29 @@ use crate::{ConfigError, NonFinite};
 use fpu_real::Real;
 use nalgebra::SVector;
 
-/// `r_th = factor * peak + offset`.
+/// `r_th = factor * peak + offset`, in the residual's scalar (so that an `f32` firmware
+/// derives its thresholds without software double precision).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Margin {
+pub struct Margin<T: Real> {
     /// Factor on the peak, at least 1.
-    pub factor: f64,
+    pub factor: T,
     /// Offset (N m), at least 0.
-    pub offset: f64,
+    pub offset: T,
 }
 
-impl Margin {
-    /// 1.5 times the peak plus 0.5 N m: half as much again for postures and speeds the
-    /// measurement did not visit, and a floor above the torque sensor's resolution.
-    pub const DEFAULT: Margin = Margin { factor: 1.5, offset: 0.5 };
+impl<T: Real> Margin<T> {
+    /// The rule: 1.5 times the peak plus 0.5 N m, half as much again for postures and speeds
+    /// the measurement did not visit, and a floor above the torque sensor's resolution.
+    pub fn rule() -> Self {
+        Margin { factor: T::c(1.5), offset: T::c(0.5) }
+    }
+}
+
+impl<T: Real> Default for Margin<T> {
+    /// [`Margin::rule`].
+    fn default() -> Self {
+        Self::rule()
+    }
 }
 
 /// The running peak `max_t |r_i(t)|` of a no-contact run.
@@ -74,16 +84,16 @@ impl<T: Real, const N: usize> NoContactPeak<T, N> {
 
     /// The thresholds `factor * peak + offset`; refused for a factor below 1, a negative
     /// or non-finite offset, or no samples (`Threshold(0)`).
-    pub fn thresholds(&self, margin: &Margin) -> Result<SVector<T, N>, ConfigError> {
-        let factor_ok = margin.factor >= 1.0 && margin.factor.is_finite();
-        let offset_ok = margin.offset >= 0.0 && margin.offset.is_finite();
+    pub fn thresholds(&self, margin: &Margin<T>) -> Result<SVector<T, N>, ConfigError> {
+        let factor_ok = margin.factor >= T::one() && margin.factor.finite();
+        let offset_ok = margin.offset >= T::zero() && margin.offset.finite();
         if !(factor_ok && offset_ok) {
             return Err(ConfigError::Margin);
         }
         if self.samples == 0 {
             return Err(ConfigError::Threshold(0));
         }
-        Ok(self.peak.map(|p| p * T::c(margin.factor) + T::c(margin.offset)))
+        Ok(self.peak.map(|p| p * margin.factor + margin.offset))
     }
 }
 
@@ -95,12 +105,12 @@ mod tests {
     #[test]
     fn the_thresholds_are_the_peak_plus_the_margin() {
         let mut p = NoContactPeak::<f64, 3>::new();
-        assert_eq!(p.thresholds(&Margin::DEFAULT), Err(ConfigError::Threshold(0)));
+        assert_eq!(p.thresholds(&Margin::rule()), Err(ConfigError::Threshold(0)));
         p.add(&SVector::from([0.2, -1.0, 0.0])).unwrap();
         p.add(&SVector::from([-0.4, 0.5, 0.1])).unwrap();
         assert_eq!(p.add(&SVector::from([f64::NAN, 0.0, 0.0])), Err(NonFinite));
         assert_eq!(p.samples(), 2);
-        let th = p.thresholds(&Margin::DEFAULT).unwrap();
+        let th = p.thresholds(&Margin::rule()).unwrap();
         assert!((th - SVector::from([1.1, 2.0, 0.65])).amax() < 1e-12, "{th}");
         let bad = Margin { factor: 0.9, offset: 0.0 };
         assert_eq!(p.thresholds(&bad), Err(ConfigError::Margin));

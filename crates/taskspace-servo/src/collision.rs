@@ -104,8 +104,8 @@ impl<T: Real, const N: usize> CollisionConfig<T, N> {
     /// held for `ticks`, checked against the no-contact peak `no_contact_peak` (N m), the
     /// `reaction` and its `torque_rate` (N m/s); refused as [`CollisionConfigError`] says.
     pub fn new(
-        dt: f64,
-        hz: &[f64; N],
+        dt: T,
+        hz: &[T; N],
         thresholds: &SVector<T, N>,
         ticks: u16,
         no_contact_peak: &SVector<T, N>,

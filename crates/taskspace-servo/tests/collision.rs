@@ -133,7 +133,8 @@ fn config(th: &V7, peak: &V7, reaction: Reaction) -> CollisionConfig<f64, 7> {
 
 /// The thresholds of the default margin over the peak.
 fn thresholds(peak: &V7) -> V7 {
-    peak.map(|p| Margin::DEFAULT.factor * p + Margin::DEFAULT.offset)
+    let m = Margin::<f64>::rule();
+    peak.map(|p| m.factor * p + m.offset)
 }
 
 /// Runs `ticks` ticks with `tau_ext` over the ticks `from..from + PUSH`; the written torques

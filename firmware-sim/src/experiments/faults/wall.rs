@@ -19,7 +19,7 @@
 //! Monitor: the observer at the rule gain of `taskspace_contact::gains` (`K_O = 0.1 / dt`),
 //! the thresholds `1.5 peak + 0.5 N m` over the residual's peak in a contact-free run of the
 //! same controller, task and duration with another noise seed
-//! (`taskspace_contact::Margin::DEFAULT`), [`FILTER_TICKS`] ticks of filter, the compliant
+//! (`taskspace_contact::Margin::rule()`), [`FILTER_TICKS`] ticks of filter, the compliant
 //! reaction at the outage scenario's torque rate.
 use super::scenario::OUTAGE_TORQUE_RATE;
 use crate::runner::trajectory::Vec3;
@@ -72,7 +72,7 @@ pub(super) fn monitor<const N: usize>(
 ) -> Result<CollisionMonitor<f64, N>, String> {
     let hz = [RULE_GAIN_TIMES_DT / (2.0 * core::f64::consts::PI * dt); N];
     let (th, p) = match peak {
-        Some(p) => (p.thresholds(&Margin::DEFAULT).map_err(|e| format!("{e:?}"))?, *p.peak()),
+        Some(p) => (p.thresholds(&Margin::rule()).map_err(|e| format!("{e:?}"))?, *p.peak()),
         None => (SVector::repeat(f64::MAX), SVector::zeros()),
     };
     let rate = SVector::repeat(OUTAGE_TORQUE_RATE);
