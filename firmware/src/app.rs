@@ -35,10 +35,19 @@ pub fn run_single<const C: u8, const M: usize>(
     let model = &frames::MODEL;
     let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1).copied());
     let case = match host {
-        Some(host) => replay::run_case::<_, M>(slot, model, Only::<C, M>::KIND, Only, host).0,
+        Some(host) => {
+            replay::run_case::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, Some, host).0
+        }
         None => replay::CaseResult { controller: C, m: M as u8, ..Default::default() },
     };
     report(init, &[case])
+}
+
+/// Runs and reports controller 5 alone at `M = 6` with collision detection on (the contact
+/// image, [`crate::contact`]).
+pub fn run_contact(slot: &mut MaybeUninit<crate::contact::Servo>) -> bool {
+    let init = header(6);
+    report(init, &[crate::contact::run(slot)])
 }
 
 /// Runs and reports the torque-loop image: one `torque` line, the stack summary, the

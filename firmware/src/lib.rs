@@ -9,6 +9,7 @@
 //! | `robot_arm` | generated: another arm's kinematics and dynamics (`cargo xtask firmware --robot`) |
 //! | [`replay`] | one case (controller, `M`) through a `ServoLoop` on the `taskspace-hal` test doubles |
 //! | [`single`] | one controller fixed at compile time (the single-controller image) |
+//! | [`contact`] | controller 5 with the momentum observer and collision detection on (the contact image) |
 //! | [`probe`] | `probe_start` / `probe_stop`, the markers around every measured tick |
 //! | [`stack`] | stack painting and high-water marks |
 //! | [`torque`] | the seven joint torque loops over recorded inputs (the torque-loop image) |
@@ -21,7 +22,8 @@
 //! The binaries: `taskspace-firmware-m3` and `taskspace-firmware-m6`, one image per task dimension with
 //! all eight controllers (a joint controller runs one task dimension; both in one image
 //! would carry every controller twice); `taskspace-firmware-c5-m6`, controller 5 alone at
-//! `M = 6`, shows what one law costs; `taskspace-firmware-motion` probes the jerk-limited
+//! `M = 6`, shows what one law costs; `taskspace-firmware-c5-m6-contact`, the same with the
+//! momentum observer and collision detection on, what they add; `taskspace-firmware-motion` probes the jerk-limited
 //! motion generator (`taskspace-motion`, 6 axes: a plan, a sample, a re-plan);
 //! `taskspace-firmware-torque`, the seven joint torque loops of `taskspace-torque` alone,
 //! what the 5 kHz loop under the task controller costs. With the `panic-never` feature the images link
@@ -32,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod contact;
 // `cargo xtask firmware --robot` builds the images with the test vector of another arm and
 // that arm's generated kinematics and dynamics (`codegen-model --dynamics`), both generated
 // under `target/` (see `build.rs`).

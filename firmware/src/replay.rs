@@ -18,7 +18,7 @@ use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::testing::{Capture, Replay};
-use taskspace_servo::{ControlLaw, ServoConfig, ServoLoop, TickReport};
+use taskspace_servo::{ContactMonitor, ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 /// Joints of the arm (of the test vector's model).
 pub use crate::frames::N;
@@ -129,34 +129,53 @@ pub struct Bench {
 
 /// One servo tick, kept out of line so that its stack frame is measured.
 #[inline(never)]
-fn tick<L: ControlLaw<f32, N, Arm, Reference = Desired<f32>>>(
-    servo: &mut ServoLoop<f32, N, L, Arm>,
+pub fn tick<L, K>(
+    servo: &mut ServoLoop<f32, N, L, Arm, K>,
     bench: &mut Bench,
-) -> TickReport<L::Status, N> {
+) -> TickReport<L::Status, N>
+where
+    L: ControlLaw<f32, N, Arm, Reference = Desired<f32>>,
+    K: ContactMonitor<f32, N>,
+{
     servo.tick(&mut bench.sensors, &mut bench.act, &bench.desired)
 }
 
-/// Runs controller `kind` at task dimension `M`, as the law `wrap` makes of it, over every
-/// frame, comparing with `host`; returns the result and the loop it built in `slot`. The
-/// controller is the host generator's: its `Config::high` at the rest posture, taken from
-/// the test vector ([`config`]) as a firmware takes its gains from flash. Out of line, so
-/// that the setup temporaries of one case at a time occupy the stack.
-#[inline(never)]
-pub fn run_case<'a, L, const M: usize>(
-    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L, Arm>>,
+impl Bench {
+    /// The bench of a case's first tick: the recording from its first frame, no command.
+    pub fn new() -> Self {
+        Self {
+            sensors: Replay::new(RecordedQ),
+            act: Capture::default(),
+            desired: Desired::hold(Vector3::zeros(), Quat::identity()),
+        }
+    }
+}
+
+impl Default for Bench {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Builds the loop of controller `kind` at task dimension `M` in `slot`, as the law `wrap`
+/// makes of it, with the collision monitor `attach` gives it (`Some` for none); `None` if
+/// the controller, the loop or the monitor refused its configuration. The controller is the
+/// host generator's: its `Config::high` at the rest posture, taken from the test vector
+/// ([`config`]) as a firmware takes its gains from flash.
+#[inline(always)]
+pub fn build<'a, L, K, const M: usize>(
+    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L, Arm, K>>,
     model: &Model<f32, N>,
     kind: ControllerKind,
     wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
-    host: &[[f32; N]; frames::FRAMES],
-) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L, Arm>>)
+    attach: impl FnOnce(ServoLoop<f32, N, L, Arm>) -> Option<ServoLoop<f32, N, L, Arm, K>>,
+) -> Option<&'a mut ServoLoop<f32, N, L, Arm, K>>
 where
     L: ControlLaw<f32, N, Arm, Reference = Desired<f32>, Status = Status>,
+    K: ContactMonitor<f32, N>,
 {
-    let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
     let arm = Arm::from(*model);
-    let Ok(law) = TaskController::<f32, N, M>::new(kind, *config()) else {
-        return (res, None);
-    };
+    let law = TaskController::<f32, N, M>::new(kind, *config()).ok()?;
     let config = ServoConfig {
         dt: frames::DT,
         velocity_cutoff_hz: frames::VELOCITY_CUTOFF_HZ,
@@ -166,18 +185,34 @@ where
     };
     // A configuration `ServoLoop::new` refuses runs no case: the result of a law that did not
     // build (no ticks, not healthy), like a controller that refuses its gains above.
-    let Ok(built) = ServoLoop::new(arm, wrap(law), config) else {
-        return (res, None);
-    };
+    let built = attach(ServoLoop::new(arm, wrap(law), config).ok()?)?;
     // The slot's address hidden from the optimiser: known (a static's), every access to the
     // loop's fields becomes a 32-bit absolute address (`movw` + `movt`), which costs the
     // single-controller image 1.3 KB of flash and its tick some 190 instructions.
-    let servo = core::hint::black_box(slot).write(built);
-    let mut bench = Bench {
-        sensors: Replay::new(RecordedQ),
-        act: Capture::default(),
-        desired: Desired::hold(Vector3::zeros(), Quat::identity()),
+    Some(core::hint::black_box(slot).write(built))
+}
+
+/// Runs controller `kind` at task dimension `M` over every frame ([`build`]'s loop),
+/// comparing with `host`; returns the result and the loop it built in `slot`. Out of line,
+/// so that the setup temporaries of one case at a time occupy the stack.
+#[inline(never)]
+pub fn run_case<'a, L, K, const M: usize>(
+    slot: &'a mut MaybeUninit<ServoLoop<f32, N, L, Arm, K>>,
+    model: &Model<f32, N>,
+    kind: ControllerKind,
+    wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
+    attach: impl FnOnce(ServoLoop<f32, N, L, Arm>) -> Option<ServoLoop<f32, N, L, Arm, K>>,
+    host: &[[f32; N]; frames::FRAMES],
+) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L, Arm, K>>)
+where
+    L: ControlLaw<f32, N, Arm, Reference = Desired<f32>, Status = Status>,
+    K: ContactMonitor<f32, N>,
+{
+    let mut res = CaseResult { controller: kind.number(), m: M as u8, ..CaseResult::default() };
+    let Some(servo) = build(slot, model, kind, wrap, attach) else {
+        return (res, None);
     };
+    let mut bench = Bench::new();
     let mut worst = 0.0_f32;
     res.healthy = true;
     let sp = stack::paint_below_sp();
@@ -283,7 +318,7 @@ pub fn run_all<const M: usize>(
     let (laws, dyn_case) = out.split_at_mut(8);
     let mut last = None;
     for ((r, kind), host) in laws.iter_mut().zip(ControllerKind::ALL).zip(host) {
-        (*r, last) = run_case::<_, M>(slot, model, kind, |law| law, host);
+        (*r, last) = run_case::<_, _, M>(slot, model, kind, |law| law, Some, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
         let (model, data) = servo.model_and_workspace();

@@ -50,6 +50,25 @@ pub fn forward_kinematics_vel<T: Real, const N: usize>(
     update_ee(model, data);
 }
 
+/// The joint transforms `X_p_i` and body velocities `v` (each body's coordinates) alone:
+/// what a recursion over the bodies' momenta needs, without the world poses of
+/// [`forward_kinematics_vel`] (which leaves the same `X_p_i` and `v`).
+pub fn body_velocities<T: Real, const N: usize>(
+    model: &Model<T, N>,
+    data: &mut Data<T, N>,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+) {
+    for i in 0..N {
+        let j = &model.joints()[i];
+        data.X_p_i[i] = X_p_i(j, q[i]);
+        data.v[i] = match model.parent(i) {
+            Some(p) => add_S(&data.X_p_i[i].inv_apply_motion(&data.v[p]), j, qd[i]),
+            None => S_times(j, qd[i]),
+        };
+    }
+}
+
 /// `oX_ee` from `oX_i` of the end-effector body.
 pub(crate) fn update_ee<T: Real, const N: usize>(model: &Model<T, N>, data: &mut Data<T, N>) {
     if let Some(oX_b) = data.oX_i.get(model.ee_parent()) {
@@ -68,5 +87,25 @@ pub fn ee_velocity<T: Real, const N: usize>(model: &Model<T, N>, data: &Data<T, 
             Motion { w, v: oR_b * v_b.v + w.cross(&r) }
         }
         None => Motion::zero(),
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::robots::SARCOS_MASTER_ARM;
+
+    #[test]
+    fn body_velocities_are_those_of_the_full_pass() {
+        let m = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
+        let q = SVector::from_fn(|i, _| 0.3 + 0.2 * i as f64);
+        let qd = SVector::from_fn(|i, _| 0.5 - 0.1 * i as f64);
+        let (mut full, mut local) = (Data::new(), Data::new());
+        forward_kinematics_vel(&m, &mut full, &q, &qd);
+        body_velocities(&m, &mut local, &q, &qd);
+        assert_eq!(full.X_p_i, local.X_p_i);
+        assert_eq!(full.v, local.v);
+        assert!(local.v[6].w.norm() > 0.1, "a moving arm");
     }
 }

@@ -62,8 +62,12 @@ impl<T: Real, const N: usize> ObserverGains<T, N> {
 
     /// The default rule: `K_O = 0.1 / dt` on every joint (module docs).
     pub fn rule(dt: T) -> Result<Self, ConfigError> {
-        let tau = T::c(core::f64::consts::TAU);
-        Self::uniform(dt, T::c(RULE_GAIN_TIMES_DT) / (tau * dt))
+        Self::uniform(dt, Self::rule_hz(dt))
+    }
+
+    /// The bandwidth (Hz) of [`Self::rule`] at the period `dt` (s): `0.1 / (2 pi dt)`.
+    pub fn rule_hz(dt: T) -> T {
+        T::c(RULE_GAIN_TIMES_DT) / (T::c(core::f64::consts::TAU) * dt)
     }
 
     /// The control period (s).

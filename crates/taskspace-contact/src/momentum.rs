@@ -1,11 +1,13 @@
-//! The generalised momentum `p = M(q) qd` and `C^T(q, qd) qd`, exactly, in one O(N)
-//! recursion over the bodies' momenta.
+//! The generalised momentum `p = M(q) qd`, `C^T(q, qd) qd` and the gravity torque `g(q)`,
+//! exactly, in one O(N) recursion over the bodies' momenta.
 //!
 //! In: the model, `q` (rad or m), `qd` (rad/s or m/s), N each. Out: [`Momentum`] with `p`
-//! (N m s or N s per joint) and `ct_qd = C^T(q, qd) qd` (N m or N per joint), for the
+//! (N m s or N s per joint), `ct_qd = C^T(q, qd) qd` (N m or N per joint), for the
 //! Christoffel `C` of the rigid-body model (viscous friction is not part of it), so that
-//! `Mdot = C + C^T` holds. Leaves the poses `X_p_i`, `oX_i`, `oX_ee` and the body
-//! velocities `v` in `data` (as [`rbd_dynamics::kinematics::forward_kinematics_vel`]).
+//! `Mdot = C + C^T` holds, and `g` (N m or N per joint), what the observer's momentum
+//! balance needs. Leaves the joint transforms `X_p_i` and the body velocities `v` in `data`
+//! ([`rbd_dynamics::kinematics::body_velocities`]), not the world poses: the recursion
+//! works in body coordinates, and a firmware tick should not pay for poses nobody reads.
 //!
 //! Route (exact, no differentiation, no `N x N` matrix): with `T = 1/2 sum_k v_k . I_k v_k`
 //! the kinetic energy and the Christoffel `C`, `Mdot qd - C qd = dT/dq` (Lagrange's
@@ -29,25 +31,51 @@
 //! "Robot Collisions: A Survey on Detection, Isolation, and Identification", IEEE T-RO
 //! 33(6), 2017, sec. 5. The tests check `p` against CRBA and `C^T qd` against
 //! `1/2 qd^T (dM/dq_i) qd` and `Mdot qd - C qd` by finite differences.
+//!
+//! `g` is the RNEA at `qd = qdd = 0` ([`rbd_dynamics::rnea::gravity`]) on the joint
+//! transforms of the velocity pass, its backward pass folded: with the base accelerating at
+//! `-g_world` and `a_i = R_i^T a_p` that acceleration in body `i`, the subtree's force in
+//! body `i` is `(c_i x a_i, m_i a_i)`, `m_i` the subtree's mass and `c_i` its first moment
+//! about the body's origin (`c_p += R_i c_i + m_i t_i` from the leaves), so
+//! `g_i = S_i . (c_i x a_i, m_i a_i)`: a 3-vector per body moves to the parent instead of a
+//! force. Only the axis component of a cross product is formed where a joint axis is a
+//! coordinate axis (as the dynamics crate's `S_dot`), which is what the firmware tick pays for.
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::{kinematics, Data, Model};
-use spatial_algebra::{Force, JointType};
+use spatial_algebra::{Axis, Force, JointType, Vec3};
 
-/// `p = M qd` and `C^T qd` at one state.
+/// `p = M qd`, `C^T qd` and `g` at one state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Momentum<T: Real, const N: usize> {
     /// Generalised momentum `M(q) qd`.
     pub p: SVector<T, N>,
     /// `C^T(q, qd) qd`.
     pub ct_qd: SVector<T, N>,
+    /// Gravity torque `g(q)`.
+    pub g: SVector<T, N>,
 }
 
-/// `S_j^T f`: the axis component of the moment (revolute) or the force (prismatic).
-fn s_dot<T: Real>(kind: JointType, axis: &spatial_algebra::Vec3<T>, f: &Force<T>) -> T {
-    match kind {
-        JointType::Revolute => axis.dot(&f.n),
-        JointType::Prismatic => axis.dot(&f.f),
+/// `a . u` for the joint axis `a`.
+#[inline(always)]
+fn axis_dot<T: Real>(axis: &Axis<T>, u: &Vec3<T>) -> T {
+    match axis {
+        Axis::X => u.x,
+        Axis::Y => u.y,
+        Axis::Z => u.z,
+        Axis::General(a) => a.dot(u),
+    }
+}
+
+/// `a . (u x w)` for the joint axis `a`: one component of the cross product (nalgebra's
+/// formula) for a coordinate axis.
+#[inline(always)]
+fn axis_cross<T: Real>(axis: &Axis<T>, u: &Vec3<T>, w: &Vec3<T>) -> T {
+    match axis {
+        Axis::X => u.y * w.z - u.z * w.y,
+        Axis::Y => u.z * w.x - u.x * w.z,
+        Axis::Z => u.x * w.y - u.y * w.x,
+        Axis::General(a) => a.dot(&u.cross(w)),
     }
 }
 
@@ -58,19 +86,46 @@ pub fn momentum<T: Real, const N: usize>(
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
 ) -> Momentum<T, N> {
-    kinematics::forward_kinematics_vel(model, data, q, qd);
+    kinematics::body_velocities(model, data, q, qd);
+    // Gravity's forward pass: a pure linear acceleration.
+    let mut a = [Vec3::zeros(); N];
+    for i in 0..N {
+        let a_p = match model.parent(i) {
+            Some(p) => a[p],
+            None => -model.gravity(),
+        };
+        a[i] = data.X_p_i[i].rot.tr_mul(&a_p);
+    }
     let mut H = [Force::zero(); N];
-    let mut out = Momentum { p: SVector::zeros(), ct_qd: SVector::zeros() };
+    let (mut mass, mut first) = ([T::zero(); N], [Vec3::zeros(); N]);
+    let z = SVector::zeros();
+    let mut out = Momentum { p: z, ct_qd: z, g: z };
     for i in (0..N).rev() {
-        let j = &model.joints()[i];
+        let (j, body) = (&model.joints()[i], &model.inertias()[i]);
         let v = &data.v[i];
-        H[i] += model.inertias()[i].mul_motion(v);
-        let axis = j.axis().vector();
-        out.p[i] = s_dot(j.kind(), &axis, &H[i]);
-        out.ct_qd[i] = -s_dot(j.kind(), &axis, &v.cross_force(&H[i]));
+        H[i] += body.mul_motion(v);
+        mass[i] += body.m;
+        first[i] += body.h;
+        let (h, axis) = (&H[i], j.axis());
+        (out.p[i], out.ct_qd[i], out.g[i]) = match j.kind() {
+            // S . (v x* H) = a . (w x n + v x f) for a revolute joint, a . (w x f) for a
+            // prismatic one.
+            JointType::Revolute => (
+                axis_dot(axis, &h.n),
+                -(axis_cross(axis, &v.w, &h.n) + axis_cross(axis, &v.v, &h.f)),
+                axis_cross(axis, &first[i], &a[i]),
+            ),
+            JointType::Prismatic => (
+                axis_dot(axis, &h.f),
+                -axis_cross(axis, &v.w, &h.f),
+                mass[i] * axis_dot(axis, &a[i]),
+            ),
+        };
         if let Some(p) = model.parent(i) {
-            let to_parent = data.X_p_i[i].apply_force(&H[i]);
-            H[p] += to_parent;
+            let X = &data.X_p_i[i];
+            H[p] += X.apply_force(&H[i]);
+            mass[p] += mass[i];
+            first[p] += X.rot * first[i] + X.trans * mass[i];
         }
     }
     out
@@ -123,6 +178,18 @@ mod tests {
             assert!((m.ct_qd - other).amax() < 1e-7, "{}", (m.ct_qd - other).amax());
             // Nonzero, so that the comparison says something.
             assert!(m.ct_qd.amax() > 1e-2);
+        }
+    }
+
+    #[test]
+    fn g_is_the_rnea_gravity() {
+        let model = arm::<f64>();
+        for s in 0..5 {
+            let (q, qd) = (posture::<f64>(s as f64), velocity::<f64>(s as f64));
+            let m = momentum(&model, &mut Data::new(), &q, &qd);
+            let g = *rnea::gravity(&model, &mut Data::new(), &q);
+            assert!((m.g - g).amax() < 1e-12 * g.amax(), "{}", m.g - g);
+            assert!(g.amax() > 1.0);
         }
     }
 

@@ -36,9 +36,9 @@
 use crate::gains::ObserverGains;
 use crate::momentum::momentum;
 use crate::NonFinite;
-use fpu_real::Real;
+use fpu_real::{all_finite, Real};
 use nalgebra::SVector;
-use rbd_dynamics::{rnea, Data, Model};
+use rbd_dynamics::{Data, Model};
 
 /// Whether the observer subtracts the model's viscous friction `d qd` (the model's
 /// `viscous()`, averaged over the period) from the applied torque.
@@ -101,12 +101,12 @@ impl<T: Real, const N: usize> ObserverState<T, N> {
         qd: &SVector<T, N>,
         tau: &SVector<T, N>,
     ) -> Result<&SVector<T, N>, NonFinite> {
-        let all = |v: &SVector<T, N>| v.iter().all(|x| x.finite());
+        let all = |v: &SVector<T, N>| all_finite(v.as_slice());
         if !(all(q) && all(qd) && all(tau)) {
             return Err(NonFinite);
         }
         let m = momentum(model, data, q, qd);
-        let b = m.ct_qd - *rnea::gravity(model, data, q);
+        let b = m.ct_qd - m.g;
         if !(all(&m.p) && all(&b)) {
             return Err(NonFinite);
         }
@@ -136,7 +136,7 @@ impl<T: Real, const N: usize> ObserverState<T, N> {
 mod tests {
     use super::*;
     use crate::test_util::{arm, posture};
-    use rbd_dynamics::{aba, crba};
+    use rbd_dynamics::{aba, crba, rnea};
 
     type V7 = SVector<f64, 7>;
 
