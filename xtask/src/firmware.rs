@@ -4,7 +4,9 @@
 //!
 //! Steps: (1) `cargo build --release --features panic-never`: the two images, one per task
 //! dimension (`taskspace-firmware-m3`, `taskspace-firmware-m6`, each with all eight controllers),
-//! the single-controller image `taskspace-firmware-c5-m6` (controller 5 at `M = 6`) and the
+//! the single-controller image `taskspace-firmware-c5-m6` (controller 5 at `M = 6`), the
+//! contact image `taskspace-firmware-c5-m6-contact` (the same with the momentum observer and
+//! collision detection on, its thresholds derived on the target) and the
 //! torque-loop image `taskspace-firmware-torque` (the seven joint torque loops of
 //! `taskspace-torque` over recorded inputs, checked against the host's currents),
 //! linked against a panic handler that does not exist, so the build fails if any panic
@@ -51,9 +53,14 @@ pub use build::{build_images, lint};
 pub use tools::{missing_packages, missing_tools};
 
 /// The images: binary suffix, task dimension (0: the torque-loop image, no task), whether it
-/// holds one controller only.
-const IMAGES: [(&str, u64, bool); 4] =
-    [("m3", 3, false), ("m6", 6, false), ("c5-m6", 6, true), ("torque", 0, false)];
+/// holds one controller only, whether collision detection is on.
+const IMAGES: [(&str, u64, bool, bool); 5] = [
+    ("m3", 3, false, false),
+    ("m6", 6, false, false),
+    ("c5-m6", 6, true, false),
+    ("c5-m6-contact", 6, true, true),
+    ("torque", 0, false, false),
+];
 
 /// Runs the whole firmware check; `--strict` makes the budgets errors, `--robot PATH [--ee
 /// FRAME]` runs it on another arm ([`robot`]).
@@ -95,7 +102,7 @@ fn builtin(strict: bool) -> Result<(), String> {
     let mut images = Vec::new();
     let mut failed_runs = Vec::new();
     firmware_cargo(&dir, &["build", "--release", "--features", "panic-never,generic-model"])?;
-    for (name, m, _) in IMAGES.iter().filter(|i| !i.2 && i.1 > 0) {
+    for (name, m, ..) in IMAGES.iter().filter(|i| !i.2 && i.1 > 0) {
         let elf = bin.join(format!("taskspace-firmware-{name}"));
         let (mut image, ok) = measure(&dir, &elf)?;
         image.generic = true;
@@ -105,10 +112,10 @@ fn builtin(strict: bool) -> Result<(), String> {
         images.push(image);
     }
     build_images(&dir)?;
-    for (name, m, single) in IMAGES {
+    for (name, m, single, contact) in IMAGES {
         let elf = bin.join(format!("taskspace-firmware-{name}"));
         let (mut image, ok) = measure(&dir, &elf)?;
-        image.single = single;
+        (image.single, image.contact) = (single, contact);
         if !ok || image.run.m != m {
             failed_runs.push(name.to_string());
         }

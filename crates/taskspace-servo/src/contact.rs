@@ -129,6 +129,10 @@ impl<T: Real, const N: usize> ContactMonitor<T, N> for CollisionMonitor<T, N> {
         self.observer.reset();
     }
 
+    // Out of line: inlined into the tick, the observer's recursion shares the law's registers
+    // and stack frame, which costs a Cortex-M4F tick some 800 instructions of spills
+    // (`cargo xtask firmware`, the contact image).
+    #[inline(never)]
     fn update(
         &mut self,
         model: &Model<T, N>,

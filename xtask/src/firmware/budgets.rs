@@ -6,7 +6,11 @@
 //! tick's stack at most 2 KiB, no software double precision, each eight-controller image
 //! within 64 KiB of flash, the single-controller image within 36 KiB (32 KiB until the
 //! servo gained the link-quality monitor and the collision hook and every law the
-//! joint-limit terms of its null-space objective), a sample of the
+//! joint-limit terms of its null-space objective), controller 5 at `M = 6` with the momentum
+//! observer and collision detection on (the contact image) at most 10,000 instructions per tick
+//! and within the 64 KiB of an eight-controller image (the 36 KiB of the single-controller
+//! image measure one law alone; the contact image carries the observer, the detector, the
+//! reactions and the derivation of the thresholds on top), a sample of the
 //! motion generator's six axes at most 800 instructions. The stretch goals (6,000
 //! instructions for controller 5, 30,000 for the motion generator's re-plan) are only
 //! reported. In: the measured values ([`Measured`]); out: one
@@ -33,6 +37,11 @@ pub enum Metric {
     MotionReplan,
     /// Instructions per tick of the seven joint torque loops (torque-loop image).
     InsnsTorque,
+    /// Instructions per tick of controller 5 at `M = 6` with collision detection on (contact
+    /// image).
+    InsnsContact,
+    /// Flash of the contact image (bytes).
+    FlashContact,
 }
 
 /// What `--strict` does with a budget.
@@ -70,7 +79,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 10] = [
+pub const BUDGETS: [Budget; 12] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -78,6 +87,8 @@ pub const BUDGETS: [Budget; 10] = [
     Budget { metric: Metric::SoftDouble, limit: 0, gate: Gate::Limit },
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::FlashSingle, limit: 36_864, gate: Gate::Limit },
+    Budget { metric: Metric::InsnsContact, limit: 10_000, gate: Gate::Limit },
+    Budget { metric: Metric::FlashContact, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
     Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
@@ -105,6 +116,11 @@ pub struct Measured {
     pub motion: Option<(u64, u64)>,
     /// The seven joint torque loops, maximum over the recorded ticks, if that image was run.
     pub insns_torque: Option<u64>,
+    /// Controller 5 at `M = 6` with collision detection on, maximum over the frames, if the
+    /// contact image was run.
+    pub insns_contact: Option<u64>,
+    /// Flash of the contact image: (label, bytes), if it was built.
+    pub flash_contact: Option<(String, u64)>,
 }
 
 /// One row of the budget table.
@@ -167,6 +183,20 @@ pub fn checks(m: &Measured) -> Vec<Check> {
                 .iter()
                 .map(|v| ("instructions per torque-loop tick, 7 joints".to_string(), *v))
                 .collect(),
+            Metric::InsnsContact => m
+                .insns_contact
+                .iter()
+                .map(|v| {
+                    let what = "instructions per tick, controller 5, m = 6, observer and \
+                                collision detection on";
+                    (what.to_string(), *v)
+                })
+                .collect(),
+            Metric::FlashContact => m
+                .flash_contact
+                .iter()
+                .map(|(l, v)| (format!("flash, contact image {l} (bytes)"), *v))
+                .collect(),
         };
         for (what, measured) in rows {
             let pass = measured <= b.limit;
@@ -215,6 +245,8 @@ mod tests {
             flash_single: Some(("c5, m = 6".into(), 30_000)),
             motion: Some((600, 250_000)),
             insns_torque: Some(1_400),
+            insns_contact: Some(9_500),
+            flash_contact: Some(("c5, m = 6, collision detection".into(), 47_000)),
         }
     }
 
@@ -224,6 +256,8 @@ mod tests {
         assert_eq!(c.len(), BUDGETS.len() + 1, "one flash row per eight-controller image");
         let without = checks(&Measured { insns_torque: None, ..within() });
         assert_eq!(without.len(), c.len() - 1, "no torque row without the torque-loop image");
+        let without = checks(&Measured { insns_contact: None, flash_contact: None, ..within() });
+        assert_eq!(without.len(), c.len() - 2, "no contact rows without the contact image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
         assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 250000 | 30000 | stretch goal, reported | FAIL |"));
@@ -243,8 +277,12 @@ mod tests {
         m.flash_single = Some(("c5, m = 6".into(), 36_865));
         m.motion = Some((801, 250_000));
         m.insns_torque = Some(1_501);
+        m.insns_contact = Some(10_001);
+        m.flash_contact = Some(("c5, m = 6, collision detection".into(), 65_537));
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 6, "{f:?}");
+        assert_eq!(f.len(), 8, "{f:?}");
+        assert!(f.iter().any(|f| f.contains("observer and collision detection on = 10001")));
+        assert!(f.iter().any(|f| f.starts_with("flash, contact image")));
         assert!(f.iter().any(|f| f.starts_with("instructions per sample, motion")));
         assert!(f.iter().any(|f| f.starts_with("instructions per torque-loop tick")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));

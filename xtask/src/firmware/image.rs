@@ -9,6 +9,8 @@ use std::path::Path;
 pub struct Image {
     /// Whether it holds one controller only.
     pub single: bool,
+    /// Whether its servo loop runs the momentum observer and collision detection.
+    pub contact: bool,
     /// Whether it was built with the generic algorithms for comparison (`generic-model`).
     pub generic: bool,
     pub run: Run,
@@ -33,8 +35,9 @@ impl Image {
             return "torque loops".to_string();
         }
         let generic = if self.generic { ", generic model" } else { "" };
+        let contact = if self.contact { ", collision detection" } else { "" };
         match (self.single, self.run.cases.first()) {
-            (true, Some(c)) => format!("c{}, m = {}{generic}", c.controller, self.run.m),
+            (true, Some(c)) => format!("c{}, m = {}{contact}{generic}", c.controller, self.run.m),
             _ => format!("m = {}{generic}", self.run.m),
         }
     }
@@ -46,5 +49,5 @@ pub fn measure(dir: &Path, elf: &Path) -> Result<(Image, bool), String> {
     let (run, exited_ok) = qemu::count(dir, elf)?;
     let (sizes, soft_double) = size::read(elf)?;
     let ok = exited_ok && run.ok;
-    Ok((Image { single: false, generic: false, run, sizes, soft_double }, ok))
+    Ok((Image { run, sizes, soft_double, ..Image::default() }, ok))
 }

@@ -58,15 +58,18 @@ fn measured(images: &[Image], probe: Option<&Probe>) -> Measured {
     let stack = shipped().flat_map(|i| &i.run.cases).map(|c| c.stack).max().unwrap_or(0);
     let flash = |i: &Image| (i.label(), i.sizes.flash());
     let torque = torque_case(images).map(Case::max_insns);
+    let contact = || shipped().find(|i| i.contact);
     Measured {
         insns_c5_m6: c5,
         insns_worst_m6: worst,
         tick_stack: stack,
         soft_double: images.iter().map(|i| i.soft_double.len() as u64).sum(),
         flash_each: shipped().filter(|i| !i.single && !i.is_torque()).map(flash).collect(),
-        flash_single: shipped().find(|i| i.single).map(flash),
+        flash_single: shipped().find(|i| i.single && !i.contact).map(flash),
         motion: probe.map(|p| (p.sample(), p.replan)),
         insns_torque: torque,
+        insns_contact: contact().and_then(|i| i.run.cases.first()).map(Case::max_insns),
+        flash_contact: contact().map(flash),
     }
 }
 
@@ -142,9 +145,13 @@ fn host_comparison(images: &[Image]) -> String {
 pub const INTRO: &str = "# Firmware on a Cortex-M4F (QEMU mps2-an386)\n\n\
          Written by `cargo xtask firmware`. Two images (`firmware/`, `thumbv7em-none-eabihf`, \
          opt-level 3, fat LTO, `panic = \"abort\"`), one per task dimension m = 3 and 6, each \
-         with all eight controllers, and a third with controller 5 alone at m = 6, replay \
+         with all eight controllers, a third with controller 5 alone at m = 6 and a fourth with \
+         the same and the momentum observer and collision detection on in the servo loop \
+         (the contact image: observer gains and thresholds derived on the target in `f32` by \
+         the rules of `taskspace-contact`, the thresholds over the residual of a calibration \
+         pass of the contact-free frames), replay \
          recorded sensor frames through the servo loop and check the torques against the \
-         host's `f32` results; a fourth runs the seven joint torque loops alone on recorded \
+         host's `f32` results; a fifth runs the seven joint torque loops alone on recorded \
          inputs and checks the valve currents likewise. Instructions are guest \
          instructions counted exactly by a QEMU TCG plugin between `probe_start` and \
          `probe_stop` around each servo tick (sensor read, velocity estimate, controller \
@@ -396,5 +403,19 @@ mod tests {
         assert!(md.contains("| m = 6, generic model | 99000 |"), "{md}");
         assert!(md.contains("| m = 6 | 70000 |") && md.contains("| c5, m = 6 | 200 |"), "{md}");
         assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6) | 120 | 110 | - |"), "{md}");
+        assert_eq!((m.insns_contact, m.flash_contact), (None, None), "no contact image yet");
+        let mut contact = Image { single: true, contact: true, ..Image::default() };
+        contact.run = parse(OUT, ERR).unwrap();
+        contact.run.cases[0].insns = vec![9_400, 9_500];
+        contact.sizes.text = 47_000;
+        images.push(contact);
+        let m = measured(&images, None);
+        assert_eq!(m.insns_contact, Some(9_500));
+        assert_eq!(m.flash_contact, Some(("c5, m = 6, collision detection".to_string(), 47_000)));
+        assert_eq!(m.flash_single, Some(("c5, m = 6".to_string(), 200)), "the single image's");
+        assert_eq!(m.insns_c5_m6, 120, "the eight-controller image's");
+        let md = markdown(INTRO, "the built-in arm's", &images, None);
+        assert!(md.contains("| 5 | simplified | 6 (image c5, m = 6, collision detection) | 9500 |"));
+        assert!(md.contains("| instructions per tick, controller 5, m = 6, observer and collision detection on | 9500 | 10000 |"), "{md}");
     }
 }
