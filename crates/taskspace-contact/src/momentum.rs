@@ -193,6 +193,70 @@ mod tests {
         }
     }
 
+    /// A tree of four joints (1 and 2 children of 0, 3 of 2) with a prismatic joint, skew
+    /// axes, rotated placements and offset centres of mass: every branch of the recursion.
+    fn tree() -> Model<f64, 4> {
+        use rbd_dynamics::{JointSpec, ModelSpec};
+        let (c, s) = (0.6f64, 0.8f64);
+        let joint = |kind, axis, parent, xyz, rot| JointSpec {
+            kind,
+            axis,
+            parent,
+            xyz,
+            rot,
+            mass: 1.5,
+            com: [0.05, -0.02, 0.1],
+            inertia_com: [[0.03, 0.001, 0.0], [0.001, 0.035, 0.002], [0.0, 0.002, 0.025]],
+            q_min: -3.0,
+            q_max: 3.0,
+            qd_max: 10.0,
+            tau_max: 100.0,
+            viscous: 0.0,
+        };
+        let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let rot = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+        let spec = ModelSpec {
+            joints: [
+                joint(JointType::Revolute, [0.0, 0.0, 1.0], None, [0.0; 3], id),
+                joint(JointType::Prismatic, [0.3, 0.4, 0.5], Some(0), [0.1, 0.0, 0.2], rot),
+                joint(JointType::Revolute, [0.0, 1.0, 1.0], Some(0), [0.0, 0.2, 0.3], rot),
+                joint(JointType::Revolute, [1.0, 0.0, 0.0], Some(2), [0.3, 0.0, 0.0], id),
+            ],
+            gravity: [0.0, 0.0, -9.81],
+            ee_parent: 3,
+            ee_xyz: [0.1, 0.0, 0.0],
+            ee_rot: id,
+        };
+        match Model::new(&spec) {
+            Ok(m) => m,
+            Err(e) => panic!("test tree refused: {e:?}"),
+        }
+    }
+
+    #[test]
+    fn a_tree_with_a_prismatic_joint_and_skew_axes() {
+        type V4 = SVector<f64, 4>;
+        let model = tree();
+        let mass = |q: &V4| *crba::crba(&model, &mut Data::new(), q);
+        let h = 1e-6;
+        for k in 0..3 {
+            let q = V4::from_fn(|i, _| 0.4 * (1.3 * k as f64 + i as f64).sin());
+            let qd = V4::from_fn(|i, _| 0.9 * (0.7 * k as f64 + 2.0 * i as f64).cos());
+            let m = momentum(&model, &mut Data::new(), &q, &qd);
+            assert!((m.p - mass(&q) * qd).amax() < 1e-12, "{}", m.p - mass(&q) * qd);
+            let grad = V4::from_fn(|i, _| {
+                let mut e = V4::zeros();
+                e[i] = h;
+                let dM = (mass(&(q + e)) - mass(&(q - e))) / (2.0 * h);
+                0.5 * (qd.transpose() * dM * qd)[(0, 0)]
+            });
+            assert!((m.ct_qd - grad).amax() < 1e-7, "{}", m.ct_qd - grad);
+            let g = *rnea::gravity(&model, &mut Data::new(), &q);
+            assert!((m.g - g).amax() < 1e-12, "{}", m.g - g);
+            assert!(m.ct_qd.amax() > 1e-3 && g.amax() > 1.0);
+        }
+    }
+
     #[test]
     fn f32_agrees_with_f64() {
         let (m64, m32) = (arm::<f64>(), arm::<f32>());
