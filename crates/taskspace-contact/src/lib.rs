@@ -4,7 +4,7 @@
 //!
 //! | module | computes | reference |
 //! |---|---|---|
-//! | [`momentum`](mod@momentum) | `p = M(q) qd` and `C^T(q, qd) qd`, exactly, in one O(N) recursion | RBDA ch. 5-6; Haddadin et al. 2017, sec. 5 |
+//! | [`momentum`](mod@momentum) | `p = M(q) qd`, `C^T(q, qd) qd` and `g(q)`, exactly, in one O(N) recursion | RBDA ch. 5-6; Haddadin et al. 2017, sec. 5 |
 //! | [`gains`] | the observer gains `K_O` from a bandwidth, and their discrete poles | De Luca et al. 2006 |
 //! | [`observer`] | the residual `r`, the estimate of the external joint torques | De Luca and Mattone 2003; Haddadin et al. 2017, eq. 24 |
 //! | [`wrench`] | the end-effector wrench `w = (J^T)^+ r`, damped near singularities | Nakamura and Hanafusa 1986 |
@@ -18,8 +18,10 @@
 //! ([`ObserverState`], [`DetectorState`], [`PayloadEstimator`]); a tick neither allocates
 //! nor panics. Non-finite inputs are refused with [`NonFinite`] and leave the state as it
 //! was. The servo loop runs the observer and the detector in its tick when configured
-//! (`taskspace_servo::contact`); the wrench estimate (feature `wrench`, on by default) needs
-//! the controllers' damped pseudo-inverse, which the loop does not link.
+//! (`taskspace_servo::contact`), and so does the firmware's contact image (`f32` on a
+//! Cortex-M4F: gains, thresholds and tick computed in `T` alone, no software double); the
+//! wrench estimate (feature `wrench`, on by default) needs the controllers' damped
+//! pseudo-inverse, which the loop does not link.
 #![no_std]
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
