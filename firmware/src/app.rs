@@ -43,10 +43,12 @@ pub fn run_single<const C: u8, const M: usize>(
     report(init, &[case])
 }
 
-/// Runs and reports controller 5 alone at `M = 6` with collision detection on (the contact
-/// image, [`crate::contact`]).
-pub fn run_contact(slot: &mut MaybeUninit<crate::contact::Servo>) -> bool {
-    let init = header(6);
+/// Runs and reports controller `C` alone at task dimension `M` with collision detection on
+/// (the contact image, [`crate::contact`]).
+pub fn run_contact<const C: u8, const M: usize>(
+    slot: &mut MaybeUninit<crate::contact::Servo<C, M>>,
+) -> bool {
+    let init = header(M);
     report(init, &[crate::contact::run(slot)])
 }
 

@@ -1,5 +1,6 @@
 //! Controller 5 alone at `M = 6` with the momentum observer and collision detection on: the
-//! case of the contact image.
+//! case of the contact image (generic over the controller and `M` like [`crate::single`], so
+//! that its code is compiled into that image alone).
 //!
 //! The loop is the single-controller image's ([`crate::single`]) with a
 //! `CollisionMonitor<f32, 7>` (`taskspace_servo::contact`): every tick after engaging runs the
@@ -29,8 +30,8 @@ use taskspace_servo::{CollisionConfig, CollisionMonitor, Reaction, ServoLoop};
 
 /// The monitor of the case.
 pub type Monitor = CollisionMonitor<f32, N>;
-/// The loop of the case.
-pub type Servo = ServoLoop<f32, N, Only<5, 6>, Arm, Monitor>;
+/// The loop of controller `C` at task dimension `M` with the monitor.
+pub type Servo<const C: u8, const M: usize> = ServoLoop<f32, N, Only<C, M>, Arm, Monitor>;
 
 /// Ticks the residual must stay over a threshold (as `firmware-sim`'s collision scenario).
 pub const FILTER_TICKS: u16 = 3;
@@ -38,7 +39,10 @@ pub const FILTER_TICKS: u16 = 3;
 pub const REACTION_TICKS: f32 = 50.0;
 
 /// The monitor at the rule's gains with thresholds `threshold` over the no-contact peak
-/// `peak` (N m); `None` if refused.
+/// `peak` (N m); `None` if refused. Inline: generic code and what only it calls is compiled
+/// into the image that uses it, not into the library the other images share (where it would
+/// change their inlining).
+#[inline]
 fn monitor(
     model: &Model<f32, N>,
     threshold: &SVector<f32, N>,
@@ -54,14 +58,13 @@ fn monitor(
 
 /// The calibration pass (module docs): the residual's peak over the frames.
 #[inline(never)]
-fn calibrate(
-    slot: &mut MaybeUninit<Servo>,
+fn calibrate<const C: u8, const M: usize>(
+    slot: &mut MaybeUninit<Servo<C, M>>,
     model: &Model<f32, N>,
 ) -> Option<NoContactPeak<f32, N>> {
     let off = monitor(model, &SVector::repeat(f32::MAX), &SVector::zeros())?;
-    let servo = replay::build::<_, _, 6>(slot, model, Only::<5, 6>::KIND, Only, |s| {
-        s.with_contact(off).ok()
-    })?;
+    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(off).ok();
+    let servo = replay::build::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, attach)?;
     let mut bench = Bench::new();
     let mut peak = NoContactPeak::new();
     for d in &frames::DESIRED {
@@ -72,11 +75,12 @@ fn calibrate(
     Some(peak)
 }
 
-/// The case (module docs); a result with no ticks if a configuration was refused.
-pub fn run(slot: &mut MaybeUninit<Servo>) -> CaseResult {
+/// The case of controller `C` at task dimension `M` (module docs: 5 and 6); a result with no
+/// ticks if a configuration was refused.
+pub fn run<const C: u8, const M: usize>(slot: &mut MaybeUninit<Servo<C, M>>) -> CaseResult {
     let model = &frames::MODEL;
-    let refused = CaseResult { controller: 5, m: 6, ..CaseResult::default() };
-    let host = replay::host_torques::<6>().and_then(|h| h.get(4).copied());
+    let refused = CaseResult { controller: C, m: M as u8, ..CaseResult::default() };
+    let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1).copied());
     let Some((host, peak)) = host.zip(calibrate(slot, model)) else {
         return refused;
     };
@@ -84,6 +88,6 @@ pub fn run(slot: &mut MaybeUninit<Servo>) -> CaseResult {
     let Some(on) = on else {
         return refused;
     };
-    let attach = |s: ServoLoop<f32, N, Only<5, 6>, Arm>| s.with_contact(on).ok();
-    replay::run_case::<_, _, 6>(slot, model, Only::<5, 6>::KIND, Only, attach, host).0
+    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(on).ok();
+    replay::run_case::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, attach, host).0
 }

@@ -142,6 +142,7 @@ where
 
 impl Bench {
     /// The bench of a case's first tick: the recording from its first frame, no command.
+    #[inline(always)]
     pub fn new() -> Self {
         Self {
             sensors: Replay::new(RecordedQ),

@@ -11,6 +11,6 @@ use taskspace_firmware::{app, contact};
 #[entry]
 fn main() -> ! {
     // cortex-m-rt turns this into a `&'static mut`: the servo loop stays off the stack.
-    static mut SERVO: MaybeUninit<contact::Servo> = MaybeUninit::uninit();
+    static mut SERVO: MaybeUninit<contact::Servo<5, 6>> = MaybeUninit::uninit();
     app::exit(app::run_contact(SERVO))
 }
