@@ -36,7 +36,7 @@ pub fn run_single<const C: u8, const M: usize>(
     let host = replay::host_torques::<M>().and_then(|h| h.get(usize::from(C) - 1).copied());
     let case = match host {
         Some(host) => {
-            replay::run_case::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, Ok, host).0
+            replay::run_case::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, Some, host).0
         }
         None => replay::CaseResult { controller: C, m: M as u8, ..Default::default() },
     };

@@ -63,7 +63,7 @@ fn calibrate<const C: u8, const M: usize>(
     model: &Model<f32, N>,
 ) -> Option<NoContactPeak<f32, N>> {
     let off = monitor(model, &SVector::repeat(f32::MAX), &SVector::zeros())?;
-    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(off);
+    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(off).ok();
     let servo = replay::build::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, attach)?;
     let mut bench = Bench::new();
     let mut peak = NoContactPeak::new();
@@ -88,6 +88,6 @@ pub fn run<const C: u8, const M: usize>(slot: &mut MaybeUninit<Servo<C, M>>) -> 
     let Some(on) = on else {
         return refused;
     };
-    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(on);
+    let attach = |s: ServoLoop<f32, N, Only<C, M>, Arm>| s.with_contact(on).ok();
     replay::run_case::<_, _, M>(slot, model, Only::<C, M>::KIND, Only, attach, host).0
 }

@@ -18,9 +18,7 @@ use nalgebra::{SVector, Vector3};
 use rbd_dynamics::{Data, Dynamics, Model};
 use taskspace_control::{Config, ControllerKind, Desired, Quat, Status, TaskController};
 use taskspace_hal::testing::{Capture, Replay};
-use taskspace_servo::{
-    ContactMonitor, ControlLaw, ServoConfig, ServoConfigError, ServoLoop, TickReport,
-};
+use taskspace_servo::{ContactMonitor, ControlLaw, ServoConfig, ServoLoop, TickReport};
 
 /// Joints of the arm (of the test vector's model).
 pub use crate::frames::N;
@@ -161,7 +159,7 @@ impl Default for Bench {
 }
 
 /// Builds the loop of controller `kind` at task dimension `M` in `slot`, as the law `wrap`
-/// makes of it, with the collision monitor `attach` gives it (`Ok` for none); `None` if
+/// makes of it, with the collision monitor `attach` gives it (`Some` for none); `None` if
 /// the controller, the loop or the monitor refused its configuration. The controller is the
 /// host generator's: its `Config::high` at the rest posture, taken from the test vector
 /// ([`config`]) as a firmware takes its gains from flash.
@@ -171,9 +169,7 @@ pub fn build<'a, L, K, const M: usize>(
     model: &Model<f32, N>,
     kind: ControllerKind,
     wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
-    attach: impl FnOnce(
-        ServoLoop<f32, N, L, Arm>,
-    ) -> Result<ServoLoop<f32, N, L, Arm, K>, ServoConfigError>,
+    attach: impl FnOnce(ServoLoop<f32, N, L, Arm>) -> Option<ServoLoop<f32, N, L, Arm, K>>,
 ) -> Option<&'a mut ServoLoop<f32, N, L, Arm, K>>
 where
     L: ControlLaw<f32, N, Arm, Reference = Desired<f32>, Status = Status>,
@@ -190,9 +186,7 @@ where
     };
     // A configuration `ServoLoop::new` refuses runs no case: the result of a law that did not
     // build (no ticks, not healthy), like a controller that refuses its gains above.
-    let Ok(built) = ServoLoop::new(arm, wrap(law), config).and_then(attach) else {
-        return None;
-    };
+    let built = attach(ServoLoop::new(arm, wrap(law), config).ok()?)?;
     // The slot's address hidden from the optimiser: known (a static's), every access to the
     // loop's fields becomes a 32-bit absolute address (`movw` + `movt`), which costs the
     // single-controller image 1.3 KB of flash and its tick some 190 instructions.
@@ -208,9 +202,7 @@ pub fn run_case<'a, L, K, const M: usize>(
     model: &Model<f32, N>,
     kind: ControllerKind,
     wrap: impl FnOnce(TaskController<f32, N, M>) -> L,
-    attach: impl FnOnce(
-        ServoLoop<f32, N, L, Arm>,
-    ) -> Result<ServoLoop<f32, N, L, Arm, K>, ServoConfigError>,
+    attach: impl FnOnce(ServoLoop<f32, N, L, Arm>) -> Option<ServoLoop<f32, N, L, Arm, K>>,
     host: &[[f32; N]; frames::FRAMES],
 ) -> (CaseResult, Option<&'a mut ServoLoop<f32, N, L, Arm, K>>)
 where
@@ -327,7 +319,7 @@ pub fn run_all<const M: usize>(
     let (laws, dyn_case) = out.split_at_mut(8);
     let mut last = None;
     for ((r, kind), host) in laws.iter_mut().zip(ControllerKind::ALL).zip(host) {
-        (*r, last) = run_case::<_, _, M>(slot, model, kind, |law| law, Ok, host);
+        (*r, last) = run_case::<_, _, M>(slot, model, kind, |law| law, Some, host);
     }
     if let (Some(servo), Some(r)) = (last, dyn_case.first_mut()) {
         let (model, data) = servo.model_and_workspace();
