@@ -5,12 +5,12 @@
 //! candidate, the limits. The candidates come from closed forms and refined roots, so the
 //! check is what makes a profile valid: durations above `-tol * t_scale` (then clamped to
 //! zero), the integrated end within `tol` of the target relative to the problem's scales,
-//! and [`Profile::inside`] the limits. `tol` is `sqrt(eps)` of the scalar (1.5e-8 for `f64`,
+//! and the limits kept. `tol` is `sqrt(eps)` of the scalar (1.5e-8 for `f64`,
 //! 3.5e-4 for `f32`).
 //!
 //! Reference: D. Berscheid, T. Kröger, RSS 2021, sec. IV (each profile type is checked for
 //! validity after its equations are solved).
-use crate::profile::{Profile, PHASES};
+use crate::profile::Phases;
 use crate::state::{Limits, State};
 use fpu_real::Real;
 
@@ -35,36 +35,50 @@ pub fn time_scale<T: Real>(lim: &Limits<T>) -> T {
     lim.a_max / lim.j_max + lim.v_max / lim.a_max
 }
 
-/// The nine-phase profile of a candidate (no brake) when it is valid.
+/// The candidate with its durations clamped at zero, when it is valid: durations above
+/// `-tol * t_scale`, the end within `tol` of the target, and inside the limits (relative
+/// tolerance `tol`): the acceleration at the end of every phase, the velocity there and
+/// where the acceleration crosses zero inside a phase. The velocity of the first two phases
+/// is not checked: a braked start may still be beyond the velocity limit while its
+/// acceleration brings it back (the reference's rule; from a start inside the limits the
+/// velocity there is bounded by the later checks). One pass over the phases, no profile
+/// built.
 pub fn accept<T: Real>(
     start: &State<T>,
     target: &State<T>,
     jerk: &[T; 7],
     dur: &[T; 7],
     lim: &Limits<T>,
-) -> Option<Profile<T>> {
+) -> Option<Phases<T>> {
     let tol = tol::<T>();
     let t_tol = tol * time_scale(lim);
-    let mut j9 = [T::zero(); PHASES];
-    let mut d9 = [T::zero(); PHASES];
+    let (vm, am) = (lim.v_max * (T::one() + tol), lim.a_max * (T::one() + tol));
+    let mut d = [T::zero(); 7];
+    let (mut end, mut total) = (*start, T::zero());
     for k in 0..7 {
-        if !(dur[k] >= -t_tol) || !jerk[k].finite() {
+        let j = jerk[k];
+        if !(dur[k] >= -t_tol) || !j.finite() {
             return None;
         }
-        j9[k + 2] = jerk[k];
-        d9[k + 2] = pos(dur[k]);
+        d[k] = pos(dur[k]);
+        let s = end;
+        end = s.after(j, d[k]);
+        total += d[k];
+        if !end.finite() || end.a.abs() > am || (k >= 2 && end.v.abs() > vm) {
+            return None;
+        }
+        if k >= 2 && j != T::zero() {
+            let t0 = -s.a / j;
+            if t0 > T::zero() && t0 < d[k] && s.after(j, t0).v.abs() > vm {
+                return None;
+            }
+        }
     }
-    let mut end = *start;
-    for k in 0..7 {
-        end = end.after(jerk[k], d9[k + 2]);
-    }
-    let total: T = d9.iter().fold(T::zero(), |s, d| s + *d);
     let p_scale = T::one() + start.p.abs() + target.p.abs() + lim.v_max * total;
     let ok = (end.p - target.p).abs() <= tol * p_scale
         && (end.v - target.v).abs() <= tol * lim.v_max
         && (end.a - target.a).abs() <= tol * lim.a_max;
-    let profile = Profile::new(*start, j9, d9, *target);
-    (ok && profile.inside(lim, 2, tol)).then_some(profile)
+    ok.then_some(Phases { jerk: *jerk, dur: d })
 }
 
 /// End position of the seven phases from `start` (durations may be negative: the residual

@@ -16,7 +16,7 @@
 use crate::block::Blocks;
 use crate::check::tol;
 use crate::error::MotionError;
-use crate::profile::Profile;
+use crate::profile::{Phases, Profile};
 use crate::state::{Limits, Sample, State};
 use crate::step1::extremals;
 use crate::step2::with_duration;
@@ -101,15 +101,11 @@ impl<T: Real, const N: usize> Motion<T, N> {
                 self.plan = Plan { duration: self.duration_of_profiles(), synchronised: false };
                 return Err(MotionError::NoProfile { axis });
             }
-            let mut ds = [z; crate::step1::CAP];
-            for (x, p) in ds.iter_mut().zip(ext.list.iter()).take(ext.count) {
-                *x = p.duration();
-            }
-            blocks[axis] = Blocks::new(ds.get(..ext.count).unwrap_or(&[]), d[0] + d[1]);
-            self.profiles[axis] = join(&start[axis], &j, &d, &ext.list[0]);
+            blocks[axis] = Blocks::new(ext.durations.get(..ext.count).unwrap_or(&[]), d[0] + d[1]);
+            self.profiles[axis] = join(&start[axis], &j, &d, &ext.list[0], &target[axis]);
             sync = sync.max(blocks[axis].min);
         }
-        let minimal = self.profiles;
+        // The profiles hold every axis's minimum until a synchronised set replaces them.
         let mut candidate = Some(sync);
         while let Some(t) = candidate {
             if self.synchronise(start, target, &blocks, t) {
@@ -118,7 +114,6 @@ impl<T: Real, const N: usize> Motion<T, N> {
             }
             candidate = next_end(&blocks, t);
         }
-        self.profiles = minimal;
         self.plan = Plan { duration: self.duration_of_profiles(), synchronised: false };
         Ok(self.plan)
     }
@@ -150,30 +145,35 @@ impl<T: Real, const N: usize> Motion<T, N> {
         if blocks.iter().any(|b| b.blocked(t, close)) {
             return false;
         }
-        let mut out = self.profiles;
+        // Seven phases per stretched axis (small), written into the profiles only when
+        // every axis has one.
+        let mut chosen: [Option<Phases<T>>; N] = [None; N];
         for axis in 0..N {
-            if (out[axis].duration() - t).abs() <= close {
+            if (self.profiles[axis].duration() - t).abs() <= close {
                 continue;
             }
             let lim = &self.limits[axis];
-            let (b, j, d) = braked(&start[axis], lim);
+            let (b, _, d) = braked(&start[axis], lim);
             let main = t - d[0] - d[1];
             // `t` at an edge of a blocked interval is one of the axis's own extremal profiles
             // (recomputed, rarely); elsewhere a profile of the stretched families.
             let edge = blocks[axis].edges().any(|e| (e - t).abs() <= close);
             let own = if edge {
-                let ext = extremals(&b, &target[axis], lim);
-                let mut found = ext.list.iter().take(ext.count);
-                found.find(|p| (p.duration() - main).abs() <= close).copied()
+                extremals(&b, &target[axis], lim).of_duration(main, close)
             } else {
                 None
             };
             match own.or_else(|| with_duration(&b, &target[axis], lim, main)) {
-                Some(p) => out[axis] = join(&start[axis], &j, &d, &p),
+                Some(p) => chosen[axis] = Some(p),
                 None => return false,
             }
         }
-        self.profiles = out;
+        for axis in 0..N {
+            if let Some(p) = &chosen[axis] {
+                let (_, j, d) = braked(&start[axis], &self.limits[axis]);
+                self.profiles[axis] = join(&start[axis], &j, &d, p, &target[axis]);
+            }
+        }
         true
     }
 

@@ -10,6 +10,7 @@
 //! | [`segment`] | the velocity change `(v0, a0) -> (v1, a1)` (to and from a velocity plateau) |
 //! | [`roots`] | every root of a scalar residual on an interval |
 //! | [`poly`] | every root of a residual that is a polynomial of known degree |
+//! | [`bernstein`] | whether such a polynomial keeps one sign (no root to isolate) |
 //! | [`check`] | validity of a candidate profile (durations, target, limits) |
 //! | [`step1`] | the time-optimal profile and all extremal ones of one axis |
 //! | [`block`] | the blocked duration intervals of one axis |
@@ -58,6 +59,7 @@
 #![warn(missing_docs)]
 
 pub mod axes;
+pub mod bernstein;
 pub mod block;
 pub mod brake;
 pub mod check;

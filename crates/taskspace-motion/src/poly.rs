@@ -12,12 +12,15 @@
 //! extremum is within rounding of zero). Each root is polished on `f` itself by secant
 //! steps ([`crate::roots::polish`]), which removes the interpolation's rounding. A
 //! non-finite value of `f` at a node falls back to the sampled search ([`crate::roots`]).
+//! A polynomial whose Bernstein coefficients show it keeps one sign ([`crate::bernstein`])
+//! has no root and skips the isolation.
 //! Cost: `d + 1` evaluations of `f` plus a few per root, instead of dozens.
 //!
 //! Reference: L. N. Trefethen, *Approximation Theory and Approximation Practice*, SIAM,
 //! 2013, ch. 3 and 18 (Chebyshev interpolation, roots); the isolation by derivatives is
 //! Rolle's theorem; D. Berscheid, T. Kröger, RSS 2021, sec. IV-B (the residuals are
 //! polynomials: the reference solves them in closed form and polishes by Newton steps).
+use crate::bernstein::one_sign;
 use crate::roots::{polish, roots_graded};
 use fpu_real::Real;
 
@@ -65,11 +68,17 @@ pub fn poly_roots<T: Real, const K: usize>(
         if !v.finite() {
             return roots_graded(f, lo, hi, 32, false, out);
         }
-        scale = scale.max(v.abs());
+        if v.abs() > scale {
+            scale = v.abs();
+        }
     }
     let mono = monomial(&chebyshev(&vals, &cos, n), n);
+    let zero = T::c(256.0) * T::EPS * scale;
+    if one_sign(&mono, n, zero) {
+        return 0;
+    }
     let mut us = [T::zero(); M];
-    let count = isolate(&mono, n, T::c(256.0) * T::EPS * scale, &mut us);
+    let count = isolate(&mono, n, zero, &mut us);
     let mut k = 0;
     for &u in us.iter().take(count) {
         if let Some(slot) = out.get_mut(k) {
@@ -138,8 +147,10 @@ fn derivatives<T: Real>(c: &[T; M]) -> [[T; M]; M] {
 /// The polynomial `c` of degree `n` at `u` (Horner).
 fn horner<T: Real>(c: &[T; M], n: usize, u: T) -> T {
     let mut s = T::zero();
-    for &ci in c.iter().take(n + 1).rev() {
-        s = s * u + ci;
+    let mut i = n.min(MAX_DEGREE) + 1;
+    while i > 0 {
+        i -= 1;
+        s = s * u + c[i];
     }
     s
 }
@@ -189,9 +200,10 @@ fn isolate<T: Real>(c: &[T; M], n: usize, zero: T, out: &mut [T; M]) -> usize {
 
 /// The root of `p` in `[a, b]` where `p` is monotone and changes sign (`p(a) = pa`):
 /// Newton steps with the derivative `dp`, a bisection step whenever one leaves the bracket,
-/// until a step is below `4 eps` (the interval is `[-1, 1]`, so the tolerance is absolute).
+/// until a step is below `sqrt(eps)` (the interval is `[-1, 1]`, so the tolerance is
+/// absolute): the convergence is quadratic, so the step after it would be below `eps`.
 fn newton<T: Real>(p: &impl Fn(T) -> T, dp: &impl Fn(T) -> T, mut a: T, pa: T, mut b: T) -> T {
-    let (half, tol) = (T::c(0.5), T::c(4.0) * T::EPS);
+    let (half, tol) = (T::c(0.5), T::EPS.root());
     let neg_at_a = pa < T::zero();
     let mut x = half * (a + b);
     for _ in 0..60 {

@@ -9,11 +9,28 @@
 //!
 //! Reference: D. Berscheid, T. Kröger, "Jerk-limited Real-time Trajectory Generation with
 //! Arbitrary Target States", RSS 2021, sec. III (the seven-phase profile).
-use crate::state::{Limits, Sample, State};
+use crate::state::{Sample, State};
 use fpu_real::Real;
 
 /// Number of phases: two of brake and seven of the profile proper.
 pub const PHASES: usize = 9;
+
+/// A candidate of the seven phases proper (no brake): jerks and durations (s), small enough
+/// to be kept by value while planning, where a whole [`Profile`] would be copied.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Phases<T> {
+    /// The jerk of each phase.
+    pub jerk: [T; 7],
+    /// The (non-negative) duration of each phase (s).
+    pub dur: [T; 7],
+}
+
+impl<T: Real> Phases<T> {
+    /// The total duration (s).
+    pub fn duration(&self) -> T {
+        self.dur.iter().fold(T::zero(), |s, d| s + *d)
+    }
+}
 
 /// A jerk-limited profile of one axis from a start state to a target state.
 #[derive(Clone, Copy, Debug)]
@@ -92,32 +109,5 @@ impl<T: Real> Profile<T> {
         }
         let s = self.target;
         Sample { p: s.p, v: s.v, a: s.a, j: T::zero() }
-    }
-
-    /// Whether phases `first..` stay inside `lim` (relative tolerance `tol`): the
-    /// acceleration at the end of every phase, the velocity there and where the acceleration
-    /// crosses zero inside a phase. The velocity of the first two phases is not checked: a
-    /// braked start may still be beyond the velocity limit while its acceleration brings it
-    /// back (the reference's rule; from a start inside the limits the velocity there is
-    /// bounded by the later checks).
-    pub fn inside(&self, lim: &Limits<T>, first: usize, tol: T) -> bool {
-        let (vm, am) = (lim.v_max * (T::one() + tol), lim.a_max * (T::one() + tol));
-        let mut begin = if first == 0 { T::zero() } else { self.ends[first - 1] };
-        for k in first..PHASES {
-            let (s, j, d) = (self.knots[k], self.jerk[k], self.ends[k] - begin);
-            let end = s.after(j, d);
-            let check_v = k >= first + 2;
-            if !end.finite() || end.a.abs() > am || (check_v && end.v.abs() > vm) {
-                return false;
-            }
-            if check_v && j != T::zero() {
-                let t0 = -s.a / j;
-                if t0 > T::zero() && t0 < d && s.after(j, t0).v.abs() > vm {
-                    return false;
-                }
-            }
-            begin = self.ends[k];
-        }
-        true
     }
 }

@@ -198,8 +198,9 @@ pub(crate) fn bisect<T: Real>(f: &impl Fn(T) -> T, mut a: T, mut fa: T, mut b: T
 }
 
 /// `x` refined as a root of `f` by up to six secant steps from `x` and a neighbour (for a
-/// root of a fitted polynomial: the fit's rounding is removed on the function itself); the
-/// iterate with the smallest `|f|` is kept.
+/// root of a fitted polynomial: the fit's rounding is removed on the function itself), ending
+/// early once a step is within rounding of `x` (`16 eps` relative); the iterate with the
+/// smallest `|f|` is kept.
 pub fn polish<T: Real>(f: impl Fn(T) -> T, x: T, scale: T) -> T {
     let (mut x0, mut x1) = (x, x + scale * T::EPS.root());
     let (mut f0, mut f1) = (f(x0), f(x1));
@@ -212,6 +213,9 @@ pub fn polish<T: Real>(f: impl Fn(T) -> T, x: T, scale: T) -> T {
         let f2 = f(x2);
         if f2.abs() < fbest.abs() {
             (best, fbest) = (x2, f2);
+        }
+        if (x2 - x1).abs() <= T::c(16.0) * T::EPS * (x2.abs() + scale) {
+            break;
         }
         (x0, f0, x1, f1) = (x1, f1, x2, f2);
     }

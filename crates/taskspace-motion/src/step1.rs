@@ -16,11 +16,11 @@
 //!
 //! Reference: D. Berscheid, T. Kröger, "Jerk-limited Real-time Trajectory Generation with
 //! Arbitrary Target States", RSS 2021, sec. IV-B (step 1, profile types) .
-use crate::check::{accept, end_position, time_scale, tol};
+use crate::check::{accept, end_position, pos, time_scale, tol};
 use crate::poly::poly_roots;
-use crate::profile::Profile;
+use crate::profile::Phases;
 use crate::roots::{polish, quadratic};
-use crate::segment::change;
+use crate::segment::{change, fastest};
 use crate::state::{Limits, State};
 use fpu_real::Real;
 
@@ -30,59 +30,75 @@ pub const CAP: usize = 8;
 /// The valid extremal profiles of one axis, sorted by duration, near-equal ones merged.
 #[derive(Clone, Copy, Debug)]
 pub struct Extremals<T> {
-    /// The profiles (the first `count`).
-    pub list: [Profile<T>; CAP],
-    /// The direction (+1 or -1) of each.
-    pub dir: [i8; CAP],
+    /// The profiles' seven phases (the first `count`).
+    pub list: [Phases<T>; CAP],
+    /// Their durations (s).
+    pub durations: [T; CAP],
     /// How many there are.
     pub count: usize,
 }
 
 impl<T: Real> Extremals<T> {
     /// Adds `p` (if valid and new); whether it was valid.
-    fn push(&mut self, p: Option<Profile<T>>, dir: i8) -> bool {
+    fn push(&mut self, p: Option<Phases<T>>) -> bool {
         let Some(p) = p else { return false };
         let d = p.duration();
         let close = tol::<T>() * (T::one() + d);
-        if self.list.iter().take(self.count).any(|q| (q.duration() - d).abs() <= close) {
+        if self.durations.iter().take(self.count).any(|&q| (q - d).abs() <= close) {
             return true;
         }
         if self.count < CAP {
             let mut i = self.count;
-            while i > 0 && self.list[i - 1].duration() > d {
+            while i > 0 && self.durations[i - 1] > d {
                 self.list[i] = self.list[i - 1];
-                self.dir[i] = self.dir[i - 1];
+                self.durations[i] = self.durations[i - 1];
                 i -= 1;
             }
             self.list[i] = p;
-            self.dir[i] = dir;
+            self.durations[i] = d;
             self.count += 1;
         }
         true
+    }
+
+    /// The profile whose duration is within `close` of `t` (s), if any.
+    pub fn of_duration(&self, t: T, close: T) -> Option<Phases<T>> {
+        let mut found = self.list.iter().zip(self.durations.iter()).take(self.count);
+        found.find(|(_, &d)| (d - t).abs() <= close).map(|(p, _)| *p)
     }
 }
 
 /// All valid profiles of the time-optimal family from `start` to `target`.
 pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) -> Extremals<T> {
-    let mut out = Extremals { list: [Profile::hold(*start); CAP], dir: [0; CAP], count: 0 };
+    let z = T::zero();
+    let mut out = Extremals { list: [Phases::default(); CAP], durations: [z; CAP], count: 0 };
     let t_tol = tol::<T>() * time_scale(lim);
     if (start.p - target.p).abs() <= T::EPS * (T::one() + start.p.abs())
         && (start.v - target.v).abs() <= T::EPS * lim.v_max
         && (start.a - target.a).abs() <= T::EPS * lim.a_max
     {
-        out.push(accept(start, target, &[T::zero(); 7], &[T::zero(); 7], lim), 1);
+        out.push(accept(start, target, &[z; 7], &[z; 7], lim));
     }
     // A target at rest has no blocked interval and a single valid profile (the reference's
-    // observation): the search stops at the first, in the direction of the displacement.
+    // observation): the search stops at the first, in the direction of the displacement
+    // that is left once the start's velocity and acceleration are brought to rest (where a
+    // fast start overshoots, the profile begins by braking).
     let rest = target.v == T::zero() && target.a == T::zero();
-    let dirs = if rest && target.p < start.p { [-1i8, 1] } else { [1i8, -1] };
+    let p_rest = match fastest(start.v, start.a, z, z, lim, t_tol) {
+        Some((sg, d)) => {
+            let j = sg * lim.j_max;
+            start.after(j, d[0]).after(z, d[1]).after(-j, d[2]).p
+        }
+        None => start.p,
+    };
+    let dirs = if rest && target.p < p_rest { [-1i8, 1] } else { [1i8, -1] };
     for dir in dirs {
         let s = if dir > 0 { T::one() } else { -T::one() };
         let (st, tg) = if dir > 0 { (*start, *target) } else { (start.neg(), target.neg()) };
         let (j, am, vm) = (lim.j_max, lim.a_max, lim.v_max);
         let jerk = [s * j, T::zero(), -s * j, T::zero(), -s * j, T::zero(), s * j];
         // Built in the mirrored frame, checked in the real one.
-        let mut try_dur = |d: [T; 7]| out.push(accept(start, target, &jerk, &d, lim), dir);
+        let mut try_dur = |d: [T; 7]| out.push(accept(start, target, &jerk, &d, lim));
         let mut found = false;
         let base = [j, T::zero(), -j, T::zero(), -j, T::zero(), j];
         let residual = |d: &[T; 7]| end_position(&st, &base, d) - tg.p;
@@ -110,6 +126,24 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
             T::zero(),
             T::zero(),
         ]);
+        // Acc0 and acc1: the parameter is t2; the residual is quadratic in it. The families
+        // go from the cheapest solve to the dearest, as a target at rest stops at the first.
+        let shift = (dv - (af * af - a0 * a0) / (two * j)) / am;
+        let both = |t2: T| {
+            [(am - a0) / j, t2, two * am / j, T::zero(), T::zero(), t2 - shift, (af + am) / j]
+        };
+        let (x0, h) = (pos(shift), am / j);
+        let (r0, r1, r2) =
+            (residual(&both(x0)), residual(&both(x0 + h)), residual(&both(x0 + two * h)));
+        let c2 = (r2 - two * r1 + r0) / two;
+        let (us, n) = quadratic(r0, r1 - r0 - c2, c2);
+        for &u in us.iter().take(n) {
+            let x = polish(|x| residual(&both(x)), x0 + u * h, h);
+            found |= try_dur(both(x));
+        }
+        if rest && found {
+            return out;
+        }
         // None: the parameter is D = a_p - a_t, with a_p^2 - a_t^2 = c.
         let c = (two * j * dv + a0 * a0 - af * af) / two;
         let none = |dd: T| {
@@ -148,23 +182,6 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         let n = poly_roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 4, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(acc1(x));
-        }
-        if rest && found {
-            return out;
-        }
-        // Acc0 and acc1: the parameter is t2; the residual is quadratic in it.
-        let shift = (dv - (af * af - a0 * a0) / (two * j)) / am;
-        let both = |t2: T| {
-            [(am - a0) / j, t2, two * am / j, T::zero(), T::zero(), t2 - shift, (af + am) / j]
-        };
-        let (x0, h) = (shift.max(T::zero()), am / j);
-        let (r0, r1, r2) =
-            (residual(&both(x0)), residual(&both(x0 + h)), residual(&both(x0 + two * h)));
-        let c2 = (r2 - two * r1 + r0) / two;
-        let (us, n) = quadratic(r0, r1 - r0 - c2, c2);
-        for &u in us.iter().take(n) {
-            let x = polish(|x| residual(&both(x)), x0 + u * h, h);
-            found |= try_dur(both(x));
         }
         if rest && found {
             return out;

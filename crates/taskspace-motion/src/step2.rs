@@ -18,28 +18,55 @@
 //! Reference: D. Berscheid, T. Kröger, RSS 2021, sec. IV-C (step 2, profiles of a given
 //! duration; the plateau of phase 4 at a free velocity).
 use crate::check::{accept, end_position, time_scale, tol};
-use crate::profile::Profile;
+use crate::profile::Phases;
 use crate::roots::roots;
-use crate::segment::fastest;
+use crate::segment::{change, fastest};
 use crate::state::{Limits, State};
 use crate::udud::{self, Held};
 use fpu_real::Real;
 
-/// Jerks and durations of the plateau profile at velocity `vc` lasting `total` seconds
-/// (`t4` may come out negative, which [`accept`] rejects).
-fn plateau<T: Real>(
-    start: &State<T>,
-    target: &State<T>,
+/// The velocities `(k_a, k_b)` that split the plateau's two velocity changes by jerk sign:
+/// the start's velocity once its acceleration is brought to zero by the maximal jerk, and
+/// the target's before its acceleration was built up. With zero acceleration at the
+/// plateau, only one sign can do each change: up to a plateau above `k_a`, down from a
+/// plateau above `k_b`.
+fn splits<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) -> (T, T) {
+    let two_j = T::c(2.0) * lim.j_max;
+    (start.v + start.a * start.a.abs() / two_j, target.v - target.a * target.a.abs() / two_j)
+}
+
+/// One velocity change with the jerk sign `up` predicts ([`splits`]), else the fastest (at
+/// the split, within the tolerance, either may be the one that exists).
+fn leg<T: Real>(
+    v0: T,
+    a0: T,
+    v1: T,
+    a1: T,
+    up: bool,
     lim: &Limits<T>,
-    vc: T,
-    total: T,
+    t_tol: T,
+) -> Option<(T, [T; 3])> {
+    let s = if up { T::one() } else { -T::one() };
+    match change(v0, a0, v1, a1, s, lim, t_tol) {
+        Some(d) => Some((s, d)),
+        None => fastest(v0, a0, v1, a1, lim, t_tol),
+    }
+}
+
+/// Jerks and durations of the plateau profile at velocity `vc` lasting `total` seconds
+/// (`t4` may come out negative, which [`accept`] rejects); `k` from [`splits`].
+fn plateau<T: Real>(
+    (start, target): (&State<T>, &State<T>),
+    lim: &Limits<T>,
+    (vc, total): (T, T),
+    k: (T, T),
+    t_tol: T,
 ) -> Option<([T; 7], [T; 7])> {
-    let t_tol = tol::<T>() * time_scale(lim);
-    let (sa, a) = fastest(start.v, start.a, vc, T::zero(), lim, t_tol)?;
-    let (sb, b) = fastest(vc, T::zero(), target.v, target.a, lim, t_tol)?;
+    let z = T::zero();
+    let (sa, a) = leg(start.v, start.a, vc, z, vc >= k.0, lim, t_tol)?;
+    let (sb, b) = leg(vc, z, target.v, target.a, vc <= k.1, lim, t_tol)?;
     let j = lim.j_max;
     let t4 = total - (a[0] + a[1] + a[2]) - (b[0] + b[1] + b[2]);
-    let z = T::zero();
     Some(([sa * j, z, -sa * j, z, sb * j, z, -sb * j], [a[0], a[1], a[2], t4, b[0], b[1], b[2]]))
 }
 
@@ -49,15 +76,17 @@ pub fn with_duration<T: Real>(
     target: &State<T>,
     lim: &Limits<T>,
     total: T,
-) -> Option<Profile<T>> {
-    let residual = |vc: T| match plateau(start, target, lim, vc, total) {
+) -> Option<Phases<T>> {
+    let (k, t_tol) = (splits(start, target, lim), tol::<T>() * time_scale(lim));
+    let ends = (start, target);
+    let residual = |vc: T| match plateau(ends, lim, (vc, total), k, t_tol) {
         Some((jk, d)) => end_position(start, &jk, &d) - target.p,
         None => T::c(f64::NAN),
     };
     let mut xs = [T::zero(); 8];
-    let n = roots(residual, -lim.v_max, lim.v_max, 32, &mut xs);
+    let n = roots(residual, -lim.v_max, lim.v_max, 8, &mut xs);
     for &vc in xs.iter().take(n) {
-        if let Some((jk, d)) = plateau(start, target, lim, vc, total) {
+        if let Some((jk, d)) = plateau(ends, lim, (vc, total), k, t_tol) {
             if let Some(p) = accept(start, target, &jk, &d, lim) {
                 return Some(p);
             }

@@ -10,7 +10,7 @@
 //! Reference: D. Berscheid, T. Kröger, RSS 2021, sec. V-A (brake pre-trajectory; the
 //! velocity interface to a standstill).
 use crate::brake::brake;
-use crate::profile::{Profile, PHASES};
+use crate::profile::{Phases, Profile, PHASES};
 use crate::segment::fastest;
 use crate::state::{Limits, State};
 use fpu_real::Real;
@@ -23,18 +23,18 @@ pub fn braked<T: Real>(start: &State<T>, lim: &Limits<T>) -> (State<T>, [T; PHAS
     (start.after(j[0], d[0]).after(j[1], d[1]), j, d)
 }
 
-/// `main` (from the braked state) behind the brake, from the real `start`.
+/// `main` (seven phases from the braked state) behind the brake, from the real `start`.
 pub fn join<T: Real>(
     start: &State<T>,
     j: &[T; PHASES],
     d: &[T; PHASES],
-    main: &Profile<T>,
+    main: &Phases<T>,
+    target: &State<T>,
 ) -> Profile<T> {
     let (mut jk, mut du) = (*j, *d);
-    let (mj, md) = (main.jerks(), main.durations());
-    jk[2..].copy_from_slice(&mj[2..]);
-    du[2..].copy_from_slice(&md[2..]);
-    Profile::new(*start, jk, du, main.target())
+    jk[2..].copy_from_slice(&main.jerk);
+    du[2..].copy_from_slice(&main.dur);
+    Profile::new(*start, jk, du, *target)
 }
 
 /// The stop of one axis: brake, the fastest change to zero velocity and acceleration, hold.
