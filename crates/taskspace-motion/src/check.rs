@@ -86,7 +86,10 @@ pub fn accept<T: Real>(
 pub fn end_position<T: Real>(start: &State<T>, jerk: &[T; 7], dur: &[T; 7]) -> T {
     let mut s = *start;
     for k in 0..7 {
-        s = s.after(jerk[k], dur[k]);
+        // A phase of zero duration leaves the state as it is (most families have a few).
+        if dur[k] != T::zero() {
+            s = s.after(jerk[k], dur[k]);
+        }
     }
     s.p
 }

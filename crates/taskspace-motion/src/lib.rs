@@ -10,7 +10,7 @@
 //! | [`segment`] | the velocity change `(v0, a0) -> (v1, a1)` (to and from a velocity plateau) |
 //! | [`roots`] | every root of a scalar residual on an interval |
 //! | [`poly`] | every root of a residual that is a polynomial of known degree |
-//! | [`bernstein`] | whether such a polynomial keeps one sign (no root to isolate) |
+//! | [`bernstein`] | how many roots such a polynomial can have (none or one: no isolation) |
 //! | [`check`] | validity of a candidate profile (durations, target, limits) |
 //! | [`step1`] | the time-optimal profile and all extremal ones of one axis |
 //! | [`block`] | the blocked duration intervals of one axis |
@@ -33,16 +33,26 @@
 //!
 //! The step-1 residuals without a velocity plateau are polynomials in their parameter (of
 //! degree 4 for acc0 and acc1, 6 for none after a factor `D^3`): they are interpolated at
-//! Chebyshev points, their roots isolated by those of the derivatives and polished on the
-//! residual ([`poly`]), as the reference solves them in closed form and polishes by Newton
-//! steps. The step-2 residuals (a plateau of free velocity, a held or swinging acceleration)
-//! are still searched by sampling and bracketing ([`roots`]). Both are checked against the
-//! reference (durations within 1e-13 relative on 13,000 random cases,
-//! `python/tests/test_motion_ruckig.py`). Cost on the Cortex-M4F (`f32`, 6 axes, QEMU
-//! instruction counts of the firmware's `taskspace-firmware-motion`, run by `cargo xtask
-//! firmware`): a sample of all axes about 590 instructions, a plan about 256,000 and a
-//! re-plan about 265,000 (274,000 and 290,000 with step 1 sampled too); the step-2 sampling
-//! and the copies of whole profiles are now the larger part.
+//! Chebyshev points; the sign changes of their Bernstein coefficients ([`bernstein`]) show
+//! most of them to have no root in the interval or exactly one (one bracketed solve), and
+//! only the others have their roots isolated by those of the derivatives; every root is
+//! polished on the residual ([`poly`]), as the reference solves them in closed form and
+//! polishes by Newton steps. Acc0 and acc1 exclude each other but near one boundary (the
+//! sign of a closed-form bound on their holds), and a target at rest stops at its first valid
+//! profile, trying the cheapest solves first, in the direction its displacement from the
+//! start's rest point gives. The step-2 residual of the plateau family is bracketed from 9
+//! samples (33 when those find no valid root), the held and swinging ones from 17
+//! ([`roots`]). Candidates are kept as their seven phases ([`profile::Phases`]); each axis's
+//! profile is built once. Both steps are checked against the reference (durations within
+//! 1e-13 relative on 13,000 random cases, `python/tests/test_motion_ruckig.py`). Cost on the
+//! Cortex-M4F (`f32`, 6 axes, QEMU instruction counts of the firmware's
+//! `taskspace-firmware-motion`, run by `cargo xtask firmware`): a sample of all axes about
+//! 590 instructions, a plan about 125,000 and a re-plan about 101,000 (256,000 and 265,000
+//! before the Bernstein test, the step-2 coarse search and the by-value candidates); most of
+//! the rest is the end-position integrations of step 1's fits (`n + 1` per family and
+//! direction) and of step 2's samples. The goal of 30,000 for the re-plan is not
+//! reached: it would take the residual polynomials' coefficients in closed form and a
+//! bracket of the plateau velocity from analytic bounds.
 //!
 //! # Supported, and not
 //!

@@ -12,15 +12,15 @@
 //! extremum is within rounding of zero). Each root is polished on `f` itself by secant
 //! steps ([`crate::roots::polish`]), which removes the interpolation's rounding. A
 //! non-finite value of `f` at a node falls back to the sampled search ([`crate::roots`]).
-//! A polynomial whose Bernstein coefficients show it keeps one sign ([`crate::bernstein`])
-//! has no root and skips the isolation.
+//! A polynomial whose Bernstein coefficients show no root or exactly one
+//! ([`crate::bernstein`]) skips the isolation (one bracketed solve for the one).
 //! Cost: `d + 1` evaluations of `f` plus a few per root, instead of dozens.
 //!
 //! Reference: L. N. Trefethen, *Approximation Theory and Approximation Practice*, SIAM,
 //! 2013, ch. 3 and 18 (Chebyshev interpolation, roots); the isolation by derivatives is
 //! Rolle's theorem; D. Berscheid, T. Kröger, RSS 2021, sec. IV-B (the residuals are
 //! polynomials: the reference solves them in closed form and polishes by Newton steps).
-use crate::bernstein::one_sign;
+use crate::bernstein::sign_changes;
 use crate::roots::{polish, roots_graded};
 use fpu_real::Real;
 
@@ -74,11 +74,22 @@ pub fn poly_roots<T: Real, const K: usize>(
     }
     let mono = monomial(&chebyshev(&vals, &cos, n), n);
     let zero = T::c(256.0) * T::EPS * scale;
-    if one_sign(&mono, n, zero) {
-        return 0;
-    }
     let mut us = [T::zero(); M];
-    let count = isolate(&mono, n, zero, &mut us);
+    let count = match sign_changes(&mono, n, zero) {
+        Some(0) => 0,
+        Some(1) => {
+            // Exactly one simple root: one bracketed solve on the whole interval.
+            let mut d1 = [T::zero(); M];
+            for (i, (x, &y)) in d1.iter_mut().zip(mono.iter().skip(1)).enumerate() {
+                *x = T::from_count(i as u32 + 1) * y;
+            }
+            let p = |u: T| horner(&mono, n, u);
+            let dp = |u: T| horner(&d1, n.saturating_sub(1), u);
+            us[0] = newton(&p, &dp, -T::one(), p(-T::one()), T::one());
+            1
+        }
+        _ => isolate(&mono, n, zero, &mut us),
+    };
     let mut k = 0;
     for &u in us.iter().take(count) {
         if let Some(slot) = out.get_mut(k) {
@@ -113,15 +124,19 @@ fn monomial<T: Real>(a: &[T; M], n: usize) -> [T; M] {
     cur[1] = T::one();
     let mut c = [T::zero(); M];
     c[0] = a[0];
-    for k in 1..=n {
-        for i in 0..M {
+    for k in 1..M {
+        if k > n {
+            break;
+        }
+        // T_k has powers up to k.
+        for i in 0..=k {
             c[i] += a[k] * cur[i];
         }
         // T_{k+1} = 2 u T_k - T_{k-1}.
         let mut next = [T::zero(); M];
-        for i in 0..M {
-            let up = if i > 0 { two * cur[i - 1] } else { T::zero() };
-            next[i] = up - prev[i];
+        next[0] = -prev[0];
+        for i in 1..M {
+            next[i] = two * cur[i - 1] - prev[i];
         }
         (prev, cur) = (cur, next);
     }
@@ -198,7 +213,7 @@ fn isolate<T: Real>(c: &[T; M], n: usize, zero: T, out: &mut [T; M]) -> usize {
     count
 }
 
-/// The root of `p` in `[a, b]` where `p` is monotone and changes sign (`p(a) = pa`):
+/// The root of `p` in `[a, b]` where `p` changes sign once (`p(a) = pa`):
 /// Newton steps with the derivative `dp`, a bisection step whenever one leaves the bracket,
 /// until a step is below `sqrt(eps)` (the interval is `[-1, 1]`, so the tolerance is
 /// absolute): the convergence is quadratic, so the step after it would be below `eps`.

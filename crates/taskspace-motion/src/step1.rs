@@ -144,44 +144,50 @@ pub fn extremals<T: Real>(start: &State<T>, target: &State<T>, lim: &Limits<T>) 
         if rest && found {
             return out;
         }
+        // Acc0: a_p = a_max, the parameter is a_t. Its hold is t2 = shift - (a_max^2 - a_t^2)
+        // / (j a_max) <= shift, so it needs shift >= 0 (within the tolerance); acc1's hold
+        // t6 <= -shift needs shift <= 0: at most one of the two unless shift is near zero.
+        let mut xs = [T::zero(); 8];
+        if shift >= -two * t_tol {
+            let acc0 = |at: T| {
+                let ramps = (am * am - a0 * a0) + (am * am - at * at) + (af * af - at * at);
+                let t2 = (dv - ramps / (two * j)) / am;
+                [(am - a0) / j, t2, (am - at) / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
+            };
+            let n = poly_roots(|at| residual(&acc0(at)), -am, af.min(am), 4, &mut xs);
+            for &x in xs.iter().take(n) {
+                found |= try_dur(acc0(x));
+            }
+            if rest && found {
+                return out;
+            }
+        }
+        // Acc1: a_t = -a_max, the parameter is a_p.
+        if shift <= two * t_tol {
+            let acc1 = |ap: T| {
+                let ramps = (ap * ap - a0 * a0) + (ap * ap - am * am) + (af * af - am * am);
+                let t6 = (ramps / (two * j) - dv) / am;
+                [(ap - a0) / j, T::zero(), (ap + am) / j, T::zero(), T::zero(), t6, (af + am) / j]
+            };
+            let n = poly_roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 4, &mut xs);
+            for &x in xs.iter().take(n) {
+                found |= try_dur(acc1(x));
+            }
+            if rest && found {
+                return out;
+            }
+        }
         // None: the parameter is D = a_p - a_t, with a_p^2 - a_t^2 = c.
         let c = (two * j * dv + a0 * a0 - af * af) / two;
         let none = |dd: T| {
             let (ap, at) = ((dd + c / dd) / two, (c / dd - dd) / two);
             [(ap - a0) / j, T::zero(), dd / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
         };
-        let mut xs = [T::zero(); 8];
         let lo = (c.abs() / (two * am)).max(am * T::c(1e-9));
         let cube = |dd: T| dd * dd * dd * residual(&none(dd));
         let n = poly_roots(cube, lo, two * am, 6, &mut xs);
         for &x in xs.iter().take(n) {
             found |= try_dur(none(x));
-        }
-        if rest && found {
-            return out;
-        }
-        // Acc0: a_p = a_max, the parameter is a_t.
-        let acc0 = |at: T| {
-            let ramps = (am * am - a0 * a0) + (am * am - at * at) + (af * af - at * at);
-            let t2 = (dv - ramps / (two * j)) / am;
-            [(am - a0) / j, t2, (am - at) / j, T::zero(), T::zero(), T::zero(), (af - at) / j]
-        };
-        let n = poly_roots(|at| residual(&acc0(at)), -am, af.min(am), 4, &mut xs);
-        for &x in xs.iter().take(n) {
-            found |= try_dur(acc0(x));
-        }
-        if rest && found {
-            return out;
-        }
-        // Acc1: a_t = -a_max, the parameter is a_p.
-        let acc1 = |ap: T| {
-            let ramps = (ap * ap - a0 * a0) + (ap * ap - am * am) + (af * af - am * am);
-            let t6 = (ramps / (two * j) - dv) / am;
-            [(ap - a0) / j, T::zero(), (ap + am) / j, T::zero(), T::zero(), t6, (af + am) / j]
-        };
-        let n = poly_roots(|ap| residual(&acc1(ap)), a0.max(-am), am, 4, &mut xs);
-        for &x in xs.iter().take(n) {
-            found |= try_dur(acc1(x));
         }
         if rest && found {
             return out;

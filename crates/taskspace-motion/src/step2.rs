@@ -6,7 +6,9 @@
 //! `v_c` with zero acceleration, the plateau, and a velocity change to the target
 //! ([`crate::segment::fastest`] for both), so `t4 = T - t_A(v_c) - t_B(v_c)` and the end
 //! position is a continuous function of `v_c` in `[-v_max, v_max]`; its roots with `t4 >= 0`
-//! are the profiles (the first valid one is taken). This covers the stretched versions of
+//! are the profiles (the first valid one is taken), searched from 8 pieces, then from 32 when
+//! those give none. With zero acceleration at the plateau, the jerk sign of each velocity
+//! change follows from `v_c` (one comparison, no second change tried). This covers the stretched versions of
 //! every profile whose acceleration passes through zero between its rise and its fall. The
 //! others (e.g. a velocity change whose acceleration never changes sign) are stretched by
 //! holding one acceleration extreme of the jerk pattern `+j, 0, -j, -j, 0, +j` (or its
@@ -84,11 +86,15 @@ pub fn with_duration<T: Real>(
         None => T::c(f64::NAN),
     };
     let mut xs = [T::zero(); 8];
-    let n = roots(residual, -lim.v_max, lim.v_max, 8, &mut xs);
-    for &vc in xs.iter().take(n) {
-        if let Some((jk, d)) = plateau(ends, lim, (vc, total), k, t_tol) {
-            if let Some(p) = accept(start, target, &jk, &d, lim) {
-                return Some(p);
+    // A coarse search first (it finds the root of almost every case), a fine one when it
+    // did not (two roots within one piece of the coarse one, as near a blocked interval).
+    for pieces in [8, 32] {
+        let n = roots(residual, -lim.v_max, lim.v_max, pieces, &mut xs);
+        for &vc in xs.iter().take(n) {
+            if let Some((jk, d)) = plateau(ends, lim, (vc, total), k, t_tol) {
+                if let Some(p) = accept(start, target, &jk, &d, lim) {
+                    return Some(p);
+                }
             }
         }
     }

@@ -7,9 +7,10 @@
 //! within 64 KiB of flash, the single-controller image within 36 KiB (32 KiB until the
 //! servo gained the link-quality monitor and the collision hook and every law the
 //! joint-limit terms of its null-space objective), a sample of the
-//! motion generator's six axes at most 800 instructions. The stretch goals (6,000
-//! instructions for controller 5, 30,000 for the motion generator's re-plan) are only
-//! reported. In: the measured values ([`Measured`]); out: one
+//! motion generator's six axes at most 800 instructions, its re-plan after a new target at
+//! most 120,000 (at the probe's estimated 1.9 cycles per instruction, under 2/3 of one
+//! 2 ms tick at 168 MHz). The stretch goals (6,000 instructions for controller 5, 30,000
+//! for the motion generator's re-plan, the figure) are only reported. In: the measured values ([`Measured`]); out: one
 //! [`Check`] per row of the table in `results/firmware.md`.
 
 /// What a budget bounds.
@@ -70,7 +71,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 10] = [
+pub const BUDGETS: [Budget; 11] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -79,9 +80,13 @@ pub const BUDGETS: [Budget; 10] = [
     Budget { metric: Metric::FlashEach, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::FlashSingle, limit: 36_864, gate: Gate::Limit },
     Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
+    Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_LIMIT, gate: Gate::Limit },
     Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
 ];
+
+/// The limit of the motion probe's re-plan (instructions), enforced.
+pub const MOTION_REPLAN_LIMIT: u64 = 120_000;
 
 /// The goal for the motion probe's re-plan (instructions), reported only.
 pub const MOTION_REPLAN_GOAL: u64 = 30_000;
@@ -213,7 +218,7 @@ mod tests {
             soft_double: 0,
             flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
             flash_single: Some(("c5, m = 6".into(), 30_000)),
-            motion: Some((600, 250_000)),
+            motion: Some((600, 100_000)),
             insns_torque: Some(1_400),
         }
     }
@@ -226,7 +231,8 @@ mod tests {
         assert_eq!(without.len(), c.len() - 1, "no torque row without the torque-loop image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
-        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 250000 | 30000 | stretch goal, reported | FAIL |"));
+        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 100000 | 120000 | limit, enforced | PASS |"));
+        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 100000 | 30000 | stretch goal, reported | FAIL |"));
         assert!(failures(&c).is_empty());
         assert!(table(&c).contains("| flash, m = 6 with all eight controllers (bytes) | 61000 |"));
     }
@@ -241,11 +247,12 @@ mod tests {
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
         m.flash_single = Some(("c5, m = 6".into(), 36_865));
-        m.motion = Some((801, 250_000));
+        m.motion = Some((801, 120_001));
         m.insns_torque = Some(1_501);
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 6, "{f:?}");
+        assert_eq!(f.len(), 7, "{f:?}");
         assert!(f.iter().any(|f| f.starts_with("instructions per sample, motion")));
+        assert!(f.iter().any(|f| f.starts_with("instructions per re-plan, motion")));
         assert!(f.iter().any(|f| f.starts_with("instructions per torque-loop tick")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
         assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));

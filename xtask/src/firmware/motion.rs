@@ -7,7 +7,7 @@
 //! moved target (the online target change), 3 a sample of that; it prints `motion
 //! duration_ms=.. synchronised=.. result ok|fail` (fail: a plan failed or the sample at the
 //! end is not the target). The budgets on the windows are in [`super::budgets`].
-use super::budgets::MOTION_REPLAN_GOAL;
+use super::budgets::{MOTION_REPLAN_GOAL, MOTION_REPLAN_LIMIT};
 use super::qemu::field;
 use super::tools::output;
 use std::path::Path;
@@ -86,7 +86,8 @@ pub fn section(p: &Probe) -> String {
          | re-plan from a mid-motion sample to a moved target | {} |\n\
          | sample of all six axes after it | {} |\n\n\
          The re-plan's motion lasts {} ms{}. The sample is a limit per tick, the re-plan's \
-         {MOTION_REPLAN_GOAL} instructions a goal, reported and not enforced: {}.\n\n",
+         {MOTION_REPLAN_LIMIT} instructions a limit (enforced by `--strict`) and its \
+         {MOTION_REPLAN_GOAL} instructions (the issue's figure) a goal, reported: {}.\n\n",
         p.plan,
         p.samples[0],
         p.replan,
@@ -96,8 +97,11 @@ pub fn section(p: &Probe) -> String {
         if p.replan <= MOTION_REPLAN_GOAL {
             "met"
         } else {
-            "not met (the step-1 residuals are solved as polynomials, the synchronising step 2 \
-             still searches its residuals by sampling)"
+            "not met (each step-1 family's residual polynomial is fitted from end positions \
+             integrated at its Chebyshev nodes, in both directions, and the synchronising \
+             step 2 brackets its plateau residual from nine samples; residual coefficients in \
+             closed form and a bracket of the plateau velocity from analytic bounds would \
+             remove most of those integrations)"
         },
     )
 }
