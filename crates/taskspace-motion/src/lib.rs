@@ -47,7 +47,7 @@
 //! 1e-13 relative on 13,000 random cases, `python/tests/test_motion_ruckig.py`). Cost on the
 //! Cortex-M4F (`f32`, 6 axes, QEMU instruction counts of the firmware's
 //! `taskspace-firmware-motion`, run by `cargo xtask firmware`): a sample of all axes about
-//! 590 instructions, a plan about 125,000 and a re-plan about 101,000 (256,000 and 265,000
+//! 590 instructions, a plan about 123,000 and a re-plan about 100,000 (256,000 and 265,000
 //! before the Bernstein test, the step-2 coarse search and the by-value candidates); most of
 //! the rest is the end-position integrations of step 1's fits (`n + 1` per family and
 //! direction) and of step 2's samples. The goal of 30,000 for the re-plan is not
