@@ -20,7 +20,7 @@
 //! Bernstein form).
 use fpu_real::Real;
 
-/// `C(6, k)`, and the rows below by `C(n, k)` (`n <= 6`) as integers.
+/// The binomial coefficients `C(n, k)` (row `n <= 6`), as integers.
 const BINOMIAL: [[u32; 7]; 7] = [
     [1, 0, 0, 0, 0, 0, 0],
     [1, 1, 0, 0, 0, 0, 0],
