@@ -11,9 +11,11 @@
 //! and within the 64 KiB of an eight-controller image (the 36 KiB of the single-controller
 //! image measure one law alone; the contact image carries the observer, the detector, the
 //! reactions and the derivation of the thresholds on top), a sample of the
-//! motion generator's six axes at most 800 instructions. The stretch goals (6,000
-//! instructions for controller 5, 30,000 for the motion generator's re-plan) are only
-//! reported. In: the measured values ([`Measured`]); out: one
+//! motion generator's six axes at most 800 instructions, its re-plan after a new target at
+//! most 120,000 (at the probe's estimated 1.9 cycles per instruction, under 2/3 of one
+//! 2 ms tick at 168 MHz). The stretch goals (6,000 instructions for controller 5, 30,000
+//! for the motion generator's re-plan, the figure) are only reported. In: the
+//! measured values ([`Measured`]); out: one
 //! [`Check`] per row of the table in `results/firmware.md`.
 
 /// What a budget bounds.
@@ -79,7 +81,7 @@ pub struct Budget {
 }
 
 /// Every budget of the firmware, in the order of the report.
-pub const BUDGETS: [Budget; 12] = [
+pub const BUDGETS: [Budget; 13] = [
     Budget { metric: Metric::InsnsC5M6, limit: 8_000, gate: Gate::Limit },
     Budget { metric: Metric::InsnsC5M6, limit: 6_000, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsWorstM6, limit: 10_000, gate: Gate::Limit },
@@ -90,9 +92,13 @@ pub const BUDGETS: [Budget; 12] = [
     Budget { metric: Metric::InsnsContact, limit: 10_000, gate: Gate::Limit },
     Budget { metric: Metric::FlashContact, limit: 65_536, gate: Gate::Limit },
     Budget { metric: Metric::MotionSample, limit: 800, gate: Gate::Limit },
+    Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_LIMIT, gate: Gate::Limit },
     Budget { metric: Metric::MotionReplan, limit: MOTION_REPLAN_GOAL, gate: Gate::Stretch },
     Budget { metric: Metric::InsnsTorque, limit: 1_500, gate: Gate::Limit },
 ];
+
+/// The limit of the motion probe's re-plan (instructions), enforced.
+pub const MOTION_REPLAN_LIMIT: u64 = 120_000;
 
 /// The goal for the motion probe's re-plan (instructions), reported only.
 pub const MOTION_REPLAN_GOAL: u64 = 30_000;
@@ -243,7 +249,7 @@ mod tests {
             soft_double: 0,
             flash_each: vec![("m = 3".into(), 60_000), ("m = 6".into(), 61_000)],
             flash_single: Some(("c5, m = 6".into(), 30_000)),
-            motion: Some((600, 250_000)),
+            motion: Some((600, 100_000)),
             insns_torque: Some(1_400),
             insns_contact: Some(9_500),
             flash_contact: Some(("c5, m = 6, collision detection".into(), 47_000)),
@@ -260,7 +266,8 @@ mod tests {
         assert_eq!(without.len(), c.len() - 2, "no contact rows without the contact image");
         assert!(c.iter().all(|c| c.pass || c.gate == Gate::Stretch));
         assert!(c.iter().any(|c| !c.pass), "7,000 instructions miss the stretch goal");
-        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 250000 | 30000 | stretch goal, reported | FAIL |"));
+        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 100000 | 120000 | limit, enforced | PASS |"));
+        assert!(table(&c).contains("| instructions per re-plan, motion generator, 6 axes | 100000 | 30000 | stretch goal, reported | FAIL |"));
         assert!(failures(&c).is_empty());
         assert!(table(&c).contains("| flash, m = 6 with all eight controllers (bytes) | 61000 |"));
     }
@@ -275,15 +282,16 @@ mod tests {
         m.insns_worst_m6 = (3, 10_001);
         m.tick_stack = 2_049;
         m.flash_single = Some(("c5, m = 6".into(), 36_865));
-        m.motion = Some((801, 250_000));
+        m.motion = Some((801, 120_001));
         m.insns_torque = Some(1_501);
         m.insns_contact = Some(10_001);
         m.flash_contact = Some(("c5, m = 6, collision detection".into(), 65_537));
         let f = failures(&checks(&m));
-        assert_eq!(f.len(), 8, "{f:?}");
+        assert_eq!(f.len(), 9, "{f:?}");
         assert!(f.iter().any(|f| f.contains("observer and collision detection on = 10001")));
         assert!(f.iter().any(|f| f.starts_with("flash, contact image")));
         assert!(f.iter().any(|f| f.starts_with("instructions per sample, motion")));
+        assert!(f.iter().any(|f| f.starts_with("instructions per re-plan, motion")));
         assert!(f.iter().any(|f| f.starts_with("instructions per torque-loop tick")));
         assert!(f.iter().any(|f| f.starts_with("tick stack")));
         assert!(f.iter().any(|f| f.starts_with("flash, single-controller image")));
