@@ -68,7 +68,14 @@ fn invalid_parameters_are_refused_with_one_clear_error() {
     bad = p;
     bad.transition_pressure = 1e-3;
     assert!(matches!(bad.validate(SUBSTEP), Err(ParamError::PressureTooStiff { .. })));
-    assert!(HydraulicActuator::new(bad, SUBSTEP, 0.0, 0.0).is_err());
+    assert!(Bench::new(bad, Load::Blocked { q: 0.0 }, SUBSTEP, 0.0, 0.0).is_err());
+    // The plant's linearly implicit step is L-stable: the same stiffness is no error there.
+    assert_eq!(bad.validate_linearly_implicit(SUBSTEP), Ok(()));
+    bad.valve_bandwidth_hz = 5000.0;
+    assert!(matches!(
+        HydraulicActuator::new(bad, SUBSTEP, 0.0, 0.0),
+        Err(ParamError::ValveUnresolved { .. })
+    ));
     bad = p;
     bad.hose_bulk_modulus = f64::INFINITY;
     assert_eq!(bad.validate(SUBSTEP), Ok(()));
@@ -298,21 +305,43 @@ fn pressure_feedback_helps_under_load() {
     assert!(with < 0.8 * without, "{with} vs {without}");
 }
 
-/// The stand-alone actuator (the form a multi-joint plant steps) and the bench agree on a
-/// blocked joint under the same current.
+/// The plant's actuator (linearly implicit steps of at most the loop period) and the bench
+/// (RK4 at an eighth of it) under the same torque loop on a blocked joint: the torques agree
+/// within 1e-4 of the torque limit at the plant's step (measured: 3.7e-5), and the
+/// difference shrinks at second order (by at least 2^1.5 per halving).
 #[test]
-fn actuator_and_bench_agree() {
+fn plant_step_converges_to_the_bench_at_second_order() {
     let p = shoulder();
-    let mut a = HydraulicActuator::new(p, SUBSTEP, 0.5, 40.0).unwrap();
-    let mut b = Bench::new(p, Load::Blocked { q: 0.5 }, SUBSTEP, 0.5, 40.0).unwrap();
-    let mut tau = 0.0;
-    for k in 0..200 {
-        let i = 0.002 * (k as f64 * 0.05).sin();
-        tau = a.step(i, 0.5, 0.0, 2e-4);
-        b.step(i, 2e-4);
-    }
-    assert!((tau - b.torque()).abs() < 1e-9 * tau.abs().max(1.0), "{tau} vs {}", b.torque());
-    assert!((tau - 40.0).abs() > 1.0, "the current moved the torque: {tau}");
+    let worst = |h: f64| {
+        let (mut la, mut lb) = (torque_loop(&p, 0.5, true), torque_loop(&p, 0.5, true));
+        let mut a = HydraulicActuator::new(p, h, 0.5, 40.0).unwrap();
+        let mut b = Bench::new(p, Load::Blocked { q: 0.5 }, SUBSTEP, 0.5, 40.0).unwrap();
+        let (d, mut worst) = (linearised(&p, 0.5, 150.0).displacement, 0.0f64);
+        for k in 0..2500 {
+            let t = k as f64 / RATE;
+            let tau_ref = 40.0 + 45.0 * (2.0 * core::f64::consts::PI * 20.0 * t).sin();
+            let (ta, tb) = (a.torque(0.5, 0.0), b.torque());
+            worst = worst.max((ta - tb).abs());
+            let input = |tau: f64, pa: f64, pb: f64| taskspace_torque::TorqueInput {
+                tau_ref,
+                tau_measured: tau,
+                velocity: 0.0,
+                displacement: d,
+                pressures: Some((pa, pb)),
+            };
+            let ia = la.update(&input(ta, a.state.pa, a.state.pb)).0;
+            let ib = lb.update(&input(tb, b.y[4], b.y[5])).0;
+            a.step(ia, 0.5, 0.0, 1.0 / RATE);
+            b.step(ib, 1.0 / RATE);
+        }
+        worst
+    };
+    let (e1, e2, e3) = (worst(1.0 / RATE), worst(0.5 / RATE), worst(0.25 / RATE));
+    println!(
+        "plant step vs bench: worst |dtau| {e1:.3e} {e2:.3e} {e3:.3e} N m at h = 200, 100, 50 us"
+    );
+    assert!(e1 < 1e-4 * 150.0 && e3 > 0.0, "{e1} {e3}");
+    assert!((e1 / e2).log2() > 1.5 && (e2 / e3).log2() > 1.5, "{e1} {e2} {e3}");
 }
 
 /// `taskspace-sim actuator --joint 7`: the report's row and the Bode plot are written, and

@@ -13,7 +13,8 @@
 //! | [`orifice`] | flow through one metering edge, laminar near `dp = 0`; the four-way valve |
 //! | [`chamber`] | effective bulk modulus, chamber volumes and the pressure build-up |
 //! | [`geometry`] | rotary actuator or cylinder on a lever: stroke, moment arm; seal friction |
-//! | [`actuator`] | state, right-hand side and the sub-stepped RK4 step of one actuator |
+//! | [`actuator`] | state, right-hand side, RK4 and the plant's step of one actuator |
+//! | [`rosenbrock`] | the linearly implicit (ROS2) step the plant's actuators take |
 //! | [`load_cell`] | the torque sensor: noise and quantisation, seeded |
 //! | [`linear`] | the linearised valve-chamber model for the torque loop's gains |
 //! | [`defaults`] | parameters of the built-in arm from published component data |
@@ -34,6 +35,7 @@ pub mod linear;
 pub mod load_cell;
 pub mod orifice;
 pub mod params;
+pub mod rosenbrock;
 pub mod valve;
 
 pub use actuator::{HydraulicActuator, HydraulicState};

@@ -1,24 +1,28 @@
-//! One hydraulic actuator: its state, the right-hand side of valve and chambers, and the
-//! step over a plant step by classical Runge-Kutta (RK4) sub-steps.
+//! One hydraulic actuator: its state, the right-hand side of valve and chambers, RK4, and
+//! the actuator's step over a plant step by the linearly implicit step of
+//! [`super::rosenbrock`].
 //!
 //! State: spool position `x` and rate `x'` (normalised, 1/s), chamber pressures `p_A`,
 //! `p_B` (Pa, absolute). Input: valve current (A), joint angle `q` and velocity `q'`
 //! (rad, rad/s). Output: joint torque (N m) of the pressures less the seal friction.
 //!
-//! Why sub-stepped RK4: the pressure equations are stiff (`beta / V` times the flow slope,
-//! up to `1e5` 1/s) and the spool is fast (250 Hz), against the 4 kHz plant step. The
-//! sub-step `h` is fixed at construction and checked by [`HydraulicParams::validate`]
-//! (`w_valve h <= 0.5`, `lambda_p h <= 2` inside RK4's stability region), so the scheme is
-//! stable and fourth-order accurate where the right-hand side is smooth; within one plant
-//! step the joint moves at constant velocity. After each sub-step the pressures are clamped
-//! at the vapour pressure: oil carries no tension, the cavity fills with vapour (the
-//! simplest physical floor; air release and the bulk modulus's pressure dependence are not
-//! modelled). Reference: E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary
-//! Differential Equations I*, Springer 1993, sec. II.1.
+//! Two integrators of the same right-hand side ([`rates`]). The bench
+//! ([`super::bench`], the Exudyn comparison and `cargo xtask actuator`) takes classical RK4
+//! sub-steps, fourth-order accurate but only stable while `lambda_p h <= 2` (the pressure
+//! equations are stiff, `beta / V` times the flow slope up to `1e5` 1/s;
+//! [`HydraulicParams::validate`]). The plant's [`HydraulicActuator`] takes the L-stable
+//! second-order Rosenbrock step, whose step is limited by the valve's resolution alone
+//! ([`HydraulicParams::validate_linearly_implicit`]): one step per torque-loop segment on
+//! the built-in arm. Within one plant step the joint moves at constant velocity. After each
+//! step the pressures are clamped at the vapour pressure: oil carries no tension, the
+//! cavity fills with vapour (the simplest physical floor; air release and the bulk
+//! modulus's pressure dependence are not modelled). Reference: E. Hairer, S. P. Norsett, G.
+//! Wanner, *Solving Ordinary Differential Equations I*, Springer 1993, sec. II.1.
 use super::chamber::pressure_rates;
 use super::geometry::{joint_torque, kinematics};
 use super::orifice::four_way_flows;
 use super::params::{HydraulicParams, ParamError, SpoolModel};
+use super::rosenbrock;
 use super::valve::{spool_command, spool_rates};
 
 /// State of one actuator.
@@ -95,7 +99,7 @@ pub fn pressures_for_torque(p: &HydraulicParams, q: f64, tau: f64) -> (f64, f64)
     (clamp(pm + d), clamp(pm - d))
 }
 
-/// A validated actuator with its state and sub-step.
+/// A validated actuator with its state and longest step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HydraulicActuator {
     params: HydraulicParams,
@@ -105,15 +109,16 @@ pub struct HydraulicActuator {
 }
 
 impl HydraulicActuator {
-    /// An actuator with sub-step `substep` (s), holding `tau0` at angle `q0` with the valve
-    /// centred; refused with the first parameter violation.
+    /// An actuator with longest step `substep` (s), holding `tau0` at angle `q0` with the
+    /// valve centred; refused with the first parameter violation
+    /// ([`HydraulicParams::validate_linearly_implicit`]).
     pub fn new(
         params: HydraulicParams,
         substep: f64,
         q0: f64,
         tau0: f64,
     ) -> Result<Self, ParamError> {
-        params.validate(substep)?;
+        params.validate_linearly_implicit(substep)?;
         let (pa, pb) = pressures_for_torque(&params, q0, tau0);
         Ok(Self { params, substep, state: HydraulicState { spool: 0.0, spool_rate: 0.0, pa, pb } })
     }
@@ -123,7 +128,7 @@ impl HydraulicActuator {
         &self.params
     }
 
-    /// The sub-step (s).
+    /// The longest step (s).
     pub fn substep(&self) -> f64 {
         self.substep
     }
@@ -135,20 +140,19 @@ impl HydraulicActuator {
     }
 
     /// Advances by `dt` (s) under valve current `current` (A, held), the joint moving from
-    /// `q` at constant `qd`; returns the output torque at the end.
+    /// `q` at constant `qd`, in the fewest equal linearly implicit steps of at most the
+    /// longest step; returns the output torque at the end.
     pub fn step(&mut self, current: f64, q: f64, qd: f64, dt: f64) -> f64 {
         let p = self.params;
         let u = spool_command(current, p.rated_current);
         let n = substeps(dt, self.substep);
-        let h = dt / n as f64;
+        let h = dt.max(0.0) / n as f64;
         let mut y = self.state.to_array();
         if p.spool == SpoolModel::Instant {
             y[0] = u;
         }
         for j in 0..n {
-            let t0 = j as f64 * h;
-            y = rk4(&y, t0, h, |t, y| rates(&p, y, q + qd * t, qd, u));
-            clamp_pressures(&p, &mut y);
+            y = rosenbrock::step(&p, &y, q + qd * (j as f64 * h), qd, u, h);
         }
         self.state = HydraulicState::from_array(y);
         self.torque(q + qd * dt, qd)

@@ -25,6 +25,13 @@ pub fn effective_bulk_modulus(p: &HydraulicParams, v: f64, v_h: f64) -> f64 {
     1.0 / (1.0 / p.oil_bulk_modulus + v_h / (v * p.hose_bulk_modulus))
 }
 
+/// `beta_eff / V` (Pa/m^3) of a chamber of total volume `v` with hose volume `v_h`:
+/// `1 / (V / beta_oil + V_h / beta_hose)`, the same as [`effective_bulk_modulus`] over `v`
+/// with one division.
+pub fn stiffness_over_volume(p: &HydraulicParams, v: f64, v_h: f64) -> f64 {
+    1.0 / (v / p.oil_bulk_modulus + v_h / p.hose_bulk_modulus)
+}
+
 /// Pressure rates `(p_A', p_B')` (Pa/s) for valve flows `qa`, `qb` (m^3/s) and stroke rate
 /// `s_dot` (m/s or rad/s) at stroke `s`.
 pub fn pressure_rates(

@@ -10,9 +10,11 @@
 //! sets the valve current from `tau_cmd` (saturated at `tau_max`; non-finite: 0), the load
 //! cell, the joint velocity and the displacement at the angle; between ticks the actuator
 //! runs under the held current with the joint moving at its step's constant velocity
-//! (RK4 sub-steps of [`HydraulicActuator`]: the step of each actuator is the loop period
-//! over the least count of sub-steps [`HydraulicParams::validate`] accepts). Output: the
-//! actuators' torques at the end of the step (N m).
+//! (linearly implicit steps of [`HydraulicActuator`]: the longest step of each actuator is
+//! the loop period over the least count of steps
+//! [`HydraulicParams::validate_linearly_implicit`] accepts, one on the built-in arm, so a
+//! segment between ticks is one step). Output: the actuators' torques at the end of the
+//! step (N m).
 //!
 //! The loop as the task controller sees it ([`equivalent_loop`]): the gain rule puts the
 //! crossover at `w_c` (`taskspace_torque::Gains::derive`); the PI's zero at `w_c / 5` and
@@ -30,7 +32,7 @@ use taskspace_torque::{Gains, JointTorqueLoop, LoopConfig, TorqueInput};
 
 /// Torque-loop rate of the drives (Hz).
 pub const RATE_HZ: f64 = 5000.0;
-/// Most RK4 sub-steps per loop period tried for a stable one.
+/// Most steps per loop period tried for one that resolves the valve.
 const MAX_SUBSTEPS: u32 = 64;
 
 /// One joint's drive.
@@ -96,10 +98,12 @@ impl<const N: usize> PhysicalDrives<N> {
         for j in 0..N {
             let (p, q) = (&params[j], q0[j]);
             let n = (1..=MAX_SUBSTEPS)
-                .find(|n| p.validate(period / f64::from(*n)).is_ok())
-                .ok_or_else(|| match p.validate(period / f64::from(MAX_SUBSTEPS)) {
-                    Err(e) => format!("joint {}: {e}", j + 1),
-                    Ok(()) => format!("joint {}: no stable sub-step", j + 1),
+                .find(|n| p.validate_linearly_implicit(period / f64::from(*n)).is_ok())
+                .ok_or_else(|| {
+                    match p.validate_linearly_implicit(period / f64::from(MAX_SUBSTEPS)) {
+                        Err(e) => format!("joint {}: {e}", j + 1),
+                        Ok(()) => format!("joint {}: no stable sub-step", j + 1),
+                    }
                 })?;
             let actuator = HydraulicActuator::new(*p, period / f64::from(n), q, tau0[j])
                 .map_err(|e| format!("joint {}: {e}", j + 1))?;

@@ -23,6 +23,22 @@ pub fn regularised_sqrt(dp: f64, p_tr: f64) -> f64 {
     }
 }
 
+/// [`regularised_sqrt`] and its slope `d/d(dp)` (1/sqrt(Pa)) at `dp`, both branches
+/// evaluated and one selected (no jump in the instruction stream on the flow's regime).
+pub fn regularised_sqrt_and_slope(dp: f64, p_tr: f64) -> (f64, f64) {
+    let a = dp.abs();
+    let r = libm::sqrt(a);
+    // Turbulent: sign(dp) sqrt|dp|, slope 1 / (2 sqrt|dp|) (finite where selected, |dp| >= p_tr).
+    let (gt, st) = (r.copysign(dp), 0.5 / r.max(f64::MIN_POSITIVE));
+    let (s, rt) = (dp / p_tr, libm::sqrt(p_tr));
+    let (gl, sl) = (rt * (5.0 * s - s * s * s) * 0.25, (5.0 - 3.0 * s * s) * 0.25 / rt);
+    if a >= p_tr {
+        (gt, st)
+    } else {
+        (gl, sl)
+    }
+}
+
 /// Largest slope of [`regularised_sqrt`] over `dp` (1/sqrt(Pa)): at `dp = 0`.
 pub fn max_slope(p_tr: f64) -> f64 {
     1.25 / libm::sqrt(p_tr)
@@ -62,6 +78,12 @@ mod tests {
         assert_eq!(regularised_sqrt(0.0, p_tr), 0.0);
         let s0 = regularised_sqrt(1.0, p_tr);
         assert!((s0 - max_slope(p_tr)).abs() < 1e-6 * max_slope(p_tr));
+        for dp in [-3e5, -0.9e5, -5e4, 0.0, 2e4, 1.1e5, 7e6] {
+            let (g, sl) = regularised_sqrt_and_slope(dp, p_tr);
+            let num = (regularised_sqrt(dp + 1.0, p_tr) - regularised_sqrt(dp - 1.0, p_tr)) / 2.0;
+            assert!((g - regularised_sqrt(dp, p_tr)).abs() < 1e-12 * g.abs().max(1.0), "{dp}");
+            assert!((sl - num).abs() < 1e-6 * num.abs(), "{dp}: {sl} vs {num}");
+        }
         // Turbulent outside.
         assert!((regularised_sqrt(4e6, p_tr) - 2000.0).abs() < 1e-9);
     }

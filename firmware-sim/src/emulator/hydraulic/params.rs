@@ -148,7 +148,9 @@ impl fmt::Display for ParamError {
     }
 }
 
-/// `w h` at most this for the spool: RK4 is accurate (phase error below 0.1 %) and stable.
+/// `w h` at most this for the spool: RK4 is accurate (phase error below 0.1 %) and stable;
+/// the linearly implicit step moves the spool exactly but samples its flow at the step's
+/// two ends, which this keeps within a tenth of the spool's period.
 pub const MAX_VALVE_STEP: f64 = 0.5;
 /// `lambda h` at most this for the pressures (RK4's real stability limit is 2.78).
 pub const MAX_PRESSURE_STEP: f64 = 2.0;
@@ -180,9 +182,21 @@ impl HydraulicParams {
         self.oil_bulk_modulus / v_min * slope
     }
 
-    /// Checks every parameter, and that the sub-step `h` (s) resolves the valve and keeps
-    /// the pressure equations stable.
+    /// Checks every parameter, and that the RK4 sub-step `h` (s) resolves the valve and
+    /// keeps the pressure equations stable (the bench's integrator).
     pub fn validate(&self, h: f64) -> Result<(), ParamError> {
+        self.validate_linearly_implicit(h)?;
+        let rate = self.pressure_rate();
+        if rate * h > MAX_PRESSURE_STEP {
+            return Err(ParamError::PressureTooStiff { rate, substep: h });
+        }
+        Ok(())
+    }
+
+    /// Checks every parameter, and that the step `h` (s) resolves the valve: all that the
+    /// L-stable linearly implicit step of the plant's actuator
+    /// ([`super::rosenbrock`]) needs; the pressures' rate sets it no limit.
+    pub fn validate_linearly_implicit(&self, h: f64) -> Result<(), ParamError> {
         positive("substep", h)?;
         positive("valve_bandwidth_hz", self.valve_bandwidth_hz)?;
         if let SpoolModel::SecondOrder { damping } = self.spool {
@@ -229,10 +243,6 @@ impl HydraulicParams {
                 bandwidth_hz: self.valve_bandwidth_hz,
                 max_hz,
             });
-        }
-        let rate = self.pressure_rate();
-        if rate * h > MAX_PRESSURE_STEP {
-            return Err(ParamError::PressureTooStiff { rate, substep: h });
         }
         Ok(())
     }
