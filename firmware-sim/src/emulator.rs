@@ -7,6 +7,7 @@
 //! | [`actuator`] | hydraulic torque loop (reduced model, the default) |
 //! | [`hydraulic`] | physical hydraulic actuator: valve, orifices, chambers, geometry, load cell |
 //! | [`plant`] | rigid body (ABA) + friction + actuators + end stops, fixed-step integration |
+//! | [`generated`] | the generated ABA of a built-in robot for the plant whose true model it is |
 //! | [`sensors`] | encoder quantisation and noise, load cells; the HAL implementations |
 //! | [`arm`] | an arm as a value: description, true model, start posture, stops |
 //! | [`perturb`] | seeded model perturbation, payload |
@@ -16,6 +17,7 @@
 pub mod actuator;
 pub mod arm;
 pub mod config;
+pub mod generated;
 pub mod hydraulic;
 pub mod noise;
 pub mod perturb;

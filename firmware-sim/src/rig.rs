@@ -19,6 +19,7 @@
 //! torque limits are those of the controller's model, as on the real arm.
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
+use crate::emulator::generated::generated_aba;
 use crate::emulator::hydraulic::drives::PhysicalDrives;
 use crate::emulator::plant::Plant;
 use crate::emulator::sensors::{SimActuators, SimSensors};
@@ -144,6 +145,7 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
+        plant.generated_aba = generated_aba(&plant.model);
         if let Some(params) = &arm.hydraulic {
             let (q, tau0) = (q_start.into(), plant.actuators.tau);
             let tau_max: [f64; N] = (*plant.model.tau_max()).into();

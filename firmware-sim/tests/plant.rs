@@ -132,3 +132,29 @@ fn plant_holds_still_when_the_actuators_hold_gravity() {
     }
     assert!((p.q - a.q0).norm() < 1e-9, "drift {}", (p.q - a.q0).norm());
 }
+
+/// The built-in arm's plant takes the generated ABA, and its accelerations are the generic
+/// ones to rounding (1e-9 relative); a perturbed arm keeps the generic.
+#[test]
+fn the_builtin_plant_runs_the_generated_aba() {
+    use taskspace_sim::emulator::generated::generated_aba;
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
+    assert!(generated_aba(&a.truth).is_some());
+    let perturbed = taskspace_sim::emulator::perturb::perturb(&a.truth, 0.1, 1);
+    assert!(generated_aba(&perturbed).is_none());
+    let mut rng = Rng::new(5);
+    for _ in 0..20 {
+        let q = SVector::<f64, 7>::from_fn(|i, _| {
+            rng.uniform_in(a.truth.q_min()[i], a.truth.q_max()[i])
+        });
+        let mut p = Plant::new(a.truth, cfg.friction, cfg.actuators, 1e-3, q);
+        p.qd = SVector::from_fn(|_, _| rng.uniform_in(-2.0, 2.0));
+        let tau = SVector::<f64, 7>::from_fn(|_, _| rng.uniform_in(-10.0, 10.0));
+        let generic = p.acceleration(&tau);
+        p.generated_aba = generated_aba(&a.truth);
+        let generated = p.acceleration(&tau);
+        let err = (generated - generic).abs().max() / generic.abs().max().max(1.0);
+        assert!(err < 1e-9, "{err}: {generated:?} vs {generic:?}");
+    }
+}

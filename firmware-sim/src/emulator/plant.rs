@@ -31,6 +31,7 @@
 //! bounded instead of drifting (E. Hairer et al., *Geometric Numerical Integration*, 2006,
 //! sec. VI.3); its cost is one ABA per step.
 use crate::emulator::actuator::{ActuatorParams, Actuators};
+use crate::emulator::generated::AbaFn;
 use crate::emulator::hydraulic::drives::PhysicalDrives;
 use nalgebra::{Matrix3, SVector, Vector3};
 use rbd_dynamics::{Data, Dynamics, Model};
@@ -123,6 +124,9 @@ pub struct Plant<const N: usize, D: Dynamics<f64, N> = Model<f64, N>> {
     pub dt: f64,
     /// Plant time (s).
     pub t: f64,
+    /// The robot's generated ABA in place of `model`'s, for a true model that is a built-in
+    /// robot's rigid body ([`crate::emulator::generated`]; `None`: `model`'s).
+    pub generated_aba: Option<AbaFn<N>>,
 }
 
 impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
@@ -150,6 +154,7 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
             f_ext: Vector3::zeros(),
             dt,
             t: 0.0,
+            generated_aba: None,
         }
     }
 
@@ -171,7 +176,13 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
             let Jv = self.model.jacobian(&mut self.data, &self.q).fixed_rows::<3>(0);
             tau += Jv.transpose() * self.f_ext;
         }
-        *self.model.aba(&mut self.data, &self.q, &self.qd, &tau)
+        match self.generated_aba {
+            Some(aba) => {
+                aba(&mut self.data, &self.q, &self.qd, &tau);
+                self.data.qdd
+            }
+            None => *self.model.aba(&mut self.data, &self.q, &self.qd, &tau),
+        }
     }
 
     /// Advances one step under the torque command `cmd`.
@@ -233,6 +244,7 @@ impl<const N: usize, D: Dynamics<f64, N>> Plant<N, D> {
             f_ext: self.f_ext,
             dt: self.dt,
             t: self.t,
+            generated_aba: None,
         }
     }
 }
