@@ -145,8 +145,10 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
         let mut plant =
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
-        plant.generated_aba = generated_aba(&plant.model);
         if let Some(params) = &arm.hydraulic {
+            // The physical plant's rigid body by the generated code; the reduced and electric
+            // plants keep the generic ABA, so their results stay bit for bit.
+            plant.generated_aba = generated_aba(&plant.model);
             let (q, tau0) = (q_start.into(), plant.actuators.tau);
             let tau_max: [f64; N] = (*plant.model.tau_max()).into();
             let drives =

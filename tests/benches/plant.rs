@@ -10,8 +10,10 @@
 //! - `plant_step_gen`, `plant_rigid_gen`: the same with the robot's generated ABA
 //!   (`rbd_dynamics::generated`) in the plant, when its true model is the built-in one.
 //! - `sarcos.plant_step_hydraulic`: `plant_step` of the built-in arm on its physical drives
-//!   (`--actuators hydraulic`: the hydraulic actuators' RK4 sub-steps and their torque loops
-//!   at 5 kHz, in place of the reduced model).
+//!   (`--actuators hydraulic`: the hydraulic actuators' linearly implicit steps, one per
+//!   torque-loop segment, and their torque loops at 5 kHz, in place of the reduced model);
+//!   `sarcos.plant_step_hydraulic_gen` the same with the generated ABA
+//!   (`Plant::generated_aba`), as the simulator's rig runs it.
 //!
 //! Arms: the built-in arm with its hydraulic drives, and the Panda of `tests/fixtures` with
 //! the electric preset at its ready posture (0, -45, 0, -135, 0, 90, 45 deg). The command
@@ -35,6 +37,7 @@ use taskspace_sim::arm::file::load_robot;
 use taskspace_sim::arm::setup::{build, Drives};
 use taskspace_sim::emulator::arm::Arm;
 use taskspace_sim::emulator::config::SimConfig;
+use taskspace_sim::emulator::generated::generated_aba;
 use taskspace_sim::emulator::hydraulic::drives::PhysicalDrives;
 use taskspace_sim::emulator::plant::{FrictionParams, Plant};
 
@@ -140,18 +143,22 @@ fn main() {
     for (robot, plant) in &arms {
         bench(&timer, robot, "", plant);
     }
-    let start = builtin_hydraulic();
+    let mut start = builtin_hydraulic();
     let cmds = commands(&start);
-    let (mut plant, mut k) = (start.clone(), 0);
-    timer.run("sarcos.plant_step_hydraulic", &cmds, |c| {
-        k += 1;
-        if k % RESET_EVERY == 0 {
-            plant.clone_from(&start);
-        }
-        plant.step(c);
-        black_box(&plant.q);
-    });
-    assert!(plant.q.iter().chain(&plant.qd).all(|x| x.is_finite()), "hydraulic: state diverged");
+    for gen in ["", "_gen"] {
+        start.generated_aba = if gen.is_empty() { None } else { generated_aba(&start.model) };
+        let (mut plant, mut k) = (start.clone(), 0);
+        timer.run(&format!("sarcos.plant_step_hydraulic{gen}"), &cmds, |c| {
+            k += 1;
+            if k % RESET_EVERY == 0 {
+                plant.clone_from(&start);
+            }
+            plant.step(c);
+            black_box(&plant.q);
+        });
+        let finite = plant.q.iter().chain(&plant.qd).all(|x| x.is_finite());
+        assert!(finite, "hydraulic: state diverged");
+    }
     // The same plants with the robots' generated dynamics, where the true model is the
     // built-in one the code was generated from (no payload or perturbation merged in).
     for (robot, plant) in &arms {
