@@ -19,6 +19,7 @@
 //! torque limits are those of the controller's model, as on the real arm.
 use crate::emulator::arm::Arm;
 use crate::emulator::config::SimConfig;
+use crate::emulator::generated::generated_aba;
 use crate::emulator::hydraulic::drives::PhysicalDrives;
 use crate::emulator::plant::Plant;
 use crate::emulator::sensors::{SimActuators, SimSensors};
@@ -145,6 +146,9 @@ impl<const N: usize, L: ControlLaw<f64, N>> Rig<N, L> {
             Plant::new(plant_model, cfg.friction, cfg.actuators, cfg.plant_dt(), q_start);
         plant.stops = Some(arm.stops);
         if let Some(params) = &arm.hydraulic {
+            // The physical plant's rigid body by the generated code; the reduced and electric
+            // plants keep the generic ABA, so their results stay bit for bit.
+            plant.generated_aba = generated_aba(&plant.model);
             let (q, tau0) = (q_start.into(), plant.actuators.tau);
             let tau_max: [f64; N] = (*plant.model.tau_max()).into();
             let drives =
