@@ -12,7 +12,35 @@
 //! Draws: one uniform per frame for its fate, then per corrupted frame one for the number
 //! of bytes and where they start, one per byte for its bit, from a generator seeded by the run's seed and the
 //! direction; the same seed gives the same faults.
+use std::fmt;
 use taskspace_sim::emulator::noise::Rng;
+
+/// A probability for each direction of the line.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PerDirection {
+    /// Arm to controller: the setpoint and sensor frames.
+    pub down: f64,
+    /// Controller to arm: the command frames.
+    pub up: f64,
+}
+
+impl PerDirection {
+    /// The same probability both ways.
+    pub const fn both(p: f64) -> Self {
+        Self { down: p, up: p }
+    }
+}
+
+impl fmt::Display for PerDirection {
+    /// `p` when both ways alike, else `p down, q up`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.down == self.up {
+            write!(f, "{}", self.down)
+        } else {
+            write!(f, "{} down, {} up", self.down, self.up)
+        }
+    }
+}
 
 /// What happened to one frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,8 +1,12 @@
 //! `taskspace-pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P]
+//! [--drop-down P] [--drop-up P] [--corrupt-down P] [--corrupt-up P]
 //! [--burst START,LENGTH] [--max-time S] [--firmware DIR] [--out STEM]`: per controller, the
 //! run against the image in QEMU and against the host node, the checks, the console
 //! summary; writes `STEM.md` (default `results/pil.md`) and `STEM.csv` (the per-tick log
-//! of the last run).
+//! of the last run). `--drop` and `--corrupt` set both directions, the `-down` flags
+//! (arm to controller: setpoint and sensor frames) and `-up` flags (controller to arm:
+//! commands) one; flags apply in order, so `--drop 0.1 --drop-up 0.3` drops 10 % down and
+//! 30 % up.
 //!
 //! Checks (any failure is an error): the PIL RMS within 1 % of the host `f32` RMS; every
 //! frame the line corrupted was rejected by its receiver and every dropped one seen as
@@ -12,6 +16,7 @@
 //! then); `--drop` and `--corrupt` take any probability in `[0, 1)`; with `--burst`, the watchdog engaged and the run ended running again; the image ran every cycle, ended on
 //! the end-of-run setpoint and reported `result ok`; one instruction count per tick; the
 //! image within [`LINK_MAX_FLASH`] and its run's stack within [`LINK_MAX_STACK`].
+use crate::channel::PerDirection;
 use crate::controller::{node_config, Controller, HostNode, TORQUE_RATE};
 use crate::qemu::{self, Qemu};
 use crate::report::{self, Case};
@@ -19,7 +24,6 @@ use crate::run::{end_cycle, run, PilResult, PilSpec};
 use std::path::{Path, PathBuf};
 use taskspace_servo::ServoState;
 use taskspace_sim::emulator::config::SimConfig;
-use taskspace_sim::runner::tasks::task;
 
 /// Flash budget of a link image (bytes): 96 KiB. The replay images' 64 KiB carry a 6 KB
 /// test vector; a link image carries instead the wire codec (CRC table, COBS, frames),
@@ -59,8 +63,8 @@ pub fn parse(args: &[String], root: &Path) -> Result<Args, String> {
         controller: 0,
         task: 0,
         seed: 1,
-        drop: 0.0,
-        corrupt: 0.0,
+        drop: PerDirection::both(0.0),
+        corrupt: PerDirection::both(0.0),
         burst: None,
         max_time: None,
     };
@@ -89,8 +93,12 @@ pub fn parse(args: &[String], root: &Path) -> Result<Args, String> {
                 spec.seed =
                     val.parse().map_err(|_| format!("--seed wants an integer, got `{val}`"))?
             }
-            "--drop" => spec.drop = prob(val, "--drop")?,
-            "--corrupt" => spec.corrupt = prob(val, "--corrupt")?,
+            "--drop" => spec.drop = PerDirection::both(prob(val, flag)?),
+            "--drop-down" => spec.drop.down = prob(val, flag)?,
+            "--drop-up" => spec.drop.up = prob(val, flag)?,
+            "--corrupt" => spec.corrupt = PerDirection::both(prob(val, flag)?),
+            "--corrupt-down" => spec.corrupt.down = prob(val, flag)?,
+            "--corrupt-up" => spec.corrupt.up = prob(val, flag)?,
             "--burst" => {
                 let (a, b) = val.split_once(',').ok_or("--burst wants START,LENGTH (s)")?;
                 match (a.parse::<f64>(), b.parse::<f64>()) {
@@ -110,7 +118,7 @@ pub fn parse(args: &[String], root: &Path) -> Result<Args, String> {
         }
     }
     if controllers.is_empty() || spec.task == 0 {
-        return Err("usage: taskspace-pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst START,LENGTH] [--max-time S] [--firmware DIR] [--out STEM]".into());
+        return Err("usage: taskspace-pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--drop-down P] [--drop-up P] [--corrupt-down P] [--corrupt-up P] [--burst START,LENGTH] [--max-time S] [--firmware DIR] [--out STEM]".into());
     }
     Ok(Args { controllers, spec, firmware, out })
 }
@@ -183,6 +191,45 @@ pub fn failures(c: &Case) -> Vec<String> {
     f
 }
 
+/// The link image for a task and the instruction-counting plugin.
+#[derive(Clone, Debug)]
+pub struct Image {
+    /// Task dimension of the image (3 or 6).
+    pub m: usize,
+    /// The ELF file.
+    pub elf: PathBuf,
+    /// Its flash (bytes).
+    pub flash: u64,
+    /// The TCG plugin.
+    pub plugin: PathBuf,
+}
+
+impl Image {
+    /// The image `firmware` holds for `task` (`taskspace-firmware-link-m3` or `-m6`), and the
+    /// plugin built from `root`'s sources.
+    pub fn find(task: u8, firmware: &Path, root: &Path) -> Result<Self, String> {
+        let t = taskspace_sim::runner::tasks::task(task, &SimConfig::builtin())
+            .ok_or_else(|| format!("no task {task}"))?;
+        let m = if t.orientation { 6 } else { 3 };
+        let elf = firmware.join(format!("taskspace-firmware-link-m{m}"));
+        if !elf.exists() {
+            return Err(format!("{} not found (cargo xtask pil builds it)", elf.display()));
+        }
+        let flash = qemu::flash(&elf)?;
+        let plugin = qemu::plugin(&root.join("firmware/tools/qemu-insn/insncount.c"))?;
+        Ok(Self { m, elf, flash, plugin })
+    }
+}
+
+/// One case: `spec` against the image in QEMU and against the host node.
+pub fn case(spec: &PilSpec, cfg: &SimConfig<7>, image: &Image) -> Result<Case, String> {
+    if image.m == 6 {
+        one::<6>(spec, cfg, &image.elf, &image.plugin)
+    } else {
+        one::<3>(spec, cfg, &image.elf, &image.plugin)
+    }
+}
+
 fn one<const M: usize>(
     spec: &PilSpec,
     cfg: &SimConfig<7>,
@@ -192,6 +239,7 @@ fn one<const M: usize>(
     let config = node_config(cfg)?;
     let mut host = HostNode::<M>::new(config);
     let host_run = run(spec, cfg, &mut host as &mut dyn Controller)?;
+    let quality = host.node().servo().and_then(|s| s.faults().link_quality);
     let mut q = Qemu::start(elf, so)?;
     let pil = run(spec, cfg, &mut q)?;
     let t = q.finish(&end_cycle()?)?;
@@ -215,31 +263,21 @@ fn one<const M: usize>(
     let guest =
         keys.iter().map(|k| (k.to_string(), qemu::field(&t.stdout, k).unwrap_or(0))).collect();
     let stack = qemu::field(&t.stdout, "stack_tick").unwrap_or(0);
-    Ok(Case { spec: *spec, pil, host: host_run, insns, guest, stack })
+    Ok(Case { spec: *spec, pil, host: host_run, insns, guest, stack, quality })
 }
 
 /// Runs the command; `root` is the repository root.
 pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     let a = parse(args, root)?;
     let cfg = SimConfig::builtin();
-    let t = task(a.spec.task, &cfg).ok_or("no such task")?;
-    let m = if t.orientation { 6 } else { 3 };
-    let elf = a.firmware.join(format!("taskspace-firmware-link-m{m}"));
-    if !elf.exists() {
-        return Err(format!("{} not found (cargo xtask pil builds it)", elf.display()));
-    }
-    let flash = qemu::flash(&elf)?;
-    println!("{}: {flash} bytes of flash (budget {LINK_MAX_FLASH})", elf.display());
-    let so = qemu::plugin(&root.join("firmware/tools/qemu-insn/insncount.c"))?;
+    let image = Image::find(a.spec.task, &a.firmware, root)?;
+    let (m, flash) = (image.m, image.flash);
+    println!("{}: {flash} bytes of flash (budget {LINK_MAX_FLASH})", image.elf.display());
     let mut cases = Vec::new();
     let mut failed = Vec::new();
     for &n in &a.controllers {
         let spec = PilSpec { controller: n, ..a.spec };
-        let case = if m == 6 {
-            one::<6>(&spec, &cfg, &elf, &so)?
-        } else {
-            one::<3>(&spec, &cfg, &elf, &so)?
-        };
+        let case = case(&spec, &cfg, &image)?;
         print!("{}", report::console(&case, cfg.servo_rate_hz));
         for e in failures(&case) {
             println!("FAIL: {e}");
@@ -268,5 +306,36 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("checks failed: {}", failed.join("; ")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn loss_flags_set_both_directions_or_one_in_order() {
+        let root = Path::new("/r");
+        let loss = |w: &str| parse(&words(w), root).map(|a| (a.spec.drop, a.spec.corrupt));
+        assert_eq!(
+            loss("--controller 5 --task 1 --drop 0.1 --corrupt 0.2"),
+            Ok((PerDirection::both(0.1), PerDirection::both(0.2)))
+        );
+        assert_eq!(
+            loss("--controller 5 --task 1 --drop 0.1 --drop-up 0.3 --corrupt-down 0.05"),
+            Ok((PerDirection { down: 0.1, up: 0.3 }, PerDirection { down: 0.05, up: 0.0 }))
+        );
+        assert_eq!(PerDirection { down: 0.1, up: 0.3 }.to_string(), "0.1 down, 0.3 up");
+        // A later `--drop` sets both again.
+        let a = parse(&words("--controller 5 --task 1 --drop-up 0.3 --drop 0.2"), root);
+        assert_eq!(a.map(|a| a.spec.drop), Ok(PerDirection::both(0.2)));
+        for bad in ["--drop-up 1", "--corrupt-down -0.1", "--drop-down x"] {
+            let r = parse(&words(&format!("--controller 5 --task 1 {bad}")), root);
+            assert!(r.is_err_and(|e| e.contains("probability")), "{bad}");
+        }
     }
 }

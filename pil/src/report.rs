@@ -3,6 +3,7 @@
 use crate::cli::LINK_MAX_FLASH;
 use crate::run::{PilResult, PilSpec, Row};
 use std::fmt::Write as _;
+use taskspace_servo::LinkQuality;
 
 /// One controller's processor-in-the-loop run and its host `f32` twin.
 #[derive(Clone, Debug)]
@@ -19,6 +20,9 @@ pub struct Case {
     pub guest: Vec<(String, u64)>,
     /// Stack of the ticks after the first (bytes), from the image.
     pub stack: u64,
+    /// The link-quality monitor's thresholds of the host node's servo loop (`None`: no
+    /// servo loop engaged, or no monitor).
+    pub quality: Option<LinkQuality>,
 }
 
 impl Case {

@@ -25,7 +25,7 @@
 //! over the task's window, as in `taskspace-sim`, from the plant's true pose. A position
 //! error above `divergence_m` (or not finite) ends the run early with
 //! [`PilResult::diverged`] set: the run still reports.
-use crate::channel::Channel;
+use crate::channel::{Channel, PerDirection};
 use crate::controller::{Controller, TORQUE_RATE};
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
 use taskspace_control::Quat;
@@ -50,10 +50,10 @@ pub struct PilSpec {
     pub task: u8,
     /// Noise and fault seed.
     pub seed: u64,
-    /// Probability of dropping a frame, each direction.
-    pub drop: f64,
-    /// Probability of corrupting a frame, each direction.
-    pub corrupt: f64,
+    /// Probability of dropping a frame, per direction.
+    pub drop: PerDirection,
+    /// Probability of corrupting a frame, per direction.
+    pub corrupt: PerDirection,
     /// An outage: every frame of both directions dropped over `[start, start + length)`
     /// (pattern time, s).
     pub burst: Option<(f64, f64)>,
@@ -169,8 +169,8 @@ pub fn run(
     let mode =
         spec.controller | if task.gains == Gains::Low { SetpointFrame::LOW_GAINS } else { 0 };
     let (mut down, mut up) = (
-        Channel::new(spec.seed, 1, spec.drop, spec.corrupt),
-        Channel::new(spec.seed, 2, spec.drop, spec.corrupt),
+        Channel::new(spec.seed, 1, spec.drop.down, spec.corrupt.down),
+        Channel::new(spec.seed, 2, spec.drop.up, spec.corrupt.up),
     );
     let mut rx = Deframer::<MAX_PAYLOAD>::new();
 

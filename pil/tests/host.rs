@@ -1,13 +1,22 @@
 //! The lockstep run against the host node (no QEMU): deterministic, every corrupted frame
 //! rejected and every dropped one seen as empty, torques finite and within limits.
 #![allow(clippy::unwrap_used)]
+use taskspace_pil::channel::PerDirection;
 use taskspace_pil::controller::{node_config, HostNode};
 use taskspace_pil::run::{run, PilSpec};
 use taskspace_servo::ServoState;
 use taskspace_sim::emulator::config::SimConfig;
 
 fn spec(drop: f64, corrupt: f64) -> PilSpec {
-    PilSpec { controller: 5, task: 1, seed: 3, drop, corrupt, burst: None, max_time: Some(1.0) }
+    PilSpec {
+        controller: 5,
+        task: 1,
+        seed: 3,
+        drop: PerDirection::both(drop),
+        corrupt: PerDirection::both(corrupt),
+        burst: None,
+        max_time: Some(1.0),
+    }
 }
 
 #[test]

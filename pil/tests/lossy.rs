@@ -1,5 +1,5 @@
 //! A lossy link never moves the arm harder: over 200 seeded loss patterns (drops and
-//! corruption 0-50 % each, an outage of 0-500 ms at engagement or mid-task), the host `f32`
+//! corruption 0-50 % each, drawn independently for each direction, an outage of 0-500 ms at engagement or mid-task), the host `f32`
 //! node against the emulated arm: the applied torque never changes faster than the
 //! torque-rate limit, is always finite and within `tau_max`, the servo never latches a fault
 //! and the arm never diverges. Short runs (0.4 s): within the watchdog's hold time (1 s),
@@ -7,6 +7,7 @@
 //! as documented.
 #![allow(clippy::unwrap_used)]
 use rbd_dynamics::{robots::SARCOS_MASTER_ARM, Model};
+use taskspace_pil::channel::PerDirection;
 use taskspace_pil::controller::{node_config, HostNode, TORQUE_RATE};
 use taskspace_pil::run::{run, PilSpec};
 use taskspace_servo::ServoState;
@@ -25,7 +26,9 @@ fn no_loss_pattern_steps_the_applied_torque_or_diverges_the_arm() {
     let mut rng = Rng::new(0x1055_7715);
     let mut worst = 0.0f64;
     for k in 0..PATTERNS {
-        let (drop, corrupt) = (rng.uniform_in(0.0, 0.5), rng.uniform_in(0.0, 0.5));
+        let mut draw =
+            || PerDirection { down: rng.uniform_in(0.0, 0.5), up: rng.uniform_in(0.0, 0.5) };
+        let (drop, corrupt) = (draw(), draw());
         let length = rng.uniform_in(0.0, 0.5);
         // Half the outages start at engagement (the first cycle), half mid-task.
         let start = if k % 2 == 0 { -cfg.settle_time } else { rng.uniform_in(0.0, 0.2) };
@@ -41,7 +44,7 @@ fn no_loss_pattern_steps_the_applied_torque_or_diverges_the_arm() {
         let mut node = HostNode::<3>::new(config);
         let r = run(&spec, &cfg, &mut node).unwrap();
         let what = format!(
-            "pattern {k}: drop {drop:.2}, corrupt {corrupt:.2}, outage {start:.2} + {length:.2} s"
+            "pattern {k}: drop {drop}, corrupt {corrupt}, outage {start:.2} + {length:.2} s"
         );
         assert!(r.diverged.is_none(), "{what}: {:?}", r.diverged);
         assert!(
@@ -77,8 +80,8 @@ fn the_link_monitor_holds_the_arm_on_a_link_too_poor_for_the_law() {
         controller: 5,
         task: 1,
         seed: 1,
-        drop: 0.3,
-        corrupt: 0.1,
+        drop: PerDirection::both(0.3),
+        corrupt: PerDirection::both(0.1),
         burst: None,
         max_time: None,
     };

@@ -17,7 +17,7 @@
 //! - `firmware`: the Cortex-M4F image under QEMU: torques vs host, instructions per tick,
 //!   stack, flash (`firmware.rs`, `firmware/`).
 //! - `pil`: processor in the loop, the link image in QEMU against the emulated arm
-//!   (`pil.rs`, `taskspace-pil`).
+//!   (`pil.rs`, `taskspace-pil`); `pil-faults`: the same under each link-fault pattern.
 use std::process::ExitCode;
 
 mod cargo;
@@ -66,9 +66,15 @@ commands:
                                (--robot: on an arm of your own with its generated code,
                                results/arms/<arm>/)
   pil --controller N|all --task K [--seed S] [--drop P] [--corrupt P] [--burst T0,LEN]
+      [--drop-down P] [--drop-up P] [--corrupt-down P] [--corrupt-up P]
       [--max-time S] [--out STEM]
                                processor in the loop: the image in QEMU controls the
                                emulated arm over the serial link: results/pil.{md,csv}
+                               (--drop, --corrupt: both directions; -down: arm to
+                               controller, -up: controller to arm)
+  pil-faults [--max-time S] [--out STEM]
+                               the PIL run under each link-fault pattern (controller 5,
+                               task 1): results/pil_faults.{md,csv}
   help                         this text";
 
 fn main() -> ExitCode {
@@ -86,6 +92,7 @@ fn main() -> ExitCode {
         "bench" => bench(rest),
         "firmware" => firmware::run(rest),
         "pil" => pil::run(rest),
+        "pil-faults" => pil::faults(rest),
         "help" | "-h" | "--help" => {
             println!("{USAGE}");
             Ok(())

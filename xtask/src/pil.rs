@@ -4,12 +4,25 @@
 //! among them) and runs `taskspace-pil` (package `taskspace-pil`), which does the work:
 //! the emulated arm on the host, the image in QEMU, lockstep over the serial link; see
 //! `pil/src/cli.rs`. Needs the tools of `cargo xtask firmware`. (`--robot` is not offered:
-//! the emulator has one built-in arm.)
+//! the emulator has one built-in arm.) `--drop` and `--corrupt` apply to both directions,
+//! `--drop-down`, `--drop-up`, `--corrupt-down`, `--corrupt-up` to one.
+//!
+//! `cargo xtask pil-faults [--max-time S] [--out STEM]`: the same for every row of the
+//! link-fault table (`pil/src/faults.rs`): `results/pil_faults.{md,csv}`.
 use crate::cargo::{root, run_bin};
 use crate::firmware::{build_images, missing_tools};
 
 /// Builds the images, then runs the PIL command with `args`.
 pub fn run(args: &[String]) -> Result<(), String> {
+    run_sub("pil", args)
+}
+
+/// Builds the images, then runs the link-fault table with `args`.
+pub fn faults(args: &[String]) -> Result<(), String> {
+    run_sub("pil-faults", args)
+}
+
+fn run_sub(sub: &str, args: &[String]) -> Result<(), String> {
     let missing = missing_tools();
     if !missing.is_empty() {
         return Err(format!(
@@ -18,5 +31,5 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ));
     }
     build_images(&root().join("firmware"))?;
-    run_bin("taskspace-pil", "taskspace-pil", &[], &["pil"], args)
+    run_bin("taskspace-pil", "taskspace-pil", &[], &[sub], args)
 }

@@ -1,5 +1,6 @@
-//! `taskspace-pil`: processor-in-the-loop runs (see `taskspace_pil::cli`); `cargo xtask pil`
-//! builds the images and runs this from the repository root.
+//! `taskspace-pil`: processor-in-the-loop runs (see `taskspace_pil::cli`), or with
+//! `pil-faults` first the link-fault table (`taskspace_pil::faults`); `cargo xtask pil` and
+//! `cargo xtask pil-faults` build the images and run this from the repository root.
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -9,7 +10,12 @@ fn main() -> ExitCode {
         args.remove(0);
     }
     let root = std::env::current_dir().unwrap_or_default();
-    match taskspace_pil::cli::main(&args, &root) {
+    let result = if args.first().is_some_and(|a| a == "pil-faults") {
+        taskspace_pil::faults::main(&args[1..], &root)
+    } else {
+        taskspace_pil::cli::main(&args, &root)
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
