@@ -10,8 +10,11 @@
 //! corrupt_down` of its window is good on average. Below the entry fraction
 //! (`enter_below / window`) the link is poor: the monitor must raise `LINK_POOR` and hold
 //! the arm (*hold*). At or above the exit fraction (`exit_at / window`) the link is good: the
-//! arm must end the run tracking (servo state running, *track*). In between either may
-//! hold at the end (*either*). Every row: no failed check, no divergence.
+//! arm must end the run tracking (servo state running, or degraded: the law riding over a
+//! few rejected frames; *track*). In between either may
+//! hold at the end (*either*). Every row: no failed check, no divergence. The monitor sees
+//! only the sensor frames: commands lost on the way up are invisible to it, so the row with
+//! losses up only expects tracking, and shows that the loop tracks through them.
 use crate::channel::PerDirection;
 use crate::cli::{self, failures, Image, LINK_MAX_FLASH};
 use crate::report::Case;
@@ -39,10 +42,14 @@ pub const TABLE: [&[&str]; 9] = [
 /// Default pattern time per row (s): the 4 s ramp cycle and 2 s of the task's window.
 pub const MAX_TIME: f64 = 6.0;
 
+/// The servo states in which the law controls the arm: running, or degraded (riding over a
+/// few rejected frames on the last command, `taskspace_servo::fault`).
+const LAW_STATES: [u8; 2] = [ServoState::CODE_RUNNING, ServoState::CODE_DEGRADED];
+
 /// What a row must show besides passing every check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Expect {
-    /// The link is good: the run ends with the servo running.
+    /// The link is good: the run ends under the law (running or degraded).
     Track,
     /// The link is poor: the monitor raises `LINK_POOR`.
     Hold,
@@ -70,9 +77,10 @@ impl Expect {
     pub fn check(self, c: &Case) -> Option<String> {
         let p = &c.pil;
         match self {
-            Expect::Track if p.last_state != ServoState::CODE_RUNNING => {
-                Some(format!("ended in state code {}, not running", p.last_state))
-            }
+            Expect::Track if !LAW_STATES.contains(&p.last_state) => Some(format!(
+                "ended in state code {}, not under the law (running or degraded)",
+                p.last_state
+            )),
             Expect::Hold if p.link_poor_ticks == 0 => Some("LINK_POOR never raised".into()),
             _ => None,
         }

@@ -72,7 +72,7 @@ commands:
                                emulated arm over the serial link: results/pil.{md,csv}
                                (--drop, --corrupt: both directions; -down: arm to
                                controller, -up: controller to arm)
-  pil-faults [--max-time S] [--out STEM]
+  pil-faults [--max-time S] [--jobs J] [--out STEM]
                                the PIL run under each link-fault pattern (controller 5,
                                task 1): results/pil_faults.{md,csv}
   help                         this text";

@@ -7,8 +7,8 @@
 //! the emulator has one built-in arm.) `--drop` and `--corrupt` apply to both directions,
 //! `--drop-down`, `--drop-up`, `--corrupt-down`, `--corrupt-up` to one.
 //!
-//! `cargo xtask pil-faults [--max-time S] [--out STEM]`: the same for every row of the
-//! link-fault table (`pil/src/faults.rs`): `results/pil_faults.{md,csv}`.
+//! `cargo xtask pil-faults [--max-time S] [--jobs J] [--out STEM]`: the same for every row
+//! of the link-fault table (`pil/src/faults.rs`), `J` rows at once: `results/pil_faults.{md,csv}`.
 use crate::cargo::{root, run_bin};
 use crate::firmware::{build_images, missing_tools};
 

@@ -36,7 +36,7 @@ pub fn markdown(
             "Link-quality monitor (from the loop's delay margin): poor below {} good sensor \
              frames of the last {}, good again at {}. Expectation, from the fraction `f = 1 - \
              drop_down - corrupt_down` of good sensor frames: *hold* (LINK_POOR raised) if \
-             `f` is below {:.3}, *track* (ends running) at or above {:.3}, *either* between. \
+             `f` is below {:.3}, *track* (ends under the law: running, or degraded over a few rejected frames) at or above {:.3}, *either* between. \
              PASS: the expectation holds and every check of `cargo xtask pil` passes (RMS \
              within 1 % of host f32, every bad frame caught, torques finite and within \
              `tau_max`, the applied torque's rate within 1000 N m/s, no divergence, the \
@@ -78,6 +78,7 @@ pub fn markdown(
 fn state_name(code: u8) -> &'static str {
     match code {
         ServoState::CODE_RUNNING => "running",
+        ServoState::CODE_DEGRADED => "degraded",
         ServoState::CODE_WATCHDOG => "watchdog hold",
         ServoState::CODE_FAULTED => "faulted",
         ServoState::CODE_INIT => "init",
