@@ -1,6 +1,6 @@
 //! The link-fault table's report: `pil_faults.md` (one row per pattern, the monitor's
 //! thresholds and the rule of the expectations) and `pil_faults.csv` (the same figures, one
-//! line per pattern).
+//! line per pattern; the pattern quoted, its flags hold commas).
 use super::Outcome;
 use crate::report::Case;
 use std::fmt::Write as _;
@@ -100,7 +100,7 @@ pub fn csv(rows: &[Outcome]) -> String {
             .map_or((String::new(), String::new()), |(a, b)| (a.to_string(), b.to_string()));
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{b0},{b1},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{b0},{b1},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.flags,
             c.spec.seed,
             c.spec.drop.down,
