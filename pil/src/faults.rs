@@ -254,7 +254,7 @@ mod tests {
 
     #[test]
     fn expectations_follow_the_monitor_thresholds_on_the_sensor_frames() {
-        // The built-in arm's thresholds: 21 and 25 of 32 (fractions 0.656 and 0.781).
+        // Thresholds of 21 and 25 of 32 (fractions 0.656 and 0.781; D = 3 ticks).
         let q = Some(LinkQuality { window: 32, enter_below: 21, exit_at: 25 });
         let b = PerDirection::both;
         assert_eq!(Expect::of(b(0.3), b(0.1), q), Expect::Hold);
