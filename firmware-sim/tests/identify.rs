@@ -311,3 +311,19 @@ fn bad_flags_and_paths_are_clear_errors() {
         assert!(!err.contains("panicked"));
     }
 }
+
+/// The committed identification carries the built-in configuration's current key, so that
+/// `cargo xtask paper` on a fresh clone uses `results/identified/` instead of identifying
+/// again and rewriting it (a configuration change that leaves the parameters as they are
+/// still changes the key).
+#[test]
+fn the_committed_identification_carries_the_current_key() {
+    let cfg = SimConfig::builtin();
+    let a = Arm::builtin(&cfg).unwrap();
+    let key = cache::key(&cfg, &a, &Protocol::standard(DEFAULT_SEED));
+    let results = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../results");
+    for e in Estimator::ALL {
+        let stale = format!("{} is not key {key}: run `cargo xtask identify`", e.name());
+        assert!(cache::cached::<N>(&results, e, &key).is_some(), "{stale}");
+    }
+}
