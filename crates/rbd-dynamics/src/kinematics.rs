@@ -26,33 +26,27 @@ pub fn forward_kinematics<T: Real, const N: usize>(
     update_ee(model, data);
 }
 
-/// Poses and body velocities.
+/// Poses and body velocities: [`body_velocities`], then the world poses from its joint
+/// transforms.
 pub fn forward_kinematics_vel<T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &mut Data<T, N>,
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
 ) {
+    body_velocities(model, data, q, qd);
     for i in 0..N {
-        let j = &model.joints()[i];
-        data.X_p_i[i] = X_p_i(j, q[i]);
-        match model.parent(i) {
-            Some(p) => {
-                data.oX_i[i] = data.oX_i[p] * data.X_p_i[i];
-                data.v[i] = add_S(&data.X_p_i[i].inv_apply_motion(&data.v[p]), j, qd[i]);
-            }
-            None => {
-                data.oX_i[i] = data.X_p_i[i];
-                data.v[i] = S_times(j, qd[i]);
-            }
-        }
+        data.oX_i[i] = match model.parent(i) {
+            Some(p) => data.oX_i[p] * data.X_p_i[i],
+            None => data.X_p_i[i],
+        };
     }
     update_ee(model, data);
 }
 
 /// The joint transforms `X_p_i` and body velocities `v` (each body's coordinates) alone:
 /// what a recursion over the bodies' momenta needs, without the world poses of
-/// [`forward_kinematics_vel`] (which leaves the same `X_p_i` and `v`).
+/// [`forward_kinematics_vel`].
 pub fn body_velocities<T: Real, const N: usize>(
     model: &Model<T, N>,
     data: &mut Data<T, N>,
@@ -96,16 +90,19 @@ mod tests {
     use super::*;
     use crate::robots::SARCOS_MASTER_ARM;
 
+    /// Alone on a fresh `Data` (no world poses), the body velocities carry the arm's kinetic
+    /// energy `qd^T M qd / 2`.
     #[test]
-    fn body_velocities_are_those_of_the_full_pass() {
+    fn body_velocities_alone_carry_the_kinetic_energy() {
         let m = Model::<f64, 7>::new(&SARCOS_MASTER_ARM).unwrap();
         let q = SVector::from_fn(|i, _| 0.3 + 0.2 * i as f64);
         let qd = SVector::from_fn(|i, _| 0.5 - 0.1 * i as f64);
-        let (mut full, mut local) = (Data::new(), Data::new());
-        forward_kinematics_vel(&m, &mut full, &q, &qd);
-        body_velocities(&m, &mut local, &q, &qd);
-        assert_eq!(full.X_p_i, local.X_p_i);
-        assert_eq!(full.v, local.v);
-        assert!(local.v[6].w.norm() > 0.1, "a moving arm");
+        let M = *crate::crba::crba(&m, &mut Data::new(), &q);
+        let mut d = Data::new();
+        body_velocities(&m, &mut d, &q, &qd);
+        let bodies: f64 = (0..7).map(|i| m.inertias()[i].kinetic_energy(&d.v[i])).sum();
+        let joint = 0.5 * (qd.transpose() * M * qd)[0];
+        assert!(joint > 0.1, "a moving arm");
+        assert!((bodies - joint).abs() < 1e-12 * joint, "{bodies} vs {joint}");
     }
 }
