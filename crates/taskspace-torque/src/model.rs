@@ -36,6 +36,24 @@ pub struct ActuatorModel<T> {
     pub tau_max: T,
 }
 
+impl ActuatorModel<f64> {
+    /// The same model in `f32`, each number rounded to nearest (what a firmware embeds).
+    pub fn to_f32(&self) -> ActuatorModel<f32> {
+        ActuatorModel {
+            displacement: self.displacement as f32,
+            chamber_volume: self.chamber_volume as f32,
+            bulk_modulus: self.bulk_modulus as f32,
+            flow_coefficient: self.flow_coefficient as f32,
+            supply_pressure: self.supply_pressure as f32,
+            tank_pressure: self.tank_pressure as f32,
+            leakage: self.leakage as f32,
+            valve_bandwidth_hz: self.valve_bandwidth_hz as f32,
+            rated_current: self.rated_current as f32,
+            tau_max: self.tau_max as f32,
+        }
+    }
+}
+
 impl<T: Real> ActuatorModel<T> {
     /// Flow gain `K_q` (m^3/s per unit opening).
     pub fn flow_gain(&self) -> T {

@@ -114,18 +114,7 @@ fn nan_gains_centre_the_valve() {
 #[test]
 fn builds_for_f32() {
     let m = model();
-    let m32 = ActuatorModel::<f32> {
-        displacement: m.displacement as f32,
-        chamber_volume: m.chamber_volume as f32,
-        bulk_modulus: m.bulk_modulus as f32,
-        flow_coefficient: m.flow_coefficient as f32,
-        supply_pressure: m.supply_pressure as f32,
-        tank_pressure: m.tank_pressure as f32,
-        leakage: 0.0,
-        valve_bandwidth_hz: 250.0,
-        rated_current: 0.01,
-        tau_max: 150.0,
-    };
+    let m32 = m.to_f32();
     let g32 = Gains::derive(&m32, 5000.0).unwrap();
     let g64 = Gains::derive(&m, 5000.0).unwrap();
     assert!(((g32.kp as f64) - g64.kp).abs() < 1e-5 * g64.kp);

@@ -44,22 +44,6 @@ fn config<T: fpu_real::Real>() -> LoopConfig<T> {
     c
 }
 
-/// `f64` model to `f32`.
-fn to_f32(m: &ActuatorModel<f64>) -> ActuatorModel<f32> {
-    ActuatorModel {
-        displacement: m.displacement as f32,
-        chamber_volume: m.chamber_volume as f32,
-        bulk_modulus: m.bulk_modulus as f32,
-        flow_coefficient: m.flow_coefficient as f32,
-        supply_pressure: m.supply_pressure as f32,
-        tank_pressure: m.tank_pressure as f32,
-        leakage: m.leakage as f32,
-        valve_bandwidth_hz: m.valve_bandwidth_hz as f32,
-        rated_current: m.rated_current as f32,
-        tau_max: m.tau_max as f32,
-    }
-}
-
 /// The recording: `f32` models per joint and inputs per tick and joint.
 pub type Recording = ([ActuatorModel<f32>; JOINTS], Vec<[TorqueInput<f32>; JOINTS]>);
 
@@ -82,7 +66,7 @@ pub fn record() -> Result<Recording, String> {
     for (j, p) in params.iter().enumerate().take(JOINTS) {
         let (q0, tau_max) = (arm.q0[j], arm.truth.tau_max()[j]);
         let m = linearised(p, q0, tau_max);
-        models.push(to_f32(&m));
+        models.push(m.to_f32());
         let gains = Gains::derive(&m, RATE_HZ).map_err(|e| e.to_string())?;
         let mut lp = JointTorqueLoop::new(m, gains, config());
         let link = LinkLoad { inertia: M[(j, j)], mass_moment: 0.0, gravity: 0.0, damping: 0.0 };
