@@ -10,11 +10,11 @@
 //! the same loader and automatic setup as `taskspace-sim --robot PATH --ee tool`; an arm the
 //! setup cannot use (no start posture, a task out of reach) is a generator bug and fails.
 //!
-//! Asserted for the controllers of [`ASSERTED`], whose gains the derivation makes hold on
-//! every arm (with the former constant null-space inertia controller 5 failed on 30 of the
-//! 32 arms, 6 on nearly all, 7 on 15 runs); controllers 1 and 2 are run and reported, one
-//! `OPEN` line per run out of bounds, until the rule for their velocity-level loops through
-//! the joint loop holds too.
+//! Asserted for all eight controllers. With the former constant null-space inertia
+//! controller 5 failed on 30 of the 32 arms, 6 on nearly all, 7 on 15 runs; with the
+//! velocity reference's null-space rate at the constant `alpha = 50`, controller 1 diverged
+//! on task 7 on 11 of the 16 7-DOF arms with the reduced drives, controller 2 on 4 (a 20 Hz
+//! mode of the joint loop and the reference, [`taskspace_control::margin`]).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use rbd_dynamics::io::DynDescription;
@@ -31,8 +31,6 @@ use taskspace_sim::runner::trajectory::Pattern;
 const REFUSED: &str = "controller setup refused";
 /// Tasks run.
 const TASKS: [u8; 2] = [1, 7];
-/// The controllers whose bounds are asserted (module docs).
-const ASSERTED: [u8; 6] = [3, 4, 5, 6, 7, 8];
 /// Worker threads (the test machine's cores).
 const JOBS: usize = 2;
 
@@ -127,7 +125,6 @@ fn random_arms_track_or_are_refused() {
     });
 
     let mut failures: Vec<String> = Vec::new();
-    let mut open: Vec<String> = Vec::new();
     // Per (preset, task, controller): failed runs, of which diverged, and the worst RMS (m).
     let mut by_law: std::collections::BTreeMap<(&str, u8, u8), (usize, usize, f64)> =
         std::collections::BTreeMap::new();
@@ -166,11 +163,7 @@ fn random_arms_track_or_are_refused() {
                         agg.1 += usize::from(diverged.is_some());
                         let note = diverged.as_deref().unwrap_or("");
                         let line = format!("{what}: RMS {:.1} mm {note}", rms * 1e3);
-                        if ASSERTED.contains(&row.controller) {
-                            failures.push(line);
-                        } else {
-                            open.push(line);
-                        }
+                        failures.push(line);
                     }
                 }
                 Outcome::Refused(e) => {
@@ -194,12 +187,10 @@ fn random_arms_track_or_are_refused() {
     }
     let arms = arms().len();
     println!(
-        "{} runs on {arms} arms in {:.0} s; {} failed, {} out of bounds (not asserted); {} arms \
-         refused ({:?})",
+        "{} runs on {arms} arms in {:.0} s; {} failed; {} arms refused ({:?})",
         jobs.len() * TASKS.len() * 8,
         started.elapsed().as_secs_f64(),
         failures.len(),
-        open.len(),
         refused_arms.len(),
         refused_arms
     );
@@ -207,9 +198,6 @@ fn random_arms_track_or_are_refused() {
     println!("|---|---|---|---|---|---|");
     for ((preset, t, c), (failed, diverged, worst)) in &by_law {
         println!("| {preset} | {t} | {c} | {failed} | {diverged} | {:.1} |", worst * 1e3);
-    }
-    for f in &open {
-        println!("OPEN {f}");
     }
     for f in &failures {
         println!("FAIL {f}");

@@ -66,6 +66,7 @@ pub fn from_py<T: Real + Element, const N: usize>(c: &Bound<'_, PyAny>) -> PyRes
         },
         null: NullSpace {
             alpha: f(&null, "alpha")?,
+            alpha_velocity: f(&null, "alpha_velocity")?,
             kw: v(&null, "kw")?,
             q_rest: v(&null, "q_rest")?,
             kn: f(&null, "kn")?,
@@ -127,6 +128,7 @@ pub fn to_dict<'py, T: Real + Element, const N: usize>(
         "null",
         dict(&[
             ("alpha", num(n.alpha)?),
+            ("alpha_velocity", num(n.alpha_velocity)?),
             ("kw", arr(&n.kw)),
             ("q_rest", arr(&n.q_rest)),
             ("kn", num(n.kn)?),

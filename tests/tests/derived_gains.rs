@@ -7,7 +7,7 @@ use nalgebra::{SMatrix, SVector};
 use rbd_dynamics::io::urdf;
 use rbd_dynamics::{crba, robots::SARCOS_MASTER_ARM, Data, Dynamics, Model};
 use std::path::PathBuf;
-use taskspace_control::margin::{phase_margin, required_margin};
+use taskspace_control::margin::{phase_margin, reference_margin, required_margin};
 use taskspace_control::sag::null_sag;
 use taskspace_control::{
     check, derive, joint_inertia, margins, modes, Config, ControllerKind, LoopTiming, MarginError,
@@ -93,6 +93,30 @@ fn the_built_in_arm_keeps_its_joint_gains_and_the_panda_is_scaled_to_the_margin(
     assert!(mu < JOINT_COUPLING_MAX, "{mu}");
     let pm = phase_margin(mu, JOINT_KP, JOINT_KD, &slow).unwrap();
     assert!((pm - req).abs() < 1e-6, "{pm}");
+}
+
+#[test]
+fn the_velocity_reference_gets_the_fastest_null_space_rate_within_the_margin() {
+    let timing = LoopTiming::builtin_hydraulic();
+    let req = required_margin::<f64>();
+    for (model, q) in [sarcos(), panda()] {
+        let g = derive(&model, &q, &timing);
+        let (mu, alpha_v) = (g.velocity_fit.mu, g.velocity_alpha);
+        // The joint loop's fastest mode after its own scaling, as the check measures it.
+        let D = g.joint.kqd / JOINT_KD;
+        let exact = lambda_max(&(mass(&model, &q).try_inverse().unwrap() * M7::from_diagonal(&D)));
+        assert!((mu - exact).abs() < 1e-6 * exact, "{mu} {exact}");
+        assert!(alpha_v > 0.0 && alpha_v < ALPHA, "{alpha_v}");
+        let at = reference_margin(mu, JOINT_KP, JOINT_KD, alpha_v, &timing).unwrap();
+        assert!(at >= req && at - req < 1e-9, "{at}");
+        assert!(reference_margin(mu, JOINT_KP, JOINT_KD, ALPHA, &timing).unwrap() < req);
+        let cfg = Config::high(&model, &q, &timing);
+        assert_eq!((cfg.null.alpha_velocity, cfg.null.alpha), (alpha_v, ALPHA));
+        // The setup check measures the same loop: controllers 1 and 2 keep the margin.
+        let m = margins(&cfg, &model, &q, &timing).unwrap();
+        let joint = m.loops[0].unwrap();
+        assert!((joint.margin - at).abs() < 1e-6, "{} {at}", joint.margin);
+    }
 }
 
 #[test]

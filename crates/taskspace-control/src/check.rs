@@ -12,7 +12,7 @@
 //!
 //! | loop | controllers | mode `mu` | `(k_p, k_d)` |
 //! |---|---|---|---|
-//! | joint | 1, 2 | `lambda_max(M^-1 K_qd)` | `(max_i K_qp_i / K_qd_i, 1)` |
+//! | joint | 1, 2 | `lambda_max(M^-1 K_qd)` | `(max_i K_qp_i / K_qd_i, 1)`, reference rate `alpha_v max K_w` |
 //! | safe torque | all | `lambda_max(M^-1 K_safe)` | `(0, 1)` |
 //! | null space | 5 | `d` times [`modes::null_kinematic`] | `(alpha max K_w, max K_qd)` |
 //! | null space | 6, 7 | [`modes::null_consistent`] with its `D_n` | `(alpha max K_w, max K_qd)` |
@@ -20,15 +20,15 @@
 //! | null space (through `M`) | 3 | 1 | `(0, K_N)` |
 //! | task (through `M`) | 4-8; 3 | 1 | `(K_p, K_d)`, `(K_o, K_w_o)` |
 //!
-//! The velocity-level task gains of controllers 1, 2 act through their joint loop, which is
-//! checked; with the model, the task loops of 3-8 are decoupled (`mu = 1`). Controller 6's
+//! The velocity reference of controllers 1, 2 acts through their joint loop, which is
+//! checked with the reference's null-space rate ([`crate::margin::reference_margin`]); with the model, the task loops of 3-8 are decoupled (`mu = 1`). Controller 6's
 //! null space must have an equilibrium under gravity near the start posture, and its sag
 //! there ([`crate::sag`]) must stop short of every joint limit. Where `M(q0)` is not positive definite the
 //! loops whose modes need it are not checked: that model is the controllers' own mass
 //! check's to refuse, at their first tick ([`crate::config::MassCheck`]).
 use crate::config::Config;
 use crate::kind::ControllerKind;
-use crate::margin::{accepted_margin, phase_margin, LoopTiming};
+use crate::margin::{accepted_margin, reference_margin, LoopTiming};
 use crate::modes::{self, Mode};
 use crate::sag::{null_sag, Sag};
 use core::fmt;
@@ -203,25 +203,27 @@ pub fn margins<T: Real, const N: usize>(
     // `None` where `M` (or `J J^T`) is not positive definite: not checked (module docs).
     let kinematic =
         modes::null_kinematic(&M, &Jp).map(|m| Mode { mu: m.mu * n.kinematic_inertia, ..m });
-    let loops: [(Option<Mode<T>>, T, T); 11] = [
-        (modes::joint(&M, &j.kqd), ratio(&j.kqp, &j.kqd), T::one()),
-        (modes::joint(&M, &j.ksafe), T::zero(), T::one()),
-        (kinematic, alpha, kqd),
-        (modes::null_consistent(&M, &Jp, &n.osc_inertia), alpha, kqd),
-        (modes::null_consistent(&M, &Jp, &n.inertia), alpha, kqd),
-        (unit, alpha, kqd),
-        (unit, T::zero(), n.kn),
-        (unit, cfg.acc.kp, cfg.acc.kd),
-        (unit, cfg.acc.ko, cfg.acc.kwo),
-        (unit, cfg.hhs.kp, cfg.hhs.kd),
-        (unit, cfg.hhs.ko, cfg.hhs.kwo),
+    let (z, reference) = (T::zero(), n.alpha_velocity * largest(&n.kw));
+    // Each loop's mode, `k_p`, `k_d` and reference rate.
+    let loops: [(Option<Mode<T>>, T, T, T); 11] = [
+        (modes::joint(&M, &j.kqd), ratio(&j.kqp, &j.kqd), T::one(), reference),
+        (modes::joint(&M, &j.ksafe), z, T::one(), z),
+        (kinematic, alpha, kqd, z),
+        (modes::null_consistent(&M, &Jp, &n.osc_inertia), alpha, kqd, z),
+        (modes::null_consistent(&M, &Jp, &n.inertia), alpha, kqd, z),
+        (unit, alpha, kqd, z),
+        (unit, z, n.kn, z),
+        (unit, cfg.acc.kp, cfg.acc.kd, z),
+        (unit, cfg.acc.ko, cfg.acc.kwo, z),
+        (unit, cfg.hhs.kp, cfg.hhs.kd, z),
+        (unit, cfg.hhs.ko, cfg.hhs.kwo, z),
     ];
     let dq = null_sag(model, q0, &Jp, n.alpha, &n.kw, &n.osc_inertia);
     let sag = Sag::of(&dq, q0, model.model().q_min(), model.model().q_max());
     let mut out = Margins { loops: [None; 11], sag };
-    for (((mode, kp, kd), name), slot) in loops.iter().zip(LOOPS).zip(out.loops.iter_mut()) {
+    for (((mode, kp, kd, r), name), slot) in loops.iter().zip(LOOPS).zip(out.loops.iter_mut()) {
         let Some(mode) = mode else { continue };
-        let Some(margin) = phase_margin(mode.mu, *kp, *kd, timing) else { continue };
+        let Some(margin) = reference_margin(mode.mu, *kp, *kd, *r, timing) else { continue };
         *slot = Some(LoopMargin { name, mu: mode.mu, joint: mode.joint, margin });
     }
     Ok(out)

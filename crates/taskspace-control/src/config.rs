@@ -13,7 +13,8 @@
 //!   required phase margin; the null-space inertias `D_n` of controllers 5-7 the stiffest
 //!   the margin allows ([`crate::null_inertia`]).
 //! - **Null space** (SPEC sec. 2): `K_w = I`, `alpha = 50`, so `h = -50 (q - q_rest)` rad/s
-//!   (controllers 1-3), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
+//!   (controller 3; controllers 1 and 2 at the derived `alpha_v <= 50`,
+//!   [`NullSpace::alpha_velocity`]), and a scalar `K_N = 10 /s` (controller 3; only a scalar gives
 //!   `(I - J+ J) d/dt e_N = -K_N e_N`).
 //! - **`xi_2 = qdd_0 = -K_qd qd - alpha grad G` is an acceleration** (controllers 4 and 8
 //!   premultiply it by `M`) with its own damping [`NullSpace::kqd`] `= 7 I` (1/s): the same
@@ -94,6 +95,9 @@ pub struct JointGains<T: Real, const N: usize> {
 pub struct NullSpace<T: Real, const N: usize> {
     /// `alpha > 0`: gain of `h = -alpha grad G`.
     pub alpha: T,
+    /// `alpha_v > 0`: the same gain in controllers 1 and 2's velocity reference, derived
+    /// from their joint loop's margin ([`crate::derive()`]; at most `alpha`).
+    pub alpha_velocity: T,
     /// Diagonal of `K_w` in `G = 1/2 (q - q_rest)^T K_w (q - q_rest)`.
     pub kw: SVector<T, N>,
     /// The preferred posture `q_rest`.
@@ -217,6 +221,7 @@ impl<T: Real, const N: usize> Config<T, N> {
             joint: derived.joint,
             null: NullSpace {
                 alpha: T::c(ALPHA),
+                alpha_velocity: derived.velocity_alpha,
                 kw: SVector::repeat(T::one()),
                 q_rest: *q_rest,
                 kn: T::c(10.0),
@@ -290,6 +295,7 @@ impl<T: Real, const N: usize> Config<T, N> {
             && vec_ok(&self.joint.kqd)
             && vec_ok(&self.joint.ksafe)
             && ok(self.null.alpha)
+            && ok(self.null.alpha_velocity)
             && vec_ok(&self.null.kw)
             && vec_ok(&self.null.kqd)
             && vec_ok(&self.null.inertia)

@@ -18,6 +18,13 @@
 //!   loops of controllers 1 and 2, whose phase the single-loop margin leaves out, and with
 //!   the margin alone controller 2 diverged on the Panda (`s mu_J = 5.1`, 30 deg) where the
 //!   bound (4, 41 deg there) holds.
+//! - **The velocity reference's null-space rate** `alpha_v` of controllers 1 and 2 (1/s):
+//!   their `qd_r` feeds the posture back at `alpha` in the null space, and that rate adds
+//!   to the joint loop's own crossover ([`crate::margin`]'s reference loop). `alpha_v` is
+//!   [`ALPHA`] times the largest factor that keeps the margin on the joint loop's fastest
+//!   mode (`s mu_J`, with controller 1's `K_qp`, which makes it the slower of the two).
+//!   The task gains' rates (`K_p`, `K_o / 2` on `e_o`, half the rotation vector) are SPEC's
+//!   and stay; the coupling bound below is what keeps their share of the loop.
 //! - **Null-space torque inertias** `D_n` of controllers 5, 6 and 7: [`crate::null_inertia`],
 //!   each the stiffest posture control its loop's margin allows, with controller 6's also
 //!   holding the null space against gravity.
@@ -25,7 +32,10 @@
 //! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
 //! smallest tried (`2^-64`) is used and [`crate::check()`] refuses the configuration.
 use crate::config::{JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
-use crate::margin::{largest_scale, phase_margin, required_margin, LoopTiming};
+use crate::margin::{
+    largest_reference_rate, largest_scale, phase_margin, reference_margin, required_margin,
+    LoopTiming,
+};
 use crate::modes;
 use crate::null_inertia::{self, Fit};
 use crate::sag::Sag;
@@ -54,6 +64,10 @@ pub struct Derivation<T: Real, const N: usize> {
     pub joint: JointGains<T, N>,
     /// The joint loop (`mu_J`, the factor on `D`).
     pub joint_fit: LoopFit<T>,
+    /// `alpha_v`, the null-space rate of controllers 1 and 2's velocity reference (1/s).
+    pub velocity_alpha: T,
+    /// Its loop (the joint loop's fastest mode `s mu_J`, the factor on [`ALPHA`]).
+    pub velocity_fit: LoopFit<T>,
     /// `d` of controller 5's `D_n = d I` (kg m^2).
     pub kinematic_inertia: T,
     /// Controller 5's null-space loop (`mu_5 max_i M_ii`, the factor on `max_i M_ii` that
@@ -123,7 +137,16 @@ pub fn derive<T: Real, const N: usize>(
         LoopFit { mu: mu_j, scale: scale_j, margin: phase_margin(s * mu_j, kp, kd, timing) };
     let m = d * s;
 
-    let (alpha, kn) = (T::c(ALPHA), T::c(NULL_KD));
+    let alpha = T::c(ALPHA);
+    let scale_v = largest_reference_rate(s * mu_j, kp, kd, alpha, timing, required);
+    let alpha_v = alpha * scale_v.unwrap_or(T::c(TINY));
+    let velocity_fit = LoopFit {
+        mu: s * mu_j,
+        scale: scale_v,
+        margin: reference_margin(s * mu_j, kp, kd, alpha_v, timing),
+    };
+
+    let kn = T::c(NULL_KD);
     let null_fit = |mu: T| {
         let scale = largest_scale(mu, alpha, kn, timing, required);
         let s = scale.unwrap_or(T::c(TINY));
@@ -138,6 +161,8 @@ pub fn derive<T: Real, const N: usize>(
     Derivation {
         joint: JointGains { kqp: m * kp, kqd: m * kd, ksafe: m * ks },
         joint_fit,
+        velocity_alpha: alpha_v,
+        velocity_fit,
         kinematic_inertia: d5,
         kinematic_fit,
         decoupled_inertia: d7,

@@ -14,6 +14,18 @@
 //! A(s) = w_a^2 / (s^2 + 2 zeta w_a s + w_a^2)        the actuators' closed torque loop
 //! ```
 //!
+//! Controllers 1 and 2 add a velocity reference `qd_r = -R q` fed back from the measured
+//! posture (`R = J+ K J + alpha (I - J+ J)` at one posture), which reaches the torque through
+//! the backward difference `qdd_r`, through `k_d qd_r` and, in controller 1, through the
+//! integrated `q_r`. A mode of rate `r` of `R` on a joint mode `mu` then has
+//!
+//! ```text
+//! L(s) = [mu (k_p + k_d s V(s)) + r (s exp(-s dt/2) + mu k_d + mu k_p / s)] A(s) exp(-s T) / s^2
+//! ```
+//!
+//! ([`reference_margin`]; `r = 0` is the loop above). The reference's path has no low-pass,
+//! so it takes less phase than the damping's, but it adds to the same crossover.
+//!
 //! In: `mu` (1/kg m^2 times the gains' inertia, dimensionless for rate gains), `k_p` (1/s^2),
 //! `k_d` (1/s) and the [`LoopTiming`]. Out: the phase margin `pi + arg L(j w_c)` (rad) at the
 //! gain crossover `|L(j w_c)| = 1`, and the largest factor on `mu` that keeps a required
@@ -104,17 +116,25 @@ fn atan2<T: Real>(y: T, x: T) -> T {
     }
 }
 
-/// `mu (k_p + k_d s V(s))` at `s = j w`, as `(re, im)`.
-fn numerator<T: Real>(mu: T, kp: T, kd: T, w: T, t: &LoopTiming<T>) -> (T, T) {
+/// The numerator of `L` at `s = j w`, as `(re, im)`: `mu (k_p + k_d s V(s))` plus, for a
+/// reference rate `r > 0`, `r (s exp(-s dt/2) + mu k_d + mu k_p / s)`.
+fn numerator<T: Real>(mu: T, kp: T, kd: T, r: T, w: T, t: &LoopTiming<T>) -> (T, T) {
     let (s, c) = (w * t.dt * T::c(0.5)).sincos();
     // j w exp(-j w dt/2) = w (sin, cos), then over (1 + j w / w_v).
-    let (mut re, mut im) = (w * s, w * c);
+    let (d_re, d_im) = (w * s, w * c);
+    let (mut re, mut im) = (d_re, d_im);
     if let Some(f) = t.velocity_cutoff_hz {
-        let r = w / (T::two_pi() * f);
-        let den = T::one() + r * r;
-        (re, im) = ((re + im * r) / den, (im - re * r) / den);
+        let x = w / (T::two_pi() * f);
+        let den = T::one() + x * x;
+        (re, im) = ((re + im * x) / den, (im - re * x) / den);
     }
-    (mu * (kp + kd * re), mu * kd * im)
+    let (re, im) = (mu * (kp + kd * re), mu * kd * im);
+    if r > T::zero() {
+        // 1 / (j w) = -j / w.
+        (re + r * (d_re + mu * kd), im + r * (d_im - mu * kp / w))
+    } else {
+        (re, im)
+    }
 }
 
 /// `|A(j w)|` and the phase lag of `A` (rad, in `[0, pi)`).
@@ -125,8 +145,8 @@ fn actuator<T: Real>(w: T, t: &LoopTiming<T>) -> (T, T) {
 }
 
 /// `|L(j w)|`.
-fn gain<T: Real>(mu: T, kp: T, kd: T, w: T, t: &LoopTiming<T>) -> T {
-    let (re, im) = numerator(mu, kp, kd, w, t);
+fn gain<T: Real>(mu: T, kp: T, kd: T, r: T, w: T, t: &LoopTiming<T>) -> T {
+    let (re, im) = numerator(mu, kp, kd, r, w, t);
     (re * re + im * im).root() * actuator(w, t).0 / (w * w)
 }
 
@@ -134,31 +154,38 @@ fn gain<T: Real>(mu: T, kp: T, kd: T, w: T, t: &LoopTiming<T>) -> T {
 /// loop (`mu k_p` and `mu k_d` zero), the inputs are not finite and non-negative, or the
 /// timing is invalid. Negative: the mode is unstable.
 pub fn phase_margin<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>) -> Option<T> {
+    reference_margin(mu, kp, kd, T::zero(), t)
+}
+
+/// The phase margin (rad) of the mode `mu` of the loop `(k_p, k_d)` carrying a velocity
+/// reference of rate `r` (1/s; module docs); as [`phase_margin`] otherwise, which is
+/// `r = 0`.
+pub fn reference_margin<T: Real>(mu: T, kp: T, kd: T, r: T, t: &LoopTiming<T>) -> Option<T> {
     let ok = |x: T| x.finite() && x >= T::zero();
-    if !(ok(mu) && ok(kp) && ok(kd) && t.is_valid() && mu * (kp + kd) > T::zero()) {
+    let any = mu * (kp + kd) > T::zero() || r > T::zero();
+    if !(ok(mu) && ok(kp) && ok(kd) && ok(r) && t.is_valid() && any) {
         return None;
     }
     // |L| falls from infinity to zero over the bracket; bisect on a logarithmic scale.
     let (mut lo, mut hi) = (T::c(1e-4), T::c(1e7));
     for _ in 0..64 {
         let mid = (lo * hi).root();
-        if gain(mu, kp, kd, mid, t) > T::one() {
+        if gain(mu, kp, kd, r, mid, t) > T::one() {
             lo = mid;
         } else {
             hi = mid;
         }
     }
     let w = (lo * hi).root();
-    let (re, im) = numerator(mu, kp, kd, w, t);
+    let (re, im) = numerator(mu, kp, kd, r, w, t);
     let delay = w * t.dt * (t.delay_ticks + T::c(0.5));
     Some(atan2(im, re) - delay - actuator(w, t).1)
 }
 
-/// The largest factor `s` in `(0, 1]` on `mu` whose mode keeps the margin `required`: `1` if
-/// `mu` itself does (or there is no loop), else found by halving `s` until the margin holds
-/// and bisecting back up (64 steps each). `None` if no factor down to `2^-64` holds it.
-pub fn largest_scale<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>, required: T) -> Option<T> {
-    let holds = |s: T| phase_margin(s * mu, kp, kd, t).is_none_or(|pm| pm >= required);
+/// The largest factor `s` in `(0, 1]` for which `holds(s)`: `1` if it holds there, else
+/// found by halving `s` until it holds and bisecting back up (64 steps each). `None` if no
+/// factor down to `2^-64` holds.
+fn largest_factor<T: Real>(holds: impl Fn(T) -> bool) -> Option<T> {
     if holds(T::one()) {
         return Some(T::one());
     }
@@ -183,6 +210,26 @@ pub fn largest_scale<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>, required: 
         }
     }
     Some(lo)
+}
+
+/// The largest factor `s` in `(0, 1]` on `mu` whose mode keeps the margin `required`: `1` if
+/// `mu` itself does (or there is no loop). `None` if no factor down to `2^-64` holds it.
+pub fn largest_scale<T: Real>(mu: T, kp: T, kd: T, t: &LoopTiming<T>, required: T) -> Option<T> {
+    largest_factor(|s: T| phase_margin(s * mu, kp, kd, t).is_none_or(|pm| pm >= required))
+}
+
+/// The largest factor `s` in `(0, 1]` on the reference rate `r` that keeps the margin
+/// `required` on the mode `mu` of the loop `(k_p, k_d)` ([`reference_margin`]). `None` if
+/// no factor down to `2^-64` holds it (the loop without the reference is already short).
+pub fn largest_reference_rate<T: Real>(
+    mu: T,
+    kp: T,
+    kd: T,
+    r: T,
+    t: &LoopTiming<T>,
+    required: T,
+) -> Option<T> {
+    largest_factor(|s: T| reference_margin(mu, kp, kd, s * r, t).is_none_or(|pm| pm >= required))
 }
 
 #[cfg(test)]
@@ -263,5 +310,43 @@ mod tests {
         assert_eq!(phase_margin(1.0, 1.0, 1.0, &LoopTiming { dt: 0.0, ..t }), None);
         let no_filter = LoopTiming { velocity_cutoff_hz: Some(f64::INFINITY), ..t };
         assert_eq!(phase_margin(1.0, 1.0, 1.0, &no_filter), None);
+        assert_eq!(reference_margin(1.0, 1.0, 1.0, -1.0, &t), None);
+        assert_eq!(reference_margin(1.0, 1.0, 1.0, f64::NAN, &t), None);
+    }
+
+    #[test]
+    fn a_reference_alone_behind_a_delay_has_the_textbook_margin() {
+        // r s exp(-s dt/2) / s^2 behind exp(-s (1.5 dt)): crossover at r, margin
+        // pi/2 - r (2 dt), as the damping loop without a filter.
+        let t = ideal(0.002);
+        for r in [5.0, 50.0, 300.0] {
+            let pm = reference_margin(0.0, 0.0, 0.0, r, &t).unwrap_or(f64::NAN);
+            let expected = core::f64::consts::FRAC_PI_2 - r * 2.0 * t.dt;
+            assert!((pm - expected).abs() < 1e-6, "{r}: {pm} {expected}");
+        }
+    }
+
+    #[test]
+    fn a_faster_reference_takes_margin_from_the_joint_loop() {
+        let t = LoopTiming::<f64>::builtin_hydraulic();
+        let pm = |r: f64| reference_margin(3.5, 100.0, 20.0, r, &t).unwrap_or(f64::NAN);
+        assert_eq!(pm(0.0).to_bits(), phase_margin(3.5, 100.0, 20.0, &t).unwrap_or(0.0).to_bits());
+        assert!(pm(0.0) > pm(5.0) && pm(5.0) > pm(25.0) && pm(25.0) > pm(50.0));
+        // The joint loop alone keeps the required 30 deg; with the posture fed back at the
+        // former alpha = 50 it keeps under 10.
+        assert!(pm(0.0) > required_margin::<f64>() && pm(50.0) < 10f64.to_radians());
+    }
+
+    #[test]
+    fn the_largest_reference_rate_keeps_exactly_the_required_margin() {
+        let t = LoopTiming::<f64>::builtin_hydraulic();
+        let req = required_margin::<f64>();
+        let s = largest_reference_rate(3.5, 100.0, 20.0, 50.0, &t, req).unwrap_or(0.0);
+        assert!(s > 0.0 && s < 1.0, "{s}");
+        let at = reference_margin(3.5, 100.0, 20.0, s * 50.0, &t).unwrap_or(0.0);
+        assert!(at >= req && at - req < 1e-9, "{at}");
+        assert_eq!(largest_reference_rate(0.1, 100.0, 20.0, 1.0, &t, req), Some(1.0));
+        // A joint loop already short of the margin leaves no rate for the reference.
+        assert_eq!(largest_reference_rate(20.0, 100.0, 20.0, 50.0, &t, req), None);
     }
 }

@@ -154,6 +154,7 @@ mod tests {
     fn hand_computed_objective() {
         let ns = NullSpace {
             alpha: 2.0,
+            alpha_velocity: 2.0,
             kw: Vector3::new(1.0, 2.0, 3.0),
             q_rest: Vector3::new(0.5, 0.0, -1.0),
             kn: 1.0,

@@ -3,8 +3,9 @@
 //! In: `J` (M x N) and the factor of `J J^T` at the measured `q`, `xd_r` (M, eq. 3), the
 //! measured `q, qd`. Out: joint torques (N).
 //!
-//! `qd_r = J+ xd_r - alpha (I - J+ J) grad G`, computed as
-//! `J^T A^-1 (xd_r + alpha J grad G) - alpha grad G` (one solve). `qdd_r` is the causal
+//! `qd_r = J+ xd_r - alpha_v (I - J+ J) grad G`, computed as
+//! `J^T A^-1 (xd_r + alpha_v J grad G) - alpha_v grad G` (one solve), with the derived
+//! `alpha_v` ([`crate::config::NullSpace::alpha_velocity`]). `qdd_r` is the causal
 //! numerical derivative of `qd_r` ([`fpu_real::deriv`]).
 //!
 //! 1. With joint velocity integration: `q_r += qd_r dt` (`q_r` starts at the measured `q`),
@@ -45,7 +46,7 @@ pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
     xd_r: &SVector<T, M>,
     q: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let g = grad(o, q) * o.null.alpha;
+    let g = grad(o, q) * o.null.alpha_velocity;
     pinv_mul(J, A, &(xd_r + J * g)) - g
 }
 

@@ -70,6 +70,8 @@ fn case() -> impl Strategy<Value = Case> {
             cfg.acc = taskspace_control::AccelGains { kp, kd, ko, kwo };
             cfg.hhs = taskspace_control::AccelGains { kp: kp * 0.5, kd, ko: ko * 0.4, kwo };
             cfg.null.alpha = alpha;
+            // Controllers 1 and 2's own rate, different so that a mix-up shows.
+            cfg.null.alpha_velocity = alpha * 0.3;
             cfg.null.kn = kn;
             cfg.null.q_rest = qr;
             cfg.joint.kqd *= ks;
@@ -228,7 +230,8 @@ fn null_acceleration<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Controllers 1 and 2: `J qd_r = xd_r`, and the rest of `qd_r` is `-alpha (I - J+ J) grad G`.
+/// Controllers 1 and 2: `J qd_r = xd_r`, and the rest of `qd_r` is
+/// `-alpha_v (I - J+ J) grad G`.
 fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
     let model = sarcos();
     let D = Dense::<M>::at(&model, &c.q, &c.qd);
@@ -240,7 +243,7 @@ fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
         }
         prop_assert!(close(&out.detail.reference, &xd_r, 1e-12));
         prop_assert!(close(&(D.J * ctrl.qd_r()), &xd_r, 1e-9), "{kind:?}");
-        let null = -(D.P() * grad(c)) * c.cfg.null.alpha;
+        let null = -(D.P() * grad(c)) * c.cfg.null.alpha_velocity;
         prop_assert!(close(&(ctrl.qd_r() - D.pinv() * xd_r), &null, 1e-9), "{kind:?} null");
     }
     Ok(())

@@ -327,12 +327,16 @@ pub fn describe_gains<const N: usize>(
     });
     let gains = format!(
         "gains: K_qd = [{}] N m s/rad (D x {}, fastest joint mode {:.2}, margin {}); \
+         velocity reference's null-space rate alpha_v = {:.2} /s (x {}, margin {}); \
          null-space inertia: controller 5 d = {:.4} kg m^2 (margin {}), controller 7 \
          D_n = [{}] (x {}, margin {}), controller 6 D_n = [{}] (x {}, margin {}, {sag})",
         list(&d.joint.kqd),
         factor(d.joint_fit.scale),
         d.joint_fit.mu,
         deg(d.joint_fit.margin),
+        d.velocity_alpha,
+        factor(d.velocity_fit.scale),
+        deg(d.velocity_fit.margin),
         d.kinematic_inertia,
         deg(d.kinematic_fit.margin),
         list(&d.decoupled_inertia),

@@ -101,7 +101,7 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
     format!(
         "Config {{\n    vel: VelocityGains {{ kp: {:?}, ko: {:?} }},\n    acc: {},\n    hhs: {},\n    \
          joint: JointGains {{\n        kqp: {},\n        kqd: {},\n        ksafe: {},\n    }},\n    \
-         null: NullSpace {{\n        alpha: {:?},\n        kw: {},\n        q_rest: {},\n        \
+         null: NullSpace {{\n        alpha: {:?},\n        alpha_velocity: {:?},\n        kw: {},\n        q_rest: {},\n        \
          kn: {:?},\n        kqd: {},\n        inertia: {},\n        osc_inertia: {},\n        \
          kinematic_inertia: {:?},\n    }},\n    \
          damping: Damping {{ eps: {:?}, lambda_max: {:?} }},\n    cutoff_hz: {:?},\n    \
@@ -115,6 +115,7 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
         svec(&j.kqd),
         svec(&j.ksafe),
         n.alpha,
+        n.alpha_velocity,
         svec(&n.kw),
         svec(&n.q_rest),
         n.kn,
