@@ -304,3 +304,58 @@ fn the_wall_is_felt_by_every_controller_and_only_there_is_detection_on() {
         assert!(r.latched && r.passed() && r.peak_ratio <= 1.0, "controller {c}: {r:?}");
     }
 }
+
+#[test]
+fn the_lossy_link_holds_where_the_monitors_thresholds_say_and_re_engages() {
+    use taskspace_servo::{Flags, LinkQuality};
+    use taskspace_sim::experiments::faults::{PHASES, PHASE_WINDOWS};
+    let mut cfg = SimConfig::builtin();
+    cfg.settle_time = 0.1;
+    let arm = Arm::builtin(&cfg).unwrap();
+    let out = std::env::temp_dir().join("taskspace-faults-link");
+    let o = FaultOptions {
+        controllers: vec![1, 8],
+        task: 1,
+        seed: 1,
+        duration: 0.8,
+        inject_at: 0.3,
+        out,
+        robot_flags: String::new(),
+    };
+    let all = scenarios(&cfg);
+    let sc = all.iter().find(|s| s.injection == Injection::LossyLink).unwrap();
+    let phase = PHASE_WINDOWS * LinkQuality::WINDOW;
+    assert!(sc.name.contains(&format!("({PHASES} x {phase} ticks)")), "{}", sc.name);
+    // The thresholds are the link node's rule on the task's gains.
+    let timing = cfg.loop_timing();
+    let gains = taskspace_control::Config::high(&arm.truth, &arm.q0, &timing);
+    let d = taskspace_link::delay::delay_margin(&gains, &arm.truth, &arm.q0, &timing);
+    let quality = LinkQuality::from_delay_margin(d);
+    assert!(quality.enter_below > 1 && quality.exit_at > quality.enter_below, "{quality:?}");
+    // The velocity-based controller and the decoupling one: the same requirement.
+    for c in [1, 8] {
+        let r = run(sc, c, &o, &cfg, &arm, f64::INFINITY).unwrap();
+        let l = r.link.unwrap();
+        assert_eq!((l.link.delay_margin, l.link.quality), (d, quality), "controller {c}");
+        assert_eq!((l.held_at_entry, l.released), (0, 0), "controller {c}: {l:?}");
+        assert!(l.hold.is_some_and(|t| t <= l.hold_deadline), "controller {c}: {l:?}");
+        assert!(l.engage.is_some_and(|t| t <= l.engage_deadline), "controller {c}: {l:?}");
+        assert!(r.passed() && !r.latched && r.seen.contains(Flags::LINK_POOR), "{c}: {r:?}");
+        // Detected in the phase below the entry, not at it.
+        let t = r.detect_time.unwrap();
+        assert!(t >= f64::from(phase) * cfg.servo_dt() && t <= sc.deadline, "{c}: {t}");
+        // The gaps stay shorter than the watchdog's time: the hold is the monitor's.
+        let n = u64::from(PHASES * phase);
+        let (mut gap, mut longest) = (0u32, 0u32);
+        for i in 0..n {
+            gap = if l.link.delivers(i) { 0 } else { gap + 1 };
+            longest = longest.max(gap);
+        }
+        let watchdog = taskspace_sim::experiments::faults::OUTAGE_WATCHDOG.time;
+        assert!(f64::from(longest) * cfg.servo_dt() < watchdog, "{c}: {longest} ticks lost");
+    }
+    // A run that ends before the law can re-engage says so instead of failing.
+    let short = FaultOptions { duration: 0.7, ..o };
+    let r = run(sc, 5, &short, &cfg, &arm, f64::INFINITY).unwrap();
+    assert!(matches!(r.exception, Some(Exception::NotApplicable(_))) && r.passed(), "{r:?}");
+}

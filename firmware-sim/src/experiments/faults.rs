@@ -28,10 +28,12 @@
 //! | [`scenario`] | the scenarios and what each injects |
 //! | [`outcome`] | the options of a run and the measures of a scenario |
 //! | [`inject`] | the rig hook that injects a scenario and records each tick |
+//! | [`link`] | the lossy link's pattern and what the link-quality monitor must do |
 //! | [`run`](mod@run) | one scenario on the rig and its measures; all of them |
 //! | [`report`] | `faults.md` and the command |
 //! | [`wall`] | the collision scenario's wall and the servo's collision monitor |
 pub mod inject;
+pub mod link;
 pub mod outcome;
 pub mod report;
 pub mod run;
@@ -39,6 +41,7 @@ pub mod scenario;
 pub mod wall;
 
 pub use inject::{freest_joint, indefinite};
+pub use link::{LinkOutcome, LossyLink, PHASES, PHASE_WINDOWS};
 pub use outcome::{FaultOptions, Outcome, INJECT_AT, RECOVERY_SLACK};
 pub use report::{main, markdown};
 pub use run::{run, run_all, run_controller, NOMINAL_COMPUTE_US};

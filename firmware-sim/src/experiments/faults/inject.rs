@@ -1,5 +1,5 @@
 //! The rig hook of one scenario: it sets the reference (moved or spiked as the scenario
-//! says), corrupts the sensor frames, delays the ticks, changes the controller's model or
+//! says), corrupts or loses the sensor frames ([`super::link`]'s pattern), delays the ticks, changes the controller's model or
 //! rest posture, pushes the hand or puts a wall in its way ([`super::wall`]), and records per
 //! tick what the measures need (with the servo's collision monitor on, the peak of its
 //! residual).
@@ -8,6 +8,7 @@
 //! whose motion the task least constrains at the start posture, the largest diagonal entry
 //! of the kinematic null-space projector `I - J+ J` (`J`: the task rows, 3 or 6 x N, of the
 //! end-effector Jacobian at `q0`), so that every controller's null space can drive it.
+use super::link::LossyLink;
 use super::scenario::{Injection, Scenario};
 use super::wall::Wall;
 use crate::emulator::arm::Arm;
@@ -30,6 +31,8 @@ pub(super) struct Row {
     pub(super) tp: f64,
     pub(super) flags: Flags,
     pub(super) running: bool,
+    /// In the watchdog's hold.
+    pub(super) held: bool,
     pub(super) e: f64,
 }
 
@@ -66,6 +69,8 @@ pub(super) struct Inject<'a, const N: usize> {
     data: Data<f64, N>,
     /// The collision monitor's residual peak after the settling.
     pub(super) residual_peak: NoContactPeak<f64, N>,
+    /// The loss pattern of the lossy-link scenario.
+    link: Option<LossyLink>,
 }
 
 impl<'a, const N: usize> Inject<'a, N> {
@@ -119,7 +124,13 @@ impl<'a, const N: usize> Inject<'a, N> {
             f_wall: Vec3::zeros(),
             data: Data::new(),
             residual_peak: NoContactPeak::new(),
+            link: None,
         }
+    }
+
+    /// The same hook with the lossy-link scenario's pattern `link`.
+    pub(super) fn with_link(self, link: Option<LossyLink>) -> Self {
+        Self { link, ..self }
     }
 
     fn tp(&self, k: u64) -> f64 {
@@ -179,6 +190,12 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
                 delivery.replay = Some(*self.frozen.get_or_insert(delivery.previous))
             }
             Injection::Dropped | Injection::Outage => delivery.error = Some(SensorError::Timeout),
+            Injection::LossyLink => {
+                let since = (k as i64 - self.inject.0).max(0) as u64;
+                if self.link.is_some_and(|l| !l.delivers(since)) {
+                    delivery.error = Some(SensorError::Timeout);
+                }
+            }
             Injection::StuckEncoder => {
                 if let Some(&q) = delivery.previous.q.get(3) {
                     set(&mut frame.q, 3, *self.stuck.get_or_insert(q));
@@ -214,6 +231,7 @@ impl<const N: usize, const M: usize> Hook<N, Probe<TaskController<f64, N, M>>> f
                 tp: self.tp(k),
                 flags: report.flags,
                 running: report.state == ServoState::Running,
+                held: matches!(report.state, ServoState::Watchdog { .. }),
                 e: self.e,
             });
         }

@@ -1,5 +1,6 @@
 //! What a scenario run takes ([`FaultOptions`]) and gives ([`Outcome`]), and when an outcome
 //! passes.
+use super::link::LinkOutcome;
 use super::scenario::{Exception, Scenario};
 use std::path::PathBuf;
 use taskspace_servo::Flags;
@@ -57,13 +58,16 @@ pub struct Outcome {
     pub non_finite: bool,
     /// Every flag seen during the run.
     pub seen: Flags,
+    /// The lossy-link scenario's measures of the link-quality monitor.
+    pub link: Option<LinkOutcome>,
 }
 
 impl Outcome {
     /// Whether the scenario met its requirements: expected flag in time (unless not
     /// applicable to the controller), finite torques within the limits, and latched exactly
     /// when documented (or, where the controller may lose the task, on out-of-range readings;
-    /// where the scenario does not apply, never).
+    /// where the scenario does not apply, never), and in the lossy-link scenario the
+    /// monitor's hold and re-engagement as its thresholds require ([`LinkOutcome::passed`]).
     pub fn passed(&self) -> bool {
         let waived = matches!(self.exception, Some(Exception::NotApplicable(_)));
         let detected = self.scenario.expect.is_none() || waived || self.detect_time.is_some();
@@ -73,6 +77,7 @@ impl Outcome {
         let latch = self.latched == self.scenario.latches
             || (self.latched && out_of_range)
             || (waived && !self.latched);
-        detected && !self.non_finite && self.peak_ratio <= 1.0 && latch
+        let link = self.link.is_none_or(|l| l.passed() || waived);
+        detected && !self.non_finite && self.peak_ratio <= 1.0 && latch && link
     }
 }

@@ -1,6 +1,8 @@
 //! `faults.md` (setup, a summary of every scenario under every controller with the notes on
-//! where a controller is held to less, one detailed table per controller, the definitions)
+//! where a controller is held to less, the lossy link's table of the link-quality monitor,
+//! one detailed table per controller, the definitions)
 //! and the `taskspace-sim faults` command that writes it.
+use super::link::LinkOutcome;
 use super::outcome::{FaultOptions, Outcome, RECOVERY_SLACK};
 use super::run::run_all;
 use super::scenario::{Exception, Injection};
@@ -104,6 +106,54 @@ fn summary(s: &mut String, results: &[Outcome], controllers: &[u8]) {
     }
 }
 
+/// The lossy-link scenario's table: per controller the monitor's thresholds, the pattern
+/// and what the monitor did against what they require ([`super::link`]).
+fn link_table(s: &mut String, results: &[Outcome]) {
+    let runs: Vec<(u8, &LinkOutcome)> =
+        results.iter().filter_map(|r| r.link.as_ref().map(|l| (r.controller, l))).collect();
+    let Some((_, first)) = runs.first() else { return };
+    let phase = first.link.phase_ticks();
+    let _ = writeln!(s, "\n## Lossy link\n");
+    let _ = writeln!(
+        s,
+        "The link-quality monitor's thresholds come from the delay margin `D` of the \
+         controller's gains (extra servo ticks before the least phase margin is gone, \
+         `taskspace_link::delay`): the link is poor below `E` good sensor frames of the last \
+         `W` and good again at `X` (`taskspace_servo::link`). The link delivers, in three \
+         phases of {phase} ticks, `E`, `E - 1` and `X - 1` good frames in every `W` (the losses \
+         spread evenly, so that no gap reaches the watchdog's time), then every frame. \
+         Required: no hold at `E`; the hold (flag `link-poor`) within one window below `E`; \
+         no release at `X - 1`; the law running again within `max(W, recovery frames)` ticks \
+         of the link being good (`firmware-sim/src/experiments/faults/link.rs`).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| controller | D (ticks) | W | E | X | good per window | held at E (ticks) | hold after (ms) | deadline (ms) | released below X (ticks) | re-engaged after (ms) | deadline (ms) | pass |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let ms = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{:.0}", t * 1e3));
+    for (c, l) in runs {
+        let q = &l.link.quality;
+        let good: Vec<String> = l.link.good_per_window().iter().map(u32::to_string).collect();
+        let _ = writeln!(
+            s,
+            "| {c} | {:.2} | {} | {} | {} | {} | {} | {} | {:.0} | {} | {} | {:.0} | {} |",
+            l.link.delay_margin,
+            q.window,
+            q.enter_below,
+            q.exit_at,
+            good.join(", "),
+            l.held_at_entry,
+            ms(l.hold),
+            l.hold_deadline * 1e3,
+            l.released,
+            ms(l.engage),
+            l.engage_deadline * 1e3,
+            if l.passed() { "yes" } else { "NO" },
+        );
+    }
+}
+
 /// The detailed table of one controller.
 fn detail(s: &mut String, results: &[Outcome], controller: u8) {
     let name = ControllerKind::from_number(controller).map_or("?", |k| k.name());
@@ -169,6 +219,7 @@ pub fn markdown(o: &FaultOptions, results: &[Outcome]) -> String {
         o.robot_flags
     );
     summary(&mut s, results, &o.controllers);
+    link_table(&mut s, results);
     for &c in &o.controllers {
         detail(&mut s, results, c);
     }

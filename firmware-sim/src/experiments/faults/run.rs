@@ -2,6 +2,7 @@
 //! from the hook's per-tick records; all of them for one controller, the fault-free one
 //! first; all of them for every controller of the options.
 use super::inject::{Inject, Row};
+use super::link::LossyLink;
 use super::outcome::{FaultOptions, Outcome, RECOVERY_SLACK};
 use super::scenario::{
     scenarios, Exception, Injection, Scenario, OUTAGE_TORQUE_RATE, OUTAGE_WATCHDOG, STUCK_FRAMES,
@@ -16,7 +17,7 @@ use crate::runner::run::controller_config;
 use crate::runner::tasks::{task, Task};
 use taskspace_contact::NoContactPeak;
 use taskspace_control::{ControllerKind, TaskController};
-use taskspace_servo::{CollisionMonitor, Flags, ServoState};
+use taskspace_servo::{CollisionMonitor, Flags, LinkQuality, ServoState};
 
 /// Compute time of a tick on time (us): well within the budget.
 pub const NOMINAL_COMPUTE_US: u64 = 50;
@@ -97,16 +98,20 @@ fn run_rig<const N: usize, const M: usize>(
     // The stuck-encoder check is sound when the noise dithers the last count.
     let dithered = cfg.sensors.position_noise > 0.3 * cfg.sensors.resolution;
     faults.stuck_frames = if dithered { STUCK_FRAMES } else { 0 };
-    if sc.injection == Injection::Outage {
+    let link = (sc.injection == Injection::LossyLink)
+        .then(|| LossyLink::derive(&ccfg, &model, &arm.q0, cfg, &OUTAGE_WATCHDOG));
+    if matches!(sc.injection, Injection::Outage | Injection::LossyLink) {
         faults.watchdog = Some(OUTAGE_WATCHDOG);
         faults.torque_rate = Some(nalgebra::SVector::repeat(OUTAGE_TORQUE_RATE));
+        faults.link_quality = link.map(|l| l.quality);
     }
     rig.servo.set_faults(faults);
     rig.servo.set_contact(contact).map_err(|e| format!("servo configuration rejected: {e}"))?;
     let settle = cfg.ticks(cfg.settle_time);
     let total = settle + cfg.ticks(o.duration.min(task.pattern.duration()));
     let inject = (settle + cfg.ticks(o.inject_at), settle + cfg.ticks(o.inject_at + sc.duration));
-    let mut hook = Inject::new(sc, cfg, arm, task, settle, inject, total.max(0) as usize);
+    let mut hook =
+        Inject::new(sc, cfg, arm, task, settle, inject, total.max(0) as usize).with_link(link);
     rig.run(total.max(0) as u64, &mut hook)?;
     let rows = hook.rows;
     let t_inject = o.inject_at;
@@ -132,10 +137,12 @@ fn run_rig<const N: usize, const M: usize>(
             Some(i) => rows.get(i + 1).map(|next| (next.tp - t_end).max(0.0)),
         }
     };
+    let since: Vec<Row> = rows.into_iter().filter(|r| r.tp >= t_inject - 1e-9).collect();
+    let link = link.map(|l| l.check(&since, cfg.servo_dt()));
     let outcome = Outcome {
         scenario: *sc,
         controller: kind.number(),
-        exception: sc.exception(kind).or(out_of_run(sc, o)),
+        exception: sc.exception(kind).or(out_of_run(sc, o, cfg.servo_dt())),
         detect_time,
         peak_torque: hook.peak_torque,
         peak_ratio: hook.peak_ratio,
@@ -144,6 +151,7 @@ fn run_rig<const N: usize, const M: usize>(
         latched,
         non_finite: hook.non_finite || rig.servo.law().non_finite,
         seen: hook.seen,
+        link,
     };
     Ok((outcome, hook.residual_peak))
 }
@@ -151,12 +159,24 @@ fn run_rig<const N: usize, const M: usize>(
 /// Why the collision scenario does not apply to a run too short for the reference to
 /// reach the wall.
 const WALL_OUT_OF_RUN: &str = "the run ends before the reference reaches the wall";
+/// Why the lossy-link scenario does not apply to a run too short for the law to re-engage.
+const LINK_OUT_OF_RUN: &str = "the run ends before the law can re-engage on the good link";
 
-/// [`WALL_OUT_OF_RUN`] when the run ends before the collision's deadline.
-fn out_of_run(sc: &Scenario, o: &FaultOptions) -> Option<Exception> {
-    let short = o.inject_at + sc.deadline > o.duration;
-    (matches!(sc.injection, Injection::Wall(_)) && short)
-        .then_some(Exception::NotApplicable(WALL_OUT_OF_RUN))
+/// [`WALL_OUT_OF_RUN`] when the run ends before the collision's deadline,
+/// [`LINK_OUT_OF_RUN`] before the lossy link's re-engagement deadline (servo period `tick`).
+fn out_of_run(sc: &Scenario, o: &FaultOptions, tick: f64) -> Option<Exception> {
+    let reason = match sc.injection {
+        Injection::Wall(_) if o.inject_at + sc.deadline > o.duration => WALL_OUT_OF_RUN,
+        Injection::LossyLink => {
+            let w = LinkQuality::WINDOW.max(OUTAGE_WATCHDOG.recovery_frames);
+            if o.inject_at + sc.duration + f64::from(w) * tick <= o.duration {
+                return None;
+            }
+            LINK_OUT_OF_RUN
+        }
+        _ => return None,
+    };
+    Some(Exception::NotApplicable(reason))
 }
 
 /// Runs every scenario under `controller` on `arm` (the fault-free one first, for the

@@ -19,9 +19,16 @@
 //!   the task; it did not reach its limit zone within 2 s. That is the law, not a fault of it.
 //!
 //! `firmware-sim/tests/faults.rs` checks both reasons.
+//!
+//! The lossy link ([`super::link`]) holds every controller to the same requirement: the
+//! link-quality monitor sees the sensor frames only, before any law runs, so its hold and
+//! re-engagement do not depend on the law; its thresholds do, through the delay margin of
+//! the controller's gains (the same for every controller of one gain setting: the margin is
+//! the least over all the loops the gains set).
+use super::link::{PHASES, PHASE_WINDOWS};
 use crate::emulator::config::SimConfig;
 use taskspace_control::ControllerKind;
-use taskspace_servo::{Flags, Watchdog};
+use taskspace_servo::{Flags, LinkQuality, Watchdog};
 
 /// What is injected.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +46,10 @@ pub enum Injection {
     /// Reads time out, with the servo's command watchdog ([`OUTAGE_WATCHDOG`]) and
     /// torque-rate limit ([`OUTAGE_TORQUE_RATE`]) on.
     Outage,
+    /// The link loses sensor frames in the pattern of [`super::link`] (at, below the
+    /// link-quality monitor's entry, below its exit), with the watchdog, the rate limit and
+    /// the monitor on, its thresholds from the controller's delay margin.
+    LossyLink,
     /// Joint 4's reading stays at its value before the injection (a stuck encoder).
     StuckEncoder,
     /// Each tick starts half a period late and computes for 1.25 periods (at 500 Hz: 1 ms
@@ -148,6 +159,8 @@ pub const OUTAGE_TORQUE_RATE: f64 = 1000.0;
 /// The scenarios, in report order; glitches last whole servo periods of `cfg`.
 pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
     let tick = cfg.servo_dt();
+    // One phase of the lossy link's pattern (ticks).
+    let phase = PHASE_WINDOWS * LinkQuality::WINDOW;
     let s = |name, injection, duration, expect: Option<Flags>, deadline, latches| Scenario {
         name,
         injection,
@@ -183,6 +196,15 @@ pub fn scenarios<const N: usize>(cfg: &SimConfig<N>) -> Vec<Scenario> {
             0.1,
             Some(Flags::WATCHDOG),
             OUTAGE_WATCHDOG.time,
+            false,
+        ),
+        s(
+            "lossy link: at, below the monitor's entry, below its exit (3 x 64 ticks)",
+            Injection::LossyLink,
+            f64::from(PHASES * phase) * tick,
+            Some(Flags::LINK_POOR),
+            // Phase 1 at the entry threshold, then one window below it.
+            f64::from(phase + LinkQuality::WINDOW) * tick,
             false,
         ),
         s(
