@@ -171,7 +171,7 @@ fn faults() {
         let md = md.split("## Controller 5 ").nth(1).unwrap_or_else(|| panic!("{md}"));
         let rows: Vec<&str> =
             md.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| scenario")).collect();
-        assert_eq!(rows.len(), 17, "{md}");
+        assert_eq!(rows.len(), 18, "{md}");
         for r in &rows {
             let cells: Vec<&str> = r.trim_matches('|').split('|').map(str::trim).collect();
             assert_eq!(cells[11], "yes", "{}: {r}", arm.0);
