@@ -29,11 +29,7 @@ fn least<T: Real, const N: usize>(
     timing: &LoopTiming<T>,
 ) -> Option<T> {
     let m = margins(gains, model, q_rest, timing).ok()?;
-    m.loops
-        .iter()
-        .flatten()
-        .map(|l| l.margin)
-        .reduce(|a, b| if b < a || !a.finite() { b } else { a })
+    m.loops.iter().flatten().map(|l| l.margin).reduce(T::min)
 }
 
 /// The delay margin `D` of `gains` (module docs).
@@ -50,7 +46,7 @@ pub fn delay_margin<T: Real, const N: usize>(
         let Some(m) = least(gains, model, q_rest, &t) else { return T::zero() };
         if !(m > T::zero()) {
             return match previous {
-                Some(p) if p - m > T::zero() => T::from_count(d.saturating_sub(1)) + p / (p - m),
+                Some(p) if p - m > T::zero() => T::from_count(d - 1) + p / (p - m),
                 _ => T::zero(),
             };
         }
