@@ -23,6 +23,10 @@
 //!   `Running`, the scenario's flag is clear and the error is within the fault-free run's
 //!   peak plus 5 mm; `latched` when the fault latches by design (reset needed).
 //!
+//! The lossy link's scenario also measures what the link-quality monitor did against what
+//! its thresholds require (no hold at the entry threshold, the hold below it and below the
+//! exit, re-engagement on a good link: [`link`]), in a table of its own.
+//!
 //! | module | what |
 //! |---|---|
 //! | [`scenario`] | the scenarios and what each injects |
