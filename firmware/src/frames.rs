@@ -131,6 +131,8 @@ pub static CONFIG: Config<f32, N> = Config {
         kqp: Matrix::from_array_storage(ArrayStorage([[86.42895, 65.14915, 24.119003, 23.299475, 0.36328906, 0.43622613, 0.30162054]])),
         kqd: Matrix::from_array_storage(ArrayStorage([[17.28579, 13.029829, 4.8238006, 4.659895, 0.07265781, 0.087245226, 0.06032411]])),
         ksafe: Matrix::from_array_storage(ArrayStorage([[8.642895, 6.5149145, 2.4119003, 2.3299475, 0.036328904, 0.043622613, 0.030162055]])),
+        klimit: Matrix::from_array_storage(ArrayStorage([[267.31494, 201.49892, 74.59734, 72.06263, 1.1236118, 1.349198, 0.93287814]])),
+        dlimit: Matrix::from_array_storage(ArrayStorage([[17.017797, 12.82782, 4.7490144, 4.5876493, 0.07153135, 0.0858926, 0.059388865]])),
     },
     null: NullSpace {
         alpha: 50.0,
@@ -362,6 +364,8 @@ pub static CONFIG_GENERIC: Config<f32, N> = Config {
         kqp: Matrix::from_array_storage(ArrayStorage([[86.42893, 65.14914, 24.119, 23.299475, 0.36328867, 0.43622613, 0.30162057]])),
         kqd: Matrix::from_array_storage(ArrayStorage([[17.285788, 13.029828, 4.8237996, 4.659895, 0.072657734, 0.087245226, 0.060324114]])),
         ksafe: Matrix::from_array_storage(ArrayStorage([[8.642894, 6.514914, 2.4118998, 2.3299475, 0.036328867, 0.043622613, 0.030162057]])),
+        klimit: Matrix::from_array_storage(ArrayStorage([[267.31485, 201.49886, 74.59731, 72.062614, 1.1236104, 1.3491977, 0.932878]])),
+        dlimit: Matrix::from_array_storage(ArrayStorage([[17.017792, 12.827816, 4.7490125, 4.5876484, 0.07153126, 0.08589259, 0.059388857]])),
     },
     null: NullSpace {
         alpha: 50.0,

@@ -11,7 +11,7 @@ use rbd_dynamics::Data;
 use taskspace_control::{
     ControllerKind, Desired, Status, TaskController, TaskDetail, TickInput, TickOutput,
 };
-use taskspace_servo::ControlLaw;
+use taskspace_servo::{ControlLaw, SoftLimit};
 
 /// Controller `C` alone (see the module docs).
 pub struct Only<const C: u8, const M: usize>(pub TaskController<f32, N, M>);
@@ -54,5 +54,9 @@ impl<const C: u8, const M: usize> ControlLaw<f32, N, Arm> for Only<C, M> {
 
     fn joint_damping(&self) -> SVector<f32, N> {
         ControlLaw::<f32, N, Arm>::joint_damping(&self.0)
+    }
+
+    fn soft_limit(&self) -> Option<SoftLimit<f32, N>> {
+        ControlLaw::<f32, N, Arm>::soft_limit(&self.0)
     }
 }

@@ -63,6 +63,8 @@ pub fn from_py<T: Real + Element, const N: usize>(c: &Bound<'_, PyAny>) -> PyRes
             kqp: v(&joint, "kqp")?,
             kqd: v(&joint, "kqd")?,
             ksafe: v(&joint, "ksafe")?,
+            klimit: v(&joint, "klimit")?,
+            dlimit: v(&joint, "dlimit")?,
         },
         null: NullSpace {
             alpha: f(&null, "alpha")?,
@@ -122,7 +124,13 @@ pub fn to_dict<'py, T: Real + Element, const N: usize>(
     let j = &cfg.joint;
     out.set_item(
         "joint",
-        dict(&[("kqp", arr(&j.kqp)), ("kqd", arr(&j.kqd)), ("ksafe", arr(&j.ksafe))])?,
+        dict(&[
+            ("kqp", arr(&j.kqp)),
+            ("kqd", arr(&j.kqd)),
+            ("ksafe", arr(&j.ksafe)),
+            ("klimit", arr(&j.klimit)),
+            ("dlimit", arr(&j.dlimit)),
+        ])?,
     )?;
     out.set_item(
         "null",

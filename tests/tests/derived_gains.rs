@@ -12,6 +12,7 @@ use taskspace_control::sag::null_sag;
 use taskspace_control::{
     check, derive, joint_inertia, margins, modes, Config, ControllerKind, LoopTiming, MarginError,
     ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_INERTIA_FRACTION, NULL_KD, SAFE_KD,
+    SOFT_LIMIT_HZ,
 };
 
 type M7 = SMatrix<f64, 7, 7>;
@@ -116,6 +117,30 @@ fn the_velocity_reference_gets_the_fastest_null_space_rate_within_the_margin() {
         let m = margins(&cfg, &model, &q, &timing).unwrap();
         let joint = m.loops[0].unwrap();
         assert!((joint.margin - at).abs() < 1e-6, "{} {at}", joint.margin);
+    }
+}
+
+#[test]
+fn the_soft_limits_are_the_stiffest_within_the_margin() {
+    let timing = LoopTiming::builtin_hydraulic();
+    let req = required_margin::<f64>();
+    let wl = 2.0 * std::f64::consts::PI * SOFT_LIMIT_HZ;
+    for (model, q) in [sarcos(), panda()] {
+        let g = derive(&model, &q, &timing);
+        let d = joint_inertia(&model, &q);
+        let mu = g.limit_fit.mu;
+        // As designed (5 Hz on each joint's own inertia) the coupled mode has no margin.
+        assert!(phase_margin(mu, wl * wl, 2.0 * wl, &timing).unwrap() < 0.0);
+        let s = g.limit_fit.scale.unwrap();
+        assert!(s > 0.0 && s < 1.0, "{s}");
+        let at = phase_margin(s * mu, wl * wl, 2.0 * wl, &timing).unwrap();
+        assert!(at >= req && at - req < 1e-9, "{at}");
+        assert_eq!((g.joint.klimit, g.joint.dlimit), (d * s * (wl * wl), d * s * (wl + wl)));
+        let cfg = Config::high(&model, &q, &timing);
+        let m = margins(&cfg, &model, &q, &timing).unwrap();
+        let limits = m.loops[2].unwrap();
+        assert_eq!(limits.name, "soft joint limits");
+        assert!((limits.margin - at).abs() < 1e-6, "{} {at}", limits.margin);
     }
 }
 
@@ -264,5 +289,5 @@ fn an_indefinite_model_is_left_to_the_mass_check() {
     let bad = model.with_inertias_unchecked(inertias);
     let cfg = Config::high(&model, &q, &timing);
     let m = margins(&cfg, &bad, &q, &timing).unwrap();
-    assert!(m.loops[..5].iter().all(Option::is_none) && m.loops[7].is_some());
+    assert!(m.loops[..6].iter().all(Option::is_none) && m.loops[8].is_some());
 }

@@ -14,6 +14,7 @@
 //! |---|---|---|---|
 //! | joint | 1, 2 | `lambda_max(M^-1 K_qd)` | `(max_i K_qp_i / K_qd_i, 1)`, reference rate `alpha_v max K_w` |
 //! | safe torque | all | `lambda_max(M^-1 K_safe)` | `(0, 1)` |
+//! | soft limits | all | `lambda_max(M^-1 D_lim)` | `(max_i K_lim_i / D_lim_i, 1)` |
 //! | null space | 5 | `d` times [`modes::null_kinematic`] | `(alpha max K_w, max K_qd)` |
 //! | null space | 6, 7 | [`modes::null_consistent`] with its `D_n` | `(alpha max K_w, max K_qd)` |
 //! | null space (through `M`) | 4, 8 | 1 | `(alpha max K_w, max K_qd)` |
@@ -37,9 +38,10 @@ use nalgebra::SVector;
 use rbd_dynamics::{Data, Dynamics};
 
 /// The loops of the table, in its order.
-pub const LOOPS: [&str; 11] = [
+pub const LOOPS: [&str; 12] = [
     "joint loop (controllers 1, 2)",
     "safe torque",
+    "soft joint limits",
     "null space (controller 5)",
     "null space (controller 6)",
     "null space (controller 7)",
@@ -56,12 +58,12 @@ fn runs_in(k: usize, kind: ControllerKind) -> bool {
     use ControllerKind as K;
     match k {
         0 => matches!(kind, K::C1 | K::C2),
-        1 => true,
-        2 => kind == K::C5,
-        3 => kind == K::C6,
-        4 => kind == K::C7,
-        5 => matches!(kind, K::C4 | K::C8),
-        6 | 9 | 10 => kind == K::C3,
+        1 | 2 => true,
+        3 => kind == K::C5,
+        4 => kind == K::C6,
+        5 => kind == K::C7,
+        6 => matches!(kind, K::C4 | K::C8),
+        7 | 10 | 11 => kind == K::C3,
         _ => matches!(kind, K::C4 | K::C5 | K::C6 | K::C7 | K::C8),
     }
 }
@@ -84,7 +86,7 @@ pub struct LoopMargin<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Margins<T> {
     /// One per loop.
-    pub loops: [Option<LoopMargin<T>>; 11],
+    pub loops: [Option<LoopMargin<T>>; 12],
     /// Controller 6's static null-space sag under gravity.
     pub sag: Sag<T>,
 }
@@ -205,9 +207,10 @@ pub fn margins<T: Real, const N: usize>(
         modes::null_kinematic(&M, &Jp).map(|m| Mode { mu: m.mu * n.kinematic_inertia, ..m });
     let (z, reference) = (T::zero(), n.alpha_velocity * largest(&n.kw));
     // Each loop's mode, `k_p`, `k_d` and reference rate.
-    let loops: [(Option<Mode<T>>, T, T, T); 11] = [
+    let loops: [(Option<Mode<T>>, T, T, T); 12] = [
         (modes::joint(&M, &j.kqd), ratio(&j.kqp, &j.kqd), T::one(), reference),
         (modes::joint(&M, &j.ksafe), z, T::one(), z),
+        (modes::joint(&M, &j.dlimit), ratio(&j.klimit, &j.dlimit), T::one(), z),
         (kinematic, alpha, kqd, z),
         (modes::null_consistent(&M, &Jp, &n.osc_inertia), alpha, kqd, z),
         (modes::null_consistent(&M, &Jp, &n.inertia), alpha, kqd, z),
@@ -220,7 +223,7 @@ pub fn margins<T: Real, const N: usize>(
     ];
     let dq = null_sag(model, q0, &Jp, n.alpha, &n.kw, &n.osc_inertia);
     let sag = Sag::of(&dq, q0, model.model().q_min(), model.model().q_max());
-    let mut out = Margins { loops: [None; 11], sag };
+    let mut out = Margins { loops: [None; 12], sag };
     for (((mode, kp, kd, r), name), slot) in loops.iter().zip(LOOPS).zip(out.loops.iter_mut()) {
         let Some(mode) = mode else { continue };
         let Some(margin) = reference_margin(mode.mu, *kp, *kd, *r, timing) else { continue };

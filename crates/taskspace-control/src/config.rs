@@ -41,6 +41,10 @@ pub const JOINT_KD: f64 = 20.0;
 pub const JOINT_COUPLING_MAX: f64 = 4.0;
 /// Damping rate of the safe torque: `K_safe = SAFE_KD D` (1/s).
 pub const SAFE_KD: f64 = 10.0;
+/// Natural frequency of the servo's soft joint limits as designed (Hz): a critically
+/// damped spring `w_l^2 D`, `2 w_l D` on each joint's own inertia, scaled with `D` to the
+/// margin ([`crate::derive()`]).
+pub const SOFT_LIMIT_HZ: f64 = 5.0;
 /// Null-space damping rate `K_qd` of `xi_2` (1/s, every joint).
 pub const NULL_KD: f64 = 7.0;
 /// The static null-space sag under gravity (rad, every joint) that controller 6's null-space
@@ -88,6 +92,10 @@ pub struct JointGains<T: Real, const N: usize> {
     pub kqd: SVector<T, N>,
     /// Joint damping `K_safe` of the safe torque `g(q) - K_safe qd`.
     pub ksafe: SVector<T, N>,
+    /// Stiffness of the servo's soft joint limits (N m / rad; [`crate::derive()`]).
+    pub klimit: SVector<T, N>,
+    /// Damping of the servo's soft joint limits (N m s / rad).
+    pub dlimit: SVector<T, N>,
 }
 
 /// Null-space objective and gains (SPEC sec. 2 and controller 3).
@@ -294,6 +302,8 @@ impl<T: Real, const N: usize> Config<T, N> {
             && vec_ok(&self.joint.kqp)
             && vec_ok(&self.joint.kqd)
             && vec_ok(&self.joint.ksafe)
+            && vec_ok(&self.joint.klimit)
+            && vec_ok(&self.joint.dlimit)
             && ok(self.null.alpha)
             && ok(self.null.alpha_velocity)
             && vec_ok(&self.null.kw)

@@ -18,6 +18,10 @@
 //!   loops of controllers 1 and 2, whose phase the single-loop margin leaves out, and with
 //!   the margin alone controller 2 diverged on the Panda (`s mu_J = 5.1`, 30 deg) where the
 //!   bound (4, 41 deg there) holds.
+//! - **The servo's soft joint limits**: `K_lim = w_l^2 D`, `D_lim = 2 w_l D` with
+//!   `w_l = 2 pi` [`SOFT_LIMIT_HZ`], a PD loop on the same modes `mu_J`; `D` is scaled by
+//!   the largest factor in `(0, 1]` whose mode `s mu_J (2 w_l s + w_l^2) / s^2` keeps the
+//!   margin (inside the zone the limit is the loop that acts).
 //! - **The velocity reference's null-space rate** `alpha_v` of controllers 1 and 2 (1/s):
 //!   their `qd_r` feeds the posture back at `alpha` in the null space, and that rate adds
 //!   to the joint loop's own crossover ([`crate::margin`]'s reference loop). `alpha_v` is
@@ -31,7 +35,9 @@
 //!
 //! Where no factor holds the margin (a timing with too little bandwidth for any gain), the
 //! smallest tried (`2^-64`) is used and [`crate::check()`] refuses the configuration.
-use crate::config::{JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD};
+use crate::config::{
+    JointGains, ALPHA, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP, NULL_KD, SAFE_KD, SOFT_LIMIT_HZ,
+};
 use crate::margin::{
     largest_reference_rate, largest_scale, phase_margin, reference_margin, required_margin,
     LoopTiming,
@@ -60,10 +66,12 @@ pub struct LoopFit<T> {
 /// The derived gains and how they were obtained.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Derivation<T: Real, const N: usize> {
-    /// `K_qp`, `K_qd`, `K_safe`.
+    /// `K_qp`, `K_qd`, `K_safe`, the soft limits' `K_lim`, `D_lim`.
     pub joint: JointGains<T, N>,
     /// The joint loop (`mu_J`, the factor on `D`).
     pub joint_fit: LoopFit<T>,
+    /// The soft limits' loop (`mu_J`, the factor on `D`).
+    pub limit_fit: LoopFit<T>,
     /// `alpha_v`, the null-space rate of controllers 1 and 2's velocity reference (1/s).
     pub velocity_alpha: T,
     /// Its loop (the joint loop's fastest mode `s mu_J`, the factor on [`ALPHA`]).
@@ -137,6 +145,14 @@ pub fn derive<T: Real, const N: usize>(
         LoopFit { mu: mu_j, scale: scale_j, margin: phase_margin(s * mu_j, kp, kd, timing) };
     let m = d * s;
 
+    let wl = T::two_pi() * T::c(SOFT_LIMIT_HZ);
+    let (kl, dl) = (wl * wl, wl + wl);
+    let scale_l = largest_scale(mu_j, kl, dl, timing, required);
+    let sl = scale_l.unwrap_or(T::c(TINY));
+    let limit_fit =
+        LoopFit { mu: mu_j, scale: scale_l, margin: phase_margin(sl * mu_j, kl, dl, timing) };
+    let ml = d * sl;
+
     let alpha = T::c(ALPHA);
     let scale_v = largest_reference_rate(s * mu_j, kp, kd, alpha, timing, required);
     let alpha_v = alpha * scale_v.unwrap_or(T::c(TINY));
@@ -159,8 +175,15 @@ pub fn derive<T: Real, const N: usize>(
         null_inertia::gravity_held(model, q_rest, &M, &Jp, &d7, alpha, fit);
 
     Derivation {
-        joint: JointGains { kqp: m * kp, kqd: m * kd, ksafe: m * ks },
+        joint: JointGains {
+            kqp: m * kp,
+            kqd: m * kd,
+            ksafe: m * ks,
+            klimit: ml * kl,
+            dlimit: ml * dl,
+        },
         joint_fit,
+        limit_fit,
         velocity_alpha: alpha_v,
         velocity_fit,
         kinematic_inertia: d5,

@@ -67,7 +67,7 @@ pub use check::{check, margins, LoopMargin, MarginError, Margins};
 pub use config::{
     joint_inertia, AccelGains, Config, ConfigError, Damping, Derivatives, JointGains, MassCheck,
     NullSpace, VelocityGains, ALPHA, GRAVITY_SAG, JOINT_COUPLING_MAX, JOINT_KD, JOINT_KP,
-    NULL_INERTIA_FRACTION, NULL_KD, SAFE_KD,
+    NULL_INERTIA_FRACTION, NULL_KD, SAFE_KD, SOFT_LIMIT_HZ,
 };
 pub use controller::{TaskController, TaskDetail, TickInput, TickOutput};
 pub use derive::{derive, Derivation, LoopFit};

@@ -55,4 +55,20 @@ pub trait ControlLaw<T: Real, const N: usize, D: Dynamics<T, N> = Model<T, N>> {
     fn joint_damping(&self) -> SVector<T, N> {
         SVector::zeros()
     }
+
+    /// The soft joint limits' spring and damper, derived by the law for the loop it runs
+    /// behind. Default `None`: the loop's own (`taskspace_servo::FaultConfig::new`).
+    fn soft_limit(&self) -> Option<SoftLimit<T, N>> {
+        None
+    }
+}
+
+/// A soft joint limit's gains per joint: the torque inside the zone is
+/// `stiffness * depth - damping * qd` (towards the limit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftLimit<T: Real, const N: usize> {
+    /// Stiffness (N m / rad).
+    pub stiffness: SVector<T, N>,
+    /// Damping (N m s / rad).
+    pub damping: SVector<T, N>,
 }

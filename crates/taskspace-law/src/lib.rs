@@ -19,5 +19,5 @@
 pub mod law;
 pub mod tick;
 
-pub use law::ControlLaw;
+pub use law::{ControlLaw, SoftLimit};
 pub use tick::{TickInput, TickOutput};

@@ -3,6 +3,7 @@
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::Model;
+use taskspace_law::SoftLimit;
 
 /// Configuration of the loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -154,7 +155,8 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
     /// `w_l = 2 pi 5 Hz` per joint, `k = w_l^2 m` and damping `2 w_l m` (critically damped
     /// on the joint's own inertia, slow enough for a 500 Hz loop behind a torque loop of
     /// tens of Hz: a stiffer sampled spring rings on the light wrist joints), and no soft
-    /// limit (flag only) elsewhere.
+    /// limit (flag only) elsewhere. A law that derives its own soft limit for its loop
+    /// replaces these gains ([`Self::with_soft_limit`], as [`crate::ServoLoop::new`] does).
     pub fn new(dt: T, m: &SVector<T, N>, damping: &SVector<T, N>) -> Self {
         let zone = T::c(0.05);
         let wl = T::two_pi() * T::c(5.0);
@@ -178,6 +180,19 @@ impl<T: Real, const N: usize> FaultConfig<T, N> {
             link_quality: None,
         }
     }
+
+    /// The law's own soft-limit gains ([`taskspace_law::ControlLaw::soft_limit`]) on the
+    /// joints where the law declares damping (as in [`Self::new`]), negative or non-finite
+    /// gains as zero.
+    pub fn with_soft_limit(mut self, limit: &SoftLimit<T, N>) -> Self {
+        for i in 0..N {
+            let on = self.damping[i] > T::zero();
+            let gain = |x: T| if on { positive_or_zero(x) } else { T::zero() };
+            self.limit_stiffness[i] = gain(limit.stiffness[i]);
+            self.limit_damping[i] = gain(limit.damping[i]);
+        }
+        self
+    }
 }
 
 #[cfg(test)]
@@ -194,6 +209,30 @@ mod tests {
             limit_margin: 0.1,
             max_missed: 3,
         }
+    }
+
+    #[test]
+    fn a_laws_soft_limit_replaces_the_default_where_the_law_damps() {
+        let m = SVector::<f64, 3>::new(1.0, 2.0, 3.0);
+        let damping = SVector::<f64, 3>::new(1.0, 0.0, 1.0);
+        let base = FaultConfig::new(2e-3, &m, &damping);
+        let limit = SoftLimit {
+            stiffness: SVector::<f64, 3>::new(10.0, 20.0, -1.0),
+            damping: SVector::<f64, 3>::new(f64::NAN, 2.0, 3.0),
+        };
+        let c = base.with_soft_limit(&limit);
+        // Joint 2 declares no damping: flag only, as before; bad gains become zero.
+        assert_eq!(c.limit_stiffness, SVector::<f64, 3>::new(10.0, 0.0, 0.0));
+        assert_eq!(c.limit_damping, SVector::<f64, 3>::new(0.0, 0.0, 3.0));
+        assert_eq!(base.limit_stiffness[1], 0.0);
+        assert_eq!(
+            FaultConfig {
+                limit_stiffness: base.limit_stiffness,
+                limit_damping: base.limit_damping,
+                ..c
+            },
+            base
+        );
     }
 
     #[test]

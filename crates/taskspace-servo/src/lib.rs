@@ -65,4 +65,4 @@ pub use fault::{next, Action, Event, Fault, FrameFault, ServoState, Transition, 
 pub use flags::Flags;
 pub use link::{LinkMonitor, LinkQuality};
 pub use servo::{Output, ServoLoop, TickReport};
-pub use taskspace_law::{ControlLaw, TickInput, TickOutput};
+pub use taskspace_law::{ControlLaw, SoftLimit, TickInput, TickOutput};

@@ -123,6 +123,10 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N, D>, D: Dynamics<T, N>> ServoLo
         let q_mid = SVector::<T, N>::from_fn(|i, _| clamp(T::zero(), m.q_min()[i], m.q_max()[i]));
         let m = mass_matrix(&model, &mut data, &q_mid).diagonal();
         let faults = FaultConfig::new(config.dt, &m, &law.joint_damping());
+        let faults = match law.soft_limit() {
+            Some(limit) => faults.with_soft_limit(&limit),
+            None => faults,
+        };
         Ok(Self {
             model,
             data,

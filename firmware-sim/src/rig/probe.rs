@@ -8,7 +8,7 @@
 use fpu_real::Real;
 use nalgebra::SVector;
 use rbd_dynamics::{Data, Model};
-use taskspace_servo::{ControlLaw, TickInput, TickOutput};
+use taskspace_servo::{ControlLaw, SoftLimit, TickInput, TickOutput};
 
 /// `law` and whether any of its ticks returned a non-finite torque.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,5 +61,9 @@ impl<T: Real, const N: usize, L: ControlLaw<T, N>> ControlLaw<T, N> for Probe<L>
 
     fn joint_damping(&self) -> SVector<T, N> {
         self.law.joint_damping()
+    }
+
+    fn soft_limit(&self) -> Option<SoftLimit<T, N>> {
+        self.law.soft_limit()
     }
 }

@@ -100,7 +100,8 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
     };
     format!(
         "Config {{\n    vel: VelocityGains {{ kp: {:?}, ko: {:?} }},\n    acc: {},\n    hhs: {},\n    \
-         joint: JointGains {{\n        kqp: {},\n        kqd: {},\n        ksafe: {},\n    }},\n    \
+         joint: JointGains {{\n        kqp: {},\n        kqd: {},\n        ksafe: {},\n        \
+         klimit: {},\n        dlimit: {},\n    }},\n    \
          null: NullSpace {{\n        alpha: {:?},\n        alpha_velocity: {:?},\n        kw: {},\n        q_rest: {},\n        \
          kn: {:?},\n        kqd: {},\n        inertia: {},\n        osc_inertia: {},\n        \
          kinematic_inertia: {:?},\n    }},\n    \
@@ -114,6 +115,8 @@ pub(super) fn config_expr<const N: usize>(c: &Config<f32, N>) -> String {
         svec(&j.kqp),
         svec(&j.kqd),
         svec(&j.ksafe),
+        svec(&j.klimit),
+        svec(&j.dlimit),
         n.alpha,
         n.alpha_velocity,
         svec(&n.kw),
