@@ -48,6 +48,29 @@ pub fn grad<T: Real, const N: usize>(o: &Objective<'_, T, N>, q: &SVector<T, N>)
     }
 }
 
+/// `grad G` of `o` for the velocity-level null space of controllers 1 and 2: [`grad`], but
+/// for [`NullObjective::Both`] the sum scaled on each joint by `max(K_w, k) / (K_w + k)`
+/// (`k` the limit weight; 1/2 with the rule of [`JointLimits::from_limits`]), so that the
+/// sum is never stiffer than the stiffer of its two parts alone (module docs of
+/// [`crate::limits_objective`]). Posture and limits alone are [`grad`] bit for bit.
+#[inline]
+pub fn grad_velocity<T: Real, const N: usize>(
+    o: &Objective<'_, T, N>,
+    q: &SVector<T, N>,
+) -> SVector<T, N> {
+    match o.kind {
+        NullObjective::Both => SVector::from_fn(|i, _| {
+            let (kw, k) = (o.null.kw[i], o.limits.weight[i]);
+            let g = kw * (q[i] - o.null.q_rest[i]);
+            let sum = kw + k;
+            // `sum > 0` also refuses a NaN weight's factor: the joint keeps the plain sum.
+            let s = if sum > T::zero() { kw.max(k) / sum } else { T::one() };
+            (g + o.limits.gradient_at(i, q[i])) * s
+        }),
+        _ => grad(o, q),
+    }
+}
+
 /// `d/dt grad G` along `qd`: `K_w qd`, `H_L qd` or their sum.
 #[inline]
 fn grad_dot<T: Real, const N: usize>(
@@ -180,6 +203,47 @@ mod tests {
         let g =
             grad(&both, &Vector3::new(1.0, 0.0, -1.0)) - grad_G(&ns, &Vector3::new(1.0, 0.0, -1.0));
         assert!((g - Vector3::new(0.15, 0.0, -0.15)).norm() < 1e-15, "{g}");
+    }
+
+    #[test]
+    fn velocity_level_sum_is_never_stiffer_than_either_part() {
+        let ns = NullSpace {
+            alpha: 50.0,
+            kw: Vector3::new(1.0, 2.0, 0.0),
+            q_rest: Vector3::new(-0.9, 0.0, 0.0),
+            kn: 1.0,
+            kqd: Vector3::repeat(1.0),
+            inertia: Vector3::repeat(1.0),
+            osc_inertia: Vector3::repeat(1.0),
+            kinematic_inertia: 1.0,
+        };
+        let (lo, hi) = (Vector3::repeat(-1.0), Vector3::repeat(1.0));
+        let limits = JointLimits::from_limits(&lo, &hi, &Vector3::new(1.0, 2.0, 1.0)).unwrap();
+        let o = Objective { null: &ns, kind: NullObjective::Both, limits: &limits };
+        // Rest posture inside joint 0's lower zone: the sum's slope there reaches 2 K_w; the
+        // velocity level's is at most the stiffer part's (joint 2: no posture, limits alone).
+        let (mut worst, h) = (0.0f64, 1e-6);
+        for i in 0..=600 {
+            let q = Vector3::repeat(-1.2 + 0.004 * f64::from(i));
+            let dq = Vector3::repeat(h);
+            let slope = (grad_velocity(&o, &(q + dq)) - grad_velocity(&o, &(q - dq))) / (2.0 * h);
+            let full = (grad(&o, &(q + dq)) - grad(&o, &(q - dq))) / (2.0 * h);
+            for j in 0..3 {
+                let cap = ns.kw[j].max(limits.weight[j]);
+                assert!(slope[j] <= cap * (1.0 + 1e-6), "{q} {j}: {}", slope[j]);
+                worst = worst.max(full[j] / cap);
+            }
+        }
+        assert!(worst > 1.9, "the plain sum reaches twice the stiffness: {worst}");
+        // Posture and limits alone are the plain gradient, bit for bit.
+        let q = Vector3::new(-0.95, 0.9, 0.99);
+        for kind in [NullObjective::Posture, NullObjective::Limits] {
+            let alone = Objective { kind, ..o };
+            assert_eq!(grad_velocity(&alone, &q), grad(&alone, &q));
+        }
+        // Both still pushes away from the limit: below the rest angle, in the zone, the
+        // gradient is negative (q rises).
+        assert!(grad_velocity(&o, &Vector3::new(-0.95, 0.0, 0.0))[0] < 0.0);
     }
 
     #[test]

@@ -13,10 +13,14 @@
 //! 2. Without: `tau = M(q) qdd_r + C(q, qd) + g(q) + K_qd (qd_r - qd)`.
 //!
 //! `J`, `x` and `grad G` are evaluated at the measured `q` in both (the feedback acts on the
-//! measured task error; `q_r` only carries the integrated reference).
+//! measured task error; `q_r` only carries the integrated reference). With both null-space
+//! objectives, `grad G` is their sum scaled so that it is never stiffer than either alone
+//! ([`crate::nullspace::grad_velocity`]): here the null space is a first-order loop of rate
+//! `alpha` times the objective's stiffness, carried by the joint loop, and the posture's
+//! stiffness is the most that loop was derived for.
 use crate::joint;
 use crate::law::LawInput;
-use crate::nullspace::{grad, Objective};
+use crate::nullspace::{grad_velocity, Objective};
 use crate::pinv::{pinv_mul, DampedCholesky};
 use fpu_real::Differentiator;
 use fpu_real::Real;
@@ -45,7 +49,7 @@ pub(crate) fn joint_velocity_reference<T: Real, const N: usize, const M: usize>(
     xd_r: &SVector<T, M>,
     q: &SVector<T, N>,
 ) -> SVector<T, N> {
-    let g = grad(o, q) * o.null.alpha;
+    let g = grad_velocity(o, q) * o.null.alpha;
     pinv_mul(J, A, &(xd_r + J * g)) - g
 }
 

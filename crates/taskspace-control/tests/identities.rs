@@ -133,6 +133,23 @@ fn grad(c: &Case) -> V7 {
     }
 }
 
+/// `grad G` at the velocity level (controllers 1, 2): both objectives' sum scaled on each
+/// joint by `max(K_w, k) / (K_w + k)`, never stiffer than either alone.
+fn grad_velocity(c: &Case) -> V7 {
+    let g = grad(c);
+    if c.objective != NullObjective::Both {
+        return g;
+    }
+    V7::from_fn(|i, _| {
+        let (kw, k) = (c.cfg.null.kw[i], c.limits.weight[i]);
+        if kw + k > 0.0 {
+            g[i] * kw.max(k) / (kw + k)
+        } else {
+            g[i]
+        }
+    })
+}
+
 /// The acceleration `xi_2 = qdd_0` of controllers 4 and 8.
 fn xi2(c: &Case) -> V7 {
     -c.cfg.null.kqd.component_mul(&c.qd) - grad(c) * c.cfg.null.alpha
@@ -228,7 +245,8 @@ fn null_acceleration<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Controllers 1 and 2: `J qd_r = xd_r`, and the rest of `qd_r` is `-alpha (I - J+ J) grad G`.
+/// Controllers 1 and 2: `J qd_r = xd_r`, and the rest of `qd_r` is `-alpha (I - J+ J) grad G`
+/// (`grad G` of the velocity level).
 fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
     let model = sarcos();
     let D = Dense::<M>::at(&model, &c.q, &c.qd);
@@ -240,7 +258,7 @@ fn velocity_reference<const M: usize>(c: &Case) -> Result<(), TestCaseError> {
         }
         prop_assert!(close(&out.detail.reference, &xd_r, 1e-12));
         prop_assert!(close(&(D.J * ctrl.qd_r()), &xd_r, 1e-9), "{kind:?}");
-        let null = -(D.P() * grad(c)) * c.cfg.null.alpha;
+        let null = -(D.P() * grad_velocity(c)) * c.cfg.null.alpha;
         prop_assert!(close(&(ctrl.qd_r() - D.pinv() * xd_r), &null, 1e-9), "{kind:?} null");
     }
     Ok(())
