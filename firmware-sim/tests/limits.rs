@@ -5,10 +5,12 @@
 //! What holds: with the rest posture alone the shoulder abduction enters the servo's
 //! soft-limit zone under controllers 1-5, 7 and 8 (under 6 it stops 0.024 rad short); with
 //! joint-limit avoidance alone no joint enters it under controllers 1-5 and 7, whose RMS
-//! position error grows by at most `RMS_ALLOWANCE` (it falls for 1-5). What does not, and is
-//! asserted so that a change shows: under 6 and 8 a wrist joint still enters it with
-//! avoidance (the criterion's stiffness, capped at the posture's, is too weak there against
-//! the task), and both objectives together diverge under 1 and 2.
+//! position error grows by at most `RMS_ALLOWANCE` (it falls for 1-5); with both objectives
+//! no run diverges, no joint enters the zone under 1-4 and 6, and under 1 and 2 (their sum scaled at the velocity level) no joint
+//! enters the zone and the error falls below the posture's. What does not, and is asserted
+//! so that a change shows: under 6 with avoidance alone (its null space sinks under the
+//! gravity it leaves uncompensated) and under 8 with either objective (its null-space
+//! torque goes through the whole of `M`) a wrist joint still enters it.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use taskspace_control::NullObjective;
 use taskspace_sim::experiments::limits::{limits_run, limits_table, RMS_ALLOWANCE, SERVO_ZONE};
@@ -29,7 +31,12 @@ fn avoidance_keeps_the_joints_out_of_the_servo_zone() {
         } else {
             assert!(limits.zone_ticks > 0 && limits.joint >= 5, "{limits:?}");
         }
-        assert_eq!(both.diverged.is_some(), c <= 2, "{both:?}");
+        assert!(both.diverged.is_none(), "{both:?}");
+        assert_eq!(both.zone_ticks == 0, [1, 2, 3, 4, 6].contains(&c), "{both:?}");
+        if c <= 2 {
+            assert!(both.min_margin > SERVO_ZONE && both.zone_ticks == 0, "{both:?}");
+            assert!(both.rms_position < posture.rms_position, "{both:?}");
+        }
         rows.extend([posture, limits, both]);
     }
     let md = limits_table(&rows);

@@ -31,7 +31,11 @@
 //! posture loop ([`crate::derive()`]), the limit loop's stiffness is then at most the
 //! posture loop's: alone ([`NullObjective::Limits`]) it never runs faster than the loop the
 //! margin was derived for; with the posture ([`NullObjective::Both`]) the two add, at most
-//! twice the posture stiffness, and only inside a zone. No gain in N m/rad appears.
+//! twice the posture stiffness, and only inside a zone. That is what the acceleration-level
+//! null spaces (controllers 3-8) run; at the velocity level (controllers 1, 2) the sum is
+//! scaled per joint by `max(K_w, k) / (K_w + k)`, never stiffer than either part alone
+//! ([`crate::nullspace::grad_velocity`]; why: the crate's `DESIGN.md`). No gain in N m/rad
+//! appears.
 use crate::config::ConfigError;
 use fpu_real::Real;
 use nalgebra::SVector;
@@ -50,7 +54,8 @@ pub enum NullObjective {
     Posture,
     /// Joint-limit avoidance only: `grad G = grad G_L`.
     Limits,
-    /// Both: `grad G = K_w (q - q_rest) + grad G_L`.
+    /// Both: `grad G = K_w (q - q_rest) + grad G_L` (at the velocity level scaled, see the
+    /// module docs).
     Both,
 }
 

@@ -10,8 +10,9 @@
 //! servo's soft-limit zone (0.05 rad inside the limit), where the servo's spring fights the
 //! task; avoidance starts `ZONE_FRACTION` of the range (31.5 deg for SAA) from the limit.
 //! What it achieves per controller is in `results/limits.md` and asserted in
-//! `tests/limits.rs` (avoidance alone keeps every joint out under 1-5 and 7, not under 6 and
-//! 8, where a wrist joint enters; both objectives together diverge under 1 and 2).
+//! `tests/limits.rs` (avoidance alone keeps every joint out under 1-5 and 7, both objectives
+//! together under 1-4 and 6; under 6 with avoidance alone and under 8 with every objective a
+//! wrist joint enters, for the reasons the table's caption gives).
 //!
 //! In: the controllers, the null-space objectives, the number of measured cycles. Out: per
 //! run the least distance of any joint of the plant to its limit over the run (rad, true
@@ -124,6 +125,15 @@ pub fn limits_table(rows: &[LimitsRow]) -> String {
          limit over the run; penetration: how deep into the servo's 0.05 rad soft-limit \
          zone; zone ticks: ticks the servo flagged a joint there; RMS: position error over \
          the measured cycles (one after the ramp cycle). Written by `cargo xtask limits`.\n\n\
+         Controllers 1 and 2 run both objectives' sum scaled to the stiffness of either \
+         alone (their velocity-level null space has no margin for more). Where a wrist \
+         joint still enters the zone it is the law, not a gain: controller 6 compensates \
+         gravity only through the task, so with the limits alone its null space has no \
+         spring outside the zones and sinks into joint 7's under gravity (use both \
+         objectives with it); controller 8 turns the null-space acceleration into a torque \
+         through the whole of `M`, so the criterion's push on a wrist joint is spread over \
+         the heavy joints instead of moving it away (its wrist enters with the posture \
+         alone too). Why: `crates/taskspace-control/DESIGN.md`.\n\n\
          | controller | null space | least margin (rad) | joint | penetration (rad) | zone ticks | RMS (mm) |\n\
          |---|---|---|---|---|---|---|\n",
     );
