@@ -9,8 +9,9 @@
 //! no run diverges, no joint enters the zone under 1-4 and 6, and under 1 and 2 (their sum scaled at the velocity level) no joint
 //! enters the zone and the error falls below the posture's. What does not, and is asserted
 //! so that a change shows: under 6 with avoidance alone (its null space sinks under the
-//! gravity it leaves uncompensated) and under 8 with either objective (its null-space
-//! torque goes through the whole of `M`) a wrist joint still enters it.
+//! gravity it leaves uncompensated) and under 8 with every objective (its null-space
+//! acceleration is projected in the metric of `M`, which drops a light wrist joint's push) a
+//! wrist joint still enters it.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 use taskspace_control::NullObjective;
 use taskspace_sim::experiments::limits::{limits_run, limits_table, RMS_ALLOWANCE, SERVO_ZONE};

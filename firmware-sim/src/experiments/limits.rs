@@ -130,10 +130,10 @@ pub fn limits_table(rows: &[LimitsRow]) -> String {
          joint still enters the zone it is the law, not a gain: controller 6 compensates \
          gravity only through the task, so with the limits alone its null space has no \
          spring outside the zones and sinks into joint 7's under gravity (use both \
-         objectives with it); controller 8 turns the null-space acceleration into a torque \
-         through the whole of `M`, so the criterion's push on a wrist joint is spread over \
-         the heavy joints instead of moving it away (its wrist enters with the posture \
-         alone too). Why: `crates/taskspace-control/DESIGN.md`.\n\n\
+         objectives with it); controller 8 projects its null-space acceleration in the metric \
+         of `M`, which drops a light wrist joint's push where moving it out would need the \
+         heavy shoulder to move (its wrist enters with the posture alone too, and a faster \
+         null space makes it worse). Why: `crates/taskspace-control/DESIGN.md`.\n\n\
          | controller | null space | least margin (rad) | joint | penetration (rad) | zone ticks | RMS (mm) |\n\
          |---|---|---|---|---|---|---|\n",
     );
