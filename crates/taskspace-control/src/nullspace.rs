@@ -3,7 +3,8 @@
 //!
 //! - `grad G = K_w (q - q_rest)`, `h = -alpha grad G`, `hdot = -alpha K_w qd` (SPEC eq. 5),
 //!   with the joint-limit criterion `G_L` of [`crate::limits_objective`] instead of or added
-//!   to the posture's as the [`Objective`] says (`hdot = -alpha (K_w + H_L) qd` then),
+//!   to the posture's as the [`Objective`] says (`hdot = -alpha (K_w + H_L) qd` then; the
+//!   velocity level of controllers 1, 2 scales the sum of both, [`grad_velocity`]),
 //!   `xi_2 = qdd_0 = -K_qd qd - alpha grad G` (an acceleration, controllers 4 and 8) and
 //!   `tau_null = D_n xi_2` (a torque: `D_n = d I` for controller 5, per joint for 6 and 7;
 //!   see [`crate::config`]).
