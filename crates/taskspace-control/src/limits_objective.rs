@@ -122,26 +122,20 @@ impl<T: Real, const N: usize> JointLimits<T, N> {
     /// `grad G_L` (N, rad): positive below a lower zone's edge, negative above an upper one's,
     /// zero between and for a zero-width zone.
     pub fn gradient(&self, q: &SVector<T, N>) -> SVector<T, N> {
-        SVector::from_fn(|i, _| self.gradient_at(i, q[i]))
-    }
-
-    /// Entry `i` of [`Self::gradient`] at the angle `q_i` of joint `i` (rad); zero for an
-    /// index out of range.
-    pub fn gradient_at(&self, i: usize, q_i: T) -> T {
-        let (Some(&w), Some(&k)) = (self.zone.get(i), self.weight.get(i)) else {
-            return T::zero();
-        };
-        let (lo, hi) = self.penetration(i, q_i);
-        let g = |p: T| {
-            if !(p > T::zero() && w > T::zero()) {
-                T::zero()
-            } else if p <= w {
-                p * p / (w * T::c(2.0))
-            } else {
-                p - w * T::c(0.5)
-            }
-        };
-        k * (g(hi) - g(lo))
+        SVector::from_fn(|i, _| {
+            let (lo, hi) = self.penetration(i, q[i]);
+            let w = self.zone[i];
+            let g = |p: T| {
+                if !(p > T::zero() && w > T::zero()) {
+                    T::zero()
+                } else if p <= w {
+                    p * p / (w * T::c(2.0))
+                } else {
+                    p - w * T::c(0.5)
+                }
+            };
+            self.weight[i] * (g(hi) - g(lo))
+        })
     }
 
     /// `H_L qd` (N, rad/s): the time derivative of [`Self::gradient`] along `qd`.

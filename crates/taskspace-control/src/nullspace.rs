@@ -60,14 +60,16 @@ pub fn grad_velocity<T: Real, const N: usize>(
     q: &SVector<T, N>,
 ) -> SVector<T, N> {
     match o.kind {
-        NullObjective::Both => SVector::from_fn(|i, _| {
-            let (kw, k) = (o.null.kw[i], o.limits.weight[i]);
-            let g = kw * (q[i] - o.null.q_rest[i]);
-            let sum = kw + k;
-            // `sum > 0` also refuses a NaN weight's factor: the joint keeps the plain sum.
-            let s = if sum > T::zero() { kw.max(k) / sum } else { T::one() };
-            (g + o.limits.gradient_at(i, q[i])) * s
-        }),
+        NullObjective::Both => {
+            let g = grad_G(o.null, q) + o.limits.gradient(q);
+            let (kw, k) = (&o.null.kw, &o.limits.weight);
+            SVector::from_fn(|i, _| {
+                let sum = kw[i] + k[i];
+                // Both weights zero: the sum is zero too, and stays so.
+                let s = if sum > T::zero() { kw[i].max(k[i]) / sum } else { T::one() };
+                g[i] * s
+            })
+        }
         _ => grad(o, q),
     }
 }
