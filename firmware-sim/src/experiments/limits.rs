@@ -126,7 +126,10 @@ pub fn limits_table(rows: &[LimitsRow]) -> String {
          zone; zone ticks: ticks the servo flagged a joint there; RMS: position error over \
          the measured cycles (one after the ramp cycle). Written by `cargo xtask limits`.\n\n\
          Controllers 1 and 2 run both objectives' sum scaled to the stiffness of either \
-         alone (their velocity-level null space has no margin for more). Where a wrist \
+         alone (their velocity-level null space has no margin for more), at the null-space \
+         rate their joint loop's margin leaves (`alpha_v`): slow enough that \
+         with both objectives the shoulder dips a few mrad into the zone where the limits \
+         alone keep it out. Where a wrist \
          joint still enters the zone it is the law, not a gain: controller 6 compensates \
          gravity only through the task, so with the limits alone its null space has no \
          spring outside the zones and sinks into joint 7's under gravity (use both \
