@@ -35,18 +35,23 @@ class AccelGains:
 
 @dataclass
 class JointGains:
-    """Per-joint gains ``K_qp``, ``K_qd`` and the safe-torque damping ``K_safe``, ``(N,)``."""
+    """Per-joint gains ``K_qp``, ``K_qd``, the safe-torque damping ``K_safe`` and the servo's
+    soft-limit stiffness ``klimit`` (N m/rad) and damping ``dlimit`` (N m s/rad), ``(N,)``."""
 
     kqp: np.ndarray
     kqd: np.ndarray
     ksafe: np.ndarray
+    klimit: np.ndarray
+    dlimit: np.ndarray
 
 
 @dataclass
 class NullSpace:
-    """Null-space objective ``G = 1/2 (q - q_rest)^T K_w (q - q_rest)`` and its gains."""
+    """Null-space objective ``G = 1/2 (q - q_rest)^T K_w (q - q_rest)`` and its gains
+    (``alpha_velocity``: controllers 1, 2's ``alpha``, derived from their joint loop)."""
 
     alpha: float
+    alpha_velocity: float
     kw: np.ndarray
     q_rest: np.ndarray
     kn: float
