@@ -15,8 +15,8 @@
 //! `J (J+ Jdot J+ + d/dt(J+)) = 0`: the `J+ Jdot J+` part is what keeps `phi_N` out of the
 //! task (`J qdd = y`). The tests drop each part and watch the matching property fail.
 //!
-//! The matrices are applied to vectors (`u = J (h - qd)`, `a = A^-1 u`):
-//! `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and, analytically,
+//! The matrices are applied to vectors (`u = J (h - qd)`, `a = A^-1 u`, one solve for both
+//! terms, which share `J+ u = J^T a`): `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and, analytically,
 //! `d/dt(J+) u = Jdot^T a - J^T A^-1 (Jdot J^T + J Jdot^T) a` (SPEC sec. 3, with the damped
 //! `A` where damping is active); `Jdot` from [`rbd_dynamics::jacobian_dot`]. With
 //! `Derivatives::Numerical` (feature `numerical-derivatives`), `Jdot` and `d/dt(J+)` are
@@ -84,20 +84,22 @@ fn pinv_coupling<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
 ) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    let (Jdot, dJpinv_u) = match cfg.hhs_derivatives {
+    // `J+ u = J^T a` serves both parts: one solve with `A` for it instead of two.
+    let (Jdot, Jpinv_u, dJpinv_u) = match cfg.hhs_derivatives {
         Derivatives::Analytic => {
             let Jdot: SMatrix<T, M, N> = top_rows(&dynamics.jacobian_dot(x.data, q, qd));
             let a = A.solve(u);
+            let Jpinv_u = J.tr_mul(&a);
             let Jdot_T_a = Jdot.tr_mul(&a);
-            let Adot_a = Jdot * J.tr_mul(&a) + J * Jdot_T_a;
-            (Jdot, Jdot_T_a - pinv_mul(J, A, &Adot_a))
+            let Adot_a = Jdot * Jpinv_u + J * Jdot_T_a;
+            (Jdot, Jpinv_u, Jdot_T_a - pinv_mul(J, A, &Adot_a))
         }
         #[cfg(feature = "numerical-derivatives")]
         Derivatives::Numerical => {
             let Jdot = s.jac.update(J, dt, cfg.cutoff_hz);
             let dJpinv = s.jpinv.update(&pinv(J, A), dt, cfg.cutoff_hz);
-            (Jdot, dJpinv * u)
+            (Jdot, pinv_mul(J, A, u), dJpinv * u)
         }
     };
-    pinv_mul(J, A, &(Jdot * pinv_mul(J, A, u))) + dJpinv_u
+    pinv_mul(J, A, &(Jdot * Jpinv_u)) + dJpinv_u
 }

@@ -46,6 +46,8 @@ pub mod controller;
 mod decoupling;
 pub mod derive;
 mod hhs;
+#[cfg(test)]
+mod hhs_reference;
 mod joint;
 pub mod kind;
 mod law;
