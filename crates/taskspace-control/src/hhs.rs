@@ -84,22 +84,22 @@ fn pinv_coupling<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
 ) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
-    // `J+ u = J^T a` serves both parts: one solve with `A` for it instead of two.
-    let (Jdot, Jpinv_u, dJpinv_u) = match cfg.hhs_derivatives {
+    match cfg.hhs_derivatives {
         Derivatives::Analytic => {
             let Jdot: SMatrix<T, M, N> = top_rows(&dynamics.jacobian_dot(x.data, q, qd));
+            // `J+ u = J^T a` serves both parts: one solve with `A` for it instead of two.
             let a = A.solve(u);
             let Jpinv_u = J.tr_mul(&a);
             let Jdot_T_a = Jdot.tr_mul(&a);
             let Adot_a = Jdot * Jpinv_u + J * Jdot_T_a;
-            (Jdot, Jpinv_u, Jdot_T_a - pinv_mul(J, A, &Adot_a))
+            let dJpinv_u = Jdot_T_a - pinv_mul(J, A, &Adot_a);
+            pinv_mul(J, A, &(Jdot * Jpinv_u)) + dJpinv_u
         }
         #[cfg(feature = "numerical-derivatives")]
         Derivatives::Numerical => {
             let Jdot = s.jac.update(J, dt, cfg.cutoff_hz);
             let dJpinv = s.jpinv.update(&pinv(J, A), dt, cfg.cutoff_hz);
-            (Jdot, pinv_mul(J, A, u), dJpinv * u)
+            pinv_mul(J, A, &(Jdot * pinv_mul(J, A, u))) + dJpinv * u
         }
-    };
-    pinv_mul(J, A, &(Jdot * Jpinv_u)) + dJpinv_u
+    }
 }
