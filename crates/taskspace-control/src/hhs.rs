@@ -15,9 +15,9 @@
 //! `J (J+ Jdot J+ + d/dt(J+)) = 0`: the `J+ Jdot J+` part is what keeps `phi_N` out of the
 //! task (`J qdd = y`). The tests drop each part and watch the matching property fail.
 //!
-//! The matrices are applied to vectors (`u = J (h - qd)`, `a = A^-1 u`, one solve for both
-//! terms, which share `Jdot J+ u = Jdot J^T a`): `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and,
-//! analytically,
+//! The matrices are applied to vectors, `u = J (h - qd)` and `a = A^-1 u` (one solve with
+//! `A` gives `e_N = (h - qd) - J^T a` and both parts, which share `Jdot J+ u = Jdot J^T a`):
+//! `J+ Jdot J+ u = J^T A^-1 Jdot J^T a` and, analytically,
 //! `d/dt(J+) u = Jdot^T a - J^T A^-1 (Jdot J^T + J Jdot^T) a` (SPEC sec. 3, with the damped
 //! `A` where damping is active); `Jdot` from [`rbd_dynamics::jacobian_dot`]. With
 //! `Derivatives::Numerical` (feature `numerical-derivatives`), `Jdot` and `d/dt(J+)` are
@@ -67,32 +67,36 @@ pub(crate) fn c3<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
 ) -> SVector<T, N> {
     let (cfg, J, A, q, qd) = (x.cfg, x.J, x.A, x.q, x.qd);
     let r = h(&x.objective, q) - qd;
-    let coupling = pinv_coupling(x, &(J * r));
+    // `a = A^-1 u` serves `e_N = r - J^T a` and both coupling terms: one solve for the three.
+    let u = J * r;
+    let a = A.solve(&u);
+    let Jpinv_u = J.tr_mul(&a);
+    let coupling = pinv_coupling(x, &u, &a, &Jpinv_u);
     let (o, kn) = (&x.objective, cfg.null.kn);
-    let e_N = project(J, A, &r);
+    let e_N = r - Jpinv_u;
     let phi_N = project(J, A, &(h_dot(o, q, qd) + e_N * kn)) - coupling;
     joint::torque(x.data, &(pinv_mul(J, A, y) + phi_N))
 }
 
-/// `(J+ Jdot J+ + d/dt(J+)) u` for `u = J (h - qd)` (M). Out of line so that `Jdot`
-/// (M x N) sits in this frame only: the control law's frame, under which every controller's
-/// deepest call runs, does not carry it.
+/// `(J+ Jdot J+ + d/dt(J+)) u` for `u = J (h - qd)` (M), given `a = A^-1 u` (M) and
+/// `J+ u = J^T a` (N). Out of line so that `Jdot` (M x N) sits in this frame only: the
+/// control law's frame, under which every controller's deepest call runs, does not carry it.
 #[inline(never)]
 #[cfg_attr(not(feature = "numerical-derivatives"), allow(unused_variables))]
 fn pinv_coupling<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
     x: &mut LawInput<T, N, M, D>,
     u: &SVector<T, M>,
+    a: &SVector<T, M>,
+    Jpinv_u: &SVector<T, N>,
 ) -> SVector<T, N> {
     let (s, dynamics) = (&mut *x.hhs, x.dynamics);
     let (cfg, J, A, q, qd, dt) = (x.cfg, x.J, x.A, x.q, x.qd, x.dt);
     match cfg.hhs_derivatives {
         Derivatives::Analytic => {
             let Jdot: SMatrix<T, M, N> = top_rows(&dynamics.jacobian_dot(x.data, q, qd));
-            // `Jdot J+ u = Jdot J^T a` serves both parts: one solve with `A` for it, not two.
-            // In this order the frame is smallest (by 32 B on the 6-DOF test arm at m = 6).
-            let a = A.solve(u);
-            let Jdot_T_a = Jdot.tr_mul(&a);
-            let Jdot_Jpinv_u = Jdot * J.tr_mul(&a);
+            // `Jdot J+ u` serves both terms. In this order the frame is smallest.
+            let Jdot_T_a = Jdot.tr_mul(a);
+            let Jdot_Jpinv_u = Jdot * Jpinv_u;
             let Adot_a = Jdot_Jpinv_u + J * Jdot_T_a;
             let dJpinv_u = Jdot_T_a - pinv_mul(J, A, &Adot_a);
             pinv_mul(J, A, &Jdot_Jpinv_u) + dJpinv_u
@@ -101,7 +105,7 @@ fn pinv_coupling<T: Real, const N: usize, const M: usize, D: Dynamics<T, N>>(
         Derivatives::Numerical => {
             let Jdot = s.jac.update(J, dt, cfg.cutoff_hz);
             let dJpinv = s.jpinv.update(&pinv(J, A), dt, cfg.cutoff_hz);
-            pinv_mul(J, A, &(Jdot * pinv_mul(J, A, u))) + dJpinv * u
+            pinv_mul(J, A, &(Jdot * Jpinv_u)) + dJpinv * u
         }
     }
 }
