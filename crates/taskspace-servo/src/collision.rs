@@ -11,8 +11,9 @@
 //! 0, stop, and strategy 2, the "zero-gravity" torque mode), held from the detection until
 //! the loop is reset and the law re-engages ([`crate::ServoLoop::reset`]):
 //! - [`Reaction::Stop`]: `sat(g(q) + K (q_hit - q) - D_l qd)`, the posture at the detection
-//!   held by the soft limit's spring and damper of [`crate::FaultConfig`] (critically damped
-//!   at 5 Hz on each joint's inertia). The arm stops where it hit; a contact it was pressed
+//!   held by the soft limit's spring and damper of [`crate::FaultConfig`] (the law's own,
+//!   derived for its loop, where it has one; else critically damped at 5 Hz on each joint's
+//!   inertia). The arm stops where it hit; a contact it was pressed
 //!   into stays loaded.
 //! - [`Reaction::Compliant`]: `sat(g(q) - D qd)`, gravity compensation and the fault hold's
 //!   joint damping: the arm floats, and the obstacle pushes it back out.
