@@ -22,23 +22,27 @@ use taskspace_sim::experiments::faults::{
 use taskspace_sim::rig::probe::Probe;
 use taskspace_sim::rig::{Flow, Hook, Rig};
 
-#[test]
-fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
-    // Short: 0.1 s settling, faults at 0.3 s, 0.8 s of the pattern.
+/// The short runs of these tests: 0.1 s settling, the fault at 0.3 s, 0.8 s of the pattern,
+/// task 1, seed 1, on the built-in arm; output under the temporary directory's `dir`.
+fn short_run(dir: &str, controllers: Vec<u8>) -> (SimConfig<7>, Arm<7>, FaultOptions) {
     let mut cfg = SimConfig::builtin();
     cfg.settle_time = 0.1;
     let arm = Arm::builtin(&cfg).unwrap();
-    let out = std::env::temp_dir().join("taskspace-faults-test");
-    let robot_flags = String::new();
     let o = FaultOptions {
-        controllers: vec![5],
+        controllers,
         task: 1,
         seed: 1,
         duration: 0.8,
         inject_at: 0.3,
-        out,
-        robot_flags,
+        out: std::env::temp_dir().join(dir),
+        robot_flags: String::new(),
     };
+    (cfg, arm, o)
+}
+
+#[test]
+fn every_fault_is_flagged_in_time_with_finite_bounded_torques() {
+    let (cfg, arm, o) = short_run("taskspace-faults-test", vec![5]);
     let results = run_all(&o, &cfg, &arm).unwrap();
     assert_eq!(results.len(), scenarios(&cfg).len());
     // The wall is 2 s ahead of the injection: out of this short run, and said so.
@@ -126,19 +130,7 @@ fn every_controller_meets_every_scenario_as_the_command_runs_it() {
 #[test]
 #[allow(non_snake_case)]
 fn the_stimuli_reach_the_controllers_for_the_documented_reasons() {
-    let mut cfg = SimConfig::builtin();
-    cfg.settle_time = 0.1;
-    let arm = Arm::builtin(&cfg).unwrap();
-    let out = std::env::temp_dir().join("taskspace-faults-reasons");
-    let o = FaultOptions {
-        controllers: vec![6, 7, 8],
-        task: 1,
-        seed: 1,
-        duration: 0.8,
-        inject_at: 0.3,
-        out,
-        robot_flags: String::new(),
-    };
+    let (cfg, arm, o) = short_run("taskspace-faults-reasons", vec![6, 7, 8]);
     // 300 m/s^2 stays within the limits of controllers 6-8: not clamped, so not flagged.
     let all = scenarios(&cfg);
     let sat = all.iter().find(|s| matches!(s.injection, Injection::Accel(_))).unwrap();
@@ -309,19 +301,7 @@ fn the_wall_is_felt_by_every_controller_and_only_there_is_detection_on() {
 fn the_lossy_link_holds_where_the_monitors_thresholds_say_and_re_engages() {
     use taskspace_servo::{Flags, LinkQuality};
     use taskspace_sim::experiments::faults::{PHASES, PHASE_WINDOWS};
-    let mut cfg = SimConfig::builtin();
-    cfg.settle_time = 0.1;
-    let arm = Arm::builtin(&cfg).unwrap();
-    let out = std::env::temp_dir().join("taskspace-faults-link");
-    let o = FaultOptions {
-        controllers: vec![1, 8],
-        task: 1,
-        seed: 1,
-        duration: 0.8,
-        inject_at: 0.3,
-        out,
-        robot_flags: String::new(),
-    };
+    let (cfg, arm, o) = short_run("taskspace-faults-link", vec![1, 8]);
     let all = scenarios(&cfg);
     let sc = all.iter().find(|s| s.injection == Injection::LossyLink).unwrap();
     let phase = PHASE_WINDOWS * LinkQuality::WINDOW;
