@@ -213,6 +213,7 @@ mod tests {
     fn velocity_level_sum_is_never_stiffer_than_either_part() {
         let ns = NullSpace {
             alpha: 50.0,
+            alpha_velocity: 50.0,
             kw: Vector3::new(1.0, 2.0, 0.0),
             q_rest: Vector3::new(-0.9, 0.0, 0.0),
             kn: 1.0,
