@@ -248,7 +248,8 @@ fn an_indefinite_model_latches_pure_damping_then_torque_off() {
 #[test]
 fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     // Joint 7 (WAA, lower limit -40 deg) 0.02 rad inside its 0.05 rad zone, at rest: the
-    // spring adds k (w - d) = 0.03 k, k = (2 pi 5 Hz)^2 M_77.
+    // spring adds k (w - d) = 0.03 k, k the law's derived soft-limit stiffness (below the
+    // 5 Hz design on the joint's inertia, which has no margin on this arm).
     let m = Model::new(&SARCOS_MASTER_ARM).unwrap();
     let mut q = Q0;
     q[6] = m.q_min()[6] + 0.02;
@@ -263,10 +264,12 @@ fn soft_limits_repel_and_saturation_and_singularity_are_flagged() {
     r.fresh();
     let rep = r.tick();
     assert!(rep.flags.contains(Flags::JOINT_LIMIT));
-    let q_mid = SVector::from([0.0; 7]);
-    let M77 = rbd_dynamics::crba::crba(&m, &mut Data::new(), &q_mid)[(6, 6)];
+    let q0 = SVector::from(Q0);
+    let M77 = rbd_dynamics::crba::crba(&m, &mut Data::new(), &q0)[(6, 6)];
     let k = r.servo.faults().limit_stiffness[6];
-    assert!((k - (2.0 * std::f64::consts::PI * 5.0).powi(2) * M77).abs() < 1e-9 * k, "{k}");
+    assert_eq!(k, r.servo.law().config().joint.klimit[6]);
+    let design = (2.0 * std::f64::consts::PI * 5.0).powi(2) * M77;
+    assert!(k > 0.0 && k < design, "{k} {design}");
     let extra = r.drive.last() - plain.drive.last();
     assert!((extra[6] - 0.03 * k).abs() < 1e-9, "{extra}");
     assert!(extra.rows(0, 6).amax() < 1e-12, "only the joint in its zone");
